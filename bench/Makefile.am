@@ -1,0 +1,20 @@
+# Benchmarks: `make bench` builds the programs, runs them and writes
+# doc/benchmarks.md (machine, date, numbers).  They are not part of
+# `make check`: timings belong here, not in unit tests.
+
+AM_CPPFLAGS = -I$(top_builddir) -I$(top_srcdir)/src -DPROOFS_DIR='"$(abs_top_srcdir)/proofs"' \
+	-DANISO_BIN='"$(abs_top_builddir)/src/aniso"'
+AM_CFLAGS = $(WARN_CFLAGS) $(OPENMP_CFLAGS) $(GSL_CFLAGS) $(MPFR_CFLAGS) $(FFTW_CFLAGS) \
+	$(BLAS_CFLAGS)
+LDADD = $(top_builddir)/src/libaniso.la $(GSL_LIBS) $(MPFR_LIBS) $(FFTW_LIBS) $(BLAS_LIBS) -lm
+AM_LDFLAGS = $(OPENMP_CFLAGS)
+
+EXTRA_PROGRAMS = bench_samplers
+bench_samplers_SOURCES = bench_samplers.c
+include benches.am
+
+EXTRA_DIST = run-bench.sh
+CLEANFILES = $(EXTRA_PROGRAMS)
+
+bench: $(EXTRA_PROGRAMS)
+	$(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(EXTRA_PROGRAMS)

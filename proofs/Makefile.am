@@ -1,0 +1,3 @@
+# proofs/: the supplementary's derivations as claim files.
+proofsdir = $(pkgdatadir)/proofs
+dist_proofs_DATA =

@@ -1,0 +1,12 @@
+/* aniso.h: the whole libaniso API in one include. */
+#ifndef ANISO_H
+#define ANISO_H
+
+#include "error.h"
+#include "rng.h"
+#include "outfile.h"
+#include "pointset.h"
+#include "sampler.h"
+#include "transform.h"
+
+#endif

@@ -1,0 +1,91 @@
+/* cli/cmd_samplers.c: `aniso samplers`: the sampler registry as a table or
+ * JSON. */
+#include <config.h>
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "sampler.h"
+#include "cli.h"
+#include "commands.h"
+
+static void
+help(void)
+{
+    printf("Usage: aniso samplers [--json]\n\n"
+           "List the built-in samplers: name, dimensions, which N each can make,\n"
+           "whether it is deterministic, and the algorithm.\n\n"
+           "  --json     one JSON array on standard output\n"
+           "  -h, --help this help\n\n"
+           "Any command that takes --sampler also takes 'exec:CMD' (your program,\n"
+           "with {n} {d} {seed} {realization} substituted) and --input FILE.\n");
+}
+
+static void
+dims_text(const aniso_sampler_type *t, char *buf, size_t len)
+{
+    if (t->dim_max == t->dim_min)
+        snprintf(buf, len, "%zu", t->dim_min);
+    else if (t->dim_max)
+        snprintf(buf, len, "%zu-%zu", t->dim_min, t->dim_max);
+    else
+        snprintf(buf, len, "%zu+", t->dim_min);
+}
+
+int
+aniso_cmd_samplers(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        { "json", no_argument, NULL, 'j' },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 }
+    };
+    const aniso_sampler_type *const *types = aniso_sampler_types();
+    int json = 0, c;
+    size_t i;
+
+    while ((c = getopt_long(argc, argv, "jh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'j': json = 1; break;
+        case 'h': help(); return ANISO_EXIT_OK;
+        default: return aniso_cli_usage_error("samplers", "unknown option");
+        }
+    }
+    if (optind < argc)
+        return aniso_cli_usage_error("samplers", "unexpected argument '%s'", argv[optind]);
+
+    if (json) {
+        json_t *arr = json_array();
+        char *text;
+        for (i = 0; types[i]; i++) {
+            const aniso_sampler_type *t = types[i];
+            json_array_append_new(arr, json_pack("{s:s, s:s, s:I, s:I, s:I, s:s, s:b, s:s}",
+                "name", t->name, "description", t->description,
+                "dim_min", (json_int_t) t->dim_min, "dim_max", (json_int_t) t->dim_max,
+                "dim_default", (json_int_t) t->dim_default, "n_rule", t->n_rule,
+                "deterministic", t->deterministic, "reference", t->reference));
+        }
+        text = json_dumps(arr, JSON_INDENT(2));
+        json_decref(arr);
+        if (!text)
+            return ANISO_EXIT_RUNTIME;
+        puts(text);
+        free(text);
+        return ANISO_EXIT_OK;
+    }
+    printf("%-22s %-5s %-36s %-6s %s\n", "NAME", "DIMS", "N", "RANDOM", "DESCRIPTION");
+    for (i = 0; types[i]; i++) {
+        const aniso_sampler_type *t = types[i];
+        char dims[16];
+        dims_text(t, dims, sizeof dims);
+        printf("%-22s %-5s %-36s %-6s %s\n", t->name, dims, t->n_rule,
+               t->deterministic ? "no" : "yes", t->description);
+    }
+    printf("%-22s %-5s %-36s %-6s %s\n", "exec:CMD", "any", "any N", "-",
+           "your program: {n} {d} {seed} {realization} substituted, points on stdout");
+    return ANISO_EXIT_OK;
+}

@@ -1,0 +1,322 @@
+/* test_pointset.c: the container, reading every accepted format, every
+ * bad-input error, and atomic writing. */
+#include <config.h>
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <dirent.h>
+
+#include "error.h"
+#include "pointset.h"
+#include "testutil.h"
+
+/* Read `text` from a temporary file; returns the status. */
+static int
+read_text(const char *text, int wrap, size_t dim, aniso_pointset **out)
+{
+    char *path = testutil_write_temp(text);
+    aniso_read_options opt;
+    int st;
+    memset(&opt, 0, sizeof opt);
+    opt.wrap = wrap;
+    opt.expect_dim = dim;
+    *out = NULL;
+    st = aniso_pointset_read(path, &opt, out);
+    testutil_remove(path);
+    return st;
+}
+
+/* The read must fail with `status` and a message containing `line` and
+ * `what`. */
+static void
+expect_error(const char *text, int status, const char *line, const char *what)
+{
+    aniso_pointset *ps;
+    int st = read_text(text, 0, 0, &ps);
+    ck_assert_msg(st == status, "status %d, expected %d for input [%s]: %s", st, status, text,
+                  aniso_error_message());
+    ck_assert_ptr_null(ps);
+    if (line)
+        ck_assert_msg(strstr(aniso_error_message(), line) != NULL,
+                      "message '%s' lacks '%s'", aniso_error_message(), line);
+    ck_assert_msg(strstr(aniso_error_message(), what) != NULL, "message '%s' lacks '%s'",
+                  aniso_error_message(), what);
+    /* One line, so the CLI prints a single line. */
+    ck_assert_ptr_null(strchr(aniso_error_message(), '\n'));
+}
+
+START_TEST(test_alloc_limits)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(10, 3, 2);
+    ck_assert_ptr_nonnull(ps);
+    ck_assert_uint_eq(aniso_pointset_n(ps), 10);
+    ck_assert_uint_eq(aniso_pointset_dim(ps), 3);
+    ck_assert_uint_eq(aniso_pointset_realizations(ps), 2);
+    ck_assert(aniso_pointset_data(ps, 1) == aniso_pointset_data(ps, 0) + 30);
+    aniso_pointset_free(ps);
+    ck_assert_ptr_null(aniso_pointset_alloc(0, 2, 1));
+    ck_assert_ptr_null(aniso_pointset_alloc((size_t) 1 << 40, 2, 1000));
+    ck_assert(strstr(aniso_error_message(), "too large") != NULL);
+    ck_assert_ptr_null(aniso_pointset_alloc(4, ANISO_MAX_DIM + 1, 1));
+}
+END_TEST
+
+START_TEST(test_read_aniso_format)
+{
+    aniso_pointset *ps;
+    int st = read_text("# sampler jitter\n# n 2\n# d 2\n0.1 0.2\n0.3 0.4\n#\n0.5 0.6\n0.7 0.8\n",
+                       0, 0, &ps);
+    ck_assert_int_eq(st, 0);
+    ck_assert_uint_eq(aniso_pointset_n(ps), 2);
+    ck_assert_uint_eq(aniso_pointset_dim(ps), 2);
+    ck_assert_uint_eq(aniso_pointset_realizations(ps), 2);
+    ck_assert(aniso_pointset_data(ps, 1)[3] == 0.8);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_read_psa_format)
+{
+    aniso_pointset *ps;
+    /* Two PSA blocks make two realisations. */
+    int st = read_text("3\n0.1 0.2\n0.3 0.4\n0.5 0.6\n3\n0.7 0.8\n0.9 0.1\n0.2 0.3\n", 0, 0, &ps);
+    ck_assert_msg(st == 0, "%s", aniso_error_message());
+    ck_assert_uint_eq(aniso_pointset_n(ps), 3);
+    ck_assert_uint_eq(aniso_pointset_realizations(ps), 2);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_read_csv_and_commas)
+{
+    aniso_pointset *ps;
+    int st = read_text("x,y,z\n0.1,0.2,0.3\n0.4, 0.5 ,0.6\n", 0, 0, &ps);
+    ck_assert_msg(st == 0, "%s", aniso_error_message());
+    ck_assert_uint_eq(aniso_pointset_n(ps), 2);
+    ck_assert_uint_eq(aniso_pointset_dim(ps), 3);
+    ck_assert(aniso_pointset_data(ps, 0)[4] == 0.5);
+    aniso_pointset_free(ps);
+    st = read_text("0.1\t0.2\r\n\n0.3   0.4\r\n", 0, 0, &ps);
+    ck_assert_msg(st == 0, "%s", aniso_error_message());
+    ck_assert_uint_eq(aniso_pointset_n(ps), 2);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_read_one_dimensional_zero)
+{
+    aniso_pointset *ps;
+    /* "0" is a 1-D point, not a count line. */
+    int st = read_text("0\n0.5\n0.25\n", 0, 0, &ps);
+    ck_assert_msg(st == 0, "%s", aniso_error_message());
+    ck_assert_uint_eq(aniso_pointset_n(ps), 3);
+    ck_assert_uint_eq(aniso_pointset_dim(ps), 1);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_wrap)
+{
+    aniso_pointset *ps;
+    int st = read_text("1.25 -0.25\n-1e-30 0.5\n", 1, 0, &ps);
+    ck_assert_msg(st == 0, "%s", aniso_error_message());
+    ck_assert(aniso_pointset_data(ps, 0)[0] == 0.25);
+    ck_assert(aniso_pointset_data(ps, 0)[1] == 0.75);
+    ck_assert(aniso_pointset_data(ps, 0)[2] >= 0.0 && aniso_pointset_data(ps, 0)[2] < 1.0);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_bad_inputs)
+{
+    expect_error("0.1 0.2\n0.3 abc\n", ANISO_EFORMAT, ":2:", "not a number");
+    expect_error("0.1 0.2\n0.3 nan\n", ANISO_EDOM, ":2:", "NaN");
+    expect_error("0.1 inf\n", ANISO_EDOM, ":1:", "infinite");
+    expect_error("0.1 0.2\n0.3 1.0\n", ANISO_EDOM, ":2:", "outside [0,1)");
+    expect_error("0.1 0.2\n-0.3 0.5\n", ANISO_EDOM, ":2:", "--wrap");
+    expect_error("0.1 0.2\n0.3 0.4 0.5\n", ANISO_EFORMAT, ":2:", "ragged");
+    expect_error("0.1 0.2\n0.3 0.4\n#\n0.5 0.6\n", ANISO_EFORMAT, ":4:", "realisation 2");
+    expect_error("", ANISO_EFORMAT, NULL, "no points");
+    expect_error("# only comments\n\n", ANISO_EFORMAT, NULL, "no points");
+    expect_error("3\n0.1 0.2\n0.3 0.4\n", ANISO_EFORMAT, ":1:", "count line says 3");
+    expect_error("0.1,,0.2\n", ANISO_EFORMAT, ":1:", "empty field");
+    expect_error("0.1 0.2\n0.3 0.4x\n", ANISO_EFORMAT, ":2:", "not a number");
+}
+END_TEST
+
+START_TEST(test_expected_dimension)
+{
+    aniso_pointset *ps;
+    int st = read_text("0.1 0.2\n", 0, 3, &ps);
+    ck_assert_int_eq(st, ANISO_EFORMAT);
+    ck_assert(strstr(aniso_error_message(), "expected 3") != NULL);
+}
+END_TEST
+
+START_TEST(test_missing_file)
+{
+    aniso_pointset *ps = NULL;
+    int st = aniso_pointset_read("/nonexistent/points.txt", NULL, &ps);
+    ck_assert_int_eq(st, ANISO_EIO);
+    ck_assert(strstr(aniso_error_message(), "/nonexistent/points.txt") != NULL);
+    st = aniso_pointset_read("/tmp", NULL, &ps);
+    ck_assert_int_eq(st, ANISO_EIO);
+    ck_assert(strstr(aniso_error_message(), "directory") != NULL);
+}
+END_TEST
+
+START_TEST(test_write_read_roundtrip_bits)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(50, 3, 2), *back = NULL;
+    char path[] = "/tmp/aniso-rt-XXXXXX";
+    size_t i;
+    int fd = mkstemp(path);
+    close(fd);
+    for (i = 0; i < 300; i++)
+        aniso_pointset_data(ps, 0)[i] = fmod(0.6180339887498949 * (double) (i + 1), 1.0);
+    aniso_pointset_set_source(ps, "unit", 99);
+    ck_assert_int_eq(aniso_pointset_write(ps, path), 0);
+    ck_assert_int_eq(aniso_pointset_read(path, NULL, &back), 0);
+    ck_assert_uint_eq(aniso_pointset_realizations(back), 2);
+    /* 17 significant digits round-trip doubles exactly. */
+    ck_assert(memcmp(aniso_pointset_data(ps, 0), aniso_pointset_data(back, 0),
+                     300 * sizeof(double)) == 0);
+    unlink(path);
+    aniso_pointset_free(ps);
+    aniso_pointset_free(back);
+}
+END_TEST
+
+START_TEST(test_write_failure_leaves_nothing)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(4, 2, 1);
+    char dir[] = "/tmp/aniso-dir-XXXXXX";
+    char path[256];
+    DIR *dp;
+    struct dirent *de;
+    int entries = 0;
+
+    ck_assert_ptr_nonnull(mkdtemp(dir));
+    aniso_pointset_data(ps, 0)[0] = 2.0; /* still written: writing does not validate */
+    /* Writing into a missing folder fails and leaves no temporary file. */
+    snprintf(path, sizeof path, "%s/missing/out.txt", dir);
+    ck_assert_int_eq(aniso_pointset_write(ps, path), ANISO_EIO);
+    /* /dev/full: every write fails; the error is reported. */
+    {
+        FILE *fp = fopen("/dev/full", "w");
+        if (fp) {
+            char big[1 << 16];
+            setvbuf(fp, big, _IOFBF, sizeof big);
+            aniso_pointset_write_stream(ps, fp, "/dev/full");
+            ck_assert(fflush(fp) != 0);
+            fclose(fp);
+        }
+    }
+    dp = opendir(dir);
+    while ((de = readdir(dp)))
+        if (de->d_name[0] != '.')
+            entries++;
+    closedir(dp);
+    ck_assert_int_eq(entries, 0);
+    rmdir(dir);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+START_TEST(test_outfile_abort_removes_temp)
+{
+    char dir[] = "/tmp/aniso-dir-XXXXXX", path[256];
+    aniso_outfile *f;
+    struct stat st;
+    DIR *dp;
+    struct dirent *de;
+    int entries = 0;
+
+    ck_assert_ptr_nonnull(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/out.txt", dir);
+    ck_assert_int_eq(aniso_outfile_open(path, &f), 0);
+    fputs("partial", aniso_outfile_stream(f));
+    /* Not visible under its name until committed. */
+    ck_assert_int_ne(stat(path, &st), 0);
+    aniso_outfile_abort(f);
+    dp = opendir(dir);
+    while ((de = readdir(dp)))
+        if (de->d_name[0] != '.')
+            entries++;
+    closedir(dp);
+    ck_assert_int_eq(entries, 0);
+    ck_assert_int_eq(aniso_outfile_open(path, &f), 0);
+    fputs("whole\n", aniso_outfile_stream(f));
+    ck_assert_int_eq(aniso_outfile_commit(f), 0);
+    ck_assert_int_eq(stat(path, &st), 0);
+    ck_assert_int_eq((int) st.st_size, 6);
+    unlink(path);
+    rmdir(dir);
+}
+END_TEST
+
+START_TEST(test_project_and_slice)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(2, 4, 3), *p = NULL, *q = NULL;
+    size_t dims[2] = { 3, 1 }, i;
+    for (i = 0; i < 24; i++)
+        aniso_pointset_data(ps, 0)[i] = (double) i / 24.0;
+    ck_assert_int_eq(aniso_pointset_project(ps, dims, 2, &p), 0);
+    ck_assert_uint_eq(aniso_pointset_dim(p), 2);
+    ck_assert(aniso_pointset_data(p, 0)[0] == 3.0 / 24.0);
+    ck_assert(aniso_pointset_data(p, 0)[1] == 1.0 / 24.0);
+    ck_assert(aniso_pointset_data(p, 2)[3] == (double) (20 + 1) / 24.0);
+    dims[0] = 4;
+    ck_assert_int_eq(aniso_pointset_project(ps, dims, 2, &q), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_pointset_slice(ps, 1, 2, &q), 0);
+    ck_assert(aniso_pointset_data(q, 0)[0] == 8.0 / 24.0);
+    ck_assert_int_eq(aniso_pointset_slice(ps, 2, 2, &p), ANISO_EINVAL);
+    aniso_pointset_free(ps);
+    aniso_pointset_free(p);
+    aniso_pointset_free(q);
+}
+END_TEST
+
+START_TEST(test_validate)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(3, 2, 1);
+    ck_assert_int_eq(aniso_pointset_validate(ps), 0);
+    aniso_pointset_data(ps, 0)[5] = NAN;
+    ck_assert_int_eq(aniso_pointset_validate(ps), ANISO_EDOM);
+    ck_assert(strstr(aniso_error_message(), "point 2, coordinate 1") != NULL);
+    aniso_pointset_free(ps);
+}
+END_TEST
+
+int
+main(void)
+{
+    Suite *s = suite_create("pointset");
+    TCase *tc = tcase_create("core");
+    SRunner *sr;
+    int failed;
+
+    tcase_add_test(tc, test_alloc_limits);
+    tcase_add_test(tc, test_read_aniso_format);
+    tcase_add_test(tc, test_read_psa_format);
+    tcase_add_test(tc, test_read_csv_and_commas);
+    tcase_add_test(tc, test_read_one_dimensional_zero);
+    tcase_add_test(tc, test_wrap);
+    tcase_add_test(tc, test_bad_inputs);
+    tcase_add_test(tc, test_expected_dimension);
+    tcase_add_test(tc, test_missing_file);
+    tcase_add_test(tc, test_write_read_roundtrip_bits);
+    tcase_add_test(tc, test_write_failure_leaves_nothing);
+    tcase_add_test(tc, test_outfile_abort_removes_temp);
+    tcase_add_test(tc, test_project_and_slice);
+    tcase_add_test(tc, test_validate);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
