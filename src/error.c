@@ -40,7 +40,13 @@ aniso_error_prefix(int status, const char *fmt, ...)
     vsnprintf(prefix, sizeof prefix, fmt, ap);
     va_end(ap);
     memcpy(old, last_message, sizeof old);
-    snprintf(last_message, sizeof last_message, "%s: %s", prefix, old);
+    {
+        /* Joined in a buffer large enough for both, then cut to size. */
+        char joined[2 * MSG_SIZE + 2];
+        snprintf(joined, sizeof joined, "%s: %s", prefix, old);
+        memcpy(last_message, joined, MSG_SIZE - 1);
+        last_message[MSG_SIZE - 1] = '\0';
+    }
     return status;
 }
 

@@ -300,7 +300,7 @@ static int
 parse_line(reader *rd, size_t line, char *s)
 {
     char *tok[ANISO_MAX_DIM + 1];
-    size_t ntok, j;
+    size_t ntok = 0, j;
     double x[ANISO_MAX_DIM];
     int status;
 

@@ -57,7 +57,7 @@ aniso_cli_parse_u64(const char *cmd, const char *opt, const char *s, uint64_t *o
 int
 aniso_cli_parse_size(const char *cmd, const char *opt, const char *s, size_t *out)
 {
-    uint64_t v;
+    uint64_t v = 0;
     int st = aniso_cli_parse_u64(cmd, opt, s, &v);
     if (st)
         return st;

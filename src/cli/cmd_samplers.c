@@ -80,7 +80,7 @@ aniso_cmd_samplers(int argc, char **argv)
     printf("%-22s %-5s %-36s %-6s %s\n", "NAME", "DIMS", "N", "RANDOM", "DESCRIPTION");
     for (i = 0; types[i]; i++) {
         const aniso_sampler_type *t = types[i];
-        char dims[16];
+        char dims[48];
         dims_text(t, dims, sizeof dims);
         printf("%-22s %-5s %-36s %-6s %s\n", t->name, dims, t->n_rule,
                t->deterministic ? "no" : "yes", t->description);
