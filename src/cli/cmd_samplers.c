@@ -77,15 +77,18 @@ aniso_cmd_samplers(int argc, char **argv)
         free(text);
         return ANISO_EXIT_OK;
     }
-    printf("%-22s %-5s %-36s %-6s %s\n", "NAME", "DIMS", "N", "RANDOM", "DESCRIPTION");
+    /* Name, dimensions and randomness in columns; the N rule and the
+     * description, which can be long, on an indented line each. */
+    printf("%-22s %-6s %-10s %s\n", "NAME", "DIMS", "RANDOMISED", "DESCRIPTION");
     for (i = 0; types[i]; i++) {
         const aniso_sampler_type *t = types[i];
         char dims[48];
         dims_text(t, dims, sizeof dims);
-        printf("%-22s %-5s %-36s %-6s %s\n", t->name, dims, t->n_rule,
-               t->deterministic ? "no" : "yes", t->description);
+        printf("%-22s %-6s %-10s %s\n", t->name, dims, t->deterministic ? "no" : "yes",
+               t->description);
+        printf("%-22s %-6s %-10s N: %s\n", "", "", "", t->n_rule);
     }
-    printf("%-22s %-5s %-36s %-6s %s\n", "exec:CMD", "any", "any N", "-",
-           "your program: {n} {d} {seed} {realization} substituted, points on stdout");
+    printf("%-22s %-6s %-10s %s\n", "exec:CMD", "any", "-",
+           "your program, {n} {d} {seed} {realization} substituted, points on stdout");
     return ANISO_EXIT_OK;
 }
