@@ -1,0 +1,63 @@
+/* samplers/jitter.c: jittered (stratified) sampling in d dimensions, and its
+ * 4-D instance stratified4d. */
+#include <config.h>
+
+#include "../error.h"
+#include "../pointset.h"
+#include "common.h"
+#include "samplers.h"
+
+static int
+jitter_generate(size_t n, size_t d, uint64_t seed, size_t realization, double *out)
+{
+    size_t m = aniso_sampler_iroot(n, d);
+    gsl_rng *r;
+    int status;
+
+    if (m == 0 || d > ANISO_MAX_DIM)
+        return aniso_error(ANISO_EINVAL, "jitter: N = %zu is not a %zu-th power", n, d);
+    status = aniso_smp_rng_alloc(seed, realization, &r);
+    if (status)
+        return status;
+    aniso_smp_jitter_fill(r, m, d, out, d);
+    gsl_rng_free(r);
+    return ANISO_SUCCESS;
+}
+
+static int
+n_ok_4(size_t n, size_t d)
+{
+    (void) d;
+    return aniso_smp_n_power_ok(n, 4);
+}
+
+static size_t
+n_round_4(size_t n, size_t d)
+{
+    (void) d;
+    return aniso_smp_n_power_round(n, 4);
+}
+
+const aniso_sampler_type aniso_sampler_jitter = {
+    "jitter",
+    "one uniform point in each cell of an m^d grid, coordinate 0 fastest",
+    1, 0, 2,
+    0,
+    "N = m^d (a perfect d-th power)",
+    aniso_smp_n_power_ok,
+    aniso_smp_n_power_round,
+    jitter_generate,
+    "Cook 1986, Stochastic sampling in computer graphics, ACM TOG 5(1):51-72",
+};
+
+const aniso_sampler_type aniso_sampler_stratified4d = {
+    "stratified4d",
+    "4-D jitter (x, y, u, v) with N^(1/4) strata per axis",
+    4, 4, 4,
+    0,
+    "N = m^4 (a perfect fourth power)",
+    n_ok_4,
+    n_round_4,
+    jitter_generate,
+    "Cook 1986, Stochastic sampling in computer graphics, ACM TOG 5(1):51-72",
+};
