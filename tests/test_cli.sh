@@ -62,6 +62,13 @@ for s in random regular jitter nrooks multijitter cmj sobol sobol-owen halton \
     [ "$lines" -eq $((2 * n)) ] && ok || bad "$s wrote $lines point lines, expected $((2 * n))"
 done
 
+# Other tools' formats: PSA (count line first) and UTK ('#' between realisations).
+data=${TEST_SRCDIR:-.}/data
+expect 0 "read PSA file" "$ANISO" generate --input "$data/psa-jitter16.txt"
+[ "$(grep -cv '^#' "$tmp/out")" -eq 16 ] && ok || bad "PSA file did not give 16 points"
+expect 0 "read UTK file" "$ANISO" generate --input "$data/utk-two.txt"
+grep -q '^# realizations 2$' "$tmp/out" && ok || bad "UTK file did not give 2 realisations"
+
 # Same seed, same bytes; another seed, other bytes.
 "$ANISO" generate --sampler jitter -n 256 --seed 7 -o "$tmp/a.txt"
 "$ANISO" generate --sampler jitter -n 256 --seed 7 -o "$tmp/b.txt"
