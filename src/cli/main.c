@@ -19,6 +19,8 @@ int aniso_cmd_report(int argc, char **argv);
 static const aniso_cli_command commands[] = {
     { "samplers", aniso_cmd_samplers, "list the built-in samplers" },
     { "generate", aniso_cmd_generate, "write point sets of a sampler" },
+    { "spectrum", aniso_cmd_spectrum, "expected power spectrum, radial mean, anisotropy" },
+    { "profile", aniso_cmd_profile, "directional profiles and fitted b_k, N_k, c_k" },
     /* ANISO-COMMANDS: one line per command, in workflow order */
     { NULL, NULL, NULL }
 };

@@ -1,0 +1,151 @@
+/* fit.h: the monomial profile model per direction (THEORY.md section 4)
+ * and log-log slope fits.
+ *
+ * Along direction n_k the profile is modelled as
+ *     P_S(rho n_k) = gamma_k (rho / rho_k)^b_k   (rho < rho_k),  gamma_k beyond.
+ * The fit (aniso_fit_profile):
+ *  1. gamma_k: the count-weighted mean of the profile over rho >= 2 rho_k
+ *     (initially over the upper half of the bins);
+ *  2. A_k, b_k: weighted least squares of log P on log rho over the low band
+ *     rho <= rho_k / 4 (at least min_band bins), weights = lattice values per
+ *     bin (the log of a mean of c exponential-like values has variance ~ 1/c);
+ *  3. rho_k = (gamma_k / A_k)^(1 / b_k); repeat from 1 until the band is
+ *     stable (rho_k starts where the profile first reaches gamma_k / 2).
+ *  N_k = rho_k / alpha with alpha = sqrt(3) / pi, so that N_k = m for jitter
+ *  with m strata per axis (only rho_k is measurable; alpha is a convention).
+ *  A profile with |b_k| < flat_b is flagged flat: b_k is then refitted over
+ *  rho <= rho_max / 4 and rho_k, N_k are undefined (NAN).
+ *
+ * Intervals: percentile intervals from a bootstrap over realisations
+ * (resampled with replacement; replicate i draws from RNG stream i of the
+ * seed, so they are reproducible and thread-count independent).  With one
+ * realisation, or for deterministic samplers, b_k's interval comes from
+ * the band's regression residuals (t quantile) and rho_k, N_k have none per
+ * N; across an N sweep, aniso_fit_growth then takes c_k's interval from the
+ * residuals of the sweep.  `intervals` says which.
+ */
+#ifndef ANISO_FIT_H
+#define ANISO_FIT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "profile.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* alpha in rho_k = alpha N_k (sqrt(3) / pi). */
+#define ANISO_FIT_ALPHA 0.55132889542179204
+
+typedef enum {
+    ANISO_FIT_CI_NONE = 0,
+    ANISO_FIT_CI_BOOTSTRAP = 1,   /* over realisations */
+    ANISO_FIT_CI_RESIDUALS = 2    /* from regression residuals */
+} aniso_fit_ci;
+
+const char *aniso_fit_ci_name(aniso_fit_ci ci);
+
+/* ---- weighted log-log slope --------------------------------------------- */
+
+typedef struct {
+    double slope, slope_se, slope_ci[2];
+    double intercept, intercept_se;   /* of log y at log x = 0 */
+    double level;
+    size_t n;                         /* points used */
+    double chi2;                      /* weighted residual sum of squares */
+    int residual_scaled;              /* 1: errors from the residuals (t quantile) */
+} aniso_slope;
+
+/* Weighted least squares of log y on log x.  sigma: standard errors of
+ * log y (NULL: equal weights, errors from the residuals).  With sigma and
+ * scale_residuals = 0 the errors are taken as known (normal quantile);
+ * with scale_residuals = 1 they are scaled by the residuals (t quantile
+ * with n - 2 degrees of freedom).  Points with x or y not positive and
+ * finite are skipped.  Needs 2 points (3 for residual intervals; with 2 the
+ * interval is infinite).  level: confidence level, e.g. 0.95. */
+int aniso_fit_loglog(const double *x, const double *y, const double *sigma, size_t n,
+                     double level, int scale_residuals, aniso_slope *out);
+
+/* The same on weights w = 1 / sigma^2 (w may be NULL: equal weights); the
+ * residual scaling is always applied. */
+int aniso_fit_loglog_weighted(const double *x, const double *y, const double *w, size_t n,
+                              double level, aniso_slope *out);
+
+/* ---- per-direction fit --------------------------------------------------- */
+
+typedef struct {
+    size_t bootstrap;     /* replicates (0: 200; set no_bootstrap to skip) */
+    int no_bootstrap;
+    double level;         /* confidence level (0: 0.95) */
+    uint64_t seed;        /* bootstrap seed */
+    size_t min_band;      /* minimum bins in the low band (0: 4) */
+    double flat_b;        /* |b_k| below this is flat (0: 0.3) */
+    size_t max_iter;      /* (0: 50) */
+    int deterministic;    /* the realisations are identical: no bootstrap */
+} aniso_fit_options;
+
+aniso_fit_options aniso_fit_options_default(void);
+
+typedef struct {
+    double angle;                      /* copied from the profile */
+    double b_k, b_k_ci[2];
+    double A_k;
+    double gamma_k, gamma_k_ci[2];
+    double rho_k, rho_k_ci[2];
+    double N_k, N_k_ci[2];
+    size_t band;                       /* bins in the low band */
+    double band_rho_max;
+    int flat;
+    int converged;
+    aniso_fit_ci intervals;
+    size_t nboot;                      /* bootstrap replicates kept */
+    double *boot_rho;                  /* rho_k per replicate (NAN when undefined) */
+    double *boot_b;
+} aniso_profile_fit;
+
+/* Fit the monomial model to p (see above).  Free with
+ * aniso_profile_fit_clear. */
+int aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt,
+                      aniso_profile_fit *out);
+void aniso_profile_fit_clear(aniso_profile_fit *f);
+
+/* The point estimate only, on a mean profile (rho, y, count: nbins values). */
+int aniso_fit_monomial(const double *rho, const double *y, const double *count, size_t nbins,
+                       const aniso_fit_options *opt, aniso_profile_fit *out);
+
+/* ---- growth across an N sweep ---------------------------------------------- */
+
+typedef struct {
+    double c_k, c_k_ci[2];
+    aniso_fit_ci intervals;
+    size_t npoints;        /* N values with a defined rho_k */
+    aniso_slope fit;       /* the point-estimate regression */
+} aniso_growth;
+
+/* c_k in rho_k ~ N^c_k from fits at N = nvals[0..count-1]: weighted
+ * regression of log rho_k on log N (weights from the bootstrap spread when
+ * every fit has replicates); the interval is the percentile interval of the
+ * replicate-wise slopes, or, without replicates (deterministic samplers),
+ * from the residuals of the sweep. */
+int aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                     double level, aniso_growth *out);
+
+/* ---- hairlines ------------------------------------------------------------- */
+
+enum {
+    ANISO_FIT_STANDS_N = 1,   /* N_k's interval lies beyond 2x or below 1/2 the median */
+    ANISO_FIT_STANDS_B = 2    /* b_k's interval excludes the median b_k +- 0.5 */
+};
+
+/* For a scan of fits, flags[i] gets the ANISO_FIT_STANDS_* bits of
+ * direction i relative to the median over all directions (all zero with
+ * fewer than 5 directions). */
+int aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
