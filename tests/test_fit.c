@@ -1,0 +1,282 @@
+/* test_fit.c: log-log slopes, the monomial model on exact profiles, and
+ * the fitted b_k, rho_k and c_k of the built-in samplers against theory.
+ *
+ * Tolerances.  The fit has no closed-form sampling law, so the spreads
+ * below were measured over independent seeds (mean +- standard deviation)
+ * and each band is at least 4 standard deviations beyond the measured bias,
+ * which makes a failure of a correct implementation rarer than about 1e-4:
+ *  - jitter N = 4096 (m = 64), R = 256 axis profile: b_k 1.993 +- 0.019,
+ *    rho_k / (sqrt(3) m / pi) 1.010 +- 0.022 (R = 512 here: sd / sqrt 2);
+ *    bands 2 +- 0.2 (10 sd) and 10 % (5.8 sd).
+ *  - random N = 1024, R = 32, axis: b_k 0.006 +- 0.011; band 0 +- 0.2.
+ *  - multijitter axes, N = 256, 1024, 4096, R = 32: c_k 0.996 +- 0.004;
+ *    band 1 +- 0.05 (11 sd).
+ *  - multijitter diagonal (1,1), N = 4096, 16384, 65536: c_k 0.483 +- 0.017
+ *    at R = 64; R = 256 here (sd ~0.0085): band 1/2 +- 0.05, 3.9 sd beyond
+ *    the bias.  This is the tightest of the bands.
+ */
+#include <config.h>
+
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "error.h"
+#include "fit.h"
+#include "pointset.h"
+#include "profile.h"
+#include "sampler.h"
+
+static aniso_profile *
+line_profile(const char *name, size_t n, size_t R, uint64_t seed, long p, long q, size_t jmax)
+{
+    aniso_sampler *s;
+    aniso_pointset *ps;
+    aniso_profile_options po = aniso_profile_options_default();
+    aniso_profile *pr;
+    const long dir[2] = { p, q };
+    ck_assert_msg(aniso_sampler_alloc(name, 2, &s) == 0, "%s", aniso_error_message());
+    ck_assert_msg(aniso_sampler_generate(s, n, R, seed, &ps) == 0, "%s", aniso_error_message());
+    aniso_sampler_free(s);
+    po.jmax = jmax;
+    ck_assert_msg(aniso_profile_line(ps, dir, &po, &pr) == 0, "%s", aniso_error_message());
+    aniso_pointset_free(ps);
+    return pr;
+}
+
+START_TEST(test_loglog)
+{
+    double x[6], y[6], sig[6];
+    aniso_slope sl;
+    size_t i;
+    for (i = 0; i < 6; i++) {
+        x[i] = 1.0 + i;
+        y[i] = 3.0 * pow(x[i], 2.5) * (1.0 + ((i % 2) ? 0.01 : -0.01));
+        sig[i] = 0.01;
+    }
+    ck_assert_int_eq(aniso_fit_loglog(x, y, NULL, 6, 0.95, 0, &sl), 0);
+    ck_assert_double_eq_tol(sl.slope, 2.5, 0.02);
+    ck_assert(sl.residual_scaled);
+    ck_assert(sl.slope_ci[0] < sl.slope && sl.slope < sl.slope_ci[1]);
+    ck_assert_double_eq_tol(exp(sl.intercept), 3.0, 0.05);
+    ck_assert_int_eq(aniso_fit_loglog(x, y, sig, 6, 0.95, 0, &sl), 0);
+    ck_assert(!sl.residual_scaled);
+    /* known sigma: se = sigma / sqrt(sum (log x - mean)^2) */
+    {
+        double m = 0.0, sxx = 0.0;
+        for (i = 0; i < 6; i++)
+            m += log(x[i]) / 6.0;
+        for (i = 0; i < 6; i++)
+            sxx += (log(x[i]) - m) * (log(x[i]) - m);
+        ck_assert_double_eq_tol(sl.slope_se, 0.01 / sqrt(sxx), 1e-12);
+    }
+    ck_assert_int_eq(aniso_fit_loglog(x, y, NULL, 1, 0.95, 0, &sl), ANISO_EINVAL);
+}
+END_TEST
+
+START_TEST(test_monomial_exact_model)
+{
+    /* gamma (rho / rho_k)^b below the knee, gamma beyond: recovered */
+    double rho[400], y[400], c[400];
+    aniso_profile_fit f;
+    size_t i;
+    for (i = 0; i < 400; i++) {
+        rho[i] = 1.0 + i;
+        c[i] = 1.0;
+        y[i] = rho[i] < 50.0 ? 0.8 * pow(rho[i] / 50.0, 1.5) : 0.8;
+    }
+    ck_assert_int_eq(aniso_fit_monomial(rho, y, c, 400, NULL, &f), 0);
+    ck_assert(f.converged);
+    ck_assert(!f.flat);
+    ck_assert_double_eq_tol(f.b_k, 1.5, 1e-9);
+    ck_assert_double_eq_tol(f.gamma_k, 0.8, 1e-12);
+    ck_assert_double_eq_tol(f.rho_k, 50.0, 1e-6);
+    ck_assert_double_eq_tol(f.N_k, 50.0 / ANISO_FIT_ALPHA, 1e-5);
+    ck_assert_double_eq_tol(f.band_rho_max, 12.0, 1e-12);
+    /* flat */
+    for (i = 0; i < 400; i++)
+        y[i] = 1.0;
+    ck_assert_int_eq(aniso_fit_monomial(rho, y, c, 400, NULL, &f), 0);
+    ck_assert(f.flat);
+    ck_assert(isnan(f.rho_k));
+    ck_assert_double_eq_tol(f.b_k, 0.0, 1e-12);
+}
+END_TEST
+
+START_TEST(test_jitter_b_and_rho)
+{
+    aniso_profile *p = line_profile("jitter", 4096, 512, 7, 1, 0, 256);
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_fit f;
+    double want = sqrt(3.0) * 64.0 / M_PI;
+    fo.no_bootstrap = 1;
+    ck_assert_int_eq(aniso_fit_profile(p, &fo, &f), 0);
+    ck_assert_msg(fabs(f.b_k - 2.0) < 0.2, "jitter b_k = %g", f.b_k);
+    ck_assert_msg(fabs(f.rho_k / want - 1.0) < 0.1, "jitter rho_k = %g, want %g", f.rho_k, want);
+    ck_assert_msg(fabs(f.N_k / 64.0 - 1.0) < 0.1, "jitter N_k = %g", f.N_k);
+    ck_assert(!f.flat);
+    ck_assert_int_eq(f.intervals, ANISO_FIT_CI_RESIDUALS);
+    aniso_profile_fit_clear(&f);
+    aniso_profile_free(p);
+}
+END_TEST
+
+START_TEST(test_random_flat)
+{
+    aniso_profile *p = line_profile("random", 1024, 32, 8, 1, 0, 0);
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_fit f;
+    fo.bootstrap = 50;
+    ck_assert_int_eq(aniso_fit_profile(p, &fo, &f), 0);
+    ck_assert_msg(fabs(f.b_k) < 0.2, "random b_k = %g", f.b_k);
+    ck_assert(f.flat);
+    ck_assert(isnan(f.rho_k));
+    ck_assert_int_eq(f.intervals, ANISO_FIT_CI_BOOTSTRAP);
+    ck_assert(f.b_k_ci[0] <= f.b_k && f.b_k <= f.b_k_ci[1]);
+    aniso_profile_fit_clear(&f);
+    aniso_profile_free(p);
+}
+END_TEST
+
+static aniso_growth
+multijitter_growth(long p, long q, size_t R, size_t lo, size_t hi, uint64_t seed)
+{
+    aniso_profile_fit f[8];
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_growth g;
+    double nv[8];
+    size_t k = 0, n, i;
+    fo.bootstrap = 100;
+    for (n = lo; n <= hi; n *= 4, k++) {
+        size_t jmax = (p && q) ? (size_t) (6.0 * sqrt((double) n)) : 3 * n;
+        aniso_profile *pr = line_profile("multijitter", n, R, seed + k, p, q, jmax);
+        fo.seed = seed + k;
+        ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f[k]), 0);
+        nv[k] = (double) n;
+        aniso_profile_free(pr);
+    }
+    ck_assert_int_eq(aniso_fit_growth(nv, f, k, 0.95, &g), 0);
+    ck_assert_int_eq(g.intervals, ANISO_FIT_CI_BOOTSTRAP);
+    ck_assert_uint_eq(g.npoints, k);
+    for (i = 0; i < k; i++)
+        aniso_profile_fit_clear(&f[i]);
+    return g;
+}
+
+START_TEST(test_multijitter_axes_c)
+{
+    aniso_growth gx = multijitter_growth(1, 0, 32, 256, 4096, 100);
+    aniso_growth gy = multijitter_growth(0, 1, 32, 256, 4096, 200);
+    ck_assert_msg(fabs(gx.c_k - 1.0) < 0.05, "multijitter x axis c_k = %g", gx.c_k);
+    ck_assert_msg(fabs(gy.c_k - 1.0) < 0.05, "multijitter y axis c_k = %g", gy.c_k);
+    ck_assert(gx.c_k_ci[0] < gx.c_k_ci[1]);
+}
+END_TEST
+
+START_TEST(test_multijitter_diagonal_c)
+{
+    aniso_growth g = multijitter_growth(1, 1, 256, 4096, 65536, 300);
+    ck_assert_msg(fabs(g.c_k - 0.5) < 0.05, "multijitter diagonal c_k = %g [%g, %g]", g.c_k,
+                  g.c_k_ci[0], g.c_k_ci[1]);
+}
+END_TEST
+
+START_TEST(test_growth_residuals)
+{
+    /* deterministic: no replicates, interval from the residuals */
+    aniso_profile_fit f[4];
+    double nv[4] = { 64, 256, 1024, 4096 };
+    aniso_growth g;
+    size_t i;
+    memset(f, 0, sizeof f);
+    for (i = 0; i < 4; i++)
+        f[i].rho_k = 2.0 * pow(nv[i], 0.7) * (1.0 + 0.01 * ((i % 2) ? 1 : -1));
+    ck_assert_int_eq(aniso_fit_growth(nv, f, 4, 0.95, &g), 0);
+    ck_assert_int_eq(g.intervals, ANISO_FIT_CI_RESIDUALS);
+    ck_assert_double_eq_tol(g.c_k, 0.7, 0.01);
+    ck_assert(g.c_k_ci[0] < 0.7 && 0.7 < g.c_k_ci[1]);
+    f[1].rho_k = f[2].rho_k = f[3].rho_k = NAN;
+    ck_assert_int_eq(aniso_fit_growth(nv, f, 4, 0.95, &g), ANISO_EINVAL);
+}
+END_TEST
+
+START_TEST(test_bootstrap_thread_independence)
+{
+#ifdef _OPENMP
+    aniso_profile *p = line_profile("jitter", 1024, 16, 9, 1, 0, 128);
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_fit a, b;
+    int saved = omp_get_max_threads();
+    fo.bootstrap = 64;
+    fo.seed = 3;
+    omp_set_num_threads(1);
+    ck_assert_int_eq(aniso_fit_profile(p, &fo, &a), 0);
+    omp_set_num_threads(2);
+    ck_assert_int_eq(aniso_fit_profile(p, &fo, &b), 0);
+    omp_set_num_threads(saved);
+    ck_assert_uint_eq(a.nboot, 64);
+    ck_assert(memcmp(a.boot_rho, b.boot_rho, sizeof(double) * 64) == 0);
+    ck_assert(memcmp(a.boot_b, b.boot_b, sizeof(double) * 64) == 0);
+    ck_assert(memcmp(a.rho_k_ci, b.rho_k_ci, sizeof a.rho_k_ci) == 0);
+    aniso_profile_fit_clear(&a);
+    aniso_profile_fit_clear(&b);
+    aniso_profile_free(p);
+#endif
+}
+END_TEST
+
+START_TEST(test_outliers)
+{
+    aniso_profile_fit f[9];
+    int flags[9];
+    size_t i;
+    memset(f, 0, sizeof f);
+    for (i = 0; i < 9; i++) {
+        f[i].b_k = 2.0;
+        f[i].N_k = 64.0;
+        f[i].b_k_ci[0] = f[i].b_k_ci[1] = f[i].N_k_ci[0] = f[i].N_k_ci[1] = NAN;
+    }
+    f[0].N_k = 4096.0;   /* a hairline */
+    f[4].b_k = 0.0;      /* a flat direction */
+    ck_assert_int_eq(aniso_fit_outliers(f, 9, flags), 0);
+    ck_assert_int_eq(flags[0], ANISO_FIT_STANDS_N);
+    ck_assert_int_eq(flags[4], ANISO_FIT_STANDS_B);
+    for (i = 1; i < 9; i++)
+        if (i != 4)
+            ck_assert_int_eq(flags[i], 0);
+}
+END_TEST
+
+static Suite *
+suite(void)
+{
+    Suite *s = suite_create("fit");
+    TCase *t = tcase_create("fits");
+    tcase_set_timeout(t, 600);
+    tcase_add_test(t, test_loglog);
+    tcase_add_test(t, test_monomial_exact_model);
+    tcase_add_test(t, test_growth_residuals);
+    tcase_add_test(t, test_outliers);
+    tcase_add_test(t, test_bootstrap_thread_independence);
+    tcase_add_test(t, test_jitter_b_and_rho);
+    tcase_add_test(t, test_random_flat);
+    tcase_add_test(t, test_multijitter_axes_c);
+    tcase_add_test(t, test_multijitter_diagonal_c);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+int
+main(void)
+{
+    SRunner *sr = srunner_create(suite());
+    int failed;
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
