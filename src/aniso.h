@@ -8,5 +8,10 @@
 #include "pointset.h"
 #include "sampler.h"
 #include "transform.h"
+#include "spectrum.h"
+#include "nufft.h"
+#include "profile.h"
+#include "fit.h"
+#include "image.h"
 
 #endif
