@@ -21,6 +21,7 @@ static const aniso_cli_command commands[] = {
     { "generate", aniso_cmd_generate, "write point sets of a sampler" },
     { "spectrum", aniso_cmd_spectrum, "expected power spectrum, radial mean, anisotropy" },
     { "profile", aniso_cmd_profile, "directional profiles and fitted b_k, N_k, c_k" },
+    { "variance", aniso_cmd_variance, "measured variance convergence over N" },
     /* ANISO-COMMANDS: one line per command, in workflow order */
     { NULL, NULL, NULL }
 };
