@@ -22,7 +22,10 @@ static const aniso_cli_command commands[] = {
     { "spectrum", aniso_cmd_spectrum, "expected power spectrum, radial mean, anisotropy" },
     { "profile", aniso_cmd_profile, "directional profiles and fitted b_k, N_k, c_k" },
     { "variance", aniso_cmd_variance, "measured variance convergence over N" },
+    { "verify", aniso_cmd_verify, "a verdict for every convergence claim" },
     /* ANISO-COMMANDS: one line per command, in workflow order */
+    { "prove", aniso_cmd_prove, "check the derivations in proofs/" },
+    { "predict", aniso_cmd_predict, "print the symbolic rate for b, d, c" },
     { NULL, NULL, NULL }
 };
 

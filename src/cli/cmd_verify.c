@@ -1,0 +1,305 @@
+/* cli/cmd_verify.c: `aniso verify`: a verdict for every claim about a
+ * sampler, or about every built-in sampler. */
+#include <config.h>
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "error.h"
+#include "rng.h"
+#include "sampler.h"
+#include "verify.h"
+#include "cli.h"
+#include "commands.h"
+
+static void
+help(void)
+{
+    printf("Usage: aniso verify (--sampler NAME | --sampler 'exec:CMD' | --all) [options]\n\n"
+           "For each claim about a sampler: the rate its measured spectrum implies\n"
+           "(per direction b_k and c_k; a flat direction gives N^-1, otherwise the\n"
+           "infimum over directions, with a log at b = 1), the rate published for\n"
+           "it where one is known, the slope of the variance that the measured\n"
+           "profiles integrate to, the measured variance slope with its interval,\n"
+           "and a verdict:\n"
+           "  PASS          |slope - expected| <= half-width + tolerance\n"
+           "  FAIL          outside, significant after Holm-Bonferroni over all claims\n"
+           "  INCONCLUSIVE  interval too wide, sweep not asymptotic, or not significant\n\n"
+           "  -s, --sampler NAME      sampler (see 'aniso samplers') or 'exec:CMD'\n"
+           "  -d, --dim D             its dimension (default: the sampler's own; 2, 3 or 4)\n"
+           "      --all               every built-in sampler (jitter also in 3-D)\n"
+           "      --n-range LO:HI     variance sweep (default 16:4096)\n"
+           "      --realizations R    variance realisations per N (default 256)\n"
+           "      --profile-range LO:HI  spectrum sweep for c_k (default 64:4096)\n"
+           "      --seed S            seed (default 1)\n"
+           "      --tolerance T       model tolerance on slopes (default 0.1)\n"
+           "      --max-halfwidth H   INCONCLUSIVE above this half-width (default 0.1)\n"
+           "      --alpha A           family-wise error level (default 0.05)\n"
+           "      --shear S           light-field plane shear, integer (default 2)\n"
+           "      --thorough          larger sweeps: N to 16384, R = 1024\n"
+           "      --json              one JSON object on standard output\n"
+           "  -h, --help              this help\n\n"
+           "Exit status 1 when any claim FAILs.\n");
+}
+
+static json_t *
+num(double x)
+{
+    return isfinite(x) ? json_real(x) : json_null();
+}
+
+static json_t *
+pair(const double *x)
+{
+    return json_pack("[o, o]", num(x[0]), num(x[1]));
+}
+
+static json_t *
+result_json(const aniso_verify_result *r)
+{
+    json_t *o = json_object(), *dirs = json_array(), *claims = json_array();
+    size_t i;
+    json_object_set_new(o, "sampler", json_string(r->sampler));
+    json_object_set_new(o, "dim", json_integer((json_int_t) r->dim));
+    json_object_set_new(o, "deterministic", json_boolean(r->deterministic));
+    json_object_set_new(o, "seconds", json_real(r->seconds));
+    for (i = 0; i < r->ndirections; i++) {
+        const aniso_verify_direction *d = &r->directions[i];
+        json_t *e = json_object();
+        json_object_set_new(e, "direction", json_string(d->label));
+        json_object_set_new(e, "lattice", json_boolean(d->lattice));
+        json_object_set_new(e, "b_k", num(d->b_k));
+        json_object_set_new(e, "b_k_ci", pair(d->b_k_ci));
+        json_object_set_new(e, "rho_k", num(d->rho_k));
+        json_object_set_new(e, "N_k", num(d->N_k));
+        json_object_set_new(e, "c_k", num(d->c_k));
+        json_object_set_new(e, "c_k_ci", pair(d->c_k_ci));
+        json_object_set_new(e, "flat", json_boolean(d->flat));
+        json_object_set_new(e, "b_used", num(d->b_used));
+        json_object_set_new(e, "c_used", num(d->c_used));
+        json_array_append_new(dirs, e);
+    }
+    for (i = 0; i < r->nclaims; i++) {
+        const aniso_verify_claim *c = &r->claims[i];
+        json_t *e = json_object();
+        json_object_set_new(e, "integrand", json_string(c->integrand));
+        json_object_set_new(e, "label", json_string(c->label));
+        json_object_set_new(e, "class", json_string(c->integrand_class));
+        json_object_set_new(e, "source", json_string(c->source));
+        json_object_set_new(e, "sheared", json_boolean(c->sheared));
+        json_object_set_new(e, "rate", json_string(c->rate_text));
+        json_object_set_new(e, "p", num(c->rate.p));
+        json_object_set_new(e, "log_power", json_integer(c->rate.q));
+        json_object_set_new(e, "expected_slope", num(c->expected_slope));
+        json_object_set_new(e, "rule", json_string(c->rule));
+        json_object_set_new(e, "model_slope", num(c->model_slope));
+        json_object_set_new(e, "model", json_string(c->model_note));
+        json_object_set_new(e, "slope", num(c->slope));
+        json_object_set_new(e, "slope_ci", pair(c->slope_ci));
+        json_object_set_new(e, "slope_upper_half", num(c->slope_upper));
+        json_object_set_new(e, "n_range", json_pack("[o, o]", num(c->n_lo), num(c->n_hi)));
+        json_object_set_new(e, "tolerance", num(c->tolerance));
+        json_object_set_new(e, "p_value", num(c->p_value));
+        json_object_set_new(e, "p_holm", num(c->p_holm));
+        json_object_set_new(e, "verdict", json_string(aniso_verdict_name(c->verdict)));
+        json_object_set_new(e, "reason", json_string(c->reason));
+        json_array_append_new(claims, e);
+    }
+    json_object_set_new(o, "directions", dirs);
+    json_object_set_new(o, "claims", claims);
+    return o;
+}
+
+static void
+print_result(const aniso_verify_result *r)
+{
+    size_t i;
+    printf("== %s (%zu-D%s), %.1f s\n", r->sampler, r->dim,
+           r->deterministic ? ", deterministic: one set per N, randomised by a shift" : "",
+           r->seconds);
+    printf("  %-30s %-14s %-7s %-7s %s\n", "direction", "b_k [95%]", "N_k", "c_k", "used (b, c)");
+    for (i = 0; i < r->ndirections; i++) {
+        const aniso_verify_direction *d = &r->directions[i];
+        char b[48], c[48];
+        snprintf(b, sizeof b, "%.2f [%.2f,%.2f]", d->b_k, d->b_k_ci[0], d->b_k_ci[1]);
+        if (isfinite(d->c_k))
+            snprintf(c, sizeof c, "%.3f", d->c_k);
+        else
+            snprintf(c, sizeof c, "-");
+        printf("  %-30s %-14s %-7.1f %-7s (%g, %.3g)%s\n", d->label, b, d->N_k, c, d->b_used,
+               d->c_used, d->flat ? " flat" : "");
+    }
+    printf("  %-38s %-8s %-12s %-7s %-7s %-22s %s\n", "claim", "source", "rate", "expect",
+           "model", "measured [95%]", "verdict");
+    for (i = 0; i < r->nclaims; i++) {
+        const aniso_verify_claim *c = &r->claims[i];
+        char m[48], model[16];
+        snprintf(m, sizeof m, "%.3f [%.3f,%.3f]", c->slope, c->slope_ci[0], c->slope_ci[1]);
+        if (isfinite(c->model_slope))
+            snprintf(model, sizeof model, "%.3f", c->model_slope);
+        else
+            snprintf(model, sizeof model, "-");
+        printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", c->label, c->source, c->rate_text,
+               c->expected_slope, model, m, aniso_verdict_name(c->verdict));
+        printf("      %s; %s\n", c->rule, c->reason);
+    }
+}
+
+static void
+progress(void *ctx, const char *sampler, const char *step, double fraction)
+{
+    (void) ctx;
+    fprintf(stderr, "\r\033[K[%3.0f%%] %s: %s", 100.0 * fraction, sampler, step);
+    if (fraction >= 1.0)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+int
+aniso_cmd_verify(int argc, char **argv)
+{
+    enum { O_ALL = 256, O_NRANGE, O_PRANGE, O_SEED, O_TOL, O_HALF, O_ALPHA, O_SHEAR,
+           O_THOROUGH, O_JSON, O_QUIET };
+    static const struct option opts[] = {
+        { "sampler", required_argument, NULL, 's' },
+        { "dim", required_argument, NULL, 'd' },
+        { "all", no_argument, NULL, O_ALL },
+        { "n-range", required_argument, NULL, O_NRANGE },
+        { "realizations", required_argument, NULL, 'r' },
+        { "profile-range", required_argument, NULL, O_PRANGE },
+        { "seed", required_argument, NULL, O_SEED },
+        { "tolerance", required_argument, NULL, O_TOL },
+        { "max-halfwidth", required_argument, NULL, O_HALF },
+        { "alpha", required_argument, NULL, O_ALPHA },
+        { "shear", required_argument, NULL, O_SHEAR },
+        { "thorough", no_argument, NULL, O_THOROUGH },
+        { "json", no_argument, NULL, O_JSON },
+        { "quiet", no_argument, NULL, O_QUIET },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 }
+    };
+    const char *cmd = "verify", *sampler = NULL;
+    aniso_verify_options vo;
+    aniso_verify_result **results = NULL;
+    size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, m;
+    int all = 0, json = 0, quiet = 0, thorough = 0, c, st = 0;
+    const aniso_sampler_type *const *types = aniso_sampler_types();
+
+    aniso_verify_options_default(&vo);
+    while ((c = getopt_long(argc, argv, "s:d:r:h", opts, NULL)) != -1) {
+        st = 0;
+        switch (c) {
+        case 's': sampler = optarg; break;
+        case 'd': st = aniso_cli_parse_size(cmd, "-d", optarg, &d); break;
+        case O_ALL: all = 1; break;
+        case O_NRANGE: st = aniso_cli_parse_range(cmd, "--n-range", optarg, &vo.n_min, &vo.n_max); break;
+        case 'r': st = aniso_cli_parse_size(cmd, "--realizations", optarg, &vo.realizations); break;
+        case O_PRANGE:
+            st = aniso_cli_parse_range(cmd, "--profile-range", optarg, &vo.profile_n_min,
+                                       &vo.profile_n_max);
+            break;
+        case O_SEED: st = aniso_cli_parse_u64(cmd, "--seed", optarg, &vo.seed); break;
+        case O_TOL: st = aniso_cli_parse_double(cmd, "--tolerance", optarg, &vo.tolerance); break;
+        case O_HALF: st = aniso_cli_parse_double(cmd, "--max-halfwidth", optarg, &vo.max_halfwidth); break;
+        case O_ALPHA: st = aniso_cli_parse_double(cmd, "--alpha", optarg, &vo.alpha); break;
+        case O_SHEAR: st = aniso_cli_parse_double(cmd, "--shear", optarg, &vo.shear); break;
+        case O_THOROUGH: thorough = 1; break;
+        case O_JSON: json = 1; break;
+        case O_QUIET: quiet = 1; break;
+        case 'h': help(); return ANISO_EXIT_OK;
+        default: return aniso_cli_usage_error(cmd, "unknown option");
+        }
+        if (st)
+            return st;
+    }
+    if (optind < argc)
+        return aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
+    if (!!sampler == !!all)
+        return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --all");
+    if (vo.realizations < 8)
+        return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
+    if (vo.shear != floor(vo.shear))
+        return aniso_cli_usage_error(cmd, "--shear must be an integer (the light field must be "
+                                     "periodic in the lens coordinates)");
+    if (!(vo.alpha > 0 && vo.alpha < 1))
+        return aniso_cli_usage_error(cmd, "--alpha must be in (0, 1)");
+    if (thorough) {
+        vo.n_max = vo.n_max < 16384 ? 16384 : vo.n_max;
+        vo.realizations = vo.realizations < 1024 ? 1024 : vo.realizations;
+        vo.profile_realizations = 64;
+        vo.profile_n_max = 16384;
+    }
+    if (!quiet && aniso_cli_stderr_is_tty())
+        vo.progress = progress;
+
+    results = calloc(32, sizeof *results);
+    if (!results)
+        return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
+    for (i = 0; (all ? types[i] != NULL : i == 0) && !st; i++) {
+        const char *name = all ? types[i]->name : sampler;
+        size_t pass, npasses = (all && !strcmp(name, "jitter")) ? 2 : 1;
+        for (pass = 0; pass < npasses && !st; pass++) {
+            aniso_sampler *s = NULL;
+            size_t dim = all ? (pass ? 3 : types[i]->dim_default) : d;
+            st = aniso_sampler_alloc(name, dim, &s);
+            if (!st)
+                st = aniso_verify_sampler(s, &vo, &results[nres]);
+            if (!st)
+                nres++;
+            aniso_sampler_free(s);
+        }
+    }
+    if (st) {
+        int code = aniso_cli_error(cmd, st);
+        for (i = 0; i < nres; i++)
+            aniso_verify_result_free(results[i]);
+        free(results);
+        return code;
+    }
+    m = aniso_verify_holm(results, nres, vo.alpha, vo.max_halfwidth);
+    for (i = 0; i < nres; i++) {
+        size_t k;
+        for (k = 0; k < results[i]->nclaims; k++) {
+            aniso_verdict v = results[i]->claims[k].verdict;
+            nfail += v == ANISO_VERDICT_FAIL;
+            npass += v == ANISO_VERDICT_PASS;
+            ninc += v == ANISO_VERDICT_INCONCLUSIVE;
+        }
+    }
+    if (json) {
+        json_t *o = json_object(), *arr = json_array();
+        char *text;
+        for (i = 0; i < nres; i++)
+            json_array_append_new(arr, result_json(results[i]));
+        json_object_set_new(o, "results", arr);
+        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I}", "claims",
+                            (json_int_t) m, "pass", (json_int_t) npass, "fail",
+                            (json_int_t) nfail, "inconclusive", (json_int_t) ninc));
+        json_object_set_new(o, "multiple_testing", json_pack("{s:s, s:f, s:I}", "method",
+                            "Holm-Bonferroni", "alpha", vo.alpha, "family", (json_int_t) m));
+        json_object_set_new(o, "provenance", json_pack("{s:s, s:I, s:s, s:s}", "version",
+                            PACKAGE_VERSION, "seed", (json_int_t) vo.seed, "rng",
+                            aniso_rng_name(), "command", aniso_cli_command_line()));
+        text = json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+        json_decref(o);
+        if (text) {
+            puts(text);
+            free(text);
+        }
+    } else {
+        for (i = 0; i < nres; i++)
+            print_result(results[i]);
+        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE; family-wise error "
+               "controlled at %.3g by Holm-Bonferroni over all %zu claims.\n", m, npass, nfail,
+               ninc, vo.alpha, m);
+    }
+    for (i = 0; i < nres; i++)
+        aniso_verify_result_free(results[i]);
+    free(results);
+    return nfail ? ANISO_EXIT_FAIL : ANISO_EXIT_OK;
+}
