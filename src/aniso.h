@@ -13,5 +13,8 @@
 #include "profile.h"
 #include "fit.h"
 #include "image.h"
+#include "integrand.h"
+#include "variance.h"
+#include "verify.h"
 
 #endif
