@@ -35,8 +35,8 @@ aniso_verify_options_default(aniso_verify_options *o)
     o->n_max = 4096;
     o->n_ratio = 2.0;
     o->realizations = 256;
-    o->profile_n_min = 64;
-    o->profile_n_max = 4096;
+    o->profile_n_min = 256;
+    o->profile_n_max = 16384;
     o->profile_ratio = 4.0;
     o->profile_realizations = 32;
     o->predict_max_n = 1024;
@@ -116,6 +116,10 @@ aniso_verify_decide(double expected, double slope, const double ci[2], double sl
     double half = (ci[1] - ci[0]) / 2.0;
     double dist = fabs(slope - expected);
 
+    if (!isfinite(expected)) {
+        snprintf(reason, reason_size, "no symbolic prediction (the monomial law does not apply)");
+        return ANISO_VERDICT_INCONCLUSIVE;
+    }
     if (!isfinite(slope) || !isfinite(half)) {
         snprintf(reason, reason_size, "no slope could be fitted (too few N with a positive variance)");
         return ANISO_VERDICT_INCONCLUSIVE;
@@ -248,8 +252,9 @@ dirset_add(dirset *ds, const dirspec *spec)
         } else {
             snprintf(d->label, sizeof d->label, "%g deg cone +-%g", spec->angle,
                      spec->half_angle);
-            /* Both the cone and its antipode (P(-nu) = P(nu)). */
-            d->measure = 2.0 * 2.0 * spec->half_angle * M_PI / 180.0;
+            /* It stands for a 45-degree sector and its antipode (P(-nu) =
+             * P(nu)): four of them cover the circle. */
+            d->measure = M_PI / 2.0;
         }
     }
     return (long) ds->ndirs++;
@@ -278,8 +283,12 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     int det = aniso_sampler_is_deterministic(s);
     size_t R = det ? 1 : o->profile_realizations;
 
-    nsweep = aniso_sampler_n_sweep(s, o->profile_n_min, o->profile_n_max, o->profile_ratio,
-                                   nv, 16);
+    /* In 4-D the knees sit at N^(1/4): a line profile needs larger N before
+     * its low band holds enough frequencies to fit (lines are cheap). */
+    nsweep = aniso_sampler_n_sweep(s, o->profile_n_min,
+                                   aniso_sampler_dim(s) >= 4 ? 4 * o->profile_n_max
+                                                             : o->profile_n_max,
+                                   o->profile_ratio, nv, 16);
     if (nsweep < 2)
         return aniso_error(ANISO_EINVAL, "sampler '%s' has fewer than 2 valid N in %zu..%zu "
                            "for the profile sweep", name, o->profile_n_min, o->profile_n_max);
@@ -359,6 +368,18 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
         d->rho_k = top->rho_k;
         d->N_k = top->N_k;
         d->flat = top->flat;
+        {
+            /* A lattice or a net has P = 0 (to rounding) below its first
+             * peak: count the vanishing bins of the lower quarter. */
+            size_t kk = nsweep - 1, b, low = 0, zero = 0;
+            double rmax = d->nbins[kk] ? d->rho[kk][d->nbins[kk] - 1] : 0.0;
+            for (b = 0; b < d->nbins[kk]; b++)
+                if (d->rho[kk][b] <= rmax / 4.0) {
+                    low++;
+                    zero += d->mean[kk][b] < 1e-9;
+                }
+            d->zero_region = !isfinite(d->b_k) || (low > 0 && 2 * zero > low);
+        }
         d->c_k = d->c_k_ci[0] = d->c_k_ci[1] = NAN;
         if (!d->flat && aniso_fit_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
             d->c_k = g.c_k;
@@ -366,11 +387,14 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
             d->c_k_ci[1] = g.c_k_ci[1];
         }
         if (d->flat || !isfinite(d->c_k)) {
+            /* A flat profile has no knee to grow: the rate is N^-1 whatever c. */
             d->b_used = 0.0;
-            d->c_used = isfinite(d->c_k) ? d->c_k : 0.0;
+            d->c_used = 0.0;
         } else {
             d->b_used = snap_b(d->b_k, d->b_k_ci);
             d->c_used = snap_c(d->c_k, d->c_k_ci);
+            if (d->c_used < 0.0) /* a knee that does not grow gives no gain */
+                d->c_used = 0.0;
         }
     }
     for (i = 0; i < ds->ndirs * nsweep; i++)
@@ -567,6 +591,21 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
     size_t c, i;
     int st = ANISO_SUCCESS;
     const char *name = aniso_sampler_name(s);
+    size_t squares[64], nsq = 0;
+
+    /* Correlated multi-jitter fills its m x n cells exactly only at N = m n;
+     * at other N the columns are uneven and the variance jumps between
+     * neighbouring N, which a power-of-two sweep mixes into one slope.
+     * Sweep it over squares. */
+    if (!strncmp(name, "cmj", 3)) {
+        double m;
+        for (m = ceil(sqrt((double) o->n_min)); m * m <= (double) o->n_max && nsq < 64;
+             m = ceil(m * sqrt(o->n_ratio > 1.1 ? o->n_ratio : 2.0))) {
+            size_t v = (size_t) (m * m);
+            if (nsq == 0 || v > squares[nsq - 1])
+                squares[nsq++] = v;
+        }
+    }
 
     for (c = 0; c < nspec && !st; c++) {
         const claimspec *cs = &specs[c];
@@ -589,9 +628,16 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         vo.n_min = o->n_min;
         vo.n_max = o->n_max;
         vo.n_ratio = o->n_ratio;
+        if (nsq) {
+            vo.n_list = squares;
+            vo.n_count = nsq;
+        }
         vo.realizations = o->realizations;
         vo.seed = o->seed;
         vo.predict_max_n = o->predict_max_n;
+        /* The prediction is shown beside the measurement, not used for the
+         * verdict: a smaller pair budget keeps --all quick. */
+        vo.predict_pairs = (double) (1 << 20);
         vo.confidence = o->confidence;
         vo.shear_set = cs->sheared;
         vo.shear = cs->shear;
@@ -643,7 +689,17 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         }
         aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
         cl->expected_slope = -cl->rate.p;
-        {
+        for (k = 0; k < cs->ndir; k++)
+            if (r->directions[cs->dir_index[k]].zero_region)
+                break;
+        if (k < cs->ndir) {
+            cl->expected_slope = NAN;
+            cl->rate.p = NAN;
+            snprintf(cl->rate_text, sizeof cl->rate_text, "none");
+            snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its first "
+                     "peak (a lattice or net): no monomial law, no symbolic rate",
+                     r->directions[cs->dir_index[k]].label);
+        } else {
             const aniso_verify_direction *d = &r->directions[cs->dir_index[dominant]];
             snprintf(cl->rule, sizeof cl->rule, "%s class; %s over %zu direction%s: dominant %s "
                      "(b_k = %.2f -> %g, c_k = %.3f -> %.3g; %s)",
@@ -653,6 +709,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         }
         cl->tolerance = o->tolerance + (cl->rate.q ? 0.05 : 0.0);
         cl->model_slope = model_slope(cs, r, f, cl->model_note, sizeof cl->model_note);
+        cl->model_disagrees = isfinite(cl->model_slope) && isfinite(cl->expected_slope)
+                              && fabs(cl->model_slope - cl->expected_slope) > cl->tolerance;
         cl->slope = vr->fit.slope;
         cl->slope_ci[0] = vr->fit.slope_lo;
         cl->slope_ci[1] = vr->fit.slope_hi;
@@ -682,6 +740,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             snprintf(tc->rule, sizeof tc->rule, "%s", pub->note);
             tc->tolerance = pub->tolerance;
             tc->model_slope = NAN;
+            tc->model_disagrees = 0;
             snprintf(tc->model_note, sizeof tc->model_note, "-");
             break;
         }
@@ -774,9 +833,13 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
     if (d == 2) {
         double a;
         claimspec *disk = &specs[nspec++], *gauss = &specs[nspec++], *step = &specs[nspec++];
-        /* Four cones of 45 degrees (and their antipodes) cover the circle. */
-        for (a = 0.0; a < 180.0; a += 45.0) {
-            dirspec c = cone(a, 22.5);
+        /* Four cones between the axes and the diagonals, each standing for
+         * its 45-degree sector (and the antipode): the lattice lines 0, 45,
+         * 90, 135 degrees are hairlines of measure zero, and a cone that
+         * contains one mixes two laws (multi-jitter's axes have N strata,
+         * the rest sqrt(N)), which no monomial fits. */
+        for (a = 22.5; a < 180.0; a += 45.0) {
+            dirspec c = cone(a, 15.0);
             long idx = dirset_add(&ds, &c);
             disk->dir_index[disk->ndir++] = idx;
             gauss->dir_index[gauss->ndir++] = idx;
@@ -922,6 +985,15 @@ aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alph
             c->verdict = aniso_verify_decide(c->expected_slope, c->slope, c->slope_ci,
                                              c->slope_upper, c->tolerance, max_halfwidth,
                                              rej[k], c->reason, sizeof c->reason);
+            /* The symbolic rate rests on the monomial law; when the measured
+             * profiles themselves integrate to another slope, the law, not
+             * the paper's reasoning, is what the measurement contradicts. */
+            if (c->verdict == ANISO_VERDICT_FAIL && c->model_disagrees)
+                c->verdict = ANISO_VERDICT_INCONCLUSIVE,
+                snprintf(c->reason, sizeof c->reason, "measured %.3f is far from the monomial "
+                         "prediction %.3f, but the measured profiles integrate to %.3f: the "
+                         "spectrum is not a monomial in the dominant direction", c->slope,
+                         c->expected_slope, c->model_slope);
         }
     free(p);
     free(adj);

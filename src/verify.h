@@ -57,7 +57,7 @@ typedef struct {
     size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
     double n_ratio;              /* its spacing (default 2) */
     size_t realizations;         /* variance realisations per N (default 256) */
-    size_t profile_n_min, profile_n_max;  /* profile sweep (default 64 .. 4096) */
+    size_t profile_n_min, profile_n_max;  /* profile sweep (default 256 .. 16384; x4 in 4-D) */
     double profile_ratio;        /* default 4 */
     size_t profile_realizations; /* default 32 */
     size_t predict_max_n;        /* dual-form prediction up to this N (default 1024) */
@@ -88,6 +88,8 @@ typedef struct {
     double b_k, b_k_ci[2];      /* at the largest N */
     double rho_k, N_k;          /* at the largest N (NaN when flat) */
     int flat;
+    int zero_region;            /* the profile vanishes below its first peak (a
+                                 * lattice, a net): no monomial law applies */
     double c_k, c_k_ci[2];      /* growth over the sweep (NaN when flat) */
     double b_used, c_used;      /* the values the symbolic rate used (snapped) */
     /* Mean profile at each N of the sweep (for the model and the report). */
@@ -112,6 +114,8 @@ typedef struct {
     double tolerance;
     /* model: the measured profiles integrated against the integrand spectrum */
     double model_slope;          /* NaN when not computed */
+    int model_disagrees;         /* the model slope is beyond the tolerance of the
+                                  * symbolic rate: the monomial law is inadequate */
     char model_note[160];
     /* measurement */
     double slope, slope_ci[2];
