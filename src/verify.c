@@ -473,6 +473,13 @@ typedef struct {
     aniso_integrand_params params;
     long step_dir[8];
     size_t step_len;
+    /* A second part with its own class (the occluder pixel: the stripe's
+     * edge is a step on one line, the texture behind it smooth); the claim's
+     * rate is the slower of the two. */
+    size_t ndir2;
+    long dir_index2[8];
+    aniso_rate_class cls2;
+    unsigned d_rate2;
 } claimspec;
 
 static int
@@ -683,28 +690,50 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             rd[k].measure = d->lattice ? 1.0 : d->measure;
         }
         st = aniso_rate_combine(cs->cls, cs->d_rate, rd, cs->ndir, &cl->rate, &dominant);
+        if (!st && cs->ndir2) {
+            aniso_rate r2;
+            size_t dom2 = 0;
+            for (k = 0; k < cs->ndir2; k++) {
+                const aniso_verify_direction *d = &r->directions[cs->dir_index2[k]];
+                rd[k].b = d->b_used;
+                rd[k].c = d->c_used;
+                rd[k].measure = 1.0;
+            }
+            st = aniso_rate_combine(cs->cls2, cs->d_rate2, rd, cs->ndir2, &r2, &dom2);
+            /* The sum of the two parts' variances is the big-O of the larger. */
+            if (!st && (r2.p < cl->rate.p || (r2.p == cl->rate.p && r2.q > cl->rate.q))) {
+                cl->rate = r2;
+                dominant = cs->ndir + dom2;
+            }
+        }
         if (st) {
             aniso_integrand_free(f);
             break;
         }
         aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
         cl->expected_slope = -cl->rate.p;
-        for (k = 0; k < cs->ndir; k++)
-            if (r->directions[cs->dir_index[k]].zero_region)
+        for (k = 0; k < cs->ndir + cs->ndir2; k++)
+            if (r->directions[k < cs->ndir ? cs->dir_index[k]
+                                           : cs->dir_index2[k - cs->ndir]].zero_region)
                 break;
-        if (k < cs->ndir) {
+        if (k < cs->ndir + cs->ndir2) {
             cl->expected_slope = NAN;
             cl->rate.p = NAN;
             snprintf(cl->rate_text, sizeof cl->rate_text, "none");
             snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its first "
                      "peak (a lattice or net): no monomial law, no symbolic rate",
-                     r->directions[cs->dir_index[k]].label);
+                     r->directions[k < cs->ndir ? cs->dir_index[k]
+                                                : cs->dir_index2[k - cs->ndir]].label);
         } else {
-            const aniso_verify_direction *d = &r->directions[cs->dir_index[dominant]];
-            snprintf(cl->rule, sizeof cl->rule, "%s class; %s over %zu direction%s: dominant %s "
+            const aniso_verify_direction *d =
+                &r->directions[dominant < cs->ndir ? cs->dir_index[dominant]
+                                                   : cs->dir_index2[dominant - cs->ndir]];
+            snprintf(cl->rule, sizeof cl->rule, "%s%s class; %s over %zu direction%s: dominant %s "
                      "(b_k = %.2f -> %g, c_k = %.3f -> %.3g; %s)",
-                     aniso_rate_class_name(cs->cls),
-                     cs->ndir > 1 ? "infimum" : "one line", cs->ndir, cs->ndir > 1 ? "s" : "",
+                     cs->ndir2 ? "slower of edge (worst, 1 line) and texture (best); " : "",
+                     aniso_rate_class_name(dominant < cs->ndir ? cs->cls : cs->cls2),
+                     cs->ndir + cs->ndir2 > 1 ? "infimum" : "one line", cs->ndir + cs->ndir2,
+                     cs->ndir + cs->ndir2 > 1 ? "s" : "",
                      d->label, d->b_k, d->b_used, d->c_k, d->c_used, cl->rate.regime);
         }
         cl->tolerance = o->tolerance + (cl->rate.q ? 0.05 : 0.0);
@@ -810,7 +839,7 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
     aniso_verify_options o;
     aniso_verify_result *r;
     dirset ds;
-    claimspec specs[8];
+    claimspec specs[12];
     size_t nspec = 0, d = aniso_sampler_dim(s), i;
     int st = ANISO_SUCCESS;
     struct timespec t0, t1;
@@ -913,6 +942,40 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         lfs->ndir = 0;
         if ((st = add_plane_lines(&ds, 0, lfs)))
             goto fail;
+        {
+            /* The occluder pixel (defaults s1 = 3 in front, s2 = 1 behind),
+             * sheared by the nearest and by the farthest depth: sheared by
+             * s, the stripe edge frac(x - s1 u) is seen along (1,0,s-s1,0)
+             * and the texture along the plane (a, b, (s-s2) a, (s-s2) b). */
+            const long s1 = 3, s2o = 1;
+            const long sh[2] = { s1, s2o };
+            size_t w;
+            for (w = 0; w < 2; w++) {
+                claimspec *oc = &specs[nspec++];
+                long e[4] = { 1, 0, sh[w] - s1, 0 };
+                dirspec l = lineN(e, 4);
+                aniso_integrand_params_default(&oc->params);
+                oc->key = w ? "occ-far" : "occ-near";
+                oc->integrand = "lightfield-occluder";
+                snprintf(oc->label, sizeof oc->label, "occluder pixel, sheared by %s depth (%ld)",
+                         w ? "farthest" : "nearest", sh[w]);
+                oc->cls = ANISO_RATE_WORST;
+                oc->d_rate = 1;
+                oc->dir_index[oc->ndir++] = dirset_add(&ds, &l);
+                oc->sheared = 1;
+                oc->shear = (double) sh[w];
+                {
+                    claimspec tmp;
+                    memset(&tmp, 0, sizeof tmp);
+                    if ((st = add_plane_lines(&ds, sh[w] - s2o, &tmp)))
+                        goto fail;
+                    memcpy(oc->dir_index2, tmp.dir_index, sizeof tmp.dir_index);
+                    oc->ndir2 = tmp.ndir;
+                }
+                oc->cls2 = ANISO_RATE_BEST;
+                oc->d_rate2 = 2;
+            }
+        }
         g4->key = "gaussian4";
         g4->integrand = "gaussian";
         snprintf(g4->label, sizeof g4->label, "periodic gaussian 4-D sigma=0.1 (best)");

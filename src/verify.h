@@ -110,7 +110,7 @@ typedef struct {
     aniso_rate rate;
     char rate_text[48];          /* "N^-3/2" */
     double expected_slope;       /* -p */
-    char rule[200];              /* how the prediction was made */
+    char rule[400];              /* how the prediction was made */
     double tolerance;
     /* model: the measured profiles integrated against the integrand spectrum */
     double model_slope;          /* NaN when not computed */
