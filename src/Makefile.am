@@ -26,3 +26,4 @@ include samplers/samplers.am
 include theory.am
 include spectrum.am
 include verify.am
+include report.am

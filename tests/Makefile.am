@@ -33,3 +33,4 @@ include samplers.am
 include theory.am
 include spectrum.am
 include verify.am
+include report.am

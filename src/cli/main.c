@@ -26,6 +26,7 @@ static const aniso_cli_command commands[] = {
     /* ANISO-COMMANDS: one line per command, in workflow order */
     { "prove", aniso_cmd_prove, "check the derivations in proofs/" },
     { "predict", aniso_cmd_predict, "print the symbolic rate for b, d, c" },
+    { "report", aniso_cmd_report, "an HTML convergence report per sampler" },
     { NULL, NULL, NULL }
 };
 
