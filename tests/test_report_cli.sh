@@ -1,0 +1,117 @@
+#!/bin/sh
+# test_report_cli.sh: `aniso report` as a user runs it (tiny sizes so that it
+# takes seconds): the folder and its files, the message saying where the page
+# is, no progress bar when standard error is not a terminal, a user's point
+# file, several samplers with their comparison page, usage errors; then the
+# page rendered in headless Chromium: a screenshot that is not blank, and
+# every image loaded.  The Chromium part is skipped (exit 77) when Chromium
+# is not installed.
+set -u
+ANISO=${ANISO_BIN:-../src/aniso}
+PNG_COLOURS=${PNG_COLOURS:-./png_colours}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+check() { what=$1; shift; if "$@" >/dev/null 2>&1; then ok; else bad "$what"; fi; }
+
+# usage
+check "--help" "$ANISO" report --help
+"$ANISO" report >/dev/null 2>&1
+check "no source: exit 2" test $? -eq 2
+"$ANISO" report --sampler jitter --all >/dev/null 2>&1
+check "two sources: exit 2" test $? -eq 2
+"$ANISO" report --sampler no-such-sampler --tiny -o "$tmp/x" >/dev/null 2>"$tmp/err"
+check "unknown sampler: exit 3" test $? -eq 3
+check "unknown sampler: message" grep -q "no-such-sampler" "$tmp/err"
+check "unknown sampler: no folder" test ! -e "$tmp/x/no-such-sampler"
+
+# one sampler
+"$ANISO" report --sampler jitter --tiny --no-prove -o "$tmp/r" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 0 ]; then ok; else bad "report jitter: exit $rc: $(cat "$tmp/err")"; fi
+check "says where the page is" grep -q "open $tmp/r/jitter/index.html" "$tmp/out"
+check "index.html" test -s "$tmp/r/jitter/index.html"
+check "report.json" test -s "$tmp/r/jitter/report.json"
+check "figure png" test -s "$tmp/r/jitter/spectrum-XY.png"
+check "figure svg" test -s "$tmp/r/jitter/spectrum-XY.svg"
+check "figure csv" test -s "$tmp/r/jitter/spectrum-XY.csv"
+check "figure script" test -s "$tmp/r/jitter/spectrum-XY.gp"
+check "no progress bar off a terminal" sh -c "! grep -q '\[####' '$tmp/err'"
+check "no temporary folder left" sh -c "! ls -a '$tmp/r' | grep -q tmp-"
+check "provenance" grep -q '"blas"' "$tmp/r/jitter/report.json"
+check "reproduce command" grep -q 'aniso report --sampler jitter --seed 1 --tiny' "$tmp/r/jitter/report.json"
+check "no network" sh -c "! grep -Eq '(src|href)=\"(https?:)?//' '$tmp/r/jitter/index.html'"
+# every figure script redraws its figure in the folder
+if command -v gnuplot >/dev/null 2>&1; then
+    check "script redraws" sh -c "cd '$tmp/r/jitter' && rm -f radial-XY.png && gnuplot radial-XY.gp && test -s radial-XY.png"
+fi
+
+# a user's point file
+"$ANISO" generate --sampler jitter -n 64 -r 4 --seed 3 -o "$tmp/mine.txt" >/dev/null 2>&1
+"$ANISO" report --input "$tmp/mine.txt" --tiny --no-prove -o "$tmp/r" >"$tmp/out2" 2>"$tmp/err2"
+rc=$?
+if [ $rc -eq 0 ]; then ok; else bad "report --input: exit $rc: $(cat "$tmp/err2")"; fi
+check "input folder" test -s "$tmp/r/mine/index.html"
+check "input kind" grep -q '"kind": "input"' "$tmp/r/mine/report.json"
+
+# several samplers and their comparison page
+"$ANISO" report --sampler random --sampler stratified2d --tiny --no-prove -o "$tmp/m" >"$tmp/out3" 2>"$tmp/err3"
+rc=$?
+if [ $rc -eq 0 ]; then ok; else bad "report two samplers: exit $rc: $(cat "$tmp/err3")"; fi
+check "comparison page" test -s "$tmp/m/index.html"
+check "comparison links" grep -q 'href="stratified2d/index.html"' "$tmp/m/index.html"
+check "comparison message" grep -q "open $tmp/m/index.html" "$tmp/out3"
+
+# Without gnuplot: said on the page and on standard error, the rest written.
+ANISO_GNUPLOT=/nonexistent/gnuplot "$ANISO" report --sampler random --tiny --no-prove \
+    -o "$tmp/g" >"$tmp/out4" 2>"$tmp/err4"
+check "no gnuplot: exit 4" test $? -eq 4
+check "no gnuplot: stderr" grep -q "gnuplot" "$tmp/err4"
+check "no gnuplot: page" grep -q "Figure not drawn" "$tmp/g/random/index.html"
+check "no gnuplot: data kept" test -s "$tmp/g/random/spectrum-XY.csv"
+
+echo "test_report_cli: $pass passed, $fail failed (before the browser)"
+[ "$fail" -eq 0 ] || exit 1
+
+# ---- the page in headless Chromium ----
+browser=""
+for b in chromium chromium-browser google-chrome; do
+    if command -v "$b" >/dev/null 2>&1; then browser=$b; break; fi
+done
+if [ -z "$browser" ]; then
+    echo "test_report_cli: SKIP the browser test: Chromium is not installed (Debian package chromium)"
+    exit 77
+fi
+run_browser() {
+    prof=$(mktemp -d "$tmp/profile.XXXXXX")
+    timeout 120 "$browser" --headless --no-sandbox --disable-gpu --no-first-run \
+        --disable-background-networking --disable-component-update --disable-sync \
+        --user-data-dir="$prof" "$@" 2>/dev/null
+}
+for page in "$tmp/r/jitter/index.html" "$tmp/m/stratified2d/index.html" "$tmp/m/index.html"; do
+    dir=$(dirname "$page")
+    name=$(basename "$(dirname "$page")")
+    shot="$tmp/shot-$name.png"
+    run_browser --hide-scrollbars --window-size=1280,2000 --screenshot="$shot" "file://$page" >/dev/null
+    if [ -s "$shot" ]; then ok; else bad "$name: no screenshot"; continue; fi
+    set -- $("$PNG_COLOURS" "$shot")
+    if [ "${3:-0}" -gt 200 ]; then ok; else bad "$name: screenshot looks blank (${3:-0} colours)"; fi
+    # The same page with a script that lists images that failed to load.
+    sed 's|</body>|<script>window.addEventListener("load",function(){var m=document.images,b=[],i;for(i=0;i<m.length;i++)if(!m[i].complete\|\|m[i].naturalWidth===0)b.push(m[i].getAttribute("src"));var p=document.createElement("pre");p.textContent="ANISO-IMAGES "+m.length+" BROKEN "+b.length+" "+b.join(" ");document.body.appendChild(p);});</script></body>|' \
+        "$page" >"$dir/check-images.html"
+    run_browser --virtual-time-budget=20000 --run-all-compositor-stages-before-draw \
+        --dump-dom "file://$dir/check-images.html" >"$tmp/dom-$name.html"
+    line=$(grep -o 'ANISO-IMAGES [0-9]* BROKEN [0-9]*[^<]*' "$tmp/dom-$name.html" | head -1)
+    case "$line" in
+        "ANISO-IMAGES 0 "*) bad "$name: the page shows no image" ;;
+        "ANISO-IMAGES "*" BROKEN 0"*) ok ;;
+        "") bad "$name: the image check did not run" ;;
+        *) bad "$name: images failed to load: $line" ;;
+    esac
+    rm -f "$dir/check-images.html"
+done
+echo "test_report_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
