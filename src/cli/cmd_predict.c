@@ -1,0 +1,182 @@
+/* cli/cmd_predict.c: `aniso predict`: the symbolic variance rate for one
+ * direction (b, d, c, class) and its numeric confirmation. */
+#include <config.h>
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+#include <mpfr.h>
+
+#include "error.h"
+#include "rate.h"
+#include "cli.h"
+#include "commands.h"
+
+static void
+help(void)
+{
+    printf("Usage: aniso predict --b B --d D [--c C] --class worst|best [--json]\n"
+           "                     [--no-confirm]\n\n"
+           "Print the asymptotic rate of the variance, Var ~ N^-p (log N)^q, for a\n"
+           "sampler whose profile along a direction is monomial with exponent b\n"
+           "(P_S ~ (rho/rho_k)^b below the knee rho_k) and whose knee grows as\n"
+           "rho_k ~ N^c (c = 1/d for an isotropic sampler: N_k = N^(1/d)), for the\n"
+           "worst-case (indicator of a smooth convex body) or best-case (smooth)\n"
+           "integrand class (Singh & Jarosz 2017, supplementary Eq. 24-33):\n\n"
+           "  worst, b > 1:      N^-(1+c)          worst, b = 1:  N^-(1+c) log N\n"
+           "  worst, 0 < b < 1:  N^-(1+b c)        best, b > 0:   N^-(1+b c)\n"
+           "  b = 0 or c = 0:    N^-1\n\n"
+           "p is printed as a fraction and a decimal, with the variance slope -p of\n"
+           "log Var against log N.  The rate is then confirmed by integrating the\n"
+           "monomial profile times the class's model spectrum in MPFR over N = 2^100\n"
+           "and beyond and fitting C N^-p (ln N + c0)^q.\n\n"
+           "  --b B          profile exponent (2, 0.5, 3/2)\n"
+           "  --d D          dimension (>= 1)\n"
+           "  --c C          growth of the knee, rho_k ~ N^C (default 1/D)\n"
+           "  --class CLASS  worst or best\n"
+           "  --json         one JSON object on standard output\n"
+           "  --no-confirm   skip the numeric confirmation\n"
+           "  -h, --help     this help\n\n"
+           "Exit status: 0 (confirmed), 1 the numeric confirmation disagrees, 2 usage.\n");
+}
+
+enum { O_B = 256, O_D, O_C, O_CLASS, O_JSON, O_NOCONF };
+
+int
+aniso_cmd_predict(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        { "b", required_argument, NULL, O_B },
+        { "d", required_argument, NULL, O_D },
+        { "c", required_argument, NULL, O_C },
+        { "class", required_argument, NULL, O_CLASS },
+        { "json", no_argument, NULL, O_JSON },
+        { "no-confirm", no_argument, NULL, O_NOCONF },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 }
+    };
+    const char *bs = NULL, *cs = NULL, *cls_s = NULL;
+    long bn = 0, bd = 1, cn = 0, cd = 1;
+    size_t d = 0;
+    int json = 0, confirm = 1, c, st, exit_code = ANISO_EXIT_OK;
+    aniso_rate_class cls;
+    aniso_rate rate;
+    aniso_rate_confirmation cf;
+    char rtext[64], ctext[64];
+    double b, cc;
+
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case O_B: bs = optarg; break;
+        case O_D:
+            if ((st = aniso_cli_parse_size("predict", "--d", optarg, &d)))
+                return st;
+            break;
+        case O_C: cs = optarg; break;
+        case O_CLASS: cls_s = optarg; break;
+        case O_JSON: json = 1; break;
+        case O_NOCONF: confirm = 0; break;
+        case 'h': help(); return ANISO_EXIT_OK;
+        default: return aniso_cli_usage_error("predict", "unknown option");
+        }
+    }
+    if (optind < argc)
+        return aniso_cli_usage_error("predict", "unexpected argument '%s'", argv[optind]);
+    if (!bs || !d || !cls_s)
+        return aniso_cli_usage_error("predict", "--b, --d and --class are required");
+    if (d > 64)
+        return aniso_cli_usage_error("predict", "--d must be in 1..64");
+    if (aniso_rate_parse_rational(bs, &bn, &bd) || bn < 0)
+        return aniso_cli_usage_error("predict", "--b needs a number >= 0 (2, 0.5, 3/2), not "
+                                     "'%s'", bs);
+    if (cs) {
+        if (aniso_rate_parse_rational(cs, &cn, &cd) || cn < 0)
+            return aniso_cli_usage_error("predict", "--c needs a number >= 0 (1/2, 0.5), not "
+                                         "'%s'", cs);
+    } else {
+        cn = 1;
+        cd = (long) d;
+    }
+    if (aniso_rate_class_parse(cls_s, &cls))
+        return aniso_cli_usage_error("predict", "--class must be 'worst' or 'best', not '%s'",
+                                     cls_s);
+    if ((st = aniso_rate_predict_q(cls, bn, bd, (unsigned) d, cn, cd, &rate)))
+        return aniso_cli_error("predict", st);
+    aniso_rate_format(&rate, rtext, sizeof rtext);
+    b = (double) bn / (double) bd;
+    cc = (double) cn / (double) cd;
+    if (cd == 1)
+        snprintf(ctext, sizeof ctext, "%ld", cn);
+    else
+        snprintf(ctext, sizeof ctext, "%ld/%ld", cn, cd);
+    memset(&cf, 0, sizeof cf);
+    if (confirm) {
+        if ((st = aniso_rate_confirm(cls, b, (unsigned) d, cc, &rate, NULL, &cf))) {
+            mpfr_free_cache();
+            return aniso_cli_error("predict", st);
+        }
+        if (!cf.pass)
+            exit_code = ANISO_EXIT_FAIL;
+    }
+    if (json) {
+        json_t *o = json_pack("{s:s, s:s, s:f, s:I, s:s, s:f, s:i, s:f, s:s, s:f, s:b, s:s}",
+                              "class", aniso_rate_class_name(cls), "b", bs, "b_value", b,
+                              "d", (json_int_t) d, "c", ctext, "c_value", cc,
+                              "q", rate.q, "p", rate.p, "rate", rtext,
+                              "variance_slope", -rate.p, "exact", rate.exact,
+                              "regime", rate.regime);
+        char *text;
+        json_object_set_new(o, "p_fraction", json_pack("{s:I, s:I}", "num",
+                                                        (json_int_t) rate.p_num, "den",
+                                                        (json_int_t) rate.p_den));
+        json_object_set_new(o, "bound", json_string("O (the paper's upper bound); Theta for "
+                                                   "the model integrand"));
+        if (confirm)
+            json_object_set_new(o, "confirmation",
+                                json_pack("{s:b, s:f, s:i, s:f, s:[f,f,f], s:[f,f,f], s:f, "
+                                          "s:f, s:I, s:s}", "pass", cf.pass,
+                                          "p_fit", cf.p_fit[rate.q < 3 ? rate.q : 2],
+                                          "q_fit", cf.q_fit, "p_error", cf.p_err,
+                                          "p_fit_by_q", cf.p_fit[0], cf.p_fit[1], cf.p_fit[2],
+                                          "rms_by_q", cf.rms[0], cf.rms[1], cf.rms[2],
+                                          "log2_n_lo", cf.log2n_lo, "log2_n_hi", cf.log2n_hi,
+                                          "points", (json_int_t) cf.npoints,
+                                          "model", cf.model));
+        text = json_dumps(o, JSON_INDENT(2));
+        json_decref(o);
+        if (!text) {
+            mpfr_free_cache();
+            return ANISO_EXIT_RUNTIME;
+        }
+        puts(text);
+        free(text);
+    } else {
+        char ptext[64];
+        if (rate.p_den == 1)
+            snprintf(ptext, sizeof ptext, "%ld", rate.p_num);
+        else
+            snprintf(ptext, sizeof ptext, "%ld/%ld", rate.p_num, rate.p_den);
+        printf("class %s, b = %s, d = %zu, c = %s (rho_k ~ N^%s)\n", aniso_rate_class_name(cls),
+               bs, d, ctext, ctext);
+        printf("rate: Var = O(%s)   [%s; tight (Theta) when the integrand's energy in the "
+               "cone is bounded below]\n", rtext, rate.regime);
+        printf("p = %s = %.6g%s\n", ptext, rate.p, rate.q ? ", times log N" : "");
+        printf("variance slope (d log Var / d log N): %.6g%s\n", -rate.p,
+               rate.q ? " (plus the log factor)" : "");
+        if (confirm) {
+            int q = rate.q < 3 ? rate.q : 2;
+            printf("numeric confirmation: %s: fitted p = %.5f (error %.2g, needs <= 0.01), "
+                   "best log power q = %d (needs %d); residuals q=0 %.2g, q=1 %.2g, q=2 %.2g\n",
+                   cf.pass ? "PASS" : "FAIL", cf.p_fit[q], cf.p_err, cf.q_fit, rate.q,
+                   cf.rms[0], cf.rms[1], cf.rms[2]);
+            printf("  N range: 2^%.6g .. 2^%.6g (%zu points)\n", cf.log2n_lo, cf.log2n_hi,
+                   cf.npoints);
+            printf("  model: %s\n", cf.model);
+        }
+    }
+    mpfr_free_cache();
+    return exit_code;
+}

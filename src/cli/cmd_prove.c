@@ -1,0 +1,244 @@
+/* cli/cmd_prove.c: `aniso prove [FILE...]`: check the derivations written
+ * as claim files and print one row per step. */
+#include <config.h>
+
+#include <dirent.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include <jansson.h>
+#include <mpfr.h>
+
+#include "error.h"
+#include "prove.h"
+#include "cli.h"
+#include "commands.h"
+
+#ifndef ANISO_PKGDATADIR
+#define ANISO_PKGDATADIR "/usr/local/share/aniso"
+#endif
+
+static void
+help(void)
+{
+    printf("Usage: aniso prove [FILE...] [--json] [--verbose]\n\n"
+           "Check the supplementary material's derivations step by step.  Each claim\n"
+           "file states its steps in a small expression language evaluated in MPFR:\n"
+           "identities at random points (to 1e-40), inequalities with their margin,\n"
+           "integrals against closed forms, limits, asymptotic rates fitted over a\n"
+           "sweep, and Monte Carlo checks.  Prints file, step, method, measured,\n"
+           "expected, margin (positive when the step holds) and PASS/FAIL.\n\n"
+           "With no FILE, checks every *.claim in $ANISO_PROOFS_DIR, else in the\n"
+           "installed %s/proofs, else in ./proofs.\n\n"
+           "  --json      one JSON object on standard output\n"
+           "  -v, --verbose  the details of every step (worst point, error estimates)\n"
+           "  -h, --help  this help\n\n"
+           "Exit status: 0 every step holds, 1 a step failed, 3 a malformed claim file\n"
+           "(file:line:column on standard error), 4 a file that cannot be read.\n",
+           ANISO_PKGDATADIR);
+}
+
+static int
+is_dir(const char *p)
+{
+    struct stat sb;
+    return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+static int
+cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *) a, *(char *const *) b);
+}
+
+/* Every *.claim in dir, sorted; *n receives the count. */
+static char **
+list_claims(const char *dir, size_t *n)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    char **v = NULL;
+    size_t cap = 0;
+    *n = 0;
+    if (!d)
+        return NULL;
+    while ((e = readdir(d))) {
+        size_t len = strlen(e->d_name);
+        char *p;
+        if (len < 7 || strcmp(e->d_name + len - 6, ".claim") != 0 || e->d_name[0] == '.')
+            continue;
+        if (*n == cap) {
+            char **nv;
+            cap = cap ? 2 * cap : 16;
+            nv = realloc(v, cap * sizeof *v);
+            if (!nv)
+                break;
+            v = nv;
+        }
+        p = malloc(strlen(dir) + len + 2);
+        if (!p)
+            break;
+        sprintf(p, "%s/%s", dir, e->d_name);
+        v[(*n)++] = p;
+    }
+    closedir(d);
+    if (*n)
+        qsort(v, *n, sizeof *v, cmp_str);
+    return v;
+}
+
+static const char *
+base_name(const char *p)
+{
+    const char *s = strrchr(p, '/');
+    return s ? s + 1 : p;
+}
+
+static void
+print_table(const aniso_prove_table *t, int verbose)
+{
+    size_t i, n = aniso_prove_table_size(t);
+    int wf = 4, ws = 4, wm = 6, wme = 8, we = 8, wg = 6;
+    for (i = 0; i < n; i++) {
+        const aniso_prove_row *r = aniso_prove_table_row(t, i);
+        int l;
+        if ((l = (int) strlen(base_name(r->file))) > wf) wf = l;
+        if ((l = (int) strlen(r->step)) > ws) ws = l;
+        if ((l = (int) strlen(r->method)) > wm) wm = l;
+        if ((l = (int) strlen(r->measured)) > wme) wme = l;
+        if ((l = (int) strlen(r->expected)) > we) we = l;
+        if ((l = (int) strlen(r->margin)) > wg) wg = l;
+    }
+    printf("%-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wf, "file", ws, "step", wm, "method",
+           wme, "measured", we, "expected", wg, "margin", "result");
+    for (i = 0; i < n; i++) {
+        const aniso_prove_row *r = aniso_prove_table_row(t, i);
+        printf("%-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wf, base_name(r->file), ws, r->step,
+               wm, r->method, wme, r->measured, we, r->expected, wg, r->margin,
+               r->pass ? "PASS" : "FAIL");
+        if ((verbose || !r->pass) && r->note[0])
+            printf("    %s:%u: %s\n", r->file, r->line, r->note);
+    }
+}
+
+static json_t *
+table_json(const aniso_prove_table *t, char **files, size_t nfiles, double secs)
+{
+    json_t *o = json_object(), *steps = json_array(), *fl = json_array();
+    size_t i, n = aniso_prove_table_size(t);
+    for (i = 0; i < nfiles; i++)
+        json_array_append_new(fl, json_string(files[i]));
+    for (i = 0; i < n; i++) {
+        const aniso_prove_row *r = aniso_prove_table_row(t, i);
+        json_t *m = isfinite(r->margin_value) ? json_real(r->margin_value) : json_null();
+        json_array_append_new(steps, json_pack("{s:s, s:s, s:i, s:s, s:s, s:s, s:s, s:o, s:b, "
+                                               "s:f, s:s}",
+                                               "file", r->file, "step", r->step,
+                                               "line", (int) r->line, "method", r->method,
+                                               "measured", r->measured,
+                                               "expected", r->expected, "margin", r->margin,
+                                               "margin_value", m, "pass", r->pass,
+                                               "seconds", r->seconds, "note", r->note));
+    }
+    json_object_set_new(o, "aniso_version", json_string(PACKAGE_VERSION));
+    json_object_set_new(o, "command", json_string(aniso_cli_command_line()));
+    json_object_set_new(o, "files", fl);
+    json_object_set_new(o, "steps", steps);
+    json_object_set_new(o, "passed", json_integer((json_int_t) (n - aniso_prove_table_failures(t))));
+    json_object_set_new(o, "failed", json_integer((json_int_t) aniso_prove_table_failures(t)));
+    json_object_set_new(o, "seconds", json_real(secs));
+    return o;
+}
+
+int
+aniso_cmd_prove(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        { "json", no_argument, NULL, 'j' },
+        { "verbose", no_argument, NULL, 'v' },
+        { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 }
+    };
+    aniso_prove_table *t = NULL;
+    char **files = NULL;
+    size_t nfiles = 0, i;
+    int json = 0, verbose = 0, c, exit_code = ANISO_EXIT_OK, own_list = 0;
+    clock_t c0 = clock();
+    double secs;
+
+    while ((c = getopt_long(argc, argv, "jvh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'j': json = 1; break;
+        case 'v': verbose = 1; break;
+        case 'h': help(); return ANISO_EXIT_OK;
+        default: return aniso_cli_usage_error("prove", "unknown option");
+        }
+    }
+    if (optind < argc) {
+        files = argv + optind;
+        nfiles = (size_t) (argc - optind);
+    } else {
+        const char *env = getenv("ANISO_PROOFS_DIR");
+        const char *dir;
+        static char installed[4096];
+        snprintf(installed, sizeof installed, "%s/proofs", ANISO_PKGDATADIR);
+        dir = env && *env ? env : is_dir(installed) ? installed : "proofs";
+        if (!is_dir(dir)) {
+            fprintf(stderr, "aniso prove: no proofs directory '%s' (set ANISO_PROOFS_DIR or "
+                    "name claim files)\n", dir);
+            return ANISO_EXIT_RUNTIME;
+        }
+        files = list_claims(dir, &nfiles);
+        own_list = 1;
+        if (nfiles == 0) {
+            fprintf(stderr, "aniso prove: no *.claim files in '%s'\n", dir);
+            free(files);
+            return ANISO_EXIT_RUNTIME;
+        }
+    }
+    if (!(t = aniso_prove_table_alloc())) {
+        exit_code = aniso_cli_error("prove", ANISO_ENOMEM);
+        goto out;
+    }
+    for (i = 0; i < nfiles; i++) {
+        int st = aniso_prove_file(t, files[i]);
+        if (st) {
+            int code = aniso_cli_error("prove", st);
+            /* a malformed file outranks failed steps; keep checking the rest */
+            if (code > exit_code)
+                exit_code = code;
+        }
+    }
+    secs = (double) (clock() - c0) / CLOCKS_PER_SEC;
+    if (aniso_prove_table_failures(t) && exit_code == ANISO_EXIT_OK)
+        exit_code = ANISO_EXIT_FAIL;
+    if (json) {
+        json_t *o = table_json(t, files, nfiles, secs);
+        char *text = json_dumps(o, JSON_INDENT(2));
+        json_decref(o);
+        if (text) {
+            puts(text);
+            free(text);
+        } else if (exit_code == ANISO_EXIT_OK)
+            exit_code = ANISO_EXIT_RUNTIME;
+    } else {
+        size_t n = aniso_prove_table_size(t), f = aniso_prove_table_failures(t);
+        print_table(t, verbose);
+        printf("\n%zu step%s in %zu file%s: %zu passed, %zu failed (%.2f s CPU)\n", n,
+               n == 1 ? "" : "s", nfiles, nfiles == 1 ? "" : "s", n - f, f, secs);
+    }
+out:
+    aniso_prove_table_free(t);
+    if (own_list) {
+        for (i = 0; i < nfiles; i++)
+            free(files[i]);
+        free(files);
+    }
+    mpfr_free_cache();
+    return exit_code;
+}

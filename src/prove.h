@@ -1,0 +1,99 @@
+/* prove.h: check claim files (the *.claim files of proofs/) step by step.
+ *
+ * A claim file reads like the derivation it checks: prose in '#' comment
+ * lines, and steps, one per line, each followed by indented clause lines.
+ *
+ *     precision 256                   default working precision (bits)
+ *     points 32                       default random points per step
+ *     seed 1                          default seed
+ *     let NAME = EXPR                 a constant (evaluated at each step's precision)
+ *     def NAME(A, B) = EXPR           a function
+ *     pointset NAME SAMPLER d=D n=N [realizations=R] [seed=S]
+ *                                     a point set from aniso's samplers, used
+ *                                     through coord(NAME, r, k, j),
+ *                                     periodogram(NAME, r, nu_1, ..., nu_d)
+ *                                     and npoints(NAME)
+ *     identity NAME: LHS = RHS        |LHS - RHS| <= tol (default 1e-40
+ *                                     relative to max(|LHS|, |RHS|)) at
+ *                                     random points of the `for` ranges
+ *     integral NAME: LHS = RHS        the same, and the error estimates of
+ *                                     the integrals in it must meet tol
+ *     inequality NAME: LHS <= RHS     (or <, >=, >) at random points; the
+ *                                     margin is min (RHS - LHS) / scale
+ *     limit NAME: EXPR = VALUE        EXPR -> VALUE as VAR -> 0 or inf: the
+ *                                     error falls along the sweep and is
+ *                                     <= tol at its far end
+ *     asymptotic NAME: EXPR ~ [C *] V^P [* log(V)^Q]
+ *                                     over a geometric sweep of V, the fit
+ *                                     EXPR = C V^P (ln V + c0)^Q (q = 0, 1,
+ *                                     2 tried) gives P within tol (default
+ *                                     0.01) and Q exactly (Theta), or decays
+ *                                     at least as fast (bound O); with C
+ *                                     written, the constant within ctol
+ *     mc NAME: EXPR = VALUE           the mean of EXPR over random `for`
+ *                                     points is within z standard errors
+ *                                     of VALUE (Monte Carlo)
+ *
+ * Clauses (indented, after their step):
+ *     for V in [LO, HI] [log|int], W in [LO, HI] ...
+ *     tol T [rel|abs]     precision B     points K     seed S
+ *     as V -> 0|inf       over [LO, HI]   bound O|Theta   ctol T
+ *     samples M           z Z
+ * A line ending in '\' continues on the next one.
+ *
+ * Every step gives one row: file, step, method, measured, expected,
+ * margin (positive when the step holds), PASS/FAIL.  A malformed file is
+ * rejected before any step runs, with "file:line:column: message".
+ */
+#ifndef ANISO_PROVE_H
+#define ANISO_PROVE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One checked step. */
+typedef struct {
+    const char *file;      /* as given */
+    const char *step;      /* the step's name */
+    const char *method;    /* "identity", "asymptotic(Theta)", ... */
+    const char *measured;  /* what was found */
+    const char *expected;  /* what the claim says */
+    const char *margin;    /* printed margin (positive: holds) */
+    double margin_value;
+    int pass;
+    unsigned line;         /* the step's line in the file */
+    double seconds;        /* CPU time of the step */
+    const char *note;      /* details: worst point, error estimates, failure cause */
+} aniso_prove_row;
+
+typedef struct aniso_prove_table aniso_prove_table;
+
+/* An empty table; NULL when out of memory. */
+aniso_prove_table *aniso_prove_table_alloc(void);
+void aniso_prove_table_free(aniso_prove_table *t);
+
+size_t aniso_prove_table_size(const aniso_prove_table *t);
+const aniso_prove_row *aniso_prove_table_row(const aniso_prove_table *t, size_t i);
+
+/* Rows that failed. */
+size_t aniso_prove_table_failures(const aniso_prove_table *t);
+
+/* Check the claim file at path, appending a row per step.  Returns
+ * ANISO_SUCCESS when the file could be read and parsed (whatever the
+ * verdicts: see the rows), ANISO_EIO when it cannot be read, ANISO_EFORMAT
+ * for a malformed file (message "path:line:column: ..."; no rows added),
+ * ANISO_ENOMEM. */
+int aniso_prove_file(aniso_prove_table *t, const char *path);
+
+/* The same for claim text held in memory; name is used in rows and
+ * messages. */
+int aniso_prove_text(aniso_prove_table *t, const char *name, const char *text);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,216 @@
+/* test_prove.c: the claim checker: every step kind passes on a true claim
+ * and fails on a false one, malformed files are rejected with
+ * file:line:column before anything runs, runs are reproducible. */
+#include <config.h>
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <mpfr.h>
+
+#include "error.h"
+#include "prove.h"
+
+/* Run text; return the table (caller frees); *st receives the status. */
+static aniso_prove_table *
+run(const char *text, int *st)
+{
+    aniso_prove_table *t = aniso_prove_table_alloc();
+    ck_assert_ptr_nonnull(t);
+    *st = aniso_prove_text(t, "t.claim", text);
+    return t;
+}
+
+static void
+expect_rows(const char *text, const int *pass, size_t n)
+{
+    int st;
+    aniso_prove_table *t = run(text, &st);
+    size_t i;
+    ck_assert_msg(st == 0, "status %d: %s", st, aniso_error_message());
+    ck_assert_uint_eq(aniso_prove_table_size(t), n);
+    for (i = 0; i < n; i++) {
+        const aniso_prove_row *r = aniso_prove_table_row(t, i);
+        ck_assert_msg(r->pass == pass[i], "row %zu (%s, %s): pass %d, measured %s, expected %s, "
+                      "note %s", i, r->step, r->method, r->pass, r->measured, r->expected,
+                      r->note);
+        ck_assert_msg((r->margin_value >= 0) == (r->pass != 0) || isnan(r->margin_value)
+                      || (r->pass && r->margin_value > 0) || !r->pass,
+                      "row %zu: margin sign", i);
+    }
+    aniso_prove_table_free(t);
+}
+
+START_TEST(test_true_steps)
+{
+    static const char text[] =
+        "# prose\n"
+        "precision 128\n"
+        "points 8\n"
+        "let a = 3/2\n"
+        "def sq(t) = t*t\n"
+        "identity binomial: sq(x + y) = x^2 + 2*x*y + y^2\n"
+        "    for x in [-2, 2], y in [0.1, 10] log; tol 1e-30\n"
+        "integral gauss: int(exp(-u^2), u, -inf, inf) = sqrt(pi)\n"
+        "    tol 1e-30\n"
+        "inequality amgm: sqrt(x*y) <= (x + y)/2\n"
+        "    for x in [0.01, 100] log, y in [0.01, 100] log\n"
+        "inequality strict: x < x + 1\n"
+        "    for x in [1, 5] int\n"
+        "limit sine: n*sin(1/n) = 1\n"
+        "    as n -> inf; over [2^20, 2^100]; tol 1e-40\n"
+        "asymptotic power: a*N^-a*log(N) + N^-2 ~ a * N^(-a) * log(N)\n"
+        "    as N -> inf\n"
+        "asymptotic small: sin(e)^2 ~ e^2\n"
+        "    as e -> 0; over [2^-10, 2^-50]\n"
+        "asymptotic bound: N^-3 ~ N^-2\n"
+        "    as N -> inf; bound O\n"
+        "mc uniform-mean: u^2 = 1/3\n"
+        "    for u in [0, 1]; samples 2000; precision 64\n";
+    static const int pass[] = { 1, 1, 1, 1, 1, 1, 1, 1, 1 };
+    expect_rows(text, pass, 9);
+}
+END_TEST
+
+START_TEST(test_false_steps)
+{
+    static const char text[] =
+        "points 8\n"
+        "identity dream: (x + y)^2 = x^2 + y^2\n"
+        "    for x in [0.5, 2], y in [0.5, 2]\n"
+        "integral wrong-constant: int(exp(-u^2), u, 0, inf) = sqrt(pi)/3\n"
+        "inequality reversed: sqrt(x*y) >= (x + y)/2\n"
+        "    for x in [0.01, 100] log, y in [0.01, 100] log\n"
+        "inequality not-strict: x < x\n"
+        "    for x in [1, 5]\n"
+        "limit wrong-limit: n*sin(1/n) = 0.999\n"
+        "    as n -> inf\n"
+        "asymptotic wrong-exponent: N^-2 ~ N^-1\n"
+        "    as N -> inf\n"
+        "asymptotic wrong-log: N^-2*log(N) ~ N^-2\n"
+        "    as N -> inf\n"
+        "asymptotic wrong-coefficient: 3*N^-2 ~ 2*N^-2\n"
+        "    as N -> inf\n"
+        "asymptotic not-a-bound: N^-1 ~ N^-2\n"
+        "    as N -> inf; bound O\n"
+        "mc wrong-mean: u^2 = 0.4\n"
+        "    for u in [0, 1]; samples 4000; precision 64\n"
+        "identity nan: sqrt(-1 - x^2) = 1\n"
+        "    for x in [0, 1]\n";
+    static const int pass[] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+    expect_rows(text, pass, 11);
+}
+END_TEST
+
+/* Malformed files: status, and the location in the message. */
+static void
+expect_malformed(const char *text, const char *where, const char *what)
+{
+    int st;
+    aniso_prove_table *t = run(text, &st);
+    ck_assert_msg(st == ANISO_EFORMAT, "status %d for:\n%s", st, text);
+    ck_assert_uint_eq(aniso_prove_table_size(t), 0);
+    ck_assert_msg(strncmp(aniso_error_message(), where, strlen(where)) == 0,
+                  "message '%s' does not start with '%s'", aniso_error_message(), where);
+    ck_assert_msg(strstr(aniso_error_message(), what) != NULL, "message '%s' lacks '%s'",
+                  aniso_error_message(), what);
+    aniso_prove_table_free(t);
+}
+
+START_TEST(test_malformed)
+{
+    expect_malformed("frobnicate x\n", "t.claim:1:1:", "unknown directive");
+    /* the left side "1 +" ends at column 16 */
+    expect_malformed("# c\nidentity a: 1 + = 2\n", "t.claim:2:16:", "expected a number");
+    expect_malformed("identity a: q = 1\n", "t.claim:1:13:", "unknown variable 'q'");
+    expect_malformed("identity a: x = 1\n    for x in [0, 1]\n    tolerance 3\n",
+                     "t.claim:3:5:", "unknown clause");
+    expect_malformed("    for x in [0, 1]\n", "t.claim:1:5:", "must follow a step");
+    expect_malformed("identity a 1 = 1\n", "t.claim:1:12:", "expected ':'");
+    expect_malformed("identity a: 1 = 1\nidentity a: 2 = 2\n", "t.claim:2:10:",
+                     "already exists");
+    /* a continuation line: the column is on the second physical line */
+    expect_malformed("identity a: 1 + \\\n    2* = 3\n", "t.claim:2:7:", "expected a number");
+    expect_malformed("asymptotic a: N^-1 ~ N^-1\n", "t.claim:1:1:", "needs an 'as");
+    expect_malformed("asymptotic a: N^-1 ~ sin(N)\n    as N -> inf\n", "t.claim:1:22:",
+                     "is not of the form");
+    expect_malformed("mc a: 1 = 1\n", "t.claim:1:1:", "needs 'for' ranges");
+    expect_malformed("identity a: x = 1\n    for x in [0 1]\n", "t.claim:2:14:", "comma");
+    expect_malformed("let x = 1\nlet x = 2\nidentity a: x = 1\n", "t.claim:2:5:",
+                     "already defined");
+    expect_malformed("pointset X nosuchsampler d=2 n=4\nidentity a: 1 = 1\n",
+                     "t.claim:1:12:", "cannot make the point set");
+    expect_malformed("# only prose\n", "t.claim:1:1:", "no steps");
+    expect_malformed("precision 7\nidentity a: 1 = 1\n", "t.claim:1:10:", "precision");
+}
+END_TEST
+
+/* Same input, same output (random points come from fixed streams). */
+START_TEST(test_reproducible)
+{
+    static const char text[] =
+        "identity a: sin(x)^2 + cos(x)^2 = 1\n    for x in [-10, 10]\n"
+        "mc b: u = 1/2\n    for u in [0, 1]; samples 500; precision 64\n";
+    int st;
+    aniso_prove_table *t1 = run(text, &st), *t2 = run(text, &st);
+    size_t i;
+    for (i = 0; i < 2; i++) {
+        ck_assert_str_eq(aniso_prove_table_row(t1, i)->measured,
+                         aniso_prove_table_row(t2, i)->measured);
+        ck_assert_str_eq(aniso_prove_table_row(t1, i)->note, aniso_prove_table_row(t2, i)->note);
+    }
+    aniso_prove_table_free(t1);
+    aniso_prove_table_free(t2);
+}
+END_TEST
+
+/* Point sets: the periodogram at 0 is N, coordinates lie in [0, 1), and a
+ * jitter set has one point per cell (enumerated as an mc step). */
+START_TEST(test_pointset)
+{
+    static const char text[] =
+        "pointset X jitter d=2 n=16 realizations=2 seed=5\n"
+        "identity dc: periodogram(X, r, 0, 0) = npoints(X)\n"
+        "    for r in [0, 1] int; points 4; precision 64; tol 1e-15\n"
+        "inequality in-cell: abs(coord(X, 1, k, 0)*4 - floor(coord(X, 1, k, 0)*4) - 1/2) <= 1/2\n"
+        "    for k in [0, 15] int; points 16\n";
+    static const int pass[] = { 1, 1 };
+    expect_rows(text, pass, 2);
+}
+END_TEST
+
+START_TEST(test_file_errors)
+{
+    aniso_prove_table *t = aniso_prove_table_alloc();
+    ck_assert_int_eq(aniso_prove_file(t, "/nonexistent/dir/x.claim"), ANISO_EIO);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "/nonexistent/dir/x.claim"));
+    ck_assert_uint_eq(aniso_prove_table_failures(t), 0);
+    aniso_prove_table_free(t);
+}
+END_TEST
+
+int
+main(void)
+{
+    Suite *s = suite_create("prove");
+    TCase *tc = tcase_create("core");
+    SRunner *sr;
+    int failed;
+
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_true_steps);
+    tcase_add_test(tc, test_false_steps);
+    tcase_add_test(tc, test_malformed);
+    tcase_add_test(tc, test_reproducible);
+    tcase_add_test(tc, test_pointset);
+    tcase_add_test(tc, test_file_errors);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    mpfr_free_cache();
+    return failed ? 1 : 0;
+}
