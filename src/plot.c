@@ -557,13 +557,12 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
         fputs(" at screen 0.01, screen 0.02 left font \",8\" tc rgb \"#444444\"\n", fp);
     }
     {
-        size_t left_out = 0;
+        size_t drawable = 0;
         for (i = 0; i < p->nser; i++)
-            left_out += !series_drawable(p, &p->ser[i]);
-        if (left_out)
-            fprintf(fp, "set label 98 \"%zu series left out: no finite%s value to draw\" at graph "
-                        "0.5, graph 0.94 center font \",9\" tc rgb \"#c0392b\"\n",
-                    left_out, p->ylog || p->xlog ? ", positive" : "");
+            drawable += series_drawable(p, &p->ser[i]);
+        if (p->nser && !drawable)
+            fprintf(fp, "set label 98 \"no finite%s value to draw\" at graph 0.5, graph 0.5 "
+                        "center tc rgb \"#c0392b\"\n", p->ylog || p->xlog ? ", positive" : "");
     }
     for (i = 0; i < p->nser; i++) {
         const series *s = &p->ser[i];

@@ -21,6 +21,11 @@
  * complete), any partial PNG/SVG is removed, and the error says what
  * happened (ANISO_ECHILD), with gnuplot's last message.
  *
+ * A series with no point that can be drawn on its axes (no finite value,
+ * or none positive on a logarithmic axis) is left out of the plot command,
+ * since gnuplot stops at it; when no series is left the figure says "no
+ * finite value to draw" instead of failing.
+ *
  * Text (titles, labels, legend entries) is gnuplot "enhanced" text: x^2,
  * N^{-3/2}, b_k.  aniso_plot_escape() makes a literal string (a sampler's
  * name, a user's command) safe for it.

@@ -375,6 +375,56 @@ put_ci(FILE *fp, double x, double lo, double hi)
                 fmt(c, sizeof c, hi));
 }
 
+/* s with & < > " escaped for HTML, into buf (truncated to size). */
+static const char *
+esc(char *buf, size_t size, const char *s)
+{
+    size_t k = 0;
+    for (; s && *s && k + 7 < size; s++) {
+        const char *r = NULL;
+        switch (*s) {
+        case '&': r = "&amp;"; break;
+        case '<': r = "&lt;"; break;
+        case '>': r = "&gt;"; break;
+        case '"': r = "&quot;"; break;
+        default: break;
+        }
+        if (r) {
+            memcpy(buf + k, r, strlen(r));
+            k += strlen(r);
+        } else {
+            buf[k++] = *s;
+        }
+    }
+    buf[k] = '\0';
+    return buf;
+}
+
+/* A rate as gnuplot enhanced text: "N^-3/2 log N" -> "N^{-3/2} log N". */
+static void
+gp_rate(char *buf, size_t size, const char *s)
+{
+    size_t k = 0;
+    for (; s && *s && k + 4 < size; s++) {
+        if (*s == '^' && s[1] && s[1] != '{') {
+            buf[k++] = '^';
+            buf[k++] = '{';
+            for (s++; *s && *s != ' ' && *s != ')' && k + 3 < size; s++)
+                buf[k++] = *s;
+            buf[k++] = '}';
+            if (!*s)
+                break;
+            s--;
+            continue;
+        }
+        if (*s == '_' || *s == '@' || *s == '&' || *s == '~') {
+            buf[k++] = '\\';
+        }
+        buf[k++] = *s;
+    }
+    buf[k] = '\0';
+}
+
 /* ---- the report's state ------------------------------------------------------------------ */
 
 typedef struct {
@@ -1008,8 +1058,8 @@ section_spectra(rctx *c)
                 aniso_plot_column(p, "mean", rad->mean, rad->nshells);
                 if (cntd)
                     aniso_plot_column(p, "count", cntd, rad->nshells);
-                aniso_plot_size(p, 600, 400);
-                aniso_plot_key(p, "bottom right");
+                aniso_plot_size(p, 600, 440);
+                aniso_plot_key(p, "below");
                 memset(&se, 0, sizeof se);
                 se.style = ANISO_PLOT_LINESPOINTS;
                 se.x = "rho";
@@ -1043,7 +1093,8 @@ section_spectra(rctx *c)
                                 "anisotropy  10 log_{10}(variance / mean^2)  [dB]", 0);
                 aniso_plot_column(p, "rho", rad->rho, rad->nshells);
                 aniso_plot_column(p, "anisotropy_db", rad->anisotropy_db, rad->nshells);
-                aniso_plot_size(p, 600, 400);
+                aniso_plot_size(p, 600, 440);
+                aniso_plot_key(p, "below");
                 memset(&se, 0, sizeof se);
                 se.style = ANISO_PLOT_LINESPOINTS;
                 se.x = "rho";
@@ -1328,7 +1379,11 @@ section_profiles(rctx *c)
         char what[64];
         snprintf(what, sizeof what, "profiles, N = %zu", c->pn[k]);
         progress(c, what, 0.13 + 0.25 * (double) k / (double) c->npn);
-        if ((st = get_set(c, c->pn[k], c->o.spectrum_realizations, &ps))) {
+        /* The figures' N gets the full realisations; the others, used for c_k
+         * only, half of them. */
+        if ((st = get_set(c, c->pn[k], k == c->ispec ? c->o.spectrum_realizations
+                          : (c->o.spectrum_realizations / 2 > 4 ? c->o.spectrum_realizations / 2 : 4),
+                          &ps))) {
             problem_lib(c, "profiles", what, st);
             continue;
         }
@@ -1421,8 +1476,8 @@ section_profiles(rctx *c)
             for (k = 0; k < c->npn; k++)
                 nv[k] = (double) c->pn[k];
             aniso_plot_axes(pl, "number of samples N", 1, "knee ρ_k (fitted)", 1);
-            aniso_plot_size(pl, 640, 480);
-            aniso_plot_key(pl, "top left");
+            aniso_plot_size(pl, 640, 560);
+            aniso_plot_key(pl, "below");
             aniso_plot_column(pl, "n", nv, c->npn);
             for (i = 0; i < c->ndirs; i++) {
                 direction *dr = &c->dirs[i];
@@ -1927,7 +1982,7 @@ variance_figure(rctx *c, const char *id, const char *label, const char *cls_text
     double *var = malloc((m ? m : 1) * sizeof *var), *lo = malloc((m ? m : 1) * sizeof *lo);
     double *hi = malloc((m ? m : 1) * sizeof *hi), *pr = malloc((m ? m : 1) * sizeof *pr);
     char title[400], cap[2400], lfit[200], lth[3][200], lme[200], name[128], extra[300];
-    char cextra[300], thtext[400];
+    char cextra[300], thtext[400], e1[1200], e2[200], e3[1200], e4[1200];
     aniso_plot *pl = NULL;
     aniso_plot_series s;
     int anypred = 0;
@@ -1948,13 +2003,13 @@ variance_figure(rctx *c, const char *id, const char *label, const char *cls_text
         anypred |= isfinite(p->predicted);
     }
     if (r->sheared) {
-        snprintf(extra, sizeof extra, "\nsamples sheared by s = %.3g", r->shear);
+        snprintf(extra, sizeof extra, ", samples sheared by s = %.3g", r->shear);
         snprintf(cextra, sizeof cextra, ", samples sheared by s = %.3g (x' = x + s u, "
                  "y' = y + s v)", r->shear);
     } else {
         extra[0] = cextra[0] = '\0';
     }
-    snprintf(title, sizeof title, "%s: variance of the estimate of ∫f, f = %s%s", nm ? nm : "",
+    snprintf(title, sizeof title, "%s: variance of the estimate of ∫f\nf = %s%s", nm ? nm : "",
              lab, extra);
     snprintf(name, sizeof name, "variance-%s", id);
     pl = aniso_plot_alloc(title);
@@ -2026,8 +2081,12 @@ variance_figure(rctx *c, const char *id, const char *label, const char *cls_text
         s.style = ANISO_PLOT_LINES;
         s.x = "n";
         s.y = col;
-        snprintf(lth[k], sizeof lth[k], "%s rate %s (slope %.3g)", th[k].who, th[k].text,
-                 th[k].slope);
+        {
+            char gr[128];
+            gp_rate(gr, sizeof gr, th[k].text);
+            snprintf(lth[k], sizeof lth[k], "%s rate %s (slope %.3g)", th[k].who, gr,
+                     th[k].slope);
+        }
         s.title = lth[k];
         s.color = thcol[k];
         s.dashed = 1;
@@ -2035,19 +2094,26 @@ variance_figure(rctx *c, const char *id, const char *label, const char *cls_text
         snprintf(thtext + used, sizeof thtext - used, "%s%s rate %s", used ? "; " : "",
                  th[k].who, th[k].text);
     }
-    aniso_plot_note(pl, "one uniform random shift per realisation; rate lines pass through "
-                        "the fit at the middle N (only their slope is predicted)");
+    {
+        int anypos = 0;
+        for (i = 0; i < m; i++)
+            anypos |= var[i] > 0 && isfinite(var[i]);
+        aniso_plot_note(pl, anypos ? "a random shift per realisation; rate lines go through "
+                                     "the fit at the middle N: only slopes are predicted"
+                                   : "the measured variance is zero at every N: exact "
+                                     "integration, nothing to draw on a log axis");
+    }
     snprintf(cap, sizeof cap, "Variance of the estimate (1/N) Σ f(x<sub>k</sub> + s) of ∫f for "
              "%s (%s%s) against N, over %zu realisations each with its own uniform random "
              "shift s, with %.0f%% chi-square intervals. %s Blue: the weighted least-squares "
-             "fit of log variance on log N%s%s.", r->integrand_description, cls_text, cextra,
-             r->realizations, 100 * r->confidence,
+             "fit of log variance on log N%s%s.", esc(e1, sizeof e1, r->integrand_description),
+             esc(e2, sizeof e2, cls_text), cextra, r->realizations, 100 * r->confidence,
              anypred ? "Green: the variance predicted from the same point sets by the exact "
                        "identity Var = N<sup>−2</sup> Σ<sub>j,k</sub> A(x<sub>j</sub> − "
                        "x<sub>k</sub>) − I² (THEORY.md §2); it must agree with the "
                        "measurement within the interval."
-                     : r->prediction_note,
-             thtext[0] ? "; dashed: the predicted rates, " : "", thtext);
+                     : esc(e3, sizeof e3, r->prediction_note),
+             thtext[0] ? "; dashed: the predicted rates, " : "", esc(e4, sizeof e4, thtext));
     fig = figure(c, pl, name, title, cap);
     pl = NULL;
 out:
@@ -2568,6 +2634,11 @@ static const char *const page_css =
     ".muted{color:#666}"
     "details{margin:6px 0}summary{cursor:pointer;color:#15324f}"
     "td img{display:block}"
+    "table.mini{margin:0;font-size:.85em;background:transparent}"
+    "table.mini th,table.mini td{border:none;border-bottom:1px solid #e5e8eb;padding:1px 6px}"
+    "table.mini th{background:transparent;color:#555;font-weight:600}"
+    "img.thumb{width:300px;height:auto;border:1px solid #d5d9de;border-radius:6px;"
+    "background:#fff}"
     "footer{color:#666;font-size:.85em;margin-top:40px}";
 
 static void
@@ -2710,6 +2781,51 @@ html_sampler(FILE *fp, const json_t *doc)
         fputs("<a href=\"../index.html\">&uarr; all samplers</a>", fp);
     fputs("</nav>\n<main>\n", fp);
 
+    /* At a glance: the pictures and the verdicts. */
+    {
+        const json_t *pj = json_array_get(json_object_get(json_object_get(doc, "pointset"),
+                                                          "projections"), 0);
+        const json_t *sj = json_array_get(json_object_get(doc, "spectra"), 0);
+        const char *figs[2];
+        const char *links[2] = { "#points", "#spectra" };
+        size_t f;
+        figs[0] = pj ? get_s(pj, "figure") : NULL;
+        figs[1] = sj ? get_s(sj, "figure") : NULL;
+        fputs("<section id=\"glance\"><h2>At a glance</h2><div class=\"grid\">", fp);
+        for (f = 0; f < 2; f++) {
+            const json_t *fo = figs[f] ? json_object_get(json_object_get(doc, "figures"), figs[f])
+                                       : NULL;
+            if (!fo || !json_is_true(json_object_get(fo, "drawn")))
+                continue;
+            fprintf(fp, "<a href=\"%s\"><img class=\"thumb\" src=\"", links[f]);
+            html_esc(fp, get_s(fo, "png"));
+            fputs("\" alt=\"", fp);
+            html_esc(fp, get_s(fo, "title"));
+            fputs("\"></a>", fp);
+        }
+        fputs("<table><tr><th>claim</th><th>measured slope [95%]</th><th>predicted</th>"
+              "<th>verdict</th></tr>\n", fp);
+        json_array_foreach(ver, i, x) {
+            fputs("<tr><td>", fp);
+            html_esc(fp, get_s(x, "claim"));
+            fputs(" <span class=\"muted\">(", fp);
+            html_esc(fp, get_s(x, "source"));
+            fputs(")</span></td><td class=\"num\">", fp);
+            put_ci(fp, get_d(x, "measured_slope"), get_ci(x, "measured_ci", 0),
+                   get_ci(x, "measured_ci", 1));
+            fputs("</td><td class=\"num\">", fp);
+            put_num(fp, get_d(x, "expected_slope"));
+            fputs("</td><td>", fp);
+            put_badge(fp, get_s(x, "verdict"));
+            fputs("</td></tr>\n", fp);
+        }
+        if (!json_array_size(ver))
+            fputs("<tr><td colspan=\"4\">no claim checked</td></tr>", fp);
+        fputs("</table></div><p class=\"muted\">Slopes of log variance against log N: a "
+              "rate N<sup>−p</sup> has slope −p. Details in <a href=\"#verdicts\">Verdicts"
+              "</a>.</p></section>\n", fp);
+    }
+
     if (json_array_size(pb)) {
         fputs("<section id=\"problems\"><h2>Problems while reporting</h2><div class=\"problems\">"
               "<p>These pieces could not be completed; everything else on the page was.</p><ul>",
@@ -2746,6 +2862,7 @@ html_sampler(FILE *fp, const json_t *doc)
     put_kv_num(fp, "points in the picture", get_d(st, "picture_n"));
     put_kv_num(fp, "spectra: N", get_d(st, "spectrum_n"));
     put_kv_num(fp, "spectra and profiles: realisations", get_d(st, "spectrum_realizations"));
+    put_kv_num(fp, "fits at the other N: realisations", get_d(st, "sweep_realizations"));
     put_kv_num(fp, "spectra: window K", get_d(st, "spectrum_freq"));
     put_kv_json(fp, "profile fits: N", json_object_get(st, "profile_n"));
     put_kv_num(fp, "bootstrap replicates", get_d(st, "bootstrap"));
@@ -3374,6 +3491,9 @@ build_header(rctx *c)
                                                                            : 0)));
     json_object_set_new(st, "spectrum_realizations",
                         json_integer((json_int_t) c->o.spectrum_realizations));
+    json_object_set_new(st, "sweep_realizations",
+                        json_integer((json_int_t) (c->o.spectrum_realizations / 2 > 4
+                                                       ? c->o.spectrum_realizations / 2 : 4)));
     json_object_set_new(st, "spectrum_freq", json_integer((json_int_t) c->o.spectrum_freq));
     json_object_set_new(st, "scan_angles", json_integer((json_int_t) c->o.scan_angles));
     json_object_set_new(st, "bootstrap", json_integer((json_int_t) c->o.bootstrap));
@@ -3676,7 +3796,7 @@ put_thumb(FILE *fp, const json_t *doc, const char *folder, const char *fig, cons
     html_esc(fp, folder);
     fputs("/", fp);
     html_esc(fp, get_s(f, "png"));
-    fputs("\" width=\"150\" alt=\"", fp);
+    fputs("\" width=\"180\" alt=\"", fp);
     html_esc(fp, alt);
     fputs("\"></a>", fp);
 }
@@ -3726,7 +3846,8 @@ html_index(FILE *fp, const json_t *sum)
           "measured b<sub>k</sub>, c<sub>k</sub> through the rules of THEORY.md §4.</p>\n", fp);
     fputs("<table><tr><th>sampler</th><th>point set</th><th>spectrum</th>"
           "<th>directional fits (b<sub>k</sub>, c<sub>k</sub>)</th>"
-          "<th>variance slopes: measured [95%] vs predicted, verdict</th></tr>\n", fp);
+          "<th>variance slopes: measured [95%] vs predicted, and verdict (of the claim from "
+          "the measured spectrum)</th></tr>\n", fp);
     json_array_foreach(rows, i, r) {
         const char *folder = get_s(r, "folder");
         const json_t *doc = json_object_get(r, "report"), *x, *y;
@@ -3757,41 +3878,55 @@ html_index(FILE *fp, const json_t *sum)
         fputs("</td><td>", fp);
         x = json_object_get(doc, "spectra");
         put_thumb(fp, doc, folder, get_s(json_array_get(x, 0), "figure"), "expected spectrum");
-        fputs("</td><td>", fp);
+        fputs("</td><td><table class=\"mini\"><tr><th>direction</th><th>b<sub>k</sub></th>"
+              "<th>c<sub>k</sub></th></tr>", fp);
         x = json_object_get(doc, "directions");
         json_array_foreach(x, j, y) {
-            if (j)
-                fputs("<br>", fp);
+            char b1[64];
+            fputs("<tr><td>", fp);
             html_esc(fp, get_s(y, "label"));
-            fputs(": b<sub>k</sub> ", fp);
-            put_num(fp, get_d(y, "b_k"));
-            fputs(", c<sub>k</sub> ", fp);
-            put_ci(fp, get_d(y, "c_k"), get_ci(y, "c_k_ci", 0), get_ci(y, "c_k_ci", 1));
+            fputs("</td><td class=\"num\">", fp);
+            if (isfinite(get_d(y, "b_k")))
+                snprintf(b1, sizeof b1, "%.2f", get_d(y, "b_k"));
+            else
+                snprintf(b1, sizeof b1, "&ndash;");
+            fputs(b1, fp);
+            fputs("</td><td class=\"num\">", fp);
             if (json_is_true(json_object_get(y, "flat")))
-                fputs(" <i>flat</i>", fp);
+                fputs("<i>flat</i>", fp);
+            else if (isfinite(get_d(y, "c_k"))) {
+                snprintf(b1, sizeof b1, "%.2f", get_d(y, "c_k"));
+                fputs(b1, fp);
+            } else
+                fputs("&ndash;", fp);
+            fputs("</td></tr>", fp);
         }
-        fputs("</td><td>", fp);
+        fputs("</table></td><td><table class=\"mini\"><tr><th>integrand</th><th>measured "
+              "[95%]</th><th>predicted</th><th></th></tr>", fp);
         x = json_object_get(doc, "variance");
         json_array_foreach(x, j, y) {
             const json_t *th = json_object_get(y, "theory");
-            if (j)
-                fputs("<br>", fp);
-            fputs("<b>", fp);
-            html_esc(fp, get_s(y, "id"));
-            fputs("</b>: ", fp);
+            fputs("<tr><td>", fp);
+            html_esc(fp, get_s(y, "label") ? get_s(y, "label") : get_s(y, "id"));
+            fputs("</td><td class=\"num\">", fp);
             if (get_s(y, "error")) {
-                fputs("<span class=\"muted\">failed</span>", fp);
+                fputs("failed</td><td></td><td></td></tr>", fp);
                 continue;
             }
             put_ci(fp, get_d(y, "slope"), get_ci(y, "slope_ci", 0), get_ci(y, "slope_ci", 1));
-            fputs(" vs ", fp);
+            fputs("</td><td class=\"num\">", fp);
             if (json_is_true(json_object_get(th, "available"))) {
+                html_esc(fp, get_s(th, "text"));
+                fputs(" (", fp);
                 put_num(fp, get_d(th, "slope"));
+                fputs(")", fp);
             } else
                 fputs("&ndash;", fp);
-            fputs(" ", fp);
+            fputs("</td><td>", fp);
             put_badge(fp, get_s(y, "verdict"));
+            fputs("</td></tr>", fp);
         }
+        fputs("</table>", fp);
         fputs("</td></tr>\n", fp);
     }
     fputs("</table>\n<footer>Made by aniso ", fp);
@@ -4005,7 +4140,10 @@ static void
 verdict_from_claim(const aniso_verify_claim *cl, aniso_report_verdict *v)
 {
     memset(v, 0, sizeof *v);
-    snprintf(v->claim, sizeof v->claim, "Var[%s] = O(%s)", cl->label, cl->rate_text);
+    if (isfinite(cl->expected_slope))
+        snprintf(v->claim, sizeof v->claim, "Var[%s] = O(%s)", cl->label, cl->rate_text);
+    else
+        snprintf(v->claim, sizeof v->claim, "Var[%s]: no rate predicted", cl->label);
     snprintf(v->integrand, sizeof v->integrand, "%s", cl->integrand);
     snprintf(v->integrand_class, sizeof v->integrand_class, "%s", cl->integrand_class);
     v->sheared = cl->sheared;
@@ -4061,7 +4199,10 @@ section_variance_verify(rctx *c)
     vo.profile_n_min = c->o.profile_n_min;
     vo.profile_n_max = c->o.profile_n_max;
     vo.profile_ratio = c->o.profile_ratio;
-    vo.profile_realizations = c->o.spectrum_realizations;
+    /* verify's own profile sweep keeps its default realisations (32) in quick
+     * mode: its snapped c_k need them; tiny and thorough use the report's. */
+    if (c->o.tiny || c->o.thorough)
+        vo.profile_realizations = c->o.spectrum_realizations;
     vo.predict_max_n = c->o.predict_max_n;
     vo.seed = c->o.seed;
     vo.confidence = CONFIDENCE;
@@ -4108,10 +4249,11 @@ section_variance_verify(rctx *c)
             }
             t = json_object();
             json_object_set_new(t, "source", json_string(cl->source));
-            json_object_set_new(t, "available", json_true());
+            json_object_set_new(t, "available", json_boolean(isfinite(cl->expected_slope)));
             json_object_set_new(t, "slope", jnum(cl->expected_slope));
             json_object_set_new(t, "log_power", json_integer(cl->rate.q));
-            json_object_set_new(t, "text", json_string(cl->rate_text));
+            json_object_set_new(t, "text", json_string(isfinite(cl->expected_slope)
+                                                           ? cl->rate_text : cl->reason));
             json_object_set_new(t, "basis", json_string(cl->rule));
             json_object_set_new(t, "model_slope", jnum(cl->model_slope));
             json_array_append_new(th, t);
