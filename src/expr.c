@@ -1217,7 +1217,7 @@ static int
 ev_sum(aniso_expr *e, node *n, mpfr_prec_t p)
 {
     mpfr_srcptr lo, hi, b;
-    long a, z, k;
+    long a = 0, z = -1, k;
     int st, prod = n->type == N_PROD;
     mpfr_t acc;
     if ((st = ev(e, n->kids[2], p, &lo)))
@@ -1256,7 +1256,7 @@ ev_func(aniso_expr *e, node *n, mpfr_prec_t p)
 {
     mpfr_srcptr a = NULL, b = NULL;
     mpfr_ptr y = n->val;
-    long k;
+    long k = 0;
     int st;
     size_t i;
 
@@ -1303,7 +1303,7 @@ ev_func(aniso_expr *e, node *n, mpfr_prec_t p)
             mpfr_yn(y, k, b, MPFR_RNDN);
         break;
     case F_BESSELJZERO: {
-        long kk;
+        long kk = 0;
         if ((st = get_long(n, a, "the order of besseljzero", &k)))
             return st;
         if ((st = get_long(n, b, "the index of besseljzero", &kk)))
