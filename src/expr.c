@@ -1059,6 +1059,15 @@ aniso_expr_get_stats(const aniso_expr *e, aniso_expr_stats *st)
 
 /* ---- Evaluation ------------------------------------------------------------- */
 
+/* Give v precision p (its value is then undefined); a no-op when it has it
+ * already, which is the common case inside integrals and sums. */
+static inline void
+setp(mpfr_ptr v, mpfr_prec_t p)
+{
+    if (mpfr_get_prec(v) != p)
+        mpfr_set_prec(v, p);
+}
+
 static int ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res);
 
 /* Evaluate child k and return its value pointer. */
@@ -1160,7 +1169,7 @@ ev_int(aniso_expr *e, node *n, mpfr_prec_t p)
         if (mpfr_nan_p(lims[0]) || mpfr_nan_p(lims[1]))
             st = aniso_error(ANISO_EDOM, "column %zu: int limits are NaN", n->col);
         else if (cmp == 0) {
-            mpfr_set_prec(n->val, p);
+            setp(n->val, p);
             mpfr_set_zero(n->val, 1);
         } else {
             mpfr_srcptr lo = lims[0], hi = lims[1];
@@ -1194,7 +1203,7 @@ ev_int(aniso_expr *e, node *n, mpfr_prec_t p)
                 st = aniso_quad_integrate(int_integrand, &c, lo, hi, m, pts, &o, n->qw, &r);
                 if (st == ANISO_SUCCESS) {
                     note_integral(e, &r);
-                    mpfr_set_prec(n->val, p);
+                    setp(n->val, p);
                     mpfr_set(n->val, r.value, MPFR_RNDN);
                     if (sign < 0)
                         mpfr_neg(n->val, n->val, MPFR_RNDN);
@@ -1245,7 +1254,7 @@ ev_sum(aniso_expr *e, node *n, mpfr_prec_t p)
             mpfr_add(acc, acc, b, MPFR_RNDN);
     }
     n->bind = NULL;
-    mpfr_set_prec(n->val, p);
+    setp(n->val, p);
     mpfr_set(n->val, acc, MPFR_RNDN);
     mpfr_clear(acc);
     return st;
@@ -1265,7 +1274,7 @@ ev_func(aniso_expr *e, node *n, mpfr_prec_t p)
         if (n->nkids > 1)
             EVK(1, b);
     }
-    mpfr_set_prec(y, p);
+    setp(y, p);
     switch (n->fid) {
     case F_SIN: mpfr_sin(y, a, MPFR_RNDN); break;
     case F_COS: mpfr_cos(y, a, MPFR_RNDN); break;
@@ -1356,7 +1365,7 @@ ev_func(aniso_expr *e, node *n, mpfr_prec_t p)
             st = aniso_quad_besselj2_integral(k, lim[1], lim[2], lim[3], &o, n->qw, &r);
             if (!st) {
                 note_integral(e, &r);
-                mpfr_set_prec(y, p);
+                setp(y, p);
                 mpfr_set(y, r.value, MPFR_RNDN);
             } else
                 aniso_error_prefix(st, "column %zu", n->col);
@@ -1382,7 +1391,7 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
     switch (n->type) {
     case N_NUM:
         if (n->cprec != p) {
-            mpfr_set_prec(n->val, p);
+            setp(n->val, p);
             mpfr_set_str(n->val, n->name, 10, MPFR_RNDN);
             n->cprec = p;
         }
@@ -1390,7 +1399,7 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
         return ANISO_SUCCESS;
     case N_PI:
         if (n->cprec != p) {
-            mpfr_set_prec(n->val, p);
+            setp(n->val, p);
             mpfr_const_pi(n->val, MPFR_RNDN);
             n->cprec = p;
         }
@@ -1408,13 +1417,13 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
         return ANISO_SUCCESS;
     case N_NEG:
         EVK(0, a);
-        mpfr_set_prec(n->val, p);
+        setp(n->val, p);
         mpfr_neg(n->val, a, MPFR_RNDN);
         break;
     case N_ADD: case N_SUB: case N_MUL: case N_DIV: case N_POW:
         EVK(0, a);
         EVK(1, b);
-        mpfr_set_prec(n->val, p);
+        setp(n->val, p);
         switch (n->type) {
         case N_ADD: mpfr_add(n->val, a, b, MPFR_RNDN); break;
         case N_SUB: mpfr_sub(n->val, a, b, MPFR_RNDN); break;
@@ -1456,7 +1465,7 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
                 return st;
             n->args[i] = v;
         }
-        mpfr_set_prec(n->val, p);
+        setp(n->val, p);
         st = n->cf->fn(n->val, n->nkids, n->args, n->cf->data);
         if (st)
             return aniso_error_prefix(st, "column %zu: %s", n->col, n->name);

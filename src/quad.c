@@ -363,6 +363,14 @@ piece_clear(piece *pc)
                 pc->err, pc->dprev, (mpfr_ptr) 0);
 }
 
+/* Give v precision p (value undefined afterwards); skip when it has it. */
+static inline void
+setp(mpfr_ptr v, mpfr_prec_t p)
+{
+    if (mpfr_get_prec(v) != p)
+        mpfr_set_prec(v, p);
+}
+
 /* Precision x needs so that base +- d is exact to p bits of d. */
 static mpfr_prec_t
 x_prec(const mpfr_t base, const mpfr_t d, mpfr_prec_t p)
@@ -473,17 +481,17 @@ piece_level(aniso_quad_workspace *w, aniso_quad_fn f, void *params, piece *pc, i
             mpfr_mul(wt, L->ts_w[i], pc->len, MPFR_RNDN);
             if (k == 0 && i == 0) {
                 /* t = 0: the midpoint, once. */
-                mpfr_set_prec(w->x, p + 2);
+                setp(w->x, p + 2);
                 mpfr_add(w->x, pc->a, d, MPFR_RNDN);
                 st = eval_term(w, f, params, pc, wt, in_band, band, neval);
                 continue;
             }
-            mpfr_set_prec(w->x, pc->ext_a ? x_prec(pc->a, d, p) : p + 2);
+            setp(w->x, pc->ext_a ? x_prec(pc->a, d, p) : p + 2);
             mpfr_add(w->x, pc->a, d, MPFR_RNDN);
             if ((st = eval_term(w, f, params, pc, wt, in_band, band, neval)))
                 break;
             mpfr_mul(wt, L->ts_w[i], pc->len, MPFR_RNDN);  /* eval_term may scale it */
-            mpfr_set_prec(w->x, pc->ext_b ? x_prec(pc->b, d, p) : p + 2);
+            setp(w->x, pc->ext_b ? x_prec(pc->b, d, p) : p + 2);
             mpfr_sub(w->x, pc->b, d, MPFR_RNDN);
             st = eval_term(w, f, params, pc, wt, in_band, band, neval);
         } else {
@@ -492,10 +500,10 @@ piece_level(aniso_quad_workspace *w, aniso_quad_fn f, void *params, piece *pc, i
                 mpfr_mul(d, L->es_x[2 * i + s], pc->len, MPFR_RNDN);
                 mpfr_mul(wt, L->es_w[2 * i + s], pc->len, MPFR_RNDN);
                 if (pc->map == MAP_UPPER) {
-                    mpfr_set_prec(w->x, x_prec(pc->a, d, p));
+                    setp(w->x, x_prec(pc->a, d, p));
                     mpfr_add(w->x, pc->a, d, MPFR_RNDN);
                 } else {
-                    mpfr_set_prec(w->x, x_prec(pc->b, d, p));
+                    setp(w->x, x_prec(pc->b, d, p));
                     mpfr_sub(w->x, pc->b, d, MPFR_RNDN);
                 }
                 st = eval_term(w, f, params, pc, wt, in_band, band, neval);
@@ -1580,7 +1588,15 @@ aniso_quad_besselj2_integral(long n, const mpfr_t mu, const mpfr_t lo, const mpf
         return aniso_error(ANISO_EINVAL,
                            "aniso_quad_besselj2_integral: int to inf diverges for mu >= 0");
     bits = first_prec(&opt);
-    xc = (double) bits * M_LN2 / 2 + 8;
+    /* The Hankel series' error near its smallest term is about e^-2X: the
+     * cut-off where that is below the tolerance, with 12 units to spare
+     * (a factor e^-24); the bound decides in the end. */
+    {
+        double eps = opt.epsrel > 0 ? opt.epsrel : ldexp(1.0, -(int) bits);
+        if (opt.epsrel <= 0 && opt.epsabs > 0)
+            eps = opt.epsabs;
+        xc = -log(eps) / 2 + 12;
+    }
     if (xc < 30)
         xc = 30;
     zp = 2 * bits + 64;

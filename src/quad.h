@@ -157,9 +157,9 @@ int aniso_quad_besselj2_power(mpfr_t value, mpfr_t abserr, long n, const mpfr_t 
 
 /* int_lo^hi x^mu J_n(x)^2 dx for 0 <= lo < hi <= +inf: tanh-sinh zero to
  * zero (breakpoints at the zeros of J_n) from lo up to a cut-off X_c, the
- * first zero above max(30, b ln(2)/2 + 8) for b bits, where the Hankel
- * series' error e^(-2X) is below 2^-b; aniso_quad_besselj2_power from X_c
- * to hi (or for all of [lo, hi] when lo >= X_c).  hi = inf needs mu < 0,
+ * first zero above max(30, ln(1/epsrel)/2 + 12), where the Hankel series'
+ * error (about e^(-2X)) is below the tolerance; aniso_quad_besselj2_power
+ * from X_c to hi (or for all of [lo, hi] when lo >= X_c).  hi = inf needs mu < 0,
  * lo = 0 needs mu + 2n > -1.  Tolerances and precision raising from opt;
  * returns as aniso_quad_integrate. */
 int aniso_quad_besselj2_integral(long n, const mpfr_t mu, const mpfr_t lo, const mpfr_t hi,
