@@ -482,6 +482,12 @@ put_title(FILE *fp, const series *s)
 }
 
 static int
+key_below(const aniso_plot *p)
+{
+    return p->key && strstr(p->key, "below") != NULL;
+}
+
+static int
 write_script(const aniso_plot *p, const char *name, FILE *fp)
 {
     size_t i, j, nplot = 0;
@@ -547,11 +553,11 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
               "lw 1\n", fp);
     }
     if (has_titles)
-        fprintf(fp, "set key %s box opaque samplen 3 spacing 1.1 font \",9\"\n",
-                p->key ? p->key : "top right");
+        fprintf(fp, "set key %s %s samplen 3 spacing 1.1 font \",9\"\n",
+                p->key ? p->key : "top right", key_below(p) ? "nobox" : "box opaque");
     else
         fputs("unset key\n", fp);
-    if (p->note) {
+    if (p->note && !key_below(p)) {
         fputs("set bmargin 5\nset label 99 ", fp);
         put_qstring(fp, p->note);
         fputs(" at screen 0.01, screen 0.02 left font \",8\" tc rgb \"#444444\"\n", fp);
@@ -633,6 +639,13 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
             break;
         }
         put_title(fp, s);
+    }
+    if (p->note && key_below(p)) {
+        /* Under a key below the plot, the note is the key's last line. */
+        fputs(nplot ? ", \\\n    " : "    ", fp);
+        fputs("keyentry with points pt -1 lc rgb \"#ffffff\" title ", fp);
+        put_qstring(fp, p->note);
+        nplot++;
     }
     if (!nplot)
         fputs("    [1:10] [1:10] NaN notitle", fp);

@@ -96,7 +96,9 @@ void aniso_plot_cbrange(aniso_plot *p, double lo, double hi);
 /* A line of small text under the plot (a normalisation, a data note). */
 int aniso_plot_note(aniso_plot *p, const char *text);
 /* Where the legend goes: a gnuplot `set key` position such as
- * "top right", "bottom left", "outside right" (default "top right"). */
+ * "top right", "bottom left", "below" (default "top right").  Under a key
+ * "below" the plot the note becomes the key's last line (gnuplot's
+ * keyentry: gnuplot 5.2.6 or later). */
 int aniso_plot_key(aniso_plot *p, const char *where);
 
 /* Add a data column (copied).  Names are letters, digits and _ (at most 63

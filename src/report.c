@@ -1058,8 +1058,8 @@ section_spectra(rctx *c)
                 aniso_plot_column(p, "mean", rad->mean, rad->nshells);
                 if (cntd)
                     aniso_plot_column(p, "count", cntd, rad->nshells);
-                aniso_plot_size(p, 600, 440);
-                aniso_plot_key(p, "below");
+                aniso_plot_size(p, 600, 420);
+                aniso_plot_key(p, "bottom right");
                 memset(&se, 0, sizeof se);
                 se.style = ANISO_PLOT_LINESPOINTS;
                 se.x = "rho";
@@ -1269,8 +1269,23 @@ profile_figure(rctx *c, const direction *dr, const aniso_profile *p, const aniso
     if (pl) {
         snprintf(xl, sizeof xl, "ρ = |ν| along %s (lattice points j·%s)", dr->label, vt);
         aniso_plot_axes(pl, xl, 1, "expected periodogram P_S(ρ n)", 1);
-        aniso_plot_size(pl, 640, 520);
-        aniso_plot_key(pl, "below");
+        aniso_plot_size(pl, 640, 480);
+        aniso_plot_key(pl, "top left");
+        {
+            /* Room above the data for the key: 1.5 decades over the highest value. */
+            double lo = INFINITY, hi = 0;
+            for (i = 0; i < p->nbins; i++)
+                if (isfinite(p->mean[i]) && p->mean[i] > 0) {
+                    if (p->mean[i] < lo)
+                        lo = p->mean[i];
+                    if (p->mean[i] > hi)
+                        hi = p->mean[i];
+                }
+            if (hi > 0 && hi < 1.0)
+                hi = 1.0;
+            if (hi > 0)
+                aniso_plot_yrange(pl, lo / 3, hi * 30);
+        }
         aniso_plot_column(pl, "rho", p->rho, p->nbins);
         aniso_plot_column(pl, "power", p->mean, p->nbins);
         aniso_plot_column(pl, "count", p->count, p->nbins);
@@ -1476,8 +1491,8 @@ section_profiles(rctx *c)
             for (k = 0; k < c->npn; k++)
                 nv[k] = (double) c->pn[k];
             aniso_plot_axes(pl, "number of samples N", 1, "knee ρ_k (fitted)", 1);
-            aniso_plot_size(pl, 640, 560);
-            aniso_plot_key(pl, "below");
+            aniso_plot_size(pl, 640, 520);
+            aniso_plot_key(pl, "top left");
             aniso_plot_column(pl, "n", nv, c->npn);
             for (i = 0; i < c->ndirs; i++) {
                 direction *dr = &c->dirs[i];
@@ -1964,6 +1979,7 @@ class_label(aniso_integrand_class k)
 static int predict_rate(rctx *c, const sweep_spec *sw, const aniso_integrand *f,
                         aniso_report_verdict *v, char *why, size_t whysize);
 static void section_variance(rctx *c);
+static void pretty_rate(char *buf, size_t size, const char *text, double slope, double q);
 
 /* A reference rate drawn over a variance plot. */
 typedef struct {
@@ -2446,6 +2462,10 @@ predict_rate(rctx *c, const sweep_spec *w, const aniso_integrand *f, aniso_repor
     if (aniso_rate_format(&rate, rt, sizeof rt) != ANISO_SUCCESS) {
         aniso_error_clear();
         snprintf(rt, sizeof rt, "N^-%.4g", rate.p);
+    } else {
+        char pr[64];
+        pretty_rate(pr, sizeof pr, rt, -rate.p, rate.q);
+        snprintf(rt, sizeof rt, "%s", pr);
     }
     v->expected_slope = -rate.p;
     v->log_power = rate.q;
@@ -4135,13 +4155,40 @@ verify_direction_json(const aniso_verify_direction *d)
     return o;
 }
 
+/* A rate for the page: the rate module writes inexact exponents as big
+ * fractions ("N^-3151013/1685889"); show those as decimals ("N^-1.869"). */
+static void
+pretty_rate(char *buf, size_t size, const char *text, double slope, double q)
+{
+    const char *slash = text ? strchr(text, '/') : NULL;
+    size_t digits = 0;
+    if (slash)
+        while (slash[1 + digits] >= '0' && slash[1 + digits] <= '9')
+            digits++;
+    if (!text || !*text) {
+        snprintf(buf, size, "none");
+    } else if (digits >= 3 && isfinite(slope)) {
+        int qi = isfinite(q) ? (int) q : 0;
+        if (qi == 0)
+            snprintf(buf, size, "N^%.4g", slope);
+        else if (qi == 1)
+            snprintf(buf, size, "N^%.4g log N", slope);
+        else
+            snprintf(buf, size, "N^%.4g (log N)^%d", slope, qi);
+    } else {
+        snprintf(buf, size, "%s", text);
+    }
+}
+
 /* One claim of verify as a row of the verdict table. */
 static void
 verdict_from_claim(const aniso_verify_claim *cl, aniso_report_verdict *v)
 {
     memset(v, 0, sizeof *v);
+    pretty_rate(v->expected_text, sizeof v->expected_text, cl->rate_text, cl->expected_slope,
+                cl->rate.q);
     if (isfinite(cl->expected_slope))
-        snprintf(v->claim, sizeof v->claim, "Var[%s] = O(%s)", cl->label, cl->rate_text);
+        snprintf(v->claim, sizeof v->claim, "Var[%s] = O(%s)", cl->label, v->expected_text);
     else
         snprintf(v->claim, sizeof v->claim, "Var[%s]: no rate predicted", cl->label);
     snprintf(v->integrand, sizeof v->integrand, "%s", cl->integrand);
@@ -4150,7 +4197,6 @@ verdict_from_claim(const aniso_verify_claim *cl, aniso_report_verdict *v)
     v->shear = cl->sheared ? cl->shear : NAN;
     v->expected_slope = cl->expected_slope;
     v->log_power = cl->rate.q;
-    snprintf(v->expected_text, sizeof v->expected_text, "%s", cl->rate_text);
     if (isfinite(cl->model_slope))
         snprintf(v->basis, sizeof v->basis, "%s; the measured profiles integrate to slope %.3f "
                  "(%s)", cl->rule, cl->model_slope, cl->model_note);
@@ -4242,7 +4288,8 @@ section_variance_verify(rctx *c)
                 memset(&tl[nth], 0, sizeof tl[nth]);
                 tl[nth].slope = cl->expected_slope;
                 tl[nth].q = cl->rate.q;
-                snprintf(tl[nth].text, sizeof tl[nth].text, "%s", cl->rate_text);
+                pretty_rate(tl[nth].text, sizeof tl[nth].text, cl->rate_text,
+                            cl->expected_slope, cl->rate.q);
                 snprintf(tl[nth].who, sizeof tl[nth].who, "%s",
                          strcmp(cl->source, "theory") == 0 ? "published" : "spectrum's");
                 nth++;
@@ -4252,8 +4299,12 @@ section_variance_verify(rctx *c)
             json_object_set_new(t, "available", json_boolean(isfinite(cl->expected_slope)));
             json_object_set_new(t, "slope", jnum(cl->expected_slope));
             json_object_set_new(t, "log_power", json_integer(cl->rate.q));
-            json_object_set_new(t, "text", json_string(isfinite(cl->expected_slope)
-                                                           ? cl->rate_text : cl->reason));
+            {
+                char pr[64];
+                pretty_rate(pr, sizeof pr, cl->rate_text, cl->expected_slope, cl->rate.q);
+                json_object_set_new(t, "text", json_string(isfinite(cl->expected_slope)
+                                                               ? pr : cl->reason));
+            }
             json_object_set_new(t, "basis", json_string(cl->rule));
             json_object_set_new(t, "model_slope", jnum(cl->model_slope));
             json_array_append_new(th, t);
