@@ -186,6 +186,29 @@ aniso_model_profile_monomial(double gamma, double b, double rho_k, aniso_model_p
 }
 
 int
+aniso_model_profile_monomial_n(double gamma, double b, double alpha, double a, double c,
+                               double log2_n, aniso_model_profile **out)
+{
+    mpfr_t r, t;
+    int st;
+    *out = NULL;
+    if (!(alpha > 0) || !(a > 0) || !(c >= 0) || !isfinite(alpha) || !isfinite(a)
+        || !isfinite(c) || !isfinite(log2_n))
+        return aniso_error(ANISO_EINVAL, "aniso_model_profile_monomial_n: need alpha, a > 0, "
+                           "c >= 0 and a finite log2 N");
+    mpfr_inits2(LN_PREC, r, t, (mpfr_ptr) 0);
+    /* rho_k = alpha a 2^(c log2 N) */
+    mpfr_set_d(r, c, MPFR_RNDN);
+    mpfr_mul_d(r, r, log2_n, MPFR_RNDN);
+    mpfr_exp2(r, r, MPFR_RNDN);
+    mpfr_mul_d(r, r, alpha, MPFR_RNDN);
+    mpfr_mul_d(r, r, a, MPFR_RNDN);
+    st = aniso_model_profile_monomial_mpfr(gamma, b, r, out);
+    mpfr_clears(r, t, (mpfr_ptr) 0);
+    return st;
+}
+
+int
 aniso_model_profile_tabulated(const double *rho, const double *value, size_t n,
                               aniso_model_profile **out)
 {

@@ -49,6 +49,12 @@ int aniso_model_profile_monomial(double gamma, double b, double rho_k,
 int aniso_model_profile_monomial_mpfr(double gamma, double b, const mpfr_t rho_k,
                                       aniso_model_profile **out);
 
+/* The monomial profile at N = 2^log2_n for a sweep over N: the knee is
+ * rho_k = alpha N_k with N_k = a N^c (THEORY.md section 4), computed in
+ * MPFR so that N = 2^400 is fine.  alpha, a > 0, c >= 0. */
+int aniso_model_profile_monomial_n(double gamma, double b, double alpha, double a, double c,
+                                   double log2_n, aniso_model_profile **out);
+
 /* A measured profile: n >= 2 points, rho increasing and > 0, values > 0. */
 int aniso_model_profile_tabulated(const double *rho, const double *value, size_t n,
                                   aniso_model_profile **out);

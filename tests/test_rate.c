@@ -231,6 +231,12 @@ START_TEST(test_model_eval)
     val[1] = -1;
     ck_assert_int_eq(aniso_model_profile_tabulated(rho, val, 3, &p), ANISO_EINVAL);
     ck_assert_int_eq(aniso_model_profile_monomial(1, -1, 2, &p), ANISO_EINVAL);
+    /* the knee of a sweep: rho_k = alpha a N^c; N = 2^20, c = 1/2, a = 2,
+     * alpha = 1.5: rho_k = 3 * 2^10, so P_S(2^10) = (1/3)^2 */
+    ck_assert_int_eq(aniso_model_profile_monomial_n(1, 2, 1.5, 2, 0.5, 20, &p), 0);
+    ck_assert(fabs(aniso_model_profile_eval_d(p, 1024) - 1.0 / 9) < 1e-15);
+    aniso_model_profile_free(p);
+    ck_assert_int_eq(aniso_model_profile_monomial_n(1, 2, 0, 2, 0.5, 20, &p), ANISO_EINVAL);
     ck_assert_int_eq(aniso_model_spectrum_worst(1, 2, 2, &s), 0);
     ck_assert(fabs(aniso_model_spectrum_eval_d(s, 1) - 1) < 1e-15);
     ck_assert(fabs(aniso_model_spectrum_eval_d(s, 4) - 0.125) < 1e-15);
