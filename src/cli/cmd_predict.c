@@ -163,7 +163,12 @@ aniso_cmd_predict(int argc, char **argv)
                bs, d, ctext, ctext);
         printf("rate: Var = O(%s)   [%s; tight (Theta) when the integrand's energy in the "
                "cone is bounded below]\n", rtext, rate.regime);
-        printf("p = %s = %.6g%s\n", ptext, rate.p, rate.q ? ", times log N" : "");
+        if (rate.exact && rate.p_den == 1)
+            printf("p = %s%s\n", ptext, rate.q ? ", times log N" : "");
+        else if (rate.exact)
+            printf("p = %s = %.6g%s\n", ptext, rate.p, rate.q ? ", times log N" : "");
+        else
+            printf("p = %.6g (near %s)%s\n", rate.p, ptext, rate.q ? ", times log N" : "");
         printf("variance slope (d log Var / d log N): %.6g%s\n", -rate.p,
                rate.q ? " (plus the log factor)" : "");
         if (confirm) {
