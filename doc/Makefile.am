@@ -1,2 +1,3 @@
 man_MANS = aniso.1
-EXTRA_DIST = aniso.1 guide.md benchmarks.md
+dist_doc_DATA = guide.md report-schema.json benchmarks.md findings.md
+EXTRA_DIST = aniso.1
