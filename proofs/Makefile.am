@@ -13,3 +13,4 @@ dist_proofs_DATA = \
 	best-case.claim \
 	pilleboue-isotropic.claim \
 	shift-variance.claim
+EXTRA_DIST = README.md
