@@ -129,7 +129,7 @@ tiny_options(aniso_report_options *o)
  * apply only to instances of their type, as in JSON Schema. */
 
 static json_t *schema_root;
-static char verr[1024];
+static char verr[2400];
 
 static int
 type_ok(const json_t *v, const char *t)
