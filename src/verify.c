@@ -53,16 +53,18 @@ aniso_verify_options_default(aniso_verify_options *o)
 
 double
 aniso_verify_p_value(double expected, double slope, const double ci[2], double tolerance,
-                     double confidence)
+                     double confidence, int upper_bound)
 {
     double z = gsl_cdf_ugaussian_Pinv(0.5 + confidence / 2.0);
     double se = (ci[1] - ci[0]) / (2.0 * z);
-    double excess = fabs(slope - expected) - tolerance;
+    /* A bound N^-p is contradicted only by a shallower slope (one-sided). */
+    double excess = upper_bound ? slope - expected - tolerance
+                                : fabs(slope - expected) - tolerance;
     if (!isfinite(se) || se <= 0.0 || !isfinite(slope))
         return 1.0;
     if (excess <= 0.0)
         return 1.0;
-    return 2.0 * gsl_cdf_ugaussian_Q(excess / se);
+    return (upper_bound ? 1.0 : 2.0) * gsl_cdf_ugaussian_Q(excess / se);
 }
 
 int
@@ -110,8 +112,8 @@ aniso_verify_holm_reject(const double *p, size_t m, double alpha, int *rejected,
 
 aniso_verdict
 aniso_verify_decide(double expected, double slope, const double ci[2], double slope_upper,
-                    double tolerance, double max_halfwidth, int rejected, char *reason,
-                    size_t reason_size)
+                    double tolerance, double max_halfwidth, int rejected, int upper_bound,
+                    char *reason, size_t reason_size)
 {
     double half = (ci[1] - ci[0]) / 2.0;
     double dist = fabs(slope - expected);
@@ -132,6 +134,12 @@ aniso_verify_decide(double expected, double slope, const double ci[2], double sl
     if (dist <= half + tolerance) {
         snprintf(reason, reason_size, "slope %.3f within %.3f (half-width) + %.3f (tolerance) of "
                  "%.3f", slope, half, tolerance, expected);
+        return ANISO_VERDICT_PASS;
+    }
+    if (upper_bound && slope < expected) {
+        snprintf(reason, reason_size, "slope %.3f is steeper than the bound %.3f: the upper "
+                 "bound O(N^%.3f) holds (the sampler converges faster)", slope, expected,
+                 expected);
         return ANISO_VERDICT_PASS;
     }
     /* Outside.  A sweep still in its transient would make any claim look
@@ -169,30 +177,32 @@ typedef struct {
 static double
 snap_b(double x, const double ci[2])
 {
-    double k = floor(x + 0.5);
     double lo = isfinite(ci[0]) ? ci[0] : x, hi = isfinite(ci[1]) ? ci[1] : x;
-    if (k >= lo - 0.05 && k <= hi + 0.05 && fabs(k - x) <= 0.35)
+    double k = floor(x + 0.5);
+    /* Only when the interval (widened by 0.05) singles out one integer
+     * near x: otherwise the fitted value itself is the honest input. */
+    if (k >= lo - 0.05 && k <= hi + 0.05 && fabs(k - x) <= 0.35
+        && !(k - 1 >= lo - 0.05) && !(k + 1 <= hi + 0.05))
         return k < 0 ? 0 : k;
     return x < 0 ? 0 : x;
 }
 
-/* The simple fraction a growth exponent most likely is, when the interval
- * (widened by 0.05) contains it. */
+/* The simple fraction a growth exponent most likely is, when its interval
+ * (widened by 0.02) contains exactly one of the candidates; otherwise the
+ * fitted value (an interval that holds both 1/3 and 1/2 cannot say which). */
 static double
 snap_c(double x, const double ci[2])
 {
     static const double cand[] = { 0.25, 1.0 / 3.0, 0.5, 2.0 / 3.0, 0.75, 1.0 };
-    double best = x, bestd = 1e9;
     double lo = isfinite(ci[0]) ? ci[0] : x, hi = isfinite(ci[1]) ? ci[1] : x;
-    size_t i;
-    for (i = 0; i < sizeof cand / sizeof cand[0]; i++) {
-        double dd = fabs(cand[i] - x);
-        if (cand[i] >= lo - 0.05 && cand[i] <= hi + 0.05 && dd < bestd && dd <= 0.1) {
-            best = cand[i];
-            bestd = dd;
+    double pick = x;
+    size_t i, inside = 0;
+    for (i = 0; i < sizeof cand / sizeof cand[0]; i++)
+        if (cand[i] >= lo - 0.02 && cand[i] <= hi + 0.02 && fabs(cand[i] - x) <= 0.1) {
+            pick = cand[i];
+            inside++;
         }
-    }
-    return best;
+    return inside == 1 ? pick : x;
 }
 
 typedef struct {
@@ -710,6 +720,10 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             aniso_integrand_free(f);
             break;
         }
+        /* A fitted (unsnapped) input gives a fraction with a large
+         * denominator: that is a measured number, print it as one. */
+        if (cl->rate.p_den > 24)
+            cl->rate.exact = 0;
         aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
         cl->expected_slope = -cl->rate.p;
         for (k = 0; k < cs->ndir + cs->ndir2; k++)
@@ -758,6 +772,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             sc = &r->claims[r->nclaims - 2];
             *tc = *sc;
             snprintf(tc->source, sizeof tc->source, "theory");
+            /* Published rates are the papers' O() bounds. */
+            tc->upper_bound = 1;
             tc->rate.p_num = pub->p_num;
             tc->rate.p_den = pub->p_den;
             tc->rate.q = pub->q;
@@ -778,7 +794,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
     for (i = 0; i < r->nclaims; i++)
         r->claims[i].p_value = aniso_verify_p_value(r->claims[i].expected_slope,
                                                     r->claims[i].slope, r->claims[i].slope_ci,
-                                                    r->claims[i].tolerance, o->confidence);
+                                                    r->claims[i].tolerance, o->confidence,
+                                                    r->claims[i].upper_bound);
     return st;
 }
 
@@ -1047,7 +1064,8 @@ aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alph
             c->p_holm = adj[k];
             c->verdict = aniso_verify_decide(c->expected_slope, c->slope, c->slope_ci,
                                              c->slope_upper, c->tolerance, max_halfwidth,
-                                             rej[k], c->reason, sizeof c->reason);
+                                             rej[k], c->upper_bound, c->reason,
+                                             sizeof c->reason);
             /* The symbolic rate rests on the monomial law; when the measured
              * profiles themselves integrate to another slope, the law, not
              * the paper's reasoning, is what the measurement contradicts. */

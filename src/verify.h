@@ -13,7 +13,8 @@
  *  4. measures the variance over an N sweep with Cranley-Patterson rotation
  *     (variance.h) and fits its log-log slope with an interval;
  *  5. gives each claim a verdict:
- *       PASS          |slope - expected| <= half-width + tolerance;
+ *       PASS          |slope - expected| <= half-width + tolerance (for an
+ *                     upper bound, also any steeper slope);
  *       INCONCLUSIVE  the half-width exceeds max_halfwidth, or the slope
  *                     over the upper half of the sweep differs from the
  *                     whole sweep's (not yet asymptotic), or the claim lies
@@ -112,6 +113,8 @@ typedef struct {
     double expected_slope;       /* -p */
     char rule[400];              /* how the prediction was made */
     double tolerance;
+    int upper_bound;             /* 1: checked as an upper bound O(N^-p) (published
+                                  * rates); 0: as a tight rate (spectrum claims) */
     /* model: the measured profiles integrated against the integrand spectrum */
     double model_slope;          /* NaN when not computed */
     int model_disagrees;         /* the model slope is beyond the tolerance of the
@@ -168,13 +171,15 @@ size_t aniso_verify_holm(aniso_verify_result *const *results, size_t count, doub
  * and whether the family-wise test rejects the claim.  Writes the reason. */
 aniso_verdict aniso_verify_decide(double expected, double slope, const double ci[2],
                                   double slope_upper, double tolerance,
-                                  double max_halfwidth, int rejected, char *reason,
-                                  size_t reason_size);
+                                  double max_halfwidth, int rejected, int upper_bound,
+                                  char *reason, size_t reason_size);
 
-/* The two-sided p-value of "the true slope lies within tolerance of
- * expected", from the slope and its interval (normal approximation). */
+/* The p-value of "the true slope lies within tolerance of expected"
+ * (two-sided), or with upper_bound of "the true slope is at most expected +
+ * tolerance" (one-sided), from the slope and its interval (normal
+ * approximation). */
 double aniso_verify_p_value(double expected, double slope, const double ci[2],
-                            double tolerance, double confidence);
+                            double tolerance, double confidence, int upper_bound);
 
 /* Holm-Bonferroni: rejected[i] = 1 for the hypotheses rejected at
  * family-wise level alpha; adjusted[i] gets the Holm-adjusted p-values

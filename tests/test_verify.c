@@ -19,26 +19,32 @@ START_TEST(test_decide_cases)
     double ci[2] = { -1.55, -1.45 };
     double wide[2] = { -1.8, -1.2 };
     /* Inside the interval: PASS. */
-    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, NAN, 0.1, 0.1, 0, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_PASS);
     /* Within half-width + tolerance: PASS. */
-    ck_assert_int_eq(aniso_verify_decide(-1.62, -1.5, ci, NAN, 0.1, 0.1, 0, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-1.62, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_PASS);
     /* Far outside and rejected: FAIL. */
-    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 1, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 1, 0, why, sizeof why),
                      ANISO_VERDICT_FAIL);
     ck_assert(strstr(why, "Holm") != NULL);
     /* Outside but not significant after the correction: INCONCLUSIVE. */
-    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 0, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
     /* Too wide: INCONCLUSIVE whatever the distance. */
-    ck_assert_int_eq(aniso_verify_decide(-3.0, -1.5, wide, NAN, 0.1, 0.1, 1, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-3.0, -1.5, wide, NAN, 0.1, 0.1, 1, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
     ck_assert(strstr(why, "half-width") != NULL);
     /* Transient: the upper half of the sweep heads for the claim. */
-    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, -1.9, 0.1, 0.1, 1, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, -1.9, 0.1, 0.1, 1, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
     ck_assert(strstr(why, "asymptotic") != NULL);
+    /* An upper bound: a steeper slope passes, a shallower one fails. */
+    ck_assert_int_eq(aniso_verify_decide(-1.0, -1.5, ci, NAN, 0.1, 0.1, 1, 1, why, sizeof why),
+                     ANISO_VERDICT_PASS);
+    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 1, 1, why, sizeof why),
+                     ANISO_VERDICT_FAIL);
+    ck_assert(aniso_verify_p_value(-1.0, -1.5, ci, 0.1, 0.95, 1) == 1.0);
 }
 END_TEST
 
@@ -46,9 +52,9 @@ START_TEST(test_p_value)
 {
     double ci[2] = { -1.6, -1.4 };   /* se = 0.1 / 1.96 */
     /* Within tolerance: p = 1. */
-    ck_assert(aniso_verify_p_value(-1.55, -1.5, ci, 0.1, 0.95) == 1.0);
+    ck_assert(aniso_verify_p_value(-1.55, -1.5, ci, 0.1, 0.95, 0) == 1.0);
     /* Excess 0.1 beyond tolerance = 1.96 se: two-sided p = 0.05. */
-    ck_assert(fabs(aniso_verify_p_value(-1.7, -1.5, ci, 0.1, 0.95) - 0.05) < 1e-9);
+    ck_assert(fabs(aniso_verify_p_value(-1.7, -1.5, ci, 0.1, 0.95, 0) - 0.05) < 1e-9);
 }
 END_TEST
 
@@ -102,16 +108,16 @@ START_TEST(test_wrong_claim_fails)
      * many claims, and the verdict is FAIL. */
     aniso_variance_result *vr = random_disk_sweep(400);
     double ci[2] = { vr->fit.slope_lo, vr->fit.slope_hi };
-    double p = aniso_verify_p_value(-1.5, vr->fit.slope, ci, 0.1, 0.95);
+    double p = aniso_verify_p_value(-1.5, vr->fit.slope, ci, 0.1, 0.95, 0);
     int rej;
     char why[240];
     ck_assert_int_eq(aniso_verify_holm_reject(&p, 1, 0.05, &rej, NULL), 0);
-    ck_assert_int_eq(aniso_verify_decide(-1.5, vr->fit.slope, ci, NAN, 0.1, 0.1, rej, why,
+    ck_assert_int_eq(aniso_verify_decide(-1.5, vr->fit.slope, ci, NAN, 0.1, 0.1, rej, 0, why,
                                          sizeof why), ANISO_VERDICT_FAIL);
     /* And the right claim passes on the same data. */
-    p = aniso_verify_p_value(-1.0, vr->fit.slope, ci, 0.1, 0.95);
+    p = aniso_verify_p_value(-1.0, vr->fit.slope, ci, 0.1, 0.95, 0);
     ck_assert_int_eq(aniso_verify_holm_reject(&p, 1, 0.05, &rej, NULL), 0);
-    ck_assert_int_eq(aniso_verify_decide(-1.0, vr->fit.slope, ci, NAN, 0.1, 0.1, rej, why,
+    ck_assert_int_eq(aniso_verify_decide(-1.0, vr->fit.slope, ci, NAN, 0.1, 0.1, rej, 0, why,
                                          sizeof why), ANISO_VERDICT_PASS);
     aniso_variance_result_free(vr);
 }
@@ -125,7 +131,7 @@ START_TEST(test_starved_sweep_inconclusive)
     double ci[2] = { vr->fit.slope_lo, vr->fit.slope_hi };
     char why[240];
     ck_assert(ci[1] - ci[0] > 0.2);
-    ck_assert_int_eq(aniso_verify_decide(-1.5, vr->fit.slope, ci, NAN, 0.1, 0.1, 1, why,
+    ck_assert_int_eq(aniso_verify_decide(-1.5, vr->fit.slope, ci, NAN, 0.1, 0.1, 1, 0, why,
                                          sizeof why), ANISO_VERDICT_INCONCLUSIVE);
     aniso_variance_result_free(vr);
 }

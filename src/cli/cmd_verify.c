@@ -94,6 +94,7 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "source", json_string(c->source));
         json_object_set_new(e, "sheared", json_boolean(c->sheared));
         json_object_set_new(e, "rate", json_string(c->rate_text));
+        json_object_set_new(e, "bound", json_string(c->upper_bound ? "O" : "Theta"));
         json_object_set_new(e, "p", num(c->rate.p));
         json_object_set_new(e, "log_power", json_integer(c->rate.q));
         json_object_set_new(e, "expected_slope", num(c->expected_slope));
@@ -135,17 +136,19 @@ print_result(const aniso_verify_result *r)
         printf("  %-30s %-14s %-7.1f %-7s (%g, %.3g)%s\n", d->label, b, d->N_k, c, d->b_used,
                d->c_used, d->flat ? " flat" : "");
     }
-    printf("  %-38s %-8s %-12s %-7s %-7s %-22s %s\n", "claim", "source", "rate", "expect",
+    printf("  %-38s %-8s %-12s %-7s %-7s %-22s %s\n", "claim", "source", "rate (O: bound)", "expect",
            "model", "measured [95%]", "verdict");
     for (i = 0; i < r->nclaims; i++) {
         const aniso_verify_claim *c = &r->claims[i];
-        char m[48], model[16];
+        char m[48], model[16], bnd[64];
         snprintf(m, sizeof m, "%.3f [%.3f,%.3f]", c->slope, c->slope_ci[0], c->slope_ci[1]);
         if (isfinite(c->model_slope))
             snprintf(model, sizeof model, "%.3f", c->model_slope);
         else
             snprintf(model, sizeof model, "-");
-        printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", c->label, c->source, c->rate_text,
+        printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", c->label, c->source,
+               c->upper_bound ? (snprintf(bnd, sizeof bnd, "O(%s)", c->rate_text), bnd)
+                              : c->rate_text,
                c->expected_slope, model, m, aniso_verdict_name(c->verdict));
         printf("      %s; %s\n", c->rule, c->reason);
     }
