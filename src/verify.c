@@ -563,13 +563,22 @@ model_slope(const claimspec *cs, const aniso_verify_result *r, const aniso_integ
                 const aniso_verify_direction *d = &r->directions[cs->dir_index[i]];
                 /* The table needs positive values: drop empty bins. */
                 double rr[4096], yy[4096];
-                size_t b, m = 0;
+                size_t b, m = 1;
+                /* Below the first bin the table would extrapolate the power
+                 * law through the two lowest, noisiest bins (one or two
+                 * lattice points each) into the region that holds most of a
+                 * disk's energy; hold the first value instead. */
+                rr[0] = yy[0] = 0.0;
                 for (b = 0; b < d->nbins[k] && m < 4096; b++)
-                    if (d->mean[k][b] > 0 && d->rho[k][b] > 0 && (m == 0 || d->rho[k][b] > rr[m - 1])) {
+                    if (d->mean[k][b] > 0 && d->rho[k][b] > 0 && (m == 1 || d->rho[k][b] > rr[m - 1])) {
                         rr[m] = d->rho[k][b];
                         yy[m++] = d->mean[k][b];
                     }
-                if (m < 2 || aniso_model_profile_tabulated(rr, yy, m, &prof[nc]))
+                if (m > 1) {
+                    rr[0] = rr[1] / 64.0;
+                    yy[0] = yy[1];
+                }
+                if (m < 3 || aniso_model_profile_tabulated(rr, yy, m, &prof[nc]))
                     st = 1;
                 else {
                     cones[nc].profile = prof[nc];
