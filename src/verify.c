@@ -60,7 +60,7 @@ aniso_verify_p_value(double expected, double slope, const double ci[2], double t
     /* A bound N^-p is contradicted only by a shallower slope (one-sided). */
     double excess = upper_bound ? slope - expected - tolerance
                                 : fabs(slope - expected) - tolerance;
-    if (!isfinite(se) || se <= 0.0 || !isfinite(slope))
+    if (!isfinite(se) || se <= 0.0 || !isfinite(slope) || !isfinite(expected))
         return 1.0;
     if (excess <= 0.0)
         return 1.0;
@@ -82,6 +82,11 @@ aniso_verify_holm_reject(const double *p, size_t m, double alpha, int *rejected,
         return aniso_error(ANISO_ENOMEM, "out of memory");
     for (i = 0; i < m; i++)
         order[i] = i;
+    for (i = 0; i < m; i++)
+        if (!(p[i] >= 0.0 && p[i] <= 1.0)) {
+            free(order);
+            return aniso_error(ANISO_EINVAL, "Holm: p-value %zu is %g, not in [0,1]", i, p[i]);
+        }
     /* Insertion sort by p (m is small), stable so ties keep their order. */
     for (i = 1; i < m; i++) {
         size_t k = order[i];

@@ -74,6 +74,20 @@ START_TEST(test_holm)
     ck_assert(fabs(adj[0] - 0.03) < 1e-15);
     ck_assert(fabs(adj[2] - 0.06) < 1e-15);
     ck_assert(fabs(adj[1] - 0.06) < 1e-15);
+    /* A claim without a prediction has p = 1 and must not stop the chain. */
+    {
+        double ci[2] = { -1.6, -1.4 };
+        double q[3];
+        int r3[3];
+        q[0] = aniso_verify_p_value(NAN, -1.5, ci, 0.1, 0.95, 0);
+        q[1] = aniso_verify_p_value(-3.0, -1.5, ci, 0.1, 0.95, 0);
+        q[2] = 1.0;
+        ck_assert(q[0] == 1.0);
+        ck_assert_int_eq(aniso_verify_holm_reject(q, 3, 0.05, r3, NULL), 0);
+        ck_assert_int_eq(r3[1], 1);
+        q[0] = NAN;
+        ck_assert_int_eq(aniso_verify_holm_reject(q, 3, 0.05, r3, NULL), ANISO_EINVAL);
+    }
 }
 END_TEST
 
