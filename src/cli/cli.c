@@ -182,3 +182,18 @@ aniso_cli_stderr_is_tty(void)
 {
     return isatty(STDERR_FILENO);
 }
+
+json_t *
+aniso_cli_json_number(double x)
+{
+    return isfinite(x) ? json_real(x) : json_null();
+}
+
+json_t *
+aniso_cli_json_pair(const double v[2])
+{
+    json_t *a = json_array();
+    json_array_append_new(a, aniso_cli_json_number(v[0]));
+    json_array_append_new(a, aniso_cli_json_number(v[1]));
+    return a;
+}

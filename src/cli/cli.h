@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <jansson.h>
+
 /* Exit codes (documented in aniso(1)). */
 enum {
     ANISO_EXIT_OK = 0,      /* success; every check passed */
@@ -42,6 +44,12 @@ int aniso_cli_parse_sizes(const char *cmd, const char *opt, const char *s, size_
 /* The command line as one string (for provenance records); static storage. */
 const char *aniso_cli_command_line(void);
 void aniso_cli_set_command_line(int argc, char **argv);
+
+/* A JSON number, or null for NaN and infinities (JSON has neither). */
+json_t *aniso_cli_json_number(double x);
+
+/* [lo, hi] of an interval, each as aniso_cli_json_number(). */
+json_t *aniso_cli_json_pair(const double v[2]);
 
 /* 1 when standard error is a terminal (progress bars only then). */
 int aniso_cli_stderr_is_tty(void);

@@ -62,21 +62,6 @@ help(void)
            "  -h, --help              this help\n");
 }
 
-static json_t *
-num(double x)
-{
-    return isfinite(x) ? json_real(x) : json_null();
-}
-
-static json_t *
-pair(const double v[2])
-{
-    json_t *a = json_array();
-    json_array_append_new(a, num(v[0]));
-    json_array_append_new(a, num(v[1]));
-    return a;
-}
-
 typedef struct {
     size_t n;
     aniso_profile **prof;
@@ -429,27 +414,27 @@ aniso_cmd_profile(int argc, char **argv)
             const aniso_profile *p = top->prof[i];
             json_t *e = json_object();
             json_object_set_new(e, "angle", json_real(angles[i]));
-            json_object_set_new(e, "b_k", num(f->b_k));
-            json_object_set_new(e, "b_k_ci", pair(f->b_k_ci));
-            json_object_set_new(e, "gamma_k", num(f->gamma_k));
-            json_object_set_new(e, "gamma_k_ci", pair(f->gamma_k_ci));
-            json_object_set_new(e, "rho_k", num(f->rho_k));
-            json_object_set_new(e, "rho_k_ci", pair(f->rho_k_ci));
-            json_object_set_new(e, "N_k", num(f->N_k));
-            json_object_set_new(e, "N_k_ci", pair(f->N_k_ci));
+            json_object_set_new(e, "b_k", aniso_cli_json_number(f->b_k));
+            json_object_set_new(e, "b_k_ci", aniso_cli_json_pair(f->b_k_ci));
+            json_object_set_new(e, "gamma_k", aniso_cli_json_number(f->gamma_k));
+            json_object_set_new(e, "gamma_k_ci", aniso_cli_json_pair(f->gamma_k_ci));
+            json_object_set_new(e, "rho_k", aniso_cli_json_number(f->rho_k));
+            json_object_set_new(e, "rho_k_ci", aniso_cli_json_pair(f->rho_k_ci));
+            json_object_set_new(e, "N_k", aniso_cli_json_number(f->N_k));
+            json_object_set_new(e, "N_k_ci", aniso_cli_json_pair(f->N_k_ci));
             if (nsweep > 1) {
                 json_t *sw = json_array();
-                json_object_set_new(e, "c_k", num(growth[i].c_k));
-                json_object_set_new(e, "c_k_ci", pair(growth[i].c_k_ci));
+                json_object_set_new(e, "c_k", aniso_cli_json_number(growth[i].c_k));
+                json_object_set_new(e, "c_k_ci", aniso_cli_json_pair(growth[i].c_k_ci));
                 json_object_set_new(e, "c_k_intervals", json_string(aniso_fit_ci_name(growth[i].intervals)));
                 for (k = 0; k < nsweep; k++) {
                     const aniso_profile_fit *g = &lv[k].fit[i];
                     json_t *s = json_object();
                     json_object_set_new(s, "n", json_integer((json_int_t) lv[k].n));
-                    json_object_set_new(s, "b_k", num(g->b_k));
-                    json_object_set_new(s, "rho_k", num(g->rho_k));
-                    json_object_set_new(s, "rho_k_ci", pair(g->rho_k_ci));
-                    json_object_set_new(s, "N_k", num(g->N_k));
+                    json_object_set_new(s, "b_k", aniso_cli_json_number(g->b_k));
+                    json_object_set_new(s, "rho_k", aniso_cli_json_number(g->rho_k));
+                    json_object_set_new(s, "rho_k_ci", aniso_cli_json_pair(g->rho_k_ci));
+                    json_object_set_new(s, "N_k", aniso_cli_json_number(g->N_k));
                     json_array_append_new(sw, s);
                 }
                 json_object_set_new(e, "sweep", sw);

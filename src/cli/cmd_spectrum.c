@@ -55,12 +55,6 @@ help(void)
            "  -h, --help              this help\n");
 }
 
-static json_t *
-num(double x)
-{
-    return isfinite(x) ? json_real(x) : json_null();
-}
-
 static double
 cpu_seconds(void)
 {
@@ -324,26 +318,26 @@ aniso_cmd_spectrum(int argc, char **argv)
         json_object_set_new(o, "normalisation", json_string(ANISO_SPECTRUM_NORMALISATION));
         json_object_set_new(o, "path", json_string(aniso_spectrum_path_name(
                                            aniso_spectrum_path_used(s))));
-        json_object_set_new(o, "error_bound", num(aniso_spectrum_error_bound(s)));
+        json_object_set_new(o, "error_bound", aniso_cli_json_number(aniso_spectrum_error_bound(s)));
         if (aniso_spectrum_path_used(s) == ANISO_SPECTRUM_NUFFT) {
             json_object_set_new(o, "nufft_grid", json_integer((json_int_t) aniso_spectrum_nufft_grid(s)));
             json_object_set_new(o, "nufft_width", json_integer((json_int_t) aniso_spectrum_nufft_width(s)));
         }
-        json_object_set_new(o, "cpu_seconds", num(t1 - t0));
-        json_object_set_new(o, "dc", num(aniso_spectrum_at(s, 0, 0)));
-        json_object_set_new(o, "mean_power", num(sum / ((double) (2 * K + 1) * (2 * K + 1) - 1.0)));
+        json_object_set_new(o, "cpu_seconds", aniso_cli_json_number(t1 - t0));
+        json_object_set_new(o, "dc", aniso_cli_json_number(aniso_spectrum_at(s, 0, 0)));
+        json_object_set_new(o, "mean_power", aniso_cli_json_number(sum / ((double) (2 * K + 1) * (2 * K + 1) - 1.0)));
         json_object_set_new(files, "spectrum", json_string(f_csv));
         json_object_set_new(files, "radial", json_string(f_rad));
         if (png)
             json_object_set_new(files, "image", json_string(f_png));
         json_object_set_new(o, "files", files);
-        json_object_set_new(o, "shell_width", num(shell));
+        json_object_set_new(o, "shell_width", aniso_cli_json_number(shell));
         for (i = 0; i < rad->nshells; i++) {
             json_t *e = json_object();
-            json_object_set_new(e, "rho", num(rad->rho[i]));
-            json_object_set_new(e, "mean", num(rad->mean[i]));
-            json_object_set_new(e, "variance", num(rad->variance[i]));
-            json_object_set_new(e, "anisotropy_db", num(rad->anisotropy_db[i]));
+            json_object_set_new(e, "rho", aniso_cli_json_number(rad->rho[i]));
+            json_object_set_new(e, "mean", aniso_cli_json_number(rad->mean[i]));
+            json_object_set_new(e, "variance", aniso_cli_json_number(rad->variance[i]));
+            json_object_set_new(e, "anisotropy_db", aniso_cli_json_number(rad->anisotropy_db[i]));
             json_object_set_new(e, "count", json_integer((json_int_t) rad->count[i]));
             json_array_append_new(radial, e);
         }

@@ -79,12 +79,6 @@ help(void)
            "  %-20s size_t d) and const double aniso_integrand_reference\n", "plugin:PATH", "");
 }
 
-static json_t *
-num(double x)
-{
-    return isfinite(x) ? json_real(x) : json_null();
-}
-
 static void
 progress(void *ctx, size_t done, size_t total, size_t n)
 {
@@ -134,14 +128,14 @@ static json_t *
 fit_json(const aniso_variance_fit *fit)
 {
     json_t *o = json_object(), *ci = json_array();
-    json_object_set_new(o, "slope", num(fit->slope));
-    json_array_append_new(ci, num(fit->slope_lo));
-    json_array_append_new(ci, num(fit->slope_hi));
+    json_object_set_new(o, "slope", aniso_cli_json_number(fit->slope));
+    json_array_append_new(ci, aniso_cli_json_number(fit->slope_lo));
+    json_array_append_new(ci, aniso_cli_json_number(fit->slope_hi));
     json_object_set_new(o, "slope_ci", ci);
-    json_object_set_new(o, "slope_se", num(fit->slope_se));
+    json_object_set_new(o, "slope_se", aniso_cli_json_number(fit->slope_se));
     json_object_set_new(o, "points_used", json_integer((json_int_t) fit->points_used));
     json_object_set_new(o, "weighted", json_boolean(fit->weighted));
-    json_object_set_new(o, "chi2_reduced", num(fit->chi2_red));
+    json_object_set_new(o, "chi2_reduced", aniso_cli_json_number(fit->chi2_red));
     return o;
 }
 
@@ -150,11 +144,11 @@ result_json(const aniso_variance_result *r, const aniso_integrand *f, const char
 {
     json_t *o = json_object(), *pts = json_array(), *prov = json_object(), *ci = json_array();
     size_t i;
-    json_object_set_new(o, "slope", num(r->fit.slope));
-    json_array_append_new(ci, num(r->fit.slope_lo));
-    json_array_append_new(ci, num(r->fit.slope_hi));
+    json_object_set_new(o, "slope", aniso_cli_json_number(r->fit.slope));
+    json_array_append_new(ci, aniso_cli_json_number(r->fit.slope_lo));
+    json_array_append_new(ci, aniso_cli_json_number(r->fit.slope_hi));
     json_object_set_new(o, "slope_ci", ci);
-    json_object_set_new(o, "slope_se", num(r->fit.slope_se));
+    json_object_set_new(o, "slope_se", aniso_cli_json_number(r->fit.slope_se));
     json_object_set_new(o, "confidence", json_real(r->confidence));
     json_object_set_new(o, "measured_fit", fit_json(&r->fit));
     json_object_set_new(o, "predicted_fit", fit_json(&r->predicted_fit));
@@ -165,18 +159,18 @@ result_json(const aniso_variance_result *r, const aniso_integrand *f, const char
         const aniso_variance_point *p = &r->points[i];
         json_t *q = json_object();
         json_object_set_new(q, "n", json_integer((json_int_t) p->n));
-        json_object_set_new(q, "variance", num(p->variance));
-        json_object_set_new(q, "lower", num(p->lower));
-        json_object_set_new(q, "upper", num(p->upper));
-        json_object_set_new(q, "predicted", num(p->predicted));
-        json_object_set_new(q, "predicted_se", num(p->predicted_se));
+        json_object_set_new(q, "variance", aniso_cli_json_number(p->variance));
+        json_object_set_new(q, "lower", aniso_cli_json_number(p->lower));
+        json_object_set_new(q, "upper", aniso_cli_json_number(p->upper));
+        json_object_set_new(q, "predicted", aniso_cli_json_number(p->predicted));
+        json_object_set_new(q, "predicted_se", aniso_cli_json_number(p->predicted_se));
         json_object_set_new(q, "predicted_realizations",
                             json_integer((json_int_t) p->predicted_realizations));
         json_object_set_new(q, "realizations", json_integer((json_int_t) p->realizations));
-        json_object_set_new(q, "mean", num(p->mean));
-        json_object_set_new(q, "bias", num(p->bias));
-        json_object_set_new(q, "bias_se", num(p->bias_se));
-        json_object_set_new(q, "dof", num(p->dof));
+        json_object_set_new(q, "mean", aniso_cli_json_number(p->mean));
+        json_object_set_new(q, "bias", aniso_cli_json_number(p->bias));
+        json_object_set_new(q, "bias_se", aniso_cli_json_number(p->bias_se));
+        json_object_set_new(q, "dof", aniso_cli_json_number(p->dof));
         json_array_append_new(pts, q);
     }
     json_object_set_new(o, "points", pts);

@@ -49,18 +49,6 @@ help(void)
 }
 
 static json_t *
-num(double x)
-{
-    return isfinite(x) ? json_real(x) : json_null();
-}
-
-static json_t *
-pair(const double *x)
-{
-    return json_pack("[o, o]", num(x[0]), num(x[1]));
-}
-
-static json_t *
 result_json(const aniso_verify_result *r)
 {
     json_t *o = json_object(), *dirs = json_array(), *claims = json_array();
@@ -74,15 +62,15 @@ result_json(const aniso_verify_result *r)
         json_t *e = json_object();
         json_object_set_new(e, "direction", json_string(d->label));
         json_object_set_new(e, "lattice", json_boolean(d->lattice));
-        json_object_set_new(e, "b_k", num(d->b_k));
-        json_object_set_new(e, "b_k_ci", pair(d->b_k_ci));
-        json_object_set_new(e, "rho_k", num(d->rho_k));
-        json_object_set_new(e, "N_k", num(d->N_k));
-        json_object_set_new(e, "c_k", num(d->c_k));
-        json_object_set_new(e, "c_k_ci", pair(d->c_k_ci));
+        json_object_set_new(e, "b_k", aniso_cli_json_number(d->b_k));
+        json_object_set_new(e, "b_k_ci", aniso_cli_json_pair(d->b_k_ci));
+        json_object_set_new(e, "rho_k", aniso_cli_json_number(d->rho_k));
+        json_object_set_new(e, "N_k", aniso_cli_json_number(d->N_k));
+        json_object_set_new(e, "c_k", aniso_cli_json_number(d->c_k));
+        json_object_set_new(e, "c_k_ci", aniso_cli_json_pair(d->c_k_ci));
         json_object_set_new(e, "flat", json_boolean(d->flat));
-        json_object_set_new(e, "b_used", num(d->b_used));
-        json_object_set_new(e, "c_used", num(d->c_used));
+        json_object_set_new(e, "b_used", aniso_cli_json_number(d->b_used));
+        json_object_set_new(e, "c_used", aniso_cli_json_number(d->c_used));
         json_array_append_new(dirs, e);
     }
     for (i = 0; i < r->nclaims; i++) {
@@ -95,19 +83,19 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "sheared", json_boolean(c->sheared));
         json_object_set_new(e, "rate", json_string(c->rate_text));
         json_object_set_new(e, "bound", json_string(c->upper_bound ? "O" : "Theta"));
-        json_object_set_new(e, "p", num(c->rate.p));
+        json_object_set_new(e, "p", aniso_cli_json_number(c->rate.p));
         json_object_set_new(e, "log_power", json_integer(c->rate.q));
-        json_object_set_new(e, "expected_slope", num(c->expected_slope));
+        json_object_set_new(e, "expected_slope", aniso_cli_json_number(c->expected_slope));
         json_object_set_new(e, "rule", json_string(c->rule));
-        json_object_set_new(e, "model_slope", num(c->model_slope));
+        json_object_set_new(e, "model_slope", aniso_cli_json_number(c->model_slope));
         json_object_set_new(e, "model", json_string(c->model_note));
-        json_object_set_new(e, "slope", num(c->slope));
-        json_object_set_new(e, "slope_ci", pair(c->slope_ci));
-        json_object_set_new(e, "slope_upper_half", num(c->slope_upper));
-        json_object_set_new(e, "n_range", json_pack("[o, o]", num(c->n_lo), num(c->n_hi)));
-        json_object_set_new(e, "tolerance", num(c->tolerance));
-        json_object_set_new(e, "p_value", num(c->p_value));
-        json_object_set_new(e, "p_holm", num(c->p_holm));
+        json_object_set_new(e, "slope", aniso_cli_json_number(c->slope));
+        json_object_set_new(e, "slope_ci", aniso_cli_json_pair(c->slope_ci));
+        json_object_set_new(e, "slope_upper_half", aniso_cli_json_number(c->slope_upper));
+        json_object_set_new(e, "n_range", json_pack("[o, o]", aniso_cli_json_number(c->n_lo), aniso_cli_json_number(c->n_hi)));
+        json_object_set_new(e, "tolerance", aniso_cli_json_number(c->tolerance));
+        json_object_set_new(e, "p_value", aniso_cli_json_number(c->p_value));
+        json_object_set_new(e, "p_holm", aniso_cli_json_number(c->p_holm));
         json_object_set_new(e, "verdict", json_string(aniso_verdict_name(c->verdict)));
         json_object_set_new(e, "reason", json_string(c->reason));
         json_array_append_new(claims, e);
