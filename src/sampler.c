@@ -49,10 +49,12 @@ aniso_sampler_type_lookup(const char *name)
 }
 
 struct aniso_sampler {
-    const aniso_sampler_type *type; /* NULL for exec: */
+    const aniso_sampler_type *type; /* NULL for exec: and point files */
     char *spec;
     size_t d;
     aniso_exec *exec;
+    aniso_pointset **sets;          /* point files, one per N (owned) */
+    size_t nsets;
 };
 
 int
@@ -116,11 +118,75 @@ aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out)
     return ANISO_SUCCESS;
 }
 
+int
+aniso_sampler_alloc_sets(const char *name, aniso_pointset **sets, size_t count,
+                         aniso_sampler **out)
+{
+    aniso_sampler *s;
+    size_t i, j;
+
+    if (count == 0)
+        return aniso_error(ANISO_EINVAL, "%s: no point sets", name);
+    for (i = 0; i < count; i++) {
+        if (aniso_pointset_dim(sets[i]) != aniso_pointset_dim(sets[0]))
+            return aniso_error(ANISO_EFORMAT, "%s: point set %zu is %zu-D but set 1 is %zu-D",
+                               name, i + 1, aniso_pointset_dim(sets[i]),
+                               aniso_pointset_dim(sets[0]));
+        for (j = 0; j < i; j++)
+            if (aniso_pointset_n(sets[j]) == aniso_pointset_n(sets[i]))
+                return aniso_error(ANISO_EINVAL, "%s: two point sets have N = %zu (give one "
+                                   "file per N)", name, aniso_pointset_n(sets[i]));
+    }
+    s = calloc(1, sizeof *s);
+    if (!s)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    s->spec = strdup(name);
+    s->sets = malloc(count * sizeof *s->sets);
+    if (!s->spec || !s->sets) {
+        free(s->spec);
+        free(s->sets);
+        free(s);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    memcpy(s->sets, sets, count * sizeof *s->sets);
+    s->nsets = count;
+    s->d = aniso_pointset_dim(sets[0]);
+    *out = s;
+    return ANISO_SUCCESS;
+}
+
+size_t
+aniso_sampler_max_realizations(const aniso_sampler *s)
+{
+    size_t i, m = 0;
+    for (i = 0; i < s->nsets; i++)
+        if (m == 0 || aniso_pointset_realizations(s->sets[i]) < m)
+            m = aniso_pointset_realizations(s->sets[i]);
+    return m;
+}
+
+/* The point set of s with n points, or NULL. */
+static const aniso_pointset *
+set_for_n(const aniso_sampler *s, size_t n)
+{
+    size_t i;
+    for (i = 0; i < s->nsets; i++)
+        if (aniso_pointset_n(s->sets[i]) == n)
+            return s->sets[i];
+    return NULL;
+}
+
 void
 aniso_sampler_free(aniso_sampler *s)
 {
     if (!s)
         return;
+    if (s->sets) {
+        size_t i;
+        for (i = 0; i < s->nsets; i++)
+            aniso_pointset_free(s->sets[i]);
+        free(s->sets);
+    }
     aniso_exec_free(s->exec);
     free(s->spec);
     free(s);
@@ -133,6 +199,8 @@ const aniso_sampler_type *aniso_sampler_get_type(const aniso_sampler *s) { retur
 int
 aniso_sampler_is_deterministic(const aniso_sampler *s)
 {
+    if (s->sets)
+        return aniso_sampler_max_realizations(s) == 1;
     return s->type ? s->type->deterministic : 0;
 }
 
@@ -149,6 +217,17 @@ aniso_sampler_set_timeout(aniso_sampler *s, double seconds)
 size_t
 aniso_sampler_round_n(const aniso_sampler *s, size_t n)
 {
+    if (s->sets) {
+        /* The nearest N a file provides (ties go up). */
+        size_t i, best = aniso_pointset_n(s->sets[0]);
+        for (i = 1; i < s->nsets; i++) {
+            size_t m = aniso_pointset_n(s->sets[i]);
+            size_t dm = m > n ? m - n : n - m, db = best > n ? best - n : n - best;
+            if (dm < db || (dm == db && m > best))
+                best = m;
+        }
+        return best;
+    }
     if (!s->type)
         return n ? n : 1;
     if (n > MAX_N)
@@ -163,6 +242,12 @@ aniso_sampler_check_n(const aniso_sampler *s, size_t n)
         return aniso_error(ANISO_EINVAL, "N must be at least 1");
     if (n > MAX_N)
         return aniso_error(ANISO_EINVAL, "N = %zu is too large (at most %zu)", n, MAX_N);
+    if (s->sets) {
+        if (set_for_n(s, n))
+            return ANISO_SUCCESS;
+        return aniso_error(ANISO_EINVAL, "%s: no point file has N = %zu; the nearest is %zu",
+                           s->spec, n, aniso_sampler_round_n(s, n));
+    }
     if (!s->type || s->type->n_ok(n, s->d))
         return ANISO_SUCCESS;
     return aniso_error(ANISO_EINVAL, "sampler '%s' cannot make N = %zu points in %zu-D: it "
@@ -205,7 +290,17 @@ aniso_sampler_generate_range(aniso_sampler *s, size_t n, uint64_t seed, size_t f
         return ANISO_ENOMEM;
     aniso_pointset_set_source(ps, s->spec, seed);
 
-    if (s->exec) {
+    if (s->sets) {
+        /* Realisation r of a file with R sets is set r mod R: callers that
+         * randomise (a shift per realisation) get a fresh estimate from
+         * each repetition. */
+        const aniso_pointset *src = set_for_n(s, n);
+        size_t R = aniso_pointset_realizations(src);
+        for (i = 0; i < (long) count; i++)
+            memcpy(aniso_pointset_data(ps, (size_t) i),
+                   aniso_pointset_const_data(src, (first + (size_t) i) % R),
+                   n * s->d * sizeof(double));
+    } else if (s->exec) {
         /* One child at a time: users' programs may not be re-entrant. */
         for (i = 0; i < (long) count && !status; i++)
             status = aniso_exec_run(s->exec, n, s->d, seed, first + (size_t) i,

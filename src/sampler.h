@@ -56,6 +56,18 @@ typedef struct aniso_sampler aniso_sampler;
 int aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out);
 void aniso_sampler_free(aniso_sampler *s);
 
+/* A sampler made of a user's point sets, one per N (all of one dimension,
+ * distinct N), called `name` in messages.  On success it owns the sets; on
+ * failure the caller still does.  Realisation r at N is
+ * realisation r mod R of the set with N points; N values it has no set for
+ * are errors. */
+int aniso_sampler_alloc_sets(const char *name, aniso_pointset **sets, size_t count,
+                             aniso_sampler **out);
+
+/* For point-set samplers the fewest realisations a set has (0 for
+ * generators: unlimited). */
+size_t aniso_sampler_max_realizations(const aniso_sampler *s);
+
 /* The spec the sampler was made from, its dimension, and its type (NULL
  * for exec:). */
 const char *aniso_sampler_name(const aniso_sampler *s);

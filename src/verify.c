@@ -297,6 +297,11 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     aniso_profile_options po = aniso_profile_options_default();
     int det = aniso_sampler_is_deterministic(s);
     size_t R = det ? 1 : o->profile_realizations;
+    size_t Rmax = aniso_sampler_max_realizations(s);
+
+    /* A user's point files have what they have. */
+    if (Rmax && R > Rmax)
+        R = Rmax;
 
     /* In 4-D the knees sit at N^(1/4): a line profile needs larger N before
      * its low band holds enough frequencies to fit (lines are cheap). */

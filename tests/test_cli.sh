@@ -142,5 +142,20 @@ expect_msg 4 "cannot run" "exec missing program" "$ANISO" generate --sampler "ex
 expect_msg 4 "timed out" "exec timeout" "$ANISO" generate --sampler "exec:sleep 5" -n 4 --timeout 0.3
 expect_msg 3 "is not a number" "exec bad points" "$ANISO" generate --sampler "exec:echo 0.5 abc" -n 1
 
+# verify on a user's point files, one per N.
+for n in 16 64 256 1024; do
+    "$ANISO" generate --sampler jitter -n $n --realizations 16 --seed 3 -o "$tmp/v$n.txt"
+done
+expect_msg 3 "two point sets have N = 64" "verify duplicate N" \
+    "$ANISO" verify --input "$tmp/v64.txt" --input "$tmp/v64.txt"
+expect 0 "verify --input" "$ANISO" verify --input "$tmp/v16.txt" --input "$tmp/v64.txt" \
+    --input "$tmp/v256.txt" --input "$tmp/v1024.txt" --n-range 16:1024 --realizations 16 \
+    --profile-range 64:1024 --max-halfwidth 1 --json
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d["results"][0]; assert r["dim"]==2 and len(r["claims"])==3' "$tmp/out" \
+        && ok || bad "verify --input JSON lacks its three claims"
+fi
+expect_msg 2 "exactly one of" "verify two sources" "$ANISO" verify --sampler jitter --all
+
 echo "test_cli.sh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -20,7 +20,8 @@
 static void
 help(void)
 {
-    printf("Usage: aniso verify (--sampler NAME | --sampler 'exec:CMD' | --all) [options]\n\n"
+    printf("Usage: aniso verify (--sampler NAME | --sampler 'exec:CMD' | --input FILE... | --all)\n"
+           "                    [options]\n\n"
            "For each claim about a sampler: the rate its measured spectrum implies\n"
            "(per direction b_k and c_k; a flat direction gives N^-1, otherwise the\n"
            "infimum over directions, with a log at b = 1), the rate published for\n"
@@ -31,6 +32,9 @@ help(void)
            "  FAIL          outside, significant after Holm-Bonferroni over all claims\n"
            "  INCONCLUSIVE  interval too wide, sweep not asymptotic, or not significant\n\n"
            "  -s, --sampler NAME      sampler (see 'aniso samplers') or 'exec:CMD'\n"
+           "  -i, --input FILE        your point sets, one file per N (repeat the option;\n"
+           "                          each file may hold several realisations)\n"
+           "      --wrap              with --input: fold coordinates onto [0,1)\n"
            "  -d, --dim D             its dimension (default: the sampler's own; 2, 3 or 4)\n"
            "      --all               every built-in sampler (jitter also in 3-D)\n"
            "      --n-range LO:HI     variance sweep (default 16:4096)\n"
@@ -156,9 +160,11 @@ int
 aniso_cmd_verify(int argc, char **argv)
 {
     enum { O_ALL = 256, O_NRANGE, O_PRANGE, O_SEED, O_TOL, O_HALF, O_ALPHA, O_SHEAR,
-           O_THOROUGH, O_JSON, O_QUIET };
+           O_THOROUGH, O_JSON, O_QUIET, O_WRAP };
     static const struct option opts[] = {
         { "sampler", required_argument, NULL, 's' },
+        { "input", required_argument, NULL, 'i' },
+        { "wrap", no_argument, NULL, O_WRAP },
         { "dim", required_argument, NULL, 'd' },
         { "all", no_argument, NULL, O_ALL },
         { "n-range", required_argument, NULL, O_NRANGE },
@@ -179,14 +185,22 @@ aniso_cmd_verify(int argc, char **argv)
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
     size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, m;
-    int all = 0, json = 0, quiet = 0, thorough = 0, c, st = 0;
+    int all = 0, json = 0, quiet = 0, thorough = 0, wrap = 0, c, st = 0;
+    const char *inputs[64];
+    size_t ninputs = 0;
     const aniso_sampler_type *const *types = aniso_sampler_types();
 
     aniso_verify_options_default(&vo);
-    while ((c = getopt_long(argc, argv, "s:d:r:h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:i:d:r:h", opts, NULL)) != -1) {
         st = 0;
         switch (c) {
         case 's': sampler = optarg; break;
+        case 'i':
+            if (ninputs == 64)
+                return aniso_cli_usage_error(cmd, "at most 64 --input files");
+            inputs[ninputs++] = optarg;
+            break;
+        case O_WRAP: wrap = 1; break;
         case 'd': st = aniso_cli_parse_size(cmd, "-d", optarg, &d); break;
         case O_ALL: all = 1; break;
         case O_NRANGE: st = aniso_cli_parse_range(cmd, "--n-range", optarg, &vo.n_min, &vo.n_max); break;
@@ -211,8 +225,8 @@ aniso_cmd_verify(int argc, char **argv)
     }
     if (optind < argc)
         return aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-    if (!!sampler == !!all)
-        return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --all");
+    if (!!sampler + !!all + !!ninputs != 1)
+        return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (vo.realizations < 8)
         return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
     if (vo.shear != floor(vo.shear))
@@ -238,7 +252,24 @@ aniso_cmd_verify(int argc, char **argv)
         for (pass = 0; pass < npasses && !st; pass++) {
             aniso_sampler *s = NULL;
             size_t dim = all ? (pass ? 3 : types[i]->dim_default) : d;
-            st = aniso_sampler_alloc(name, dim, &s);
+            if (ninputs) {
+                aniso_pointset *sets[64];
+                aniso_read_options ro;
+                size_t k, nread = 0;
+                memset(&ro, 0, sizeof ro);
+                ro.wrap = wrap;
+                ro.expect_dim = d;
+                for (k = 0; k < ninputs && !st; k++)
+                    if (!(st = aniso_pointset_read(inputs[k], &ro, &sets[k])))
+                        nread++;
+                if (!st)
+                    st = aniso_sampler_alloc_sets(inputs[0], sets, nread, &s);
+                if (st)
+                    for (k = 0; k < nread; k++)
+                        aniso_pointset_free(sets[k]);
+            } else {
+                st = aniso_sampler_alloc(name, dim, &s);
+            }
             if (!st)
                 st = aniso_verify_sampler(s, &vo, &results[nres]);
             if (!st)
