@@ -417,6 +417,47 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
                 d->c_used = 0.0;
         }
     }
+    if (!st) {
+        /* The minimum over four noisy cone estimates of c_k is biased low
+         * (an isotropic jitter would come out N^-4/3 whenever one cone
+         * lands near 1/3).  When every cone's interval holds the pooled
+         * (inverse-variance weighted) growth, the cones share one c: use it
+         * for all of them. */
+        double sw = 0.0, swc = 0.0, pooled, se, pci[2];
+        size_t ncones = 0, agree = 0;
+        const double z = 1.959963984540054;
+        for (i = 0; i < ds->ndirs; i++) {
+            const aniso_verify_direction *d = &ds->dirs[i];
+            double sd = (d->c_k_ci[1] - d->c_k_ci[0]) / (2.0 * z);
+            if (d->lattice || d->flat || !isfinite(d->c_k) || !(sd > 0))
+                continue;
+            sw += 1.0 / (sd * sd);
+            swc += d->c_k / (sd * sd);
+            ncones++;
+        }
+        if (ncones >= 2) {
+            pooled = swc / sw;
+            se = 1.0 / sqrt(sw);
+            for (i = 0; i < ds->ndirs; i++) {
+                const aniso_verify_direction *d = &ds->dirs[i];
+                if (d->lattice || d->flat || !isfinite(d->c_k))
+                    continue;
+                agree += pooled >= d->c_k_ci[0] - 0.02 && pooled <= d->c_k_ci[1] + 0.02;
+            }
+            if (agree == ncones) {
+                pci[0] = pooled - z * se;
+                pci[1] = pooled + z * se;
+                for (i = 0; i < ds->ndirs; i++) {
+                    aniso_verify_direction *d = &ds->dirs[i];
+                    if (d->lattice || d->flat || !isfinite(d->c_k))
+                        continue;
+                    d->c_used = snap_c(pooled, pci);
+                    if (d->c_used < 0.0)
+                        d->c_used = 0.0;
+                }
+            }
+        }
+    }
     for (i = 0; i < ds->ndirs * nsweep; i++)
         aniso_profile_fit_clear(&fits[i]);
     free(fits);
