@@ -4187,8 +4187,12 @@ verdict_from_claim(const aniso_verify_claim *cl, aniso_report_verdict *v)
     memset(v, 0, sizeof *v);
     pretty_rate(v->expected_text, sizeof v->expected_text, cl->rate_text, cl->expected_slope,
                 cl->rate.q);
+    /* Published rates are checked as upper bounds, spectrum predictions as
+     * tight rates: say which. */
     if (isfinite(cl->expected_slope))
-        snprintf(v->claim, sizeof v->claim, "Var[%s] = O(%s)", cl->label, v->expected_text);
+        snprintf(v->claim, sizeof v->claim, cl->upper_bound ? "Var[%s] = O(%s)"
+                                                            : "Var[%s] ~ %s (tight)",
+                 cl->label, v->expected_text);
     else
         snprintf(v->claim, sizeof v->claim, "Var[%s]: no rate predicted", cl->label);
     snprintf(v->integrand, sizeof v->integrand, "%s", cl->integrand);
