@@ -156,7 +156,7 @@ aniso_pointset_validate(const aniso_pointset *ps)
         double x = ps->data[i];
         if (!(x >= 0.0 && x < 1.0)) {
             size_t j = i % ps->d, k = (i / ps->d) % ps->n, r = i / ps->d / ps->n;
-            return aniso_error(isfinite(x) ? ANISO_EDOM : ANISO_EDOM,
+            return aniso_error(ANISO_EDOM,
                                "realisation %zu, point %zu, coordinate %zu is %.17g, "
                                "not in [0,1)", r, k, j, x);
         }

@@ -576,8 +576,7 @@ step_line_variance(const double *line, size_t jmax, size_t n)
 /* Slope of the model variance over the profile sweep; NaN with a note when
  * there is no model for this claim. */
 static double
-model_slope(const claimspec *cs, const aniso_verify_result *r, const aniso_integrand *f,
-            char *note, size_t note_size)
+model_slope(const claimspec *cs, const aniso_verify_result *r, char *note, size_t note_size)
 {
     const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
     size_t nsweep = d0->nsweep, k, i;
@@ -653,7 +652,6 @@ model_slope(const claimspec *cs, const aniso_verify_result *r, const aniso_integ
     } else {
         goto none;
     }
-    (void) f;
     if (aniso_fit_loglog(nv, var, NULL, nsweep, 0.95, 1, &sl) == 0)
         return sl.slope;
 none:
@@ -811,7 +809,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
                      d->label, d->b_k, d->b_used, d->c_k, d->c_used, cl->rate.regime);
         }
         cl->tolerance = o->tolerance + (cl->rate.q ? 0.05 : 0.0);
-        cl->model_slope = model_slope(cs, r, f, cl->model_note, sizeof cl->model_note);
+        cl->model_slope = model_slope(cs, r, cl->model_note, sizeof cl->model_note);
         cl->model_disagrees = isfinite(cl->model_slope) && isfinite(cl->expected_slope)
                               && fabs(cl->model_slope - cl->expected_slope) > cl->tolerance;
         cl->slope = vr->fit.slope;
