@@ -14,8 +14,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "error.h"
-#include "sampler.h"
+#include "core/error.h"
+#include "samplers/sampler.h"
 
 static double
 now(void)

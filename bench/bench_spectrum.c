@@ -22,10 +22,10 @@
 #include <omp.h>
 #endif
 
-#include "error.h"
-#include "pointset.h"
-#include "sampler.h"
-#include "spectrum.h"
+#include "core/error.h"
+#include "core/pointset.h"
+#include "samplers/sampler.h"
+#include "spectrum/spectrum.h"
 
 static double
 cpu(void)

@@ -11,9 +11,9 @@
 
 #include <mpfr.h>
 
-#include "error.h"
-#include "prove.h"
-#include "quad.h"
+#include "core/error.h"
+#include "theory/prove.h"
+#include "theory/quad.h"
 
 #ifndef PROOFS_DIR
 #define PROOFS_DIR "proofs"

@@ -19,10 +19,10 @@
 #include <omp.h>
 #endif
 
-#include "error.h"
-#include "integrand.h"
-#include "sampler.h"
-#include "variance.h"
+#include "core/error.h"
+#include "verify/integrand.h"
+#include "samplers/sampler.h"
+#include "verify/variance.h"
 
 static double
 now(void)

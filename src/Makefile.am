@@ -1,29 +1,36 @@
-# libaniso and the aniso program.  Module groups add themselves through the
-# *.am fragments included below, so that each group's files are listed in
-# one place.
+# libaniso and the aniso program.  src/ is split by layer; each layer lists
+# its own files in LAYER/LAYER.am (paths relative to src/), included below in
+# dependency order.  A layer may include headers of the layers above it in
+# this list, never of those below it (tests/check-layers.sh checks this).
 
 AM_CPPFLAGS = -I$(top_builddir) -I$(srcdir) -DANISO_PKGDATADIR='"$(pkgdatadir)"'
 AM_CFLAGS = $(WARN_CFLAGS) $(OPENMP_CFLAGS) $(GSL_CFLAGS) $(MPFR_CFLAGS) $(FFTW_CFLAGS) \
 	$(JANSSON_CFLAGS) $(PNG_CFLAGS) $(BLAS_CFLAGS)
 
 lib_LTLIBRARIES = libaniso.la
-libaniso_la_SOURCES = error.c rng.c outfile.c pointset.c sampler.c exec.c exec.h \
-	transform.c
+libaniso_la_SOURCES =
 libaniso_la_LIBADD = $(GSL_LIBS) $(MPFR_LIBS) $(FFTW_LIBS) $(JANSSON_LIBS) $(PNG_LIBS) \
 	$(BLAS_LIBS) -lm
 libaniso_la_LDFLAGS = -version-info 0:0:0 $(OPENMP_CFLAGS)
 
+# Installed as include/aniso/aniso.h and include/aniso/LAYER/MODULE.h; the
+# headers include one another by relative path, so the tree works as it is.
 anisoincludedir = $(includedir)/aniso
-anisoinclude_HEADERS = aniso.h error.h rng.h outfile.h pointset.h sampler.h transform.h
+anisoinclude_HEADERS = aniso.h
+nobase_anisoinclude_HEADERS =
 
 bin_PROGRAMS = aniso
-aniso_SOURCES = cli/main.c cli/cli.c cli/cli.h cli/commands.h \
-	cli/cmd_samplers.c cli/cmd_generate.c
+aniso_SOURCES =
 aniso_LDADD = libaniso.la $(GSL_LIBS) $(MPFR_LIBS) $(JANSSON_LIBS) -lm
 aniso_LDFLAGS = $(OPENMP_CFLAGS)
 
+EXTRA_DIST = core/README.md samplers/README.md spectrum/README.md theory/README.md \
+	verify/README.md report/README.md cli/README.md
+
+include core/core.am
 include samplers/samplers.am
-include theory.am
-include spectrum.am
-include verify.am
-include report.am
+include spectrum/spectrum.am
+include theory/theory.am
+include verify/verify.am
+include report/report.am
+include cli/cli.am

@@ -1,20 +1,28 @@
-/* aniso.h: the whole libaniso API in one include. */
+/* aniso.h: the whole libaniso API in one include: every installed header,
+ * layer by layer (core, samplers, spectrum, theory, verify, report). */
 #ifndef ANISO_H
 #define ANISO_H
 
-#include "error.h"
-#include "rng.h"
-#include "outfile.h"
-#include "pointset.h"
-#include "sampler.h"
-#include "transform.h"
-#include "spectrum.h"
-#include "nufft.h"
-#include "profile.h"
-#include "fit.h"
-#include "image.h"
-#include "integrand.h"
-#include "variance.h"
-#include "verify.h"
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/outfile.h"
+#include "core/pointset.h"
+#include "core/transform.h"
+#include "samplers/sampler.h"
+#include "spectrum/spectrum.h"
+#include "spectrum/nufft.h"
+#include "spectrum/profile.h"
+#include "spectrum/fit.h"
+#include "spectrum/image.h"
+#include "theory/quad.h"
+#include "theory/expr.h"
+#include "theory/model.h"
+#include "theory/rate.h"
+#include "theory/prove.h"
+#include "verify/integrand.h"
+#include "verify/variance.h"
+#include "verify/verify.h"
+#include "report/plot.h"
+#include "report/report.h"
 
 #endif

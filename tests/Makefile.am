@@ -26,8 +26,8 @@ noinst_HEADERS = testutil.h
 
 check_PROGRAMS += test_error test_rng test_pointset test_transform
 TESTS += test_error test_rng test_pointset test_transform
-TESTS += test_cli.sh
-EXTRA_DIST += test_cli.sh
+TESTS += test_cli.sh check-layers.sh
+EXTRA_DIST += test_cli.sh check-layers.sh
 
 include samplers.am
 include theory.am

@@ -4,7 +4,7 @@
 #include <check.h>
 #include <string.h>
 
-#include "error.h"
+#include "core/error.h"
 
 START_TEST(test_message_and_status)
 {

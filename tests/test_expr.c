@@ -8,8 +8,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "error.h"
-#include "expr.h"
+#include "core/error.h"
+#include "theory/expr.h"
 
 /* Evaluate text at 256 bits with x = 2.385, y = -0.75 and compare with
  * the expected value given as an MPFR-evaluated reference (relative 1e-70,

@@ -25,11 +25,11 @@
 #include <omp.h>
 #endif
 
-#include "error.h"
-#include "fit.h"
-#include "pointset.h"
-#include "profile.h"
-#include "sampler.h"
+#include "core/error.h"
+#include "spectrum/fit.h"
+#include "core/pointset.h"
+#include "spectrum/profile.h"
+#include "samplers/sampler.h"
 
 static aniso_profile *
 line_profile(const char *name, size_t n, size_t R, uint64_t seed, long p, long q, size_t jmax)

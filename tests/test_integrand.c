@@ -42,10 +42,10 @@ aniso_integrand_autocorrelation(const double *t, size_t d)
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_sf_bessel.h>
 
-#include "error.h"
-#include "integrand.h"
-#include "pointset.h"
-#include "rng.h"
+#include "core/error.h"
+#include "verify/integrand.h"
+#include "core/pointset.h"
+#include "core/rng.h"
 
 static aniso_integrand *
 make(const char *name, const aniso_integrand_params *p)

@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 #include <dirent.h>
 
-#include "error.h"
-#include "pointset.h"
+#include "core/error.h"
+#include "core/pointset.h"
 #include "testutil.h"
 
 /* Read `text` from a temporary file; returns the status. */

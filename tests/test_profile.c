@@ -9,12 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "pointset.h"
-#include "profile.h"
-#include "rng.h"
-#include "sampler.h"
-#include "spectrum.h"
+#include "core/error.h"
+#include "core/pointset.h"
+#include "spectrum/profile.h"
+#include "core/rng.h"
+#include "samplers/sampler.h"
+#include "spectrum/spectrum.h"
 
 static aniso_pointset *
 uniform_set(size_t n, size_t d, size_t R, uint64_t seed)

@@ -10,8 +10,8 @@
 
 #include <mpfr.h>
 
-#include "error.h"
-#include "prove.h"
+#include "core/error.h"
+#include "theory/prove.h"
 
 /* Run text; return the table (caller frees); *st receives the status. */
 static aniso_prove_table *

@@ -14,8 +14,8 @@
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_sf_bessel.h>
 
-#include "error.h"
-#include "quad.h"
+#include "core/error.h"
+#include "theory/quad.h"
 
 /* |r.value - exact| in a fresh variable. */
 static double

@@ -9,9 +9,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "error.h"
-#include "model.h"
-#include "rate.h"
+#include "core/error.h"
+#include "theory/model.h"
+#include "theory/rate.h"
 
 static void
 check_rate(aniso_rate_class cls, long bn, long bd, unsigned d, long cn, long cd, long pn,

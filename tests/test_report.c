@@ -17,11 +17,11 @@
 
 #include <jansson.h>
 
-#include "error.h"
-#include "plot.h"
-#include "pointset.h"
-#include "report.h"
-#include "sampler.h"
+#include "core/error.h"
+#include "report/plot.h"
+#include "core/pointset.h"
+#include "report/report.h"
+#include "samplers/sampler.h"
 
 #ifndef TEST_SRCDIR
 #define TEST_SRCDIR "."

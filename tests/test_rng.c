@@ -4,7 +4,7 @@
 #include <check.h>
 #include <math.h>
 
-#include "rng.h"
+#include "core/rng.h"
 
 START_TEST(test_same_seed_same_stream)
 {

@@ -12,9 +12,9 @@
 #include <omp.h>
 #endif
 
-#include "error.h"
-#include "pointset.h"
-#include "sampler.h"
+#include "core/error.h"
+#include "core/pointset.h"
+#include "samplers/sampler.h"
 #include "samplers/common.h"
 #include "samplers/samplers.h"
 

@@ -31,11 +31,11 @@
 
 #include <gsl/gsl_cdf.h>
 
-#include "error.h"
-#include "pointset.h"
-#include "rng.h"
-#include "sampler.h"
-#include "spectrum.h"
+#include "core/error.h"
+#include "core/pointset.h"
+#include "core/rng.h"
+#include "samplers/sampler.h"
+#include "spectrum/spectrum.h"
 
 #define FAIL_PROB 1e-4
 

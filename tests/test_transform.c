@@ -6,10 +6,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "error.h"
-#include "pointset.h"
-#include "rng.h"
-#include "transform.h"
+#include "core/error.h"
+#include "core/pointset.h"
+#include "core/rng.h"
+#include "core/transform.h"
 
 static aniso_pointset *
 uniform_set(size_t n, size_t d, size_t R)

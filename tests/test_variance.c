@@ -15,13 +15,13 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 
-#include "error.h"
-#include "integrand.h"
-#include "pointset.h"
-#include "rng.h"
-#include "sampler.h"
-#include "transform.h"
-#include "variance.h"
+#include "core/error.h"
+#include "verify/integrand.h"
+#include "core/pointset.h"
+#include "core/rng.h"
+#include "samplers/sampler.h"
+#include "core/transform.h"
+#include "verify/variance.h"
 
 static aniso_integrand *
 make(const char *name, const aniso_integrand_params *p)

@@ -7,11 +7,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "error.h"
-#include "integrand.h"
-#include "sampler.h"
-#include "variance.h"
-#include "verify.h"
+#include "core/error.h"
+#include "verify/integrand.h"
+#include "samplers/sampler.h"
+#include "verify/variance.h"
+#include "verify/verify.h"
 
 START_TEST(test_decide_cases)
 {

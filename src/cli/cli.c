@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "error.h"
+#include "../core/error.h"
 #include "cli.h"
 
 int

@@ -7,10 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "pointset.h"
-#include "sampler.h"
-#include "transform.h"
+#include "../core/error.h"
+#include "../core/pointset.h"
+#include "../samplers/sampler.h"
+#include "../core/transform.h"
 #include "cli.h"
 #include "commands.h"
 

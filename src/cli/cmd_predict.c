@@ -10,8 +10,8 @@
 #include <jansson.h>
 #include <mpfr.h>
 
-#include "error.h"
-#include "rate.h"
+#include "../core/error.h"
+#include "../theory/rate.h"
 #include "cli.h"
 #include "commands.h"
 

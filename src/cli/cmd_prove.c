@@ -14,8 +14,8 @@
 #include <jansson.h>
 #include <mpfr.h>
 
-#include "error.h"
-#include "prove.h"
+#include "../core/error.h"
+#include "../theory/prove.h"
 #include "cli.h"
 #include "commands.h"
 

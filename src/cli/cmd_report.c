@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "report.h"
+#include "../core/error.h"
+#include "../report/report.h"
 #include "cli.h"
 #include "commands.h"
 

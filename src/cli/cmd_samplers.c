@@ -9,7 +9,7 @@
 
 #include <jansson.h>
 
-#include "sampler.h"
+#include "../samplers/sampler.h"
 #include "cli.h"
 #include "commands.h"
 

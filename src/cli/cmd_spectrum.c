@@ -12,14 +12,14 @@
 
 #include <jansson.h>
 
-#include "error.h"
-#include "image.h"
-#include "outfile.h"
-#include "pointset.h"
-#include "profile.h"
-#include "rng.h"
-#include "sampler.h"
-#include "spectrum.h"
+#include "../core/error.h"
+#include "../spectrum/image.h"
+#include "../core/outfile.h"
+#include "../core/pointset.h"
+#include "../spectrum/profile.h"
+#include "../core/rng.h"
+#include "../samplers/sampler.h"
+#include "../spectrum/spectrum.h"
 #include "cli.h"
 #include "commands.h"
 

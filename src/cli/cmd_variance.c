@@ -11,13 +11,13 @@
 
 #include <jansson.h>
 
-#include "error.h"
-#include "integrand.h"
-#include "outfile.h"
-#include "pointset.h"
-#include "rng.h"
-#include "sampler.h"
-#include "variance.h"
+#include "../core/error.h"
+#include "../verify/integrand.h"
+#include "../core/outfile.h"
+#include "../core/pointset.h"
+#include "../core/rng.h"
+#include "../samplers/sampler.h"
+#include "../verify/variance.h"
 #include "cli.h"
 #include "commands.h"
 

@@ -10,10 +10,10 @@
 
 #include <jansson.h>
 
-#include "error.h"
-#include "rng.h"
-#include "sampler.h"
-#include "verify.h"
+#include "../core/error.h"
+#include "../core/rng.h"
+#include "../samplers/sampler.h"
+#include "../verify/verify.h"
 #include "cli.h"
 #include "commands.h"
 

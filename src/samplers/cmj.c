@@ -1,8 +1,8 @@
 /* samplers/cmj.c: Kensler's correlated multi-jittered sampling. */
 #include <config.h>
 
-#include "../error.h"
-#include "../rng.h"
+#include "../core/error.h"
+#include "../core/rng.h"
 #include "common.h"
 #include "samplers.h"
 

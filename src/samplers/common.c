@@ -3,9 +3,9 @@
 
 #include <math.h>
 
-#include "../error.h"
-#include "../pointset.h"
-#include "../rng.h"
+#include "../core/error.h"
+#include "../core/pointset.h"
+#include "../core/rng.h"
 #include "common.h"
 
 /* ---- random numbers --------------------------------------------------- */

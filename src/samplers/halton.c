@@ -4,7 +4,7 @@
 
 #include <stdlib.h>
 
-#include "../error.h"
+#include "../core/error.h"
 #include "common.h"
 #include "samplers.h"
 

@@ -2,8 +2,8 @@
  * 4-D instance stratified4d. */
 #include <config.h>
 
-#include "../error.h"
-#include "../pointset.h"
+#include "../core/error.h"
+#include "../core/pointset.h"
 #include "common.h"
 #include "samplers.h"
 

@@ -3,7 +3,7 @@
 
 #include <stdlib.h>
 
-#include "../error.h"
+#include "../core/error.h"
 #include "common.h"
 #include "samplers.h"
 

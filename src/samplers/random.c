@@ -1,7 +1,7 @@
 /* samplers/random.c: independent uniform points. */
 #include <config.h>
 
-#include "../error.h"
+#include "../core/error.h"
 #include "common.h"
 #include "samplers.h"
 

@@ -1,8 +1,8 @@
 /* samplers/regular.c: the cell centres of an m^d grid. */
 #include <config.h>
 
-#include "../error.h"
-#include "../pointset.h"
+#include "../core/error.h"
+#include "../core/pointset.h"
 #include "common.h"
 #include "samplers.h"
 

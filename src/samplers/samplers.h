@@ -4,7 +4,7 @@
 #ifndef ANISO_SAMPLERS_SAMPLERS_H
 #define ANISO_SAMPLERS_SAMPLERS_H
 
-#include "../sampler.h"
+#include "sampler.h"
 
 extern const aniso_sampler_type aniso_sampler_random;
 extern const aniso_sampler_type aniso_sampler_regular;

@@ -6,8 +6,8 @@
 
 #include <stdlib.h>
 
-#include "../error.h"
-#include "../rng.h"
+#include "../core/error.h"
+#include "../core/rng.h"
 #include "common.h"
 #include "samplers.h"
 

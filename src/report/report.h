@@ -1,0 +1,157 @@
+/* report.h: one sampler's convergence report (a folder with index.html,
+ * report.json and the figures), and a page comparing all built-in samplers.
+ *
+ * The report holds no mathematics: it runs the library (sampler, spectrum,
+ * profile, fit, variance, integrand, rate, prove) with the sizes of
+ * aniso_report_options, collects every number into one JSON document
+ * (report.json, schema doc/report-schema.json) and renders index.html from
+ * that document, so every number on the page is in the JSON.
+ *
+ * A report folder DIR holds
+ *   index.html    self-contained (inline CSS, no script, no network), images
+ *                 by relative path, opens from disk;
+ *   report.json   the numbers and their provenance;
+ *   NAME.png, NAME.svg, NAME.csv, NAME.gp for every figure (plot.h): the
+ *                 data and the gnuplot script that drew it.
+ * It is built under a temporary name beside DIR and renamed into place when
+ * complete, replacing an older DIR only then; an interrupted run leaves no
+ * half-written DIR (only, at worst, the hidden temporary folder).
+ *
+ * Failures.  A piece that fails (a sampler that cannot make some N, an
+ * integrand that does not apply, gnuplot missing) is recorded as a problem:
+ * said on the page where the piece would be and in report.json's
+ * `problems`, and the rest is still computed and written.  The call then
+ * returns ANISO_SUCCESS with result->problems > 0; it fails only when
+ * nothing useful can be written (bad arguments, the folder cannot be
+ * written).
+ */
+#ifndef ANISO_REPORT_H
+#define ANISO_REPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../verify/verify.h"   /* aniso_verdict */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Progress: the sampler being reported, the current step ("spectrum",
+ * "variance: disk", ...), and the fraction of the whole run done (0..1;
+ * over all samplers for aniso_report_all). */
+typedef void (*aniso_report_progress_fn)(void *ctx, const char *sampler, const char *step,
+                                         double fraction);
+
+/* ---- verdicts -------------------------------------------------------------- */
+
+/* One claim and its verdict: the row of the verdict table.  This is what
+ * the verify module's result is converted to. */
+typedef struct {
+    char claim[256];          /* e.g. "Var[disk] = O(N^-3/2)" */
+    char integrand[64];       /* integrand name */
+    char integrand_class[16]; /* best, worst, line */
+    int sheared;
+    double shear;             /* NaN without shear */
+    double expected_slope;    /* -p of the predicted rate N^-p (log N)^q */
+    double log_power;         /* q */
+    char expected_text[64];   /* "N^-3/2 log N" */
+    char basis[768];          /* what the prediction used (directions, b_k, c_k) */
+    double measured_slope, measured_ci[2];
+    double n_min, n_max;      /* N range of the measured slope */
+    double tolerance;         /* model tolerance added to the interval */
+    double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
+    aniso_verdict verdict;
+    char reason[320];
+    char source[64];          /* who decided: "verify: spectrum", "verify: theory" (the
+                               * rate published for the sampler) or "report (provisional
+                               * rule)" for point files, which verify cannot take */
+} aniso_report_verdict;
+
+/* ---- options ----------------------------------------------------------------- */
+
+typedef struct {
+    uint64_t seed;               /* default 1 */
+    int thorough;                /* the larger sizes a paper needs (see below) */
+    int tiny;                    /* very small sizes for testing the pipeline: seconds per
+                                  * sampler, numbers not meaningful */
+    size_t dim;                  /* sampler dimension (0: the sampler's default) */
+    const char *command_line;    /* for provenance and "reproduce" (NULL: rebuilt) */
+    double plot_timeout;         /* seconds per gnuplot run (0: 60) */
+    size_t exec_realizations;    /* realisations for exec: samplers (0: 16) */
+    double exec_timeout;         /* seconds per run of an exec: sampler (0: 60) */
+    const char *proofs_dir;      /* proofs for the `aniso prove` status (NULL: installed) */
+    int no_prove;                /* leave out the `aniso prove` status */
+    /* Sizes; 0 takes the default of the mode (quick / thorough). */
+    size_t picture_n;            /* points in the point-set picture (256 / 1024) */
+    size_t spectrum_n;           /* N of the spectra and the angular scan (1024 / 4096) */
+    size_t spectrum_realizations;/* R of spectra and profiles (16 / 64) */
+    size_t spectrum_freq;        /* window K (64 / 128) */
+    size_t scan_angles;          /* 2-D angular scan (36 / 90) */
+    size_t profile_n_min, profile_n_max; /* N sweep of the fits (64..4096 / 64..16384) */
+    double profile_ratio;        /* its spacing (4 / 2) */
+    size_t bootstrap;            /* replicates of the fits (100 / 200) */
+    size_t variance_n_min, variance_n_max; /* variance sweep (16..4096 / 16..65536) */
+    double variance_ratio;       /* its spacing (2 / 2) */
+    size_t variance_realizations;/* R (128 / 1000) */
+    size_t predict_max_n;        /* largest N of the dual-form prediction (256 / 4096) */
+    size_t predict_realizations; /* sets in the prediction (4 / 16) */
+    aniso_report_progress_fn progress;
+    void *progress_ctx;
+} aniso_report_options;
+
+void aniso_report_options_default(aniso_report_options *o);
+
+/* ---- results ------------------------------------------------------------------ */
+
+typedef struct {
+    char name[256];           /* sampler spec or input name */
+    char *dir;                /* the report folder written */
+    char *index;              /* its index.html */
+    size_t problems;          /* pieces that failed (described in messages) */
+    char **messages;          /* problems messages */
+    size_t verdicts, pass, fail, inconclusive;
+    double seconds;
+} aniso_report_result;
+
+void aniso_report_result_free(aniso_report_result *r);
+
+/* The report of a sampler (built-in name or "exec:CMD") in folder dir
+ * (replaced when complete). */
+int aniso_report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
+                         aniso_report_result **out);
+
+/* The report of a user's point files, one file per N (any order; each may
+ * hold several realisations), in folder dir. */
+int aniso_report_input(const char *const *files, size_t count, const char *dir,
+                       const aniso_report_options *o, aniso_report_result **out);
+
+/* Reports of every built-in sampler in dir/NAME/ and dir/index.html
+ * comparing them.  results gets one entry per sampler (*count of them). */
+int aniso_report_all(const char *dir, const aniso_report_options *o,
+                     aniso_report_result ***results, size_t *count);
+
+/* Reports of the samplers specs[0..n-1] in dir/NAME/ and dir/index.html
+ * comparing them. */
+int aniso_report_many(const char *dir, const char *const *specs, size_t n,
+                      const aniso_report_options *o, aniso_report_result ***results,
+                      size_t *count);
+
+/* The folder name used for a sampler spec (exec: and file names are made
+ * safe); static storage per thread. */
+const char *aniso_report_folder_name(const char *spec);
+
+/* ---- the verdict rule ----------------------------------------------------- */
+
+/* The provisional verdict for point files (verify needs a sampler): PASS
+ * when [lo - tolerance, hi + tolerance] contains the expected slope, FAIL
+ * when not, INCONCLUSIVE when the interval is missing or its half-width
+ * exceeds threshold.  Fills v->verdict and v->reason from the other
+ * fields. */
+void aniso_report_judge(aniso_report_verdict *v);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

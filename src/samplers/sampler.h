@@ -1,0 +1,116 @@
+/* sampler.h: the sampler registry and sampler instances.
+ *
+ * Like GSL's gsl_qrng_type, each sampler is a const table row
+ * (aniso_sampler_type) with its name, the dimensions and N it can do, and
+ * its generate function.  An instance (aniso_sampler) is a type bound to a
+ * dimension, or a user's command (`exec:CMD`).
+ *
+ * Determinism: realisation r of a sampler with seed s depends only on
+ * (s, r); aniso_sampler_generate() runs realisations on threads and the
+ * result is bit-identical whatever the thread count.
+ */
+#ifndef ANISO_SAMPLER_H
+#define ANISO_SAMPLER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../core/pointset.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Fill out[0 .. n*d-1] (row-major, n points of d coordinates, each in
+ * [0,1)) with realisation `realization` for `seed`.  Called only with an n
+ * and d the type accepts.  Returns a status. */
+typedef int (*aniso_sampler_generate_fn)(size_t n, size_t d, uint64_t seed,
+                                         size_t realization, double *out);
+
+typedef struct {
+    const char *name;         /* CLI name, e.g. "jitter" */
+    const char *description;  /* one line */
+    size_t dim_min, dim_max;  /* supported dimensions; dim_max 0 means any */
+    size_t dim_default;       /* used when the caller asks for d = 0 */
+    int deterministic;        /* every realisation is the same point set */
+    const char *n_rule;       /* human-readable N rule, e.g. "N = m^d" */
+    /* 1 when the sampler can make n points in d dimensions. */
+    int (*n_ok)(size_t n, size_t d);
+    /* The valid N nearest to n (ties go up). */
+    size_t (*n_round)(size_t n, size_t d);
+    aniso_sampler_generate_fn generate;
+    const char *reference;    /* the published algorithm */
+} aniso_sampler_type;
+
+/* The registry: a NULL-terminated array of every built-in type. */
+const aniso_sampler_type *const *aniso_sampler_types(void);
+
+/* The type called `name`, or NULL. */
+const aniso_sampler_type *aniso_sampler_type_lookup(const char *name);
+
+typedef struct aniso_sampler aniso_sampler;
+
+/* A sampler from a spec: a built-in name, or "exec:CMD" for a user's
+ * program.  d = 0 takes the type's default dimension.  Errors: unknown
+ * name (the message lists the known ones), unsupported dimension. */
+int aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out);
+void aniso_sampler_free(aniso_sampler *s);
+
+/* A sampler made of a user's point sets, one per N (all of one dimension,
+ * distinct N), called `name` in messages.  On success it owns the sets; on
+ * failure the caller still does.  Realisation r at N is
+ * realisation r mod R of the set with N points; N values it has no set for
+ * are errors. */
+int aniso_sampler_alloc_sets(const char *name, aniso_pointset **sets, size_t count,
+                             aniso_sampler **out);
+
+/* For point-set samplers the fewest realisations a set has (0 for
+ * generators: unlimited). */
+size_t aniso_sampler_max_realizations(const aniso_sampler *s);
+
+/* The spec the sampler was made from, its dimension, and its type (NULL
+ * for exec:). */
+const char *aniso_sampler_name(const aniso_sampler *s);
+size_t aniso_sampler_dim(const aniso_sampler *s);
+const aniso_sampler_type *aniso_sampler_get_type(const aniso_sampler *s);
+int aniso_sampler_is_deterministic(const aniso_sampler *s);
+
+/* ANISO_SUCCESS if the sampler can make n points, else ANISO_EINVAL with a
+ * message giving its N rule and the nearest valid N. */
+int aniso_sampler_check_n(const aniso_sampler *s, size_t n);
+
+/* The valid N nearest to n. */
+size_t aniso_sampler_round_n(const aniso_sampler *s, size_t n);
+
+/* Valid N values in [lo, hi], increasing and roughly geometric (at most
+ * `max` of them, spaced by about `ratio`, >= 1.1); returns how many were
+ * written to out. */
+size_t aniso_sampler_n_sweep(const aniso_sampler *s, size_t lo, size_t hi, double ratio,
+                             size_t *out, size_t max);
+
+/* For exec: samplers, the time each run of the command may take
+ * (default 60 s). */
+void aniso_sampler_set_timeout(aniso_sampler *s, double seconds);
+
+/* Generate realisations first .. first+count-1 of n points into a new point
+ * set (its realisation i is realisation first+i of the sampler). */
+int aniso_sampler_generate_range(aniso_sampler *s, size_t n, uint64_t seed,
+                                 size_t first, size_t count, aniso_pointset **out);
+
+/* Generate R realisations 0..R-1 of n points. */
+int aniso_sampler_generate(aniso_sampler *s, size_t n, size_t realizations, uint64_t seed,
+                           aniso_pointset **out);
+
+/* Helpers shared by the sampler implementations. */
+
+/* The integer m with m^d == n, or 0 if there is none. */
+size_t aniso_sampler_iroot(size_t n, size_t d);
+
+/* 1 if n is a power of two. */
+int aniso_sampler_is_pow2(size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

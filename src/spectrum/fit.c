@@ -1,0 +1,663 @@
+/* fit.c: monomial profile fits, bootstrap intervals, growth exponents,
+ * log-log slopes.  See fit.h. */
+#include <config.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_rng.h>
+
+#include "../core/error.h"
+#include "fit.h"
+#include "../core/rng.h"
+
+/* Profile values at or below this are zeros (rounding of exact zeros). */
+#define TINY 1e-10
+
+const char *
+aniso_fit_ci_name(aniso_fit_ci ci)
+{
+    switch (ci) {
+    case ANISO_FIT_CI_BOOTSTRAP: return "bootstrap over realisations";
+    case ANISO_FIT_CI_RESIDUALS: return "regression residuals";
+    default: return "none";
+    }
+}
+
+/* ---- log-log slopes ------------------------------------------------------- */
+
+static int
+loglog(const double *x, const double *y, const double *w, size_t n, double level,
+       int known_sigma, aniso_slope *out)
+{
+    double S = 0, Sx = 0, Sy = 0, xm, ym, sxx = 0, sxy = 0, chi2 = 0, vs, vi, q;
+    size_t i, m = 0;
+
+    memset(out, 0, sizeof *out);
+    out->slope = out->intercept = out->slope_se = out->intercept_se = NAN;
+    out->slope_ci[0] = out->slope_ci[1] = NAN;
+    out->level = level;
+    if (!(level > 0.0 && level < 1.0))
+        return aniso_error(ANISO_EINVAL, "fit: confidence level %g not in (0, 1)", level);
+    for (i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0;
+        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
+            || !(wi > 0.0) || !isfinite(wi))
+            continue;
+        S += wi;
+        Sx += wi * log(x[i]);
+        Sy += wi * log(y[i]);
+        m++;
+    }
+    out->n = m;
+    if (m < 2)
+        return aniso_error(ANISO_EINVAL, "fit: a slope needs 2 positive points, %zu given", m);
+    xm = Sx / S;
+    ym = Sy / S;
+    for (i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0, dx;
+        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
+            || !(wi > 0.0) || !isfinite(wi))
+            continue;
+        dx = log(x[i]) - xm;
+        sxx += wi * dx * dx;
+        sxy += wi * dx * (log(y[i]) - ym);
+    }
+    if (!(sxx > 0.0))
+        return aniso_error(ANISO_EINVAL, "fit: all x values are equal");
+    out->slope = sxy / sxx;
+    out->intercept = ym - out->slope * xm;
+    for (i = 0; i < n; i++) {
+        double wi = w ? w[i] : 1.0, r;
+        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
+            || !(wi > 0.0) || !isfinite(wi))
+            continue;
+        r = log(y[i]) - out->intercept - out->slope * log(x[i]);
+        chi2 += wi * r * r;
+    }
+    out->chi2 = chi2;
+    vs = 1.0 / sxx;
+    vi = 1.0 / S + xm * xm / sxx;
+    if (known_sigma) {
+        q = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * level);
+        out->residual_scaled = 0;
+    } else {
+        out->residual_scaled = 1;
+        if (m > 2) {
+            double s2 = chi2 / (double) (m - 2);
+            vs *= s2;
+            vi *= s2;
+            q = gsl_cdf_tdist_Pinv(0.5 + 0.5 * level, (double) (m - 2));
+        } else {
+            vs = vi = INFINITY;
+            q = INFINITY;
+        }
+    }
+    out->slope_se = sqrt(vs);
+    out->intercept_se = sqrt(vi);
+    out->slope_ci[0] = out->slope - q * out->slope_se;
+    out->slope_ci[1] = out->slope + q * out->slope_se;
+    if (!isfinite(out->slope_ci[0]) || !isfinite(out->slope_ci[1])) {
+        out->slope_ci[0] = -INFINITY;
+        out->slope_ci[1] = INFINITY;
+    }
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_fit_loglog(const double *x, const double *y, const double *sigma, size_t n, double level,
+                 int scale_residuals, aniso_slope *out)
+{
+    double *w;
+    size_t i;
+    int st;
+    if (!x || !y || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    if (!sigma)
+        return loglog(x, y, NULL, n, level, 0, out);
+    w = malloc(sizeof(double) * (n ? n : 1));
+    if (!w)
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory");
+    for (i = 0; i < n; i++)
+        w[i] = sigma[i] > 0.0 ? 1.0 / (sigma[i] * sigma[i]) : 0.0;
+    st = loglog(x, y, w, n, level, !scale_residuals, out);
+    free(w);
+    return st;
+}
+
+int
+aniso_fit_loglog_weighted(const double *x, const double *y, const double *w, size_t n,
+                          double level, aniso_slope *out)
+{
+    if (!x || !y || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    return loglog(x, y, w, n, level, 0, out);
+}
+
+/* ---- the monomial model ------------------------------------------------------ */
+
+aniso_fit_options
+aniso_fit_options_default(void)
+{
+    aniso_fit_options o;
+    memset(&o, 0, sizeof o);
+    return o;
+}
+
+static aniso_fit_options
+resolve(const aniso_fit_options *opt)
+{
+    aniso_fit_options o = opt ? *opt : aniso_fit_options_default();
+    if (!o.bootstrap)
+        o.bootstrap = 200;
+    if (!(o.level > 0.0 && o.level < 1.0))
+        o.level = 0.95;
+    if (!o.min_band)
+        o.min_band = 4;
+    if (!(o.flat_b > 0.0))
+        o.flat_b = 0.3;
+    if (!o.max_iter)
+        o.max_iter = 50;
+    return o;
+}
+
+static int
+valid_bin(double rho, double y, double c)
+{
+    return rho > 0.0 && isfinite(rho) && y > TINY && isfinite(y) && c > 0.0;
+}
+
+/* Weighted mean of y over valid bins with rho >= lo, or (none) over the top
+ * quarter of the valid bins. */
+static double
+high_level(const double *rho, const double *y, const double *c, size_t nb, double lo)
+{
+    double s = 0.0, w = 0.0;
+    size_t i, nvalid = 0, seen = 0;
+    for (i = 0; i < nb; i++)
+        if (rho[i] >= lo && valid_bin(rho[i], y[i], c[i])) {
+            s += c[i] * y[i];
+            w += c[i];
+        }
+    if (w > 0.0)
+        return s / w;
+    for (i = 0; i < nb; i++)
+        if (valid_bin(rho[i], y[i], c[i]))
+            nvalid++;
+    for (i = 0; i < nb; i++)
+        if (valid_bin(rho[i], y[i], c[i])) {
+            if (4 * seen >= 3 * nvalid) {
+                s += c[i] * y[i];
+                w += c[i];
+            }
+            seen++;
+        }
+    return w > 0.0 ? s / w : NAN;
+}
+
+/* Fit b, log A on the valid bins with rho <= hi (at least min_band of the
+ * first valid bins).  Returns the bins used, 0 on failure. */
+static size_t
+band_fit(const double *rho, const double *y, const double *c, size_t nb, double hi,
+         size_t min_band, double level, aniso_slope *sl, size_t *last)
+{
+    double *bx = malloc(sizeof(double) * nb), *by = malloc(sizeof(double) * nb);
+    double *bw = malloc(sizeof(double) * nb);
+    size_t i, m = 0;
+    if (!bx || !by || !bw) {
+        free(bx); free(by); free(bw);
+        return 0;
+    }
+    *last = 0;
+    for (i = 0; i < nb; i++) {
+        if (!valid_bin(rho[i], y[i], c[i]))
+            continue;
+        if (rho[i] > hi && m >= min_band)
+            break;
+        bx[m] = rho[i];
+        by[m] = y[i];
+        bw[m] = c[i];
+        m++;
+        *last = i;
+    }
+    if (m < 2 || loglog(bx, by, bw, m, level, 0, sl) != ANISO_SUCCESS) {
+        aniso_error_clear();
+        m = 0;
+    }
+    free(bx); free(by); free(bw);
+    return m;
+}
+
+int
+aniso_fit_monomial(const double *rho, const double *y, const double *count, size_t nb,
+                   const aniso_fit_options *opt, aniso_profile_fit *out)
+{
+    const aniso_fit_options o = resolve(opt);
+    double gamma, rk, rho_min = INFINITY, rho_max = 0.0, lo_a = NAN;
+    size_t i, nvalid = 0, seen, iter, band = 0, prev_last = (size_t) -1, prev_last2 = (size_t) -1;
+    size_t last = 0;
+    aniso_slope sl;
+
+    memset(out, 0, sizeof *out);
+    out->angle = NAN;
+    out->b_k = out->A_k = out->gamma_k = out->rho_k = out->N_k = NAN;
+    out->b_k_ci[0] = out->b_k_ci[1] = out->gamma_k_ci[0] = out->gamma_k_ci[1] = NAN;
+    out->rho_k_ci[0] = out->rho_k_ci[1] = out->N_k_ci[0] = out->N_k_ci[1] = NAN;
+    out->band_rho_max = NAN;
+    for (i = 0; i < nb; i++)
+        if (valid_bin(rho[i], y[i], count[i])) {
+            nvalid++;
+            if (rho[i] < rho_min)
+                rho_min = rho[i];
+            if (rho[i] > rho_max)
+                rho_max = rho[i];
+        }
+    if (nvalid < 3)
+        return ANISO_SUCCESS; /* nothing to fit: converged = 0, values NAN */
+
+    /* start: gamma over the upper half of the valid bins */
+    {
+        double s = 0.0, w = 0.0;
+        seen = 0;
+        for (i = 0; i < nb; i++)
+            if (valid_bin(rho[i], y[i], count[i])) {
+                if (2 * seen >= nvalid) {
+                    s += count[i] * y[i];
+                    w += count[i];
+                }
+                seen++;
+            }
+        gamma = s / w;
+    }
+    rk = rho_max;
+    for (i = 0; i < nb; i++)
+        if (valid_bin(rho[i], y[i], count[i]) && y[i] >= 0.5 * gamma) {
+            rk = rho[i];
+            break;
+        }
+
+    for (iter = 0; iter < o.max_iter; iter++) {
+        double rnew;
+        band = band_fit(rho, y, count, nb, rk / 4.0, o.min_band, o.level, &sl, &last);
+        if (!band)
+            return ANISO_SUCCESS;
+        out->b_k = sl.slope;
+        lo_a = sl.intercept;
+        if (fabs(sl.slope) < o.flat_b) {
+            out->flat = 1;
+            break;
+        }
+        rnew = exp((log(gamma) - lo_a) / sl.slope);
+        if (!isfinite(rnew))
+            rnew = rho_max;
+        if (rnew < rho_min)
+            rnew = rho_min;
+        if (rnew > 10.0 * rho_max)
+            rnew = 10.0 * rho_max;
+        if (last == prev_last && fabs(log(rnew / rk)) < 1e-9) {
+            rk = rnew;
+            out->converged = 1;
+            break;
+        }
+        if (iter >= 2 && last == prev_last2 && last != prev_last) {
+            /* a 2-cycle between two discrete bands: settle on the smaller */
+            double hi = rho[last < prev_last ? last : prev_last];
+            band = band_fit(rho, y, count, nb, hi, o.min_band, o.level, &sl, &last);
+            if (!band)
+                return ANISO_SUCCESS;
+            out->b_k = sl.slope;
+            lo_a = sl.intercept;
+            if (fabs(sl.slope) < o.flat_b)
+                out->flat = 1;
+            else
+                rk = exp((log(gamma) - lo_a) / sl.slope);
+            out->converged = 1;
+            break;
+        }
+        prev_last2 = prev_last;
+        prev_last = last;
+        rk = rnew;
+        gamma = high_level(rho, y, count, nb, 2.0 * rk);
+        if (!(gamma > 0.0))
+            return ANISO_SUCCESS;
+    }
+    if (out->flat) {
+        band = band_fit(rho, y, count, nb, rho_max / 4.0, o.min_band, o.level, &sl, &last);
+        if (!band)
+            return ANISO_SUCCESS;
+        out->b_k = sl.slope;
+        lo_a = sl.intercept;
+        gamma = high_level(rho, y, count, nb, 0.0);
+        out->converged = 1;
+        out->rho_k = out->N_k = NAN;
+    } else {
+        /* gamma consistent with the final knee, then the knee from it */
+        gamma = high_level(rho, y, count, nb, 2.0 * rk);
+        out->rho_k = exp((log(gamma) - lo_a) / out->b_k);
+        out->N_k = out->rho_k / ANISO_FIT_ALPHA;
+    }
+    out->gamma_k = gamma;
+    out->A_k = exp(lo_a);
+    out->band = band;
+    out->band_rho_max = rho[last];
+    out->b_k_ci[0] = sl.slope_ci[0];
+    out->b_k_ci[1] = sl.slope_ci[1];
+    return ANISO_SUCCESS;
+}
+
+/* ---- bootstrap ------------------------------------------------------------- */
+
+static int
+cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *) a, y = *(const double *) b;
+    return (x > y) - (x < y);
+}
+
+/* Percentile interval of the finite values of v (n of them); NAN if fewer
+ * than half are finite. */
+static void
+percentile(const double *v, size_t n, double level, double ci[2])
+{
+    double *s = malloc(sizeof(double) * (n ? n : 1));
+    size_t m = 0, i;
+    ci[0] = ci[1] = NAN;
+    if (!s)
+        return;
+    for (i = 0; i < n; i++)
+        if (isfinite(v[i]))
+            s[m++] = v[i];
+    if (m >= 2 && 2 * m >= n) {
+        double a = 0.5 * (1.0 - level), pos;
+        size_t lo;
+        qsort(s, m, sizeof(double), cmp_double);
+        pos = a * (double) (m - 1);
+        lo = (size_t) floor(pos);
+        ci[0] = s[lo] + (pos - lo) * (s[lo + 1 < m ? lo + 1 : lo] - s[lo]);
+        pos = (1.0 - a) * (double) (m - 1);
+        lo = (size_t) floor(pos);
+        ci[1] = s[lo] + (pos - lo) * (s[lo + 1 < m ? lo + 1 : lo] - s[lo]);
+    }
+    free(s);
+}
+
+void
+aniso_profile_fit_clear(aniso_profile_fit *f)
+{
+    if (!f)
+        return;
+    free(f->boot_rho);
+    free(f->boot_b);
+    f->boot_rho = f->boot_b = NULL;
+    f->nboot = 0;
+}
+
+int
+aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_profile_fit *out)
+{
+    const aniso_fit_options o = resolve(opt);
+    const size_t nb = p ? p->nbins : 0, R = p ? p->realizations : 0;
+    double *boot_g = NULL;
+    int st, failed = 0;
+    size_t B, i;
+
+    if (!p || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    st = aniso_fit_monomial(p->rho, p->mean, p->count, nb, &o, out);
+    out->angle = p->angle;
+    if (st)
+        return st;
+    if (o.deterministic || o.no_bootstrap || R < 2) {
+        /* b_k's interval from the band residuals (set by the fit); gamma's
+         * from the spread of the high bins */
+        double s = 0.0, s2 = 0.0, w = 0.0;
+        size_t m = 0;
+        out->intervals = ANISO_FIT_CI_RESIDUALS;
+        if (isfinite(out->gamma_k)) {
+            double lo = out->flat || !isfinite(out->rho_k) ? 0.0 : 2.0 * out->rho_k;
+            for (i = 0; i < nb; i++)
+                if (p->rho[i] >= lo && valid_bin(p->rho[i], p->mean[i], p->count[i])) {
+                    s += p->mean[i];
+                    s2 += p->mean[i] * p->mean[i];
+                    w += 1.0;
+                    m++;
+                }
+            if (m > 2) {
+                double mean = s / w, sd = sqrt(fmax(0.0, (s2 - w * mean * mean) / (w - 1.0)));
+                double q = gsl_cdf_tdist_Pinv(0.5 + 0.5 * o.level, (double) (m - 1));
+                out->gamma_k_ci[0] = out->gamma_k - q * sd / sqrt(w);
+                out->gamma_k_ci[1] = out->gamma_k + q * sd / sqrt(w);
+            }
+        }
+        return ANISO_SUCCESS;
+    }
+
+    B = o.bootstrap;
+    out->boot_rho = malloc(sizeof(double) * B);
+    out->boot_b = malloc(sizeof(double) * B);
+    boot_g = malloc(sizeof(double) * B);
+    if (!out->boot_rho || !out->boot_b || !boot_g) {
+        free(boot_g);
+        aniso_profile_fit_clear(out);
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory for %zu replicates", B);
+    }
+    out->nboot = B;
+#pragma omp parallel reduction(| : failed)
+    {
+        double *ym = malloc(sizeof(double) * (nb ? nb : 1));
+        gsl_rng *r = aniso_rng_alloc(o.seed, 0);
+        long rep;
+#pragma omp for schedule(static)
+        for (rep = 0; rep < (long) B; rep++) {
+            aniso_profile_fit f;
+            size_t k, b;
+            if (!ym || !r) {
+                failed = 1;
+                continue;
+            }
+            aniso_rng_reseed(r, o.seed, (uint64_t) rep);
+            memset(ym, 0, sizeof(double) * nb);
+            for (k = 0; k < R; k++) {
+                size_t pick = (size_t) gsl_rng_uniform_int(r, R);
+                const double *row = p->each + pick * nb;
+                for (b = 0; b < nb; b++)
+                    ym[b] += row[b];
+            }
+            for (b = 0; b < nb; b++)
+                ym[b] /= (double) R;
+            aniso_fit_monomial(p->rho, ym, p->count, nb, &o, &f);
+            out->boot_rho[rep] = f.flat ? NAN : f.rho_k;
+            out->boot_b[rep] = f.b_k;
+            boot_g[rep] = f.gamma_k;
+        }
+        free(ym);
+        if (r)
+            gsl_rng_free(r);
+    }
+    if (failed) {
+        free(boot_g);
+        aniso_profile_fit_clear(out);
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory in the bootstrap");
+    }
+    out->intervals = ANISO_FIT_CI_BOOTSTRAP;
+    percentile(out->boot_b, B, o.level, out->b_k_ci);
+    percentile(boot_g, B, o.level, out->gamma_k_ci);
+    if (!out->flat) {
+        percentile(out->boot_rho, B, o.level, out->rho_k_ci);
+        out->N_k_ci[0] = out->rho_k_ci[0] / ANISO_FIT_ALPHA;
+        out->N_k_ci[1] = out->rho_k_ci[1] / ANISO_FIT_ALPHA;
+    }
+    free(boot_g);
+    return ANISO_SUCCESS;
+}
+
+/* ---- growth ------------------------------------------------------------------ */
+
+int
+aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                 double level, aniso_growth *out)
+{
+    double *x = NULL, *y = NULL, *w = NULL, *slopes = NULL;
+    size_t i, m = 0, B = 0;
+    int boot = 1, st = ANISO_SUCCESS;
+
+    if (!nvals || !fits || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    memset(out, 0, sizeof *out);
+    out->c_k = out->c_k_ci[0] = out->c_k_ci[1] = NAN;
+    if (!(level > 0.0 && level < 1.0))
+        level = 0.95;
+    x = malloc(sizeof(double) * (count ? count : 1));
+    y = malloc(sizeof(double) * (count ? count : 1));
+    w = malloc(sizeof(double) * (count ? count : 1));
+    if (!x || !y || !w) {
+        st = aniso_error(ANISO_ENOMEM, "fit: out of memory");
+        goto done;
+    }
+    for (i = 0; i < count; i++) {
+        if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+            continue;
+        if (fits[i].nboot < 2 || (B && fits[i].nboot != B))
+            boot = 0;
+        else
+            B = fits[i].nboot;
+        m++;
+    }
+    out->npoints = m;
+    if (m < 2) {
+        st = aniso_error(ANISO_EINVAL,
+                         "fit: c_k needs a defined rho_k at 2 or more N, %zu given", m);
+        goto done;
+    }
+    m = 0;
+    for (i = 0; i < count; i++) {
+        if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+            continue;
+        x[m] = nvals[i];
+        y[m] = fits[i].rho_k;
+        w[m] = 1.0;
+        if (boot) {
+            /* weight 1 / var(log rho_k) from the replicates */
+            double s = 0.0, s2 = 0.0;
+            size_t k, f = 0;
+            for (k = 0; k < B; k++)
+                if (fits[i].boot_rho[k] > 0.0 && isfinite(fits[i].boot_rho[k])) {
+                    double l = log(fits[i].boot_rho[k]);
+                    s += l;
+                    s2 += l * l;
+                    f++;
+                }
+            if (f > 2) {
+                double var = (s2 - s * s / (double) f) / (double) (f - 1);
+                w[m] = var > 0.0 ? 1.0 / var : 1.0;
+            }
+        }
+        m++;
+    }
+    if (boot) {
+        if ((st = loglog(x, y, w, m, level, 1, &out->fit)))
+            goto done;
+        out->c_k = out->fit.slope;
+        slopes = malloc(sizeof(double) * B);
+        if (!slopes) {
+            st = aniso_error(ANISO_ENOMEM, "fit: out of memory");
+            goto done;
+        }
+        {
+            double *yb = malloc(sizeof(double) * m);
+            size_t k;
+            if (!yb) {
+                st = aniso_error(ANISO_ENOMEM, "fit: out of memory");
+                goto done;
+            }
+            for (k = 0; k < B; k++) {
+                size_t j = 0, ok = 1;
+                aniso_slope sl;
+                for (i = 0; i < count; i++) {
+                    if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+                        continue;
+                    yb[j] = fits[i].boot_rho[k];
+                    if (!(yb[j] > 0.0) || !isfinite(yb[j]))
+                        ok = 0;
+                    j++;
+                }
+                slopes[k] = NAN;
+                if (ok && loglog(x, yb, w, m, level, 1, &sl) == ANISO_SUCCESS)
+                    slopes[k] = sl.slope;
+                aniso_error_clear();
+            }
+            free(yb);
+        }
+        percentile(slopes, B, level, out->c_k_ci);
+        out->intervals = ANISO_FIT_CI_BOOTSTRAP;
+    } else {
+        if ((st = loglog(x, y, NULL, m, level, 0, &out->fit)))
+            goto done;
+        out->c_k = out->fit.slope;
+        out->c_k_ci[0] = out->fit.slope_ci[0];
+        out->c_k_ci[1] = out->fit.slope_ci[1];
+        out->intervals = ANISO_FIT_CI_RESIDUALS;
+    }
+done:
+    free(x);
+    free(y);
+    free(w);
+    free(slopes);
+    return st;
+}
+
+/* ---- hairlines ------------------------------------------------------------------ */
+
+static double
+median_of(double *v, size_t n)
+{
+    if (!n)
+        return NAN;
+    qsort(v, n, sizeof(double), cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int
+aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags)
+{
+    double *v, mn, mb;
+    size_t i, m;
+    if (!fits || !flags)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    for (i = 0; i < count; i++)
+        flags[i] = 0;
+    if (count < 5) /* too few directions for a median to mean "typical" */
+        return ANISO_SUCCESS;
+    v = malloc(sizeof(double) * count);
+    if (!v)
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory");
+    for (i = m = 0; i < count; i++)
+        if (fits[i].N_k > 0.0 && isfinite(fits[i].N_k))
+            v[m++] = fits[i].N_k;
+    mn = median_of(v, m);
+    for (i = m = 0; i < count; i++)
+        if (isfinite(fits[i].b_k))
+            v[m++] = fits[i].b_k;
+    mb = median_of(v, m);
+    free(v);
+    for (i = 0; i < count; i++) {
+        const aniso_profile_fit *f = fits + i;
+        double lo, hi;
+        flags[i] = 0;
+        if (isfinite(mn) && f->N_k > 0.0 && isfinite(f->N_k)) {
+            lo = isfinite(f->N_k_ci[0]) ? f->N_k_ci[0] : f->N_k;
+            hi = isfinite(f->N_k_ci[1]) ? f->N_k_ci[1] : f->N_k;
+            if (lo > 2.0 * mn || hi < 0.5 * mn)
+                flags[i] |= ANISO_FIT_STANDS_N;
+        }
+        if (isfinite(mb) && isfinite(f->b_k)) {
+            lo = isfinite(f->b_k_ci[0]) ? f->b_k_ci[0] : f->b_k;
+            hi = isfinite(f->b_k_ci[1]) ? f->b_k_ci[1] : f->b_k;
+            if (lo > mb + 0.5 || hi < mb - 0.5)
+                flags[i] |= ANISO_FIT_STANDS_B;
+        }
+    }
+    return ANISO_SUCCESS;
+}

@@ -1,0 +1,858 @@
+/* variance.c: variance sweeps, the dual-form prediction and slope fits
+ * (see variance.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_randist.h>
+
+#include "../core/error.h"
+#include "../core/transform.h"
+#include "variance.h"
+
+void
+aniso_variance_options_default(aniso_variance_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->n_min = 16;
+    o->n_max = 65536;
+    o->n_ratio = 2.0;
+    o->realizations = 1000;
+    o->seed = 1;
+    o->predict_max_n = 4096;
+    o->predict_realizations = 16;
+    o->predict_pairs = 16777216.0;
+    o->confidence = 0.95;
+    o->batch_values = (size_t) 1 << 22;
+}
+
+static double
+wall_time(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
+}
+
+/* Neumaier's compensated sum: deterministic and accurate to a few ulps. */
+typedef struct {
+    double s, c;
+} ksum;
+
+static inline void
+ksum_add(ksum *k, double x)
+{
+    double t = k->s + x;
+    if (fabs(k->s) >= fabs(x))
+        k->c += (k->s - t) + x;
+    else
+        k->c += (x - t) + k->s;
+    k->s = t;
+}
+
+static inline double
+ksum_value(const ksum *k)
+{
+    return k->s + k->c;
+}
+
+/* ---- estimates ------------------------------------------------------------- */
+
+static int
+check_options(const aniso_variance_options *o, size_t d)
+{
+    if (!(o->confidence > 0.0 && o->confidence < 1.0))
+        return aniso_error(ANISO_EINVAL, "confidence must be in (0, 1), not %g", o->confidence);
+    if (o->shear_set) {
+        if (!isfinite(o->shear))
+            return aniso_error(ANISO_EINVAL, "shear %g is not finite", o->shear);
+        if (d < 4)
+            return aniso_error(ANISO_EINVAL, "the lens shear acts on (x,u) and (y,v): it needs "
+                               "a 4-D integrand, not %zu-D", d);
+    }
+    return ANISO_SUCCESS;
+}
+
+/* Realisation `first + i` of one set, sheared and shifted as configured,
+ * into y (n x d). */
+static void
+transform_set(const double *x, size_t n, size_t d, size_t r, const aniso_variance_options *o,
+              int shift, double *y)
+{
+    double sh[ANISO_MAX_DIM];
+    size_t k, j;
+    memcpy(y, x, n * d * sizeof *y);
+    if (o->shear_set)
+        for (k = 0; k < n; k++) {
+            double *p = y + k * d;
+            /* Exactly aniso_transform_shear_lens(). */
+            p[0] = aniso_transform_frac(p[0] + o->shear * p[2]);
+            p[1] = aniso_transform_frac(p[1] + o->shear * p[3]);
+        }
+    if (shift) {
+        aniso_transform_shift_vector(o->seed, r, d, sh);
+        for (k = 0; k < n; k++)
+            for (j = 0; j < d; j++)
+                y[k * d + j] = aniso_transform_frac(y[k * d + j] + sh[j]);
+    }
+}
+
+/* One estimate: sheared, shifted by realisation r's shift, summed in order. */
+static double
+estimate_one(const double *x, size_t n, size_t d, size_t r, const aniso_integrand *f,
+             const aniso_variance_options *o)
+{
+    double sh[ANISO_MAX_DIM], y[ANISO_MAX_DIM];
+    ksum s = { 0, 0 };
+    size_t k, j;
+    if (!o->no_shift)
+        aniso_transform_shift_vector(o->seed, r, d, sh);
+    for (k = 0; k < n; k++) {
+        memcpy(y, x + k * d, d * sizeof *y);
+        if (o->shear_set) {
+            y[0] = aniso_transform_frac(y[0] + o->shear * y[2]);
+            y[1] = aniso_transform_frac(y[1] + o->shear * y[3]);
+        }
+        if (!o->no_shift)
+            for (j = 0; j < d; j++)
+                y[j] = aniso_transform_frac(y[j] + sh[j]);
+        ksum_add(&s, aniso_integrand_evaluate(f, y));
+    }
+    return ksum_value(&s) / (double) n;
+}
+
+int
+aniso_variance_estimates(const aniso_pointset *ps, size_t first, const aniso_integrand *f,
+                         const aniso_variance_options *o, double *est)
+{
+    size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps);
+    size_t R = aniso_pointset_realizations(ps), i;
+    long ri;
+    int st;
+
+    if (d != aniso_integrand_dim(f))
+        return aniso_error(ANISO_EINVAL, "the points are %zu-D but integrand '%s' is %zu-D", d,
+                           aniso_integrand_name(f), aniso_integrand_dim(f));
+    if ((st = check_options(o, d)))
+        return st;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (ri = 0; ri < (long) R; ri++)
+        est[ri] = estimate_one(aniso_pointset_const_data(ps, (size_t) ri), n, d,
+                               first + (size_t) ri, f, o);
+    for (i = 0; i < R; i++)
+        if (!isfinite(est[i]))
+            return aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate for "
+                               "realisation %zu, N = %zu", aniso_integrand_name(f), first + i, n);
+    return ANISO_SUCCESS;
+}
+
+/* ---- statistics --------------------------------------------------------------- */
+
+/* Chi-square quantile: Wilson-Hilferty start, then safeguarded Newton on
+ * gsl_cdf_chisq_P (gsl_cdf_chisq_Pinv fails to converge, and so aborts
+ * through GSL's error handler, for large nu). */
+static double
+chisq_quantile(double p, double nu)
+{
+    double z = gsl_cdf_ugaussian_Pinv(p), c = 2.0 / (9.0 * nu);
+    double x = nu * pow(1.0 - c + z * sqrt(c), 3.0), lo = 0.0, hi = INFINITY;
+    int it;
+    if (!(x > 0.0))
+        x = nu * 1e-3;
+    for (it = 0; it < 100; it++) {
+        double F = gsl_cdf_chisq_P(x, nu) - p, g = gsl_ran_chisq_pdf(x, nu), nx;
+        if (F > 0.0)
+            hi = x;
+        else
+            lo = x;
+        nx = g > 0.0 ? x - F / g : NAN;
+        if (!(nx > lo && nx < hi))
+            nx = isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * x;
+        if (fabs(nx - x) <= 1e-13 * x) {
+            x = nx;
+            break;
+        }
+        x = nx;
+    }
+    return x;
+}
+
+int
+aniso_variance_statistics(const double *est, size_t R, double reference, int no_shift,
+                          double confidence, aniso_variance_point *pt)
+{
+    ksum s = { 0, 0 }, s2 = { 0, 0 }, s4 = { 0, 0 }, z2 = { 0, 0 }, z4 = { 0, 0 };
+    double mean, m2, m4, a = 1.0 - confidence, nu, v;
+    size_t i;
+
+    if (R == 0)
+        return aniso_error(ANISO_EINVAL, "no estimates");
+    if (!no_shift && R < 2)
+        return aniso_error(ANISO_EINVAL, "a sample variance needs at least 2 realisations");
+    if (!(confidence > 0.0 && confidence < 1.0))
+        return aniso_error(ANISO_EINVAL, "confidence must be in (0, 1)");
+    for (i = 0; i < R; i++)
+        ksum_add(&s, est[i]);
+    mean = ksum_value(&s) / (double) R;
+    for (i = 0; i < R; i++) {
+        double e = est[i] - mean, z = est[i] - reference;
+        ksum_add(&s2, e * e);
+        ksum_add(&s4, e * e * e * e);
+        ksum_add(&z2, z * z);
+        ksum_add(&z4, z * z * z * z);
+    }
+    m2 = ksum_value(&s2) / (double) R;
+    m4 = ksum_value(&s4) / (double) R;
+    pt->realizations = R;
+    pt->mean = mean;
+    pt->bias = mean - reference;
+    pt->bias_se = R >= 2 ? sqrt(ksum_value(&s2) / (double) (R - 1) / (double) R) : NAN;
+    pt->kurtosis = R >= 4 && m2 > 0.0 ? m4 / (m2 * m2) : NAN;
+    pt->lower = pt->upper = pt->dof = NAN;
+
+    if (!no_shift) {
+        double k = pt->kurtosis;
+        v = ksum_value(&s2) / (double) (R - 1);
+        nu = (double) (R - 1);
+        if (isfinite(k) && k > 3.0)
+            nu = 2.0 / (2.0 / (double) (R - 1) + (k - 3.0) / (double) R);
+    } else {
+        double q2 = ksum_value(&z2) / (double) R, q4 = ksum_value(&z4) / (double) R;
+        v = q2;
+        nu = R >= 2 ? (double) R : NAN;
+        if (R >= 4 && q2 > 0.0) {
+            double k = q4 / (q2 * q2);
+            if (k > 3.0)
+                nu = 2.0 * (double) R / (k - 1.0);
+        }
+    }
+    pt->variance = v;
+    if (isfinite(nu)) {
+        if (nu < 1.0)
+            nu = 1.0;
+        pt->dof = nu;
+        if (v > 0.0) {
+            pt->lower = nu * v / chisq_quantile(1.0 - 0.5 * a, nu);
+            pt->upper = nu * v / chisq_quantile(0.5 * a, nu);
+        } else
+            pt->lower = pt->upper = 0.0;
+    }
+    return ANISO_SUCCESS;
+}
+
+/* ---- the dual form ----------------------------------------------------------------- */
+
+int
+aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, double *out)
+{
+    size_t d = aniso_integrand_dim(f), j;
+    double *row, a0, I = aniso_integrand_integral(f), zero[ANISO_MAX_DIM] = { 0 };
+    ksum tot = { 0, 0 };
+    long jj;
+
+    if (!aniso_integrand_has_autocorrelation(f))
+        return aniso_error(ANISO_ENOTSUP, "integrand '%s' has no closed-form autocorrelation: "
+                           "the dual form cannot be evaluated", aniso_integrand_name(f));
+    if (n == 0)
+        return aniso_error(ANISO_EINVAL, "empty point set");
+    row = malloc(n * sizeof *row);
+    if (!row)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    a0 = aniso_integrand_autocorrelation(f, zero);
+    /* Rows j < k only (A(-t) = A(t)); the longest rows first. */
+#pragma omp parallel for schedule(dynamic, 16)
+    for (jj = 0; jj < (long) n; jj++) {
+        const double *p = x + (size_t) jj * d;
+        double t[ANISO_MAX_DIM];
+        ksum s = { 0, 0 };
+        size_t k, i;
+        for (k = (size_t) jj + 1; k < n; k++) {
+            const double *q = x + k * d;
+            for (i = 0; i < d; i++)
+                t[i] = p[i] - q[i];
+            ksum_add(&s, aniso_integrand_autocorrelation(f, t));
+        }
+        row[jj] = ksum_value(&s);
+    }
+    for (j = 0; j < n; j++)
+        ksum_add(&tot, 2.0 * row[j]);
+    ksum_add(&tot, (double) n * a0);
+    free(row);
+    /* Subtract I^2 N^2 inside the compensated sum: the variance is a tiny
+     * difference of the two. */
+    ksum_add(&tot, -I * I * (double) n * (double) n);
+    *out = ksum_value(&tot) / ((double) n * (double) n);
+    if (!isfinite(*out))
+        return aniso_error(ANISO_EDOM, "the autocorrelation of '%s' gave a non-finite value",
+                           aniso_integrand_name(f));
+    return ANISO_SUCCESS;
+}
+
+/* ---- slope fits ------------------------------------------------------------------------ */
+
+int
+aniso_variance_fit_slope(const double *n, const double *v, const double *dof, size_t count,
+                         double confidence, aniso_variance_fit *fit)
+{
+    double *x, *y, *w, c0, c1, cov00, cov01, cov11, chisq, lo = INFINITY, hi = -INFINITY;
+    size_t m = 0, i;
+    int weighted = dof != NULL, st;
+
+    memset(fit, 0, sizeof *fit);
+    fit->slope = fit->intercept = fit->slope_se = fit->slope_lo = fit->slope_hi = NAN;
+    fit->chi2_red = NAN;
+    fit->n_min = fit->n_max = NAN;
+    fit->confidence = confidence;
+    if (!(confidence > 0.0 && confidence < 1.0))
+        return aniso_error(ANISO_EINVAL, "confidence must be in (0, 1)");
+    if (weighted)
+        for (i = 0; i < count; i++)
+            if (v[i] > 0.0 && isfinite(v[i]) && !(dof[i] > 0.0 && isfinite(dof[i])))
+                weighted = 0;
+    x = malloc((count + 1) * sizeof *x);
+    y = malloc((count + 1) * sizeof *y);
+    w = malloc((count + 1) * sizeof *w);
+    if (!x || !y || !w) {
+        free(x);
+        free(y);
+        free(w);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < count; i++) {
+        if (!(v[i] > 0.0 && isfinite(v[i]) && n[i] > 0.0))
+            continue;
+        x[m] = log(n[i]);
+        y[m] = log(v[i]);
+        w[m] = weighted ? 0.5 * dof[i] : 1.0;
+        if (n[i] < lo) lo = n[i];
+        if (n[i] > hi) hi = n[i];
+        m++;
+    }
+    fit->points_used = m;
+    fit->weighted = weighted;
+    if (m < 2) {
+        free(x);
+        free(y);
+        free(w);
+        return aniso_error(ANISO_EINVAL, "a slope needs at least 2 points with a positive "
+                           "variance, not %zu", m);
+    }
+    fit->n_min = lo;
+    fit->n_max = hi;
+    if (weighted)
+        st = gsl_fit_wlinear(x, 1, w, 1, y, 1, m, &c0, &c1, &cov00, &cov01, &cov11, &chisq);
+    else
+        st = gsl_fit_linear(x, 1, y, 1, m, &c0, &c1, &cov00, &cov01, &cov11, &chisq);
+    free(x);
+    free(y);
+    free(w);
+    if (st)
+        return aniso_error(ANISO_ENOCONV, "least-squares fit failed (all N equal?)");
+    fit->slope = c1;
+    fit->intercept = c0;
+    if (m >= 3) {
+        double scale = 1.0, q;
+        if (weighted) {
+            fit->chi2_red = chisq / (double) (m - 2);
+            /* Lack of fit widens the interval, never narrows it. */
+            if (fit->chi2_red > 1.0)
+                scale = fit->chi2_red;
+        }
+        /* gsl_fit_linear's covariance is already scaled by the residuals. */
+        fit->slope_se = sqrt(cov11 * scale);
+        q = gsl_cdf_tdist_Pinv(0.5 + 0.5 * confidence, (double) (m - 2));
+        fit->slope_lo = c1 - q * fit->slope_se;
+        fit->slope_hi = c1 + q * fit->slope_se;
+    } else if (weighted) {
+        /* Two points: the weights alone give the error. */
+        fit->slope_se = sqrt(cov11);
+    }
+    return ANISO_SUCCESS;
+}
+
+static int
+refit_points(const aniso_variance_point *pts, size_t count, int which, double n_min,
+             double n_max, double confidence, aniso_variance_fit *fit)
+{
+    double *n = malloc((count + 1) * sizeof *n), *v = malloc((count + 1) * sizeof *v);
+    double *dof = malloc((count + 1) * sizeof *dof);
+    size_t i, m = 0;
+    int weighted = 1, st;
+
+    if (!n || !v || !dof) {
+        free(n);
+        free(v);
+        free(dof);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < count; i++) {
+        double val = which ? pts[i].predicted : pts[i].variance, nu;
+        if ((double) pts[i].n < n_min || (double) pts[i].n > n_max || !(val > 0.0))
+            continue;
+        if (which) {
+            double se = pts[i].predicted_se;
+            nu = se > 0.0 && isfinite(se) ? 2.0 * val * val / (se * se) : NAN;
+        } else
+            nu = pts[i].dof;
+        if (!(nu > 0.0 && isfinite(nu)))
+            weighted = 0;
+        n[m] = (double) pts[i].n;
+        v[m] = val;
+        dof[m] = nu;
+        m++;
+    }
+    st = aniso_variance_fit_slope(n, v, weighted ? dof : NULL, m, confidence, fit);
+    free(n);
+    free(v);
+    free(dof);
+    return st;
+}
+
+int
+aniso_variance_refit(const aniso_variance_result *r, int which, double n_min, double n_max,
+                     aniso_variance_fit *fit)
+{
+    return refit_points(r->points, r->count, which, n_min, n_max, r->confidence, fit);
+}
+
+/* ---- sweeps ----------------------------------------------------------------------------- */
+
+static int
+prediction_possible(const aniso_integrand *f, const aniso_variance_options *o, char *note,
+                    size_t len)
+{
+    if (o->no_shift) {
+        snprintf(note, len, "not computed: the dual-form identity holds for Cranley-Patterson "
+                 "shifted sets, and --no-shift measures unshifted ones");
+        return 0;
+    }
+    if (!aniso_integrand_has_autocorrelation(f)) {
+        snprintf(note, len, "not computed: integrand '%s' has no closed-form torus "
+                 "autocorrelation A(t)", aniso_integrand_name(f));
+        return 0;
+    }
+    if (!aniso_integrand_is_periodic(f)) {
+        snprintf(note, len, "not computed: integrand '%s' is not 1-periodic, so the identity "
+                 "is not exact", aniso_integrand_name(f));
+        return 0;
+    }
+    if (o->predict_max_n == 0 || o->predict_realizations == 0) {
+        snprintf(note, len, "not computed: prediction disabled");
+        return 0;
+    }
+    snprintf(note, len, "exact dual form N^-2 sum_{j,k} A(x_j - x_k) - I^2 on the "
+             "%s sets, mean over the first P realisations (P = max(%zu, %.3g / (N(N-1)/2)), "
+             "at most R), for N <= %zu; NaN (not predicted) above",
+             o->shear_set ? "sheared, unshifted" : "unshifted", o->predict_realizations,
+             o->predict_pairs, o->predict_max_n);
+    return 1;
+}
+
+/* Sets in the prediction at N for R realisations. */
+static size_t
+predict_count(const aniso_variance_options *o, size_t n, size_t R)
+{
+    double pairs = 0.5 * (double) n * (double) (n > 1 ? n - 1 : 1);
+    double extra = o->predict_pairs > 0.0 ? floor(o->predict_pairs / pairs) : 0.0;
+    size_t P = o->predict_realizations;
+    if (extra > (double) P)
+        P = extra > (double) R ? R : (size_t) extra;
+    return P < R ? P : R;
+}
+
+/* Predicted variance of realisations 0..P-1 of the sets in ps (whose
+ * realisation i is sweep realisation first + i). */
+static int
+predict_sets(const aniso_pointset *ps, size_t P, const aniso_integrand *f,
+             const aniso_variance_options *o, double *vals)
+{
+    size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps), i;
+    double *y = malloc(n * d * sizeof *y);
+    int st = ANISO_SUCCESS;
+    if (!y)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (i = 0; i < P && !st; i++) {
+        /* Shear only: pair differences do not change under the shift. */
+        transform_set(aniso_pointset_const_data(ps, i), n, d, 0, o, 0, y);
+        st = aniso_variance_dual_form(y, n, f, &vals[i]);
+    }
+    free(y);
+    return st;
+}
+
+static void
+finish_prediction(aniso_variance_point *pt, const double *vals, size_t P, int exact)
+{
+    ksum s = { 0, 0 }, s2 = { 0, 0 };
+    double mean;
+    size_t i;
+    for (i = 0; i < P; i++)
+        ksum_add(&s, vals[i]);
+    mean = ksum_value(&s) / (double) P;
+    for (i = 0; i < P; i++)
+        ksum_add(&s2, (vals[i] - mean) * (vals[i] - mean));
+    pt->predicted = mean;
+    pt->predicted_realizations = P;
+    if (exact)
+        pt->predicted_se = 0.0;
+    else
+        pt->predicted_se = P >= 2 ? sqrt(ksum_value(&s2) / (double) (P - 1) / (double) P) : NAN;
+}
+
+static aniso_variance_result *
+result_alloc(size_t count, const aniso_integrand *f, const aniso_variance_options *o)
+{
+    aniso_variance_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return NULL;
+    r->points = calloc(count ? count : 1, sizeof *r->points);
+    if (!r->points) {
+        free(r);
+        return NULL;
+    }
+    r->count = count;
+    snprintf(r->integrand, sizeof r->integrand, "%s", aniso_integrand_name(f));
+    snprintf(r->integrand_description, sizeof r->integrand_description, "%s",
+             aniso_integrand_description(f));
+    r->dim = aniso_integrand_dim(f);
+    r->seed = o->seed;
+    r->realizations = o->realizations;
+    r->no_shift = o->no_shift;
+    r->sheared = o->shear_set;
+    r->shear = o->shear_set ? o->shear : 0.0;
+    r->reference = aniso_integrand_integral(f);
+    r->confidence = o->confidence;
+    r->predict_max_n = o->predict_max_n;
+    r->predict_realizations = o->predict_realizations;
+    return r;
+}
+
+void
+aniso_variance_result_free(aniso_variance_result *r)
+{
+    if (!r)
+        return;
+    free(r->points);
+    free(r);
+}
+
+static void
+finish_result(aniso_variance_result *r, double t0)
+{
+    /* A fit failure (too few positive points) leaves NaN slopes. */
+    if (refit_points(r->points, r->count, 0, 0.0, INFINITY, r->confidence, &r->fit))
+        aniso_error_clear();
+    if (refit_points(r->points, r->count, 1, 0.0, INFINITY, r->confidence, &r->predicted_fit))
+        aniso_error_clear();
+    r->seconds = wall_time() - t0;
+}
+
+/* One N of a sampler sweep. */
+static int
+sweep_one(aniso_sampler *s, size_t n, const aniso_integrand *f, const aniso_variance_options *o,
+          int deterministic, int predict, double *est, aniso_variance_point *pt)
+{
+    size_t d = aniso_integrand_dim(f), R = o->realizations, batch, first, P = 0;
+    size_t cap = o->batch_values ? o->batch_values : ((size_t) 1 << 22);
+    aniso_pointset *ps = NULL;
+    double t0 = wall_time(), *pv = NULL;
+    int st = ANISO_SUCCESS;
+
+    if (deterministic && o->no_shift)
+        R = 1;
+    if (predict && n <= o->predict_max_n) {
+        P = deterministic ? 1 : predict_count(o, n, R);
+        pv = malloc(P * sizeof *pv);
+        if (!pv)
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    pt->n = n;
+    pt->predicted = pt->predicted_se = NAN;
+    pt->predicted_realizations = 0;
+
+    if (deterministic) {
+        /* One set; realisation r differs only by its shift. */
+        size_t r;
+        if ((st = aniso_sampler_generate_range(s, n, o->seed, 0, 1, &ps)))
+            goto out;
+#pragma omp parallel for schedule(dynamic, 1)
+        for (r = 0; r < R; r++)
+            est[r] = estimate_one(aniso_pointset_const_data(ps, 0), n, d, r, f, o);
+        for (r = 0; r < R; r++)
+            if (!isfinite(est[r])) {
+                st = aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate",
+                                 aniso_integrand_name(f));
+                goto out;
+            }
+        pt->seconds_measure = wall_time() - t0;
+        if (P) {
+            t0 = wall_time();
+            if ((st = predict_sets(ps, 1, f, o, pv)))
+                goto out;
+            finish_prediction(pt, pv, 1, 1);
+            pt->seconds_predict = wall_time() - t0;
+        }
+    } else {
+        batch = cap / (n * d);
+        if (batch < 1)
+            batch = 1;
+        for (first = 0; first < R; first += batch) {
+            size_t count = R - first < batch ? R - first : batch;
+            double tp;
+            if ((st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps)))
+                goto out;
+            if ((st = aniso_variance_estimates(ps, first, f, o, est + first)))
+                goto out;
+            /* Predict from the first P realisations while they are here. */
+            if (P && first < P) {
+                size_t take = P - first < count ? P - first : count;
+                tp = wall_time();
+                if ((st = predict_sets(ps, take, f, o, pv + first)))
+                    goto out;
+                pt->seconds_predict += wall_time() - tp;
+                t0 += wall_time() - tp;
+            }
+            aniso_pointset_free(ps);
+            ps = NULL;
+        }
+        pt->seconds_measure = wall_time() - t0;
+        if (P)
+            finish_prediction(pt, pv, P, 0);
+    }
+    {
+        double sm = pt->seconds_measure, sp = pt->seconds_predict;
+        double pr = pt->predicted, pse = pt->predicted_se;
+        size_t pn = pt->predicted_realizations;
+        st = aniso_variance_statistics(est, R, aniso_integrand_integral(f), o->no_shift,
+                                       o->confidence, pt);
+        pt->n = n;
+        pt->seconds_measure = sm;
+        pt->seconds_predict = sp;
+        pt->predicted = pr;
+        pt->predicted_se = pse;
+        pt->predicted_realizations = pn;
+    }
+out:
+    aniso_pointset_free(ps);
+    free(pv);
+    return st;
+}
+
+int
+aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
+                     const aniso_variance_options *o, aniso_variance_result **out)
+{
+    size_t ns[ANISO_VARIANCE_MAX_POINTS], count, i, d = aniso_integrand_dim(f);
+    aniso_variance_result *r;
+    double t0 = wall_time(), *est;
+    int st, deterministic = aniso_sampler_is_deterministic(s), predict;
+
+    if (aniso_sampler_dim(s) != d)
+        return aniso_error(ANISO_EINVAL, "sampler '%s' is %zu-D but integrand '%s' is %zu-D",
+                           aniso_sampler_name(s), aniso_sampler_dim(s),
+                           aniso_integrand_name(f), d);
+    if ((st = check_options(o, d)))
+        return st;
+    if (o->realizations < 1 || (o->realizations < 2 && !o->no_shift))
+        return aniso_error(ANISO_EINVAL, "a variance over shifts needs at least 2 "
+                           "realisations, not %zu", o->realizations);
+    if (o->realizations > ((size_t) 1 << 26))
+        return aniso_error(ANISO_EINVAL, "%zu realisations is too many", o->realizations);
+    if (o->n_list) {
+        if (o->n_count == 0 || o->n_count > ANISO_VARIANCE_MAX_POINTS)
+            return aniso_error(ANISO_EINVAL, "give 1 to %d values of N",
+                               ANISO_VARIANCE_MAX_POINTS);
+        for (i = 0; i < o->n_count; i++) {
+            if ((st = aniso_sampler_check_n(s, o->n_list[i])))
+                return st;
+            if (i && o->n_list[i] <= o->n_list[i - 1])
+                return aniso_error(ANISO_EINVAL, "N values must increase");
+            ns[i] = o->n_list[i];
+        }
+        count = o->n_count;
+    } else {
+        if (o->n_min < 1 || o->n_min > o->n_max)
+            return aniso_error(ANISO_EINVAL, "bad N range %zu:%zu", o->n_min, o->n_max);
+        count = aniso_sampler_n_sweep(s, o->n_min, o->n_max, o->n_ratio, ns,
+                                      ANISO_VARIANCE_MAX_POINTS);
+        if (count == 0)
+            return aniso_error(ANISO_EINVAL, "sampler '%s' can make no N in %zu:%zu",
+                               aniso_sampler_name(s), o->n_min, o->n_max);
+    }
+    r = result_alloc(count, f, o);
+    est = malloc(o->realizations * sizeof *est);
+    if (!r || !est) {
+        aniso_variance_result_free(r);
+        free(est);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    snprintf(r->sampler, sizeof r->sampler, "%s", aniso_sampler_name(s));
+    r->deterministic = deterministic;
+    predict = prediction_possible(f, o, r->prediction_note, sizeof r->prediction_note);
+    for (i = 0; i < count; i++) {
+        st = sweep_one(s, ns[i], f, o, deterministic, predict, est, &r->points[i]);
+        if (st) {
+            free(est);
+            aniso_variance_result_free(r);
+            return aniso_error_prefix(st, "N = %zu", ns[i]);
+        }
+        if (o->progress)
+            o->progress(o->progress_ctx, i + 1, count, ns[i]);
+    }
+    free(est);
+    finish_result(r, t0);
+    *out = r;
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
+                               const aniso_integrand *f, const aniso_variance_options *o,
+                               aniso_variance_result **out)
+{
+    size_t i, d = aniso_integrand_dim(f), maxR = 0;
+    aniso_variance_result *r;
+    double t0 = wall_time(), *est, *pv = NULL;
+    int st, predict, all_single = 1;
+
+    if (count == 0 || count > ANISO_VARIANCE_MAX_POINTS)
+        return aniso_error(ANISO_EINVAL, "give 1 to %d point sets", ANISO_VARIANCE_MAX_POINTS);
+    if ((st = check_options(o, d)))
+        return st;
+    for (i = 0; i < count; i++) {
+        size_t R = aniso_pointset_realizations(sets[i]);
+        if (aniso_pointset_dim(sets[i]) != d)
+            return aniso_error(ANISO_EINVAL, "point set %zu is %zu-D but integrand '%s' is "
+                               "%zu-D", i + 1, aniso_pointset_dim(sets[i]),
+                               aniso_integrand_name(f), d);
+        if (i && aniso_pointset_n(sets[i]) <= aniso_pointset_n(sets[i - 1]))
+            return aniso_error(ANISO_EINVAL, "point sets must have increasing N (set %zu has "
+                               "N = %zu after %zu)", i + 1, aniso_pointset_n(sets[i]),
+                               aniso_pointset_n(sets[i - 1]));
+        if (R > maxR)
+            maxR = R;
+        all_single &= R == 1;
+    }
+    if (all_single && !o->no_shift && o->realizations == 1)
+        return aniso_error(ANISO_EINVAL, "a variance over shifts of one set needs at least 2 "
+                           "realisations (shifts)");
+    r = result_alloc(count, f, o);
+    if (!r)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    r->realizations = 0;
+    snprintf(r->sampler, sizeof r->sampler, "%s",
+             aniso_pointset_sampler(sets[0]) ? aniso_pointset_sampler(sets[0]) : "input");
+    r->deterministic = all_single;
+    predict = prediction_possible(f, o, r->prediction_note, sizeof r->prediction_note);
+    {
+        size_t Rmax = maxR > o->realizations ? maxR : o->realizations;
+        if (Rmax < 1000)
+            Rmax = 1000;
+        est = malloc((Rmax ? Rmax : 1) * sizeof *est);
+        pv = malloc(Rmax * sizeof *pv);
+    }
+    if (!est || !pv) {
+        free(est);
+        free(pv);
+        aniso_variance_result_free(r);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < count && !st; i++) {
+        const aniso_pointset *ps = sets[i];
+        size_t n = aniso_pointset_n(ps), R = aniso_pointset_realizations(ps), k;
+        aniso_variance_point *pt = &r->points[i];
+        double tm = wall_time();
+        int single = R == 1;
+
+        if (!single && o->realizations && o->realizations < R)
+            R = o->realizations;
+        if (single) {
+            /* One set: realisations are its shifts (or the set itself). */
+            R = o->no_shift ? 1 : (o->realizations ? o->realizations : 1000);
+#pragma omp parallel for schedule(dynamic, 1)
+            for (k = 0; k < R; k++)
+                est[k] = estimate_one(aniso_pointset_const_data(ps, 0), n, d, k, f, o);
+        } else {
+#pragma omp parallel for schedule(dynamic, 1)
+            for (k = 0; k < R; k++)
+                est[k] = estimate_one(aniso_pointset_const_data(ps, k), n, d, k, f, o);
+        }
+        for (k = 0; k < R && !st; k++)
+            if (!isfinite(est[k]))
+                st = aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate",
+                                 aniso_integrand_name(f));
+        if (!st && R < 2 && !o->no_shift)
+            st = aniso_error(ANISO_EINVAL, "point set %zu: a variance needs at least 2 "
+                             "realisations", i + 1);
+        if (!st)
+            st = aniso_variance_statistics(est, R, aniso_integrand_integral(f), o->no_shift,
+                                           o->confidence, pt);
+        if (R > r->realizations)
+            r->realizations = R;
+        pt->n = n;
+        pt->seconds_measure = wall_time() - tm;
+        pt->predicted = pt->predicted_se = NAN;
+        if (!st && predict && n <= o->predict_max_n) {
+            size_t P = single ? 1 : predict_count(o, n, R);
+            tm = wall_time();
+            st = predict_sets(ps, P, f, o, pv);
+            if (!st)
+                finish_prediction(pt, pv, P, single);
+            pt->seconds_predict = wall_time() - tm;
+        }
+        if (st)
+            st = aniso_error_prefix(st, "point set %zu (N = %zu)", i + 1, n);
+        else if (o->progress)
+            o->progress(o->progress_ctx, i + 1, count, n);
+    }
+    free(est);
+    free(pv);
+    if (st) {
+        aniso_variance_result_free(r);
+        return st;
+    }
+    finish_result(r, t0);
+    *out = r;
+    return ANISO_SUCCESS;
+}
+
+/* ---- output ---------------------------------------------------------------------- */
+
+static void
+put_num(FILE *fp, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, "%.17g", v);
+    else
+        fputs("nan", fp);
+}
+
+int
+aniso_variance_write_csv(const aniso_variance_result *r, FILE *fp)
+{
+    size_t i;
+    fputs("n,variance,lower,upper,predicted\n", fp);
+    for (i = 0; i < r->count; i++) {
+        const aniso_variance_point *p = &r->points[i];
+        fprintf(fp, "%zu,", p->n);
+        put_num(fp, p->variance);
+        fputc(',', fp);
+        put_num(fp, p->lower);
+        fputc(',', fp);
+        put_num(fp, p->upper);
+        fputc(',', fp);
+        put_num(fp, p->predicted);
+        fputc('\n', fp);
+    }
+    if (ferror(fp))
+        return aniso_error(ANISO_EIO, "write error");
+    return ANISO_SUCCESS;
+}

@@ -1,0 +1,190 @@
+/* variance.h: measured Monte Carlo variance over a sweep of N, the variance
+ * predicted from the same point sets, and the log-log convergence slope.
+ *
+ * For each N the sampler can make (aniso_sampler_n_sweep), R realisations
+ * are drawn; realisation r is optionally lens-sheared
+ * (x' = frac(x + s u), y' = frac(y + s v), as aniso_transform_shear_lens)
+ * and then Cranley-Patterson rotated by aniso_transform_shift_vector(seed,
+ * r, ...), and the estimate I_r = (1/N) sum_k f(x_k) is formed.  Then
+ *
+ *   variance = sum_r (I_r - mean)^2 / (R - 1), the sample variance, with a
+ *   chi-square confidence interval: [nu v / chi2_{nu}(1 - a/2),
+ *   nu v / chi2_{nu}(a/2)].  nu = R - 1 for normal estimates; for others
+ *   the kurtosis-adjusted (Satterthwaite) nu = 2 / (2/(R-1) + (k - 3)/R),
+ *   k the sample kurtosis, capped at R - 1 (never narrower than the
+ *   normal-theory interval).
+ *
+ * With no_shift the sets are used as generated and `variance` is the mean
+ * squared error sum_r (I_r - I)^2 / R about the reference I, with `bias`
+ * the mean error; the interval uses nu = 2R / (k' - 1), k' the kurtosis
+ * about I, capped at R.  A deterministic sampler has one set: R = 1 and no
+ * interval (NaN).
+ *
+ * predicted: the exact dual form of THEORY.md section 2 for the sheared,
+ * unshifted set X_r,
+ *     V(X_r) = N^-2 sum_{j,k} A(x_j - x_k) - I^2,
+ * A the torus autocorrelation, averaged over the first P realisations,
+ * for N <= predict_max_n only (an O(N^2) pair sum).  P is the larger of
+ * predict_realizations and predict_pairs / (N (N - 1) / 2) (more sets
+ * where they are cheap: the spread of V(X_r) is largest at small N), at
+ * most R.  NaN where not computed: N above the cap, no closed-form A (the
+ * light fields), no_shift (the identity needs the shift), or an integrand
+ * that is not periodic.  The result's prediction_note says which.
+ *
+ * slope: weighted least squares (gsl_fit_wlinear) of ln(variance) on ln N
+ * with weights nu/2 = 1/Var(ln variance); its covariance is scaled by
+ * max(1, chi^2/(n - 2)) (lack of fit widens the interval, never narrows
+ * it) and the interval uses the t quantile with n - 2 degrees of freedom.
+ * Without intervals (deterministic sampler) the fit is unweighted.  A rate
+ * N^-p gives slope -p.
+ *
+ * Determinism: every estimate depends only on (seed, r, N); realisations
+ * run on OpenMP threads, each estimate summed by one thread in point order
+ * and all reductions done serially in realisation order, so results are
+ * bit-identical whatever the thread count.
+ */
+#ifndef ANISO_VARIANCE_H
+#define ANISO_VARIANCE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "integrand.h"
+#include "../core/pointset.h"
+#include "../samplers/sampler.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Most N values in one sweep. */
+#define ANISO_VARIANCE_MAX_POINTS 256
+
+typedef struct {
+    size_t n_min, n_max;          /* N range (default 16 .. 65536) */
+    double n_ratio;               /* spacing of the sweep (default 2) */
+    const size_t *n_list;         /* explicit N values instead of the range (or NULL) */
+    size_t n_count;
+    size_t realizations;          /* R (default 1000); at least 2 with the shift */
+    uint64_t seed;                /* default 1 */
+    int no_shift;                 /* measure unshifted sets: MSE and bias */
+    int shear_set;                /* apply the lens shear `shear` before the shift (d >= 4) */
+    double shear;
+    size_t predict_max_n;         /* largest N predicted (default 4096; 0: none) */
+    size_t predict_realizations;  /* least P, realisations in the prediction (default 16) */
+    double predict_pairs;         /* pair budget per N for a larger P (default 2^24) */
+    double confidence;            /* of every interval (default 0.95) */
+    size_t batch_values;          /* memory cap: doubles generated at once (default 2^22) */
+    /* Called after each N (may be NULL); for progress display. */
+    void (*progress)(void *ctx, size_t done, size_t total, size_t n);
+    void *progress_ctx;
+} aniso_variance_options;
+
+void aniso_variance_options_default(aniso_variance_options *o);
+
+typedef struct {
+    size_t n;
+    size_t realizations;     /* estimates measured (1 for deterministic, no shift) */
+    double mean;             /* mean estimate */
+    double bias;             /* mean - I */
+    double bias_se;          /* standard error of the mean (NaN if R < 2) */
+    double variance;         /* sample variance (shifted) or MSE (no_shift) */
+    double lower, upper;     /* confidence interval of `variance` (NaN if none) */
+    double dof;              /* chi-square degrees of freedom used (NaN if none) */
+    double kurtosis;         /* sample kurtosis of the estimates (NaN if R < 4) */
+    double predicted;        /* dual-form prediction (NaN: not computed) */
+    double predicted_se;     /* its standard error over the P sets (NaN if P < 2) */
+    size_t predicted_realizations; /* P (0: not computed) */
+    double seconds_measure;  /* wall-clock time of the measurement */
+    double seconds_predict;  /* and of the prediction */
+} aniso_variance_point;
+
+typedef struct {
+    double slope, intercept;  /* ln(var) ~ intercept + slope ln N */
+    double slope_se;          /* standard error of the slope (after scaling) */
+    double slope_lo, slope_hi;/* confidence interval (NaN with fewer than 3 points) */
+    double confidence;
+    double chi2_red;          /* chi^2 / (n - 2) of the weighted fit (NaN if unweighted) */
+    size_t points_used;       /* points with a positive finite variance in range */
+    double n_min, n_max;      /* N range fitted */
+    int weighted;
+} aniso_variance_fit;
+
+typedef struct {
+    char sampler[256];
+    char integrand[256];
+    char integrand_description[512];
+    size_t dim;
+    uint64_t seed;
+    size_t realizations;     /* R asked for */
+    int no_shift;
+    int sheared;
+    double shear;
+    int deterministic;       /* the sampler (or input) gives one set per N */
+    double reference;        /* I */
+    double confidence;
+    size_t predict_max_n, predict_realizations;
+    size_t count;
+    aniso_variance_point *points;  /* count of them, increasing N */
+    aniso_variance_fit fit;        /* slope of the measured variance, all points */
+    aniso_variance_fit predicted_fit; /* slope of the predicted variance where computed
+                                       * (points_used 0 if none) */
+    char prediction_note[512];     /* how `predicted` was computed or why not */
+    double seconds;                /* total wall-clock time */
+} aniso_variance_result;
+
+/* Sweep N for a sampler (its dimension must be the integrand's).  N values
+ * are o->n_list, or aniso_sampler_n_sweep(s, n_min, n_max, n_ratio). */
+int aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
+                         const aniso_variance_options *o, aniso_variance_result **out);
+
+/* The same for given point sets, one per N (e.g. read from files), each
+ * with its realisations; sets[i] is not modified.  The N range options
+ * are ignored.  A set with several realisations uses at most
+ * o->realizations of them (0: all); a set with one realisation is
+ * treated as a deterministic sampler: o->realizations shifts of it (0:
+ * 1000), or itself once with no_shift. */
+int aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
+                                   const aniso_integrand *f, const aniso_variance_options *o,
+                                   aniso_variance_result **out);
+
+void aniso_variance_result_free(aniso_variance_result *r);
+
+/* The estimates I_r for realisations 0..R-1 of ps, where realisation i is
+ * realisation first + i of the sweep (whose shift it gets, unless
+ * o->no_shift); est has R entries. */
+int aniso_variance_estimates(const aniso_pointset *ps, size_t first, const aniso_integrand *f,
+                             const aniso_variance_options *o, double *est);
+
+/* Statistics of R estimates (R >= 2 with the shift): fills every field of
+ * pt except n, predicted*, seconds*.  no_shift: MSE about `reference`. */
+int aniso_variance_statistics(const double *est, size_t R, double reference, int no_shift,
+                              double confidence, aniso_variance_point *pt);
+
+/* The dual form V(X) = N^-2 sum_{j,k} A(x_j - x_k) - I^2 for one set of n
+ * points (row-major n x d, d = the integrand's dimension): the exact
+ * variance over a uniform Cranley-Patterson shift.  ANISO_ENOTSUP when A is
+ * not known in closed form. */
+int aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, double *out);
+
+/* Log-log slope through (n[i], v[i]), i < count, skipping v <= 0 or NaN.
+ * dof[i] (may be NULL: unweighted) gives weights dof/2.  Needs 2 points;
+ * the interval needs 3. */
+int aniso_variance_fit_slope(const double *n, const double *v, const double *dof,
+                             size_t count, double confidence, aniso_variance_fit *fit);
+
+/* Refit the measured (which = 0) or predicted (which = 1) variance of a
+ * result over n_min <= N <= n_max. */
+int aniso_variance_refit(const aniso_variance_result *r, int which, double n_min,
+                         double n_max, aniso_variance_fit *fit);
+
+/* Write `n,variance,lower,upper,predicted` and one row per N (17
+ * significant digits, "nan" where not available). */
+int aniso_variance_write_csv(const aniso_variance_result *r, FILE *fp);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

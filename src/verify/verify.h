@@ -1,0 +1,194 @@
+/* verify.h: a verdict for every convergence claim about a sampler.
+ *
+ * For a sampler, verify
+ *  1. measures its directional profiles over an N sweep and fits b_k and
+ *     c_k per direction (fit.h): positive-measure cones for generic
+ *     integrands, lattice lines for integrands whose energy lies on a line;
+ *  2. predicts the rate symbolically (rate.h): a flat direction gives
+ *     N^-1, otherwise the infimum over directions of the per-direction
+ *     rates, with the log at b = 1;
+ *  3. integrates the measured profiles times the integrand's spectrum
+ *     (model.h, or the exact lattice-line sum for a step) over the sweep and
+ *     fits the slope of that model variance;
+ *  4. measures the variance over an N sweep with Cranley-Patterson rotation
+ *     (variance.h) and fits its log-log slope with an interval;
+ *  5. gives each claim a verdict:
+ *       PASS          |slope - expected| <= half-width + tolerance (for an
+ *                     upper bound, also any steeper slope);
+ *       INCONCLUSIVE  the half-width exceeds max_halfwidth, or the slope
+ *                     over the upper half of the sweep differs from the
+ *                     whole sweep's (not yet asymptotic), or the claim lies
+ *                     outside but is not significant after the family-wise
+ *                     correction;
+ *       FAIL          outside, and significant after Holm-Bonferroni over
+ *                     all claims of the run (family-wise error <= alpha).
+ *
+ * Two sources of claims: "spectrum" (the rate the measured spectrum
+ * implies, the paper's reasoning applied to this sampler) and "theory"
+ * (the rate published for this sampler and integrand class, where one is
+ * known).  The paper proves upper bounds; a claim is checked as the
+ * asymptotic slope, i.e. as a tight rate, which is only justified where the
+ * integrand's energy in the dominant cone is bounded below (true for the
+ * disk, ball and Gaussian; for a step it lies on one lattice line, and the
+ * claim is about that line alone).
+ */
+#ifndef ANISO_VERIFY_H
+#define ANISO_VERIFY_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../theory/rate.h"
+#include "../samplers/sampler.h"
+#include "variance.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    ANISO_VERDICT_PASS = 0,
+    ANISO_VERDICT_FAIL = 1,
+    ANISO_VERDICT_INCONCLUSIVE = 2
+} aniso_verdict;
+
+const char *aniso_verdict_name(aniso_verdict v);
+
+typedef struct {
+    size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
+    double n_ratio;              /* its spacing (default 2) */
+    size_t realizations;         /* variance realisations per N (default 256) */
+    size_t profile_n_min, profile_n_max;  /* profile sweep (default 256 .. 16384; x4 in 4-D) */
+    double profile_ratio;        /* default 4 */
+    size_t profile_realizations; /* default 32 */
+    size_t predict_max_n;        /* dual-form prediction up to this N (default 1024) */
+    uint64_t seed;               /* default 1 */
+    double tolerance;            /* default model tolerance (0.1) */
+    double max_halfwidth;        /* INCONCLUSIVE above this half-width (0.1) */
+    double alpha;                /* family-wise error level (0.05) */
+    double confidence;           /* of every interval (0.95) */
+    double shear;                /* light-field plane shear (2) */
+    int theory_claims;           /* include the published-rate claims (1) */
+    /* Progress (may be NULL): step text and fraction of this sampler done. */
+    void (*progress)(void *ctx, const char *sampler, const char *step, double fraction);
+    void *progress_ctx;
+} aniso_verify_options;
+
+void aniso_verify_options_default(aniso_verify_options *o);
+
+/* One measured direction. */
+typedef struct {
+    char label[48];             /* "0 deg cone", "(1,0) line", "(1,0,-2,0) line" */
+    int lattice;                /* 1: a lattice line (measure zero); 0: a cone */
+    long dir[8];                /* integer direction of a line */
+    size_t dir_len;
+    double angle, half_angle;   /* cones, degrees */
+    double measure;             /* solid angle of the cone (0 for a line) */
+    size_t nsweep;
+    size_t n[16];               /* profile N sweep */
+    double b_k, b_k_ci[2];      /* at the largest N */
+    double rho_k, N_k;          /* at the largest N (NaN when flat) */
+    int flat;
+    int zero_region;            /* the profile vanishes below its first peak (a
+                                 * lattice, a net): no monomial law applies */
+    double c_k, c_k_ci[2];      /* growth over the sweep (NaN when flat) */
+    double b_used, c_used;      /* the values the symbolic rate used (snapped) */
+    /* Mean profile at each N of the sweep (for the model and the report). */
+    size_t nbins[16];
+    double *rho[16], *mean[16];
+    double *line[16];           /* line spectra j = 0..jmax (lines only) */
+    size_t jmax[16];
+} aniso_verify_direction;
+
+typedef struct {
+    char integrand[64];          /* integrand name */
+    char label[96];              /* e.g. "disk R=1/4", "step (1,0)", "lightfield s=2, sheared" */
+    char integrand_class[16];    /* best, worst, line */
+    char source[16];             /* "spectrum" or "theory" */
+    int sheared;
+    double shear;
+    /* prediction */
+    aniso_rate rate;
+    char rate_text[48];          /* "N^-3/2" */
+    double expected_slope;       /* -p */
+    char rule[400];              /* how the prediction was made */
+    double tolerance;
+    int upper_bound;             /* 1: checked as an upper bound O(N^-p) (published
+                                  * rates); 0: as a tight rate (spectrum claims) */
+    /* model: the measured profiles integrated against the integrand spectrum */
+    double model_slope;          /* NaN when not computed */
+    int model_disagrees;         /* the model slope is beyond the tolerance of the
+                                  * symbolic rate: the monomial law is inadequate */
+    char model_note[160];
+    /* measurement */
+    double slope, slope_ci[2];
+    double slope_upper;          /* slope over the upper half of the sweep */
+    double n_lo, n_hi;
+    size_t points;
+    int sweep;                   /* index into the result's sweeps */
+    /* verdict */
+    double p_value, p_holm;
+    aniso_verdict verdict;
+    char reason[240];
+} aniso_verify_claim;
+
+typedef struct {
+    char sampler[256];
+    size_t dim;
+    int deterministic;
+    uint64_t seed;
+    size_t ndirections;
+    aniso_verify_direction *directions;
+    size_t nclaims;
+    aniso_verify_claim *claims;
+    size_t nsweeps;
+    aniso_variance_result **sweeps;  /* the measured sweeps the claims use */
+    char sweep_label[16][96];
+    double seconds;
+} aniso_verify_result;
+
+/* Verify every claim about one sampler.  d = the sampler's dimension
+ * decides which integrands apply: 2-D: disk, gaussian, step along (1,0);
+ * 3-D: ball; 4-D: the light field with and without the matching shear, the
+ * occluder pixel sheared by its nearest and farthest depth, and a 4-D
+ * Gaussian.  Claims get verdicts from this run alone (Holm over its own
+ * claims); call aniso_verify_holm() over several results to control the
+ * family-wise error across them. */
+int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
+                         aniso_verify_result **out);
+
+void aniso_verify_result_free(aniso_verify_result *r);
+
+/* Redo the verdicts of all claims of results[0..count-1] as one family:
+ * Holm-Bonferroni at level alpha over all their claims.  Returns the
+ * number of claims. */
+size_t aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alpha,
+                         double max_halfwidth);
+
+/* The verdict logic alone, for one claim (exposed for tests): expected and
+ * measured slopes, the measured interval, the slope over the upper half of
+ * the sweep (NaN: not checked), the tolerance, the INCONCLUSIVE half-width,
+ * and whether the family-wise test rejects the claim.  Writes the reason. */
+aniso_verdict aniso_verify_decide(double expected, double slope, const double ci[2],
+                                  double slope_upper, double tolerance,
+                                  double max_halfwidth, int rejected, int upper_bound,
+                                  char *reason, size_t reason_size);
+
+/* The p-value of "the true slope lies within tolerance of expected"
+ * (two-sided), or with upper_bound of "the true slope is at most expected +
+ * tolerance" (one-sided), from the slope and its interval (normal
+ * approximation). */
+double aniso_verify_p_value(double expected, double slope, const double ci[2],
+                            double tolerance, double confidence, int upper_bound);
+
+/* Holm-Bonferroni: rejected[i] = 1 for the hypotheses rejected at
+ * family-wise level alpha; adjusted[i] gets the Holm-adjusted p-values
+ * (may be NULL). */
+int aniso_verify_holm_reject(const double *p, size_t m, double alpha, int *rejected,
+                             double *adjusted);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
