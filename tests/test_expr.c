@@ -339,13 +339,13 @@ START_TEST(test_cfunc_stats)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("expr");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_precedence);
@@ -357,10 +357,5 @@ main(void)
     tcase_add_test(tc, test_power_law);
     tcase_add_test(tc, test_cfunc_stats);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    mpfr_free_cache();
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

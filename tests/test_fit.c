@@ -270,13 +270,10 @@ suite(void)
     return s;
 }
 
+#include "testutil.h"
+
 int
 main(void)
 {
-    SRunner *sr = srunner_create(suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return aniso_test_run(suite());
 }

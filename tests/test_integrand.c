@@ -778,13 +778,13 @@ START_TEST(test_plugin)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("integrand");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     gsl_set_error_handler_off();
     tcase_set_timeout(tc, 600);
@@ -806,11 +806,7 @@ main(void)
     tcase_add_test(tc, test_lightfield_shear_inverts);
     tcase_add_test(tc, test_plugin);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }
 
 #endif

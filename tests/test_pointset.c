@@ -296,8 +296,6 @@ main(void)
 {
     Suite *s = suite_create("pointset");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_add_test(tc, test_alloc_limits);
     tcase_add_test(tc, test_read_aniso_format);
@@ -314,9 +312,5 @@ main(void)
     tcase_add_test(tc, test_project_and_slice);
     tcase_add_test(tc, test_validate);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -191,13 +191,13 @@ START_TEST(test_file_errors)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("prove");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_true_steps);
@@ -207,10 +207,5 @@ main(void)
     tcase_add_test(tc, test_pointset);
     tcase_add_test(tc, test_file_errors);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    mpfr_free_cache();
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -388,13 +388,13 @@ START_TEST(test_model_disk)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("rate");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_theory_table);
@@ -407,10 +407,5 @@ main(void)
     tcase_add_test(tc, test_model_radial);
     tcase_add_test(tc, test_model_disk);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    mpfr_free_cache();
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -74,13 +74,13 @@ START_TEST(test_mix_bijective_sample)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("rng");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_add_test(tc, test_same_seed_same_stream);
     tcase_add_test(tc, test_streams_differ);
@@ -88,9 +88,5 @@ main(void)
     tcase_add_test(tc, test_uniform_mean);
     tcase_add_test(tc, test_mix_bijective_sample);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -39,21 +39,10 @@
 
 #define FAIL_PROB 1e-4
 
-static aniso_pointset *
-uniform_set(size_t n, size_t d, size_t R, uint64_t seed)
-{
-    aniso_pointset *ps = aniso_pointset_alloc(n, d, R);
-    gsl_rng *r = aniso_rng_alloc(seed, 0);
-    size_t i, k;
-    ck_assert_ptr_nonnull(ps);
-    for (k = 0; k < R; k++) {
-        double *x = aniso_pointset_data(ps, k);
-        for (i = 0; i < n * d; i++)
-            x[i] = gsl_rng_uniform(r);
-    }
-    gsl_rng_free(r);
-    return ps;
-}
+#include "testutil.h"
+
+/* The shared helper under the name the tests below use. */
+#define uniform_set testutil_uniform_set
 
 static aniso_pointset *
 sampler_set(const char *name, size_t d, size_t n, size_t R, uint64_t seed)
@@ -533,10 +522,5 @@ suite(void)
 int
 main(void)
 {
-    SRunner *sr = srunner_create(suite());
-    int failed;
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return aniso_test_run(suite());
 }

@@ -11,17 +11,11 @@
 #include "core/rng.h"
 #include "core/transform.h"
 
-static aniso_pointset *
-uniform_set(size_t n, size_t d, size_t R)
-{
-    aniso_pointset *ps = aniso_pointset_alloc(n, d, R);
-    gsl_rng *r = aniso_rng_alloc(5, 0);
-    size_t i;
-    for (i = 0; i < n * d * R; i++)
-        aniso_pointset_data(ps, 0)[i] = gsl_rng_uniform(r);
-    gsl_rng_free(r);
-    return ps;
-}
+#include "testutil.h"
+
+/* Every call draws the same points (seed 5): tests compare two sets made
+ * alike. */
+#define uniform_set(n, d, R) testutil_uniform_set((n), (d), (R), 5)
 
 START_TEST(test_frac_edge)
 {
@@ -111,8 +105,6 @@ main(void)
 {
     Suite *s = suite_create("transform");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     tcase_add_test(tc, test_frac_edge);
     tcase_add_test(tc, test_lens_shear);
@@ -120,9 +112,5 @@ main(void)
     tcase_add_test(tc, test_shear_rejects_non_measure_preserving);
     tcase_add_test(tc, test_shift_reproducible_and_per_realisation);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -645,13 +645,13 @@ START_TEST(test_csv)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("variance");
     TCase *tc = tcase_create("core");
-    SRunner *sr;
-    int failed;
 
     gsl_set_error_handler_off();
     tcase_set_timeout(tc, 600);
@@ -670,9 +670,5 @@ main(void)
     tcase_add_test(tc, test_errors);
     tcase_add_test(tc, test_csv);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -204,13 +204,13 @@ START_TEST(test_verify_jitter_and_nrooks)
 }
 END_TEST
 
+#include "testutil.h"
+
 int
 main(void)
 {
     Suite *s = suite_create("verify");
     TCase *tc = tcase_create("logic"), *tr = tcase_create("samplers");
-    SRunner *sr;
-    int failed;
 
     tcase_add_test(tc, test_decide_cases);
     tcase_add_test(tc, test_p_value);
@@ -221,9 +221,5 @@ main(void)
     tcase_add_test(tr, test_verify_jitter_and_nrooks);
     suite_add_tcase(s, tc);
     suite_add_tcase(s, tr);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return aniso_test_run(s);
 }

@@ -1,35 +1,51 @@
-/* testutil.h: small helpers shared by the test suites. */
+/* testutil.h: the shared test library (tests/testutil.c): one Check runner
+ * for every suite, the expensive tier, temporary files and point sets. */
 #ifndef ANISO_TESTUTIL_H
 #define ANISO_TESTUTIL_H
 
+#include <stddef.h>
+#include <stdint.h>
+/* The suites that make temporary files rely on these through this header. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-/* Write `text` to a fresh temporary file; return its path (malloc'd). */
-static inline char *
-testutil_write_temp(const char *text)
-{
-    char *path = strdup("/tmp/aniso-test-XXXXXX");
-    int fd = mkstemp(path);
-    FILE *fp;
-    if (fd < 0)
-        return NULL;
-    fp = fdopen(fd, "w");
-    fputs(text, fp);
-    fclose(fp);
-    return path;
-}
+#include <check.h>
 
-/* Remove and free a path from testutil_write_temp(). */
-static inline void
-testutil_remove(char *path)
-{
-    if (path) {
-        unlink(path);
-        free(path);
-    }
-}
+#include "core/pointset.h"
+
+/* Run every test of suite `s` (CK_NORMAL output), free the runner and the
+ * suite, release MPFR's caches, and return the process exit status: 0 when
+ * every test passed, 1 otherwise.  main() of a suite is
+ * `return aniso_test_run(make_suite());`. */
+int aniso_test_run(Suite *s);
+
+/* Nonzero when ANISO_TEST_LEVEL is "expensive" (`make check-expensive`):
+ * long statistical tests run their slow cases only then.  A test program
+ * that is expensive as a whole returns 77 (skip) when this is zero. */
+int aniso_test_expensive(void);
+
+/* Add test `tf` to `tc` only in the expensive tier; in the quick tier the
+ * test is left out (Check has no per-test skip). */
+#define aniso_test_add_expensive(tc, tf) \
+    do { \
+        if (aniso_test_expensive()) \
+            tcase_add_test((tc), (tf)); \
+    } while (0)
+
+/* Write `text` to a fresh temporary file; return its path (malloc'd, the
+ * caller frees it with testutil_remove), or NULL when it cannot be made. */
+char *testutil_write_temp(const char *text);
+
+/* Remove the file and free a path from testutil_write_temp(); NULL is a
+ * no-op. */
+void testutil_remove(char *path);
+
+/* R realisations of n independent uniform points in [0,1)^d from one
+ * aniso_rng stream seeded with `seed`, realisation after realisation.
+ * Fails the running test when allocation fails.  The caller frees the set
+ * with aniso_pointset_free. */
+aniso_pointset *testutil_uniform_set(size_t n, size_t d, size_t R, uint64_t seed);
 
 #endif

@@ -1,0 +1,94 @@
+/* testutil.c: the shared test library (see testutil.h). */
+#include <config.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <check.h>
+#include <gsl/gsl_rng.h>
+#include <mpfr.h>
+
+#include "core/pointset.h"
+#include "core/rng.h"
+#include "testutil.h"
+
+int
+aniso_test_run(Suite *s)
+{
+    SRunner *sr = srunner_create(s);
+    int failed;
+
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    /* MPFR keeps constant caches per thread; freeing them keeps valgrind
+     * and the sanitizer build quiet about memory the suite did not leak. */
+    mpfr_free_cache();
+    return failed ? 1 : 0;
+}
+
+int
+aniso_test_expensive(void)
+{
+    const char *level = getenv("ANISO_TEST_LEVEL");
+    return level != NULL && strcmp(level, "expensive") == 0;
+}
+
+char *
+testutil_write_temp(const char *text)
+{
+    char *path = strdup("/tmp/aniso-test-XXXXXX");
+    FILE *fp;
+    int fd;
+
+    if (path == NULL)
+        return NULL;
+    fd = mkstemp(path);
+    if (fd < 0) {
+        free(path);
+        return NULL;
+    }
+    fp = fdopen(fd, "w");
+    if (fp == NULL) {
+        close(fd);
+        unlink(path);
+        free(path);
+        return NULL;
+    }
+    fputs(text, fp);
+    if (fclose(fp) != 0) {
+        unlink(path);
+        free(path);
+        return NULL;
+    }
+    return path;
+}
+
+void
+testutil_remove(char *path)
+{
+    if (path) {
+        unlink(path);
+        free(path);
+    }
+}
+
+aniso_pointset *
+testutil_uniform_set(size_t n, size_t d, size_t R, uint64_t seed)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(n, d, R);
+    gsl_rng *r = aniso_rng_alloc(seed, 0);
+    size_t i, k;
+
+    ck_assert_ptr_nonnull(ps);
+    ck_assert_ptr_nonnull(r);
+    for (k = 0; k < R; k++) {
+        double *x = aniso_pointset_data(ps, k);
+        for (i = 0; i < n * d; i++)
+            x[i] = gsl_rng_uniform(r);
+    }
+    gsl_rng_free(r);
+    return ps;
+}
