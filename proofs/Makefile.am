@@ -13,4 +13,8 @@ dist_proofs_DATA = \
 	best-case.claim \
 	pilleboue-isotropic.claim \
 	shift-variance.claim
-EXTRA_DIST = README.md
+
+# The claim language and what each file proves, installed with the other
+# documentation (doc/theory.md section 7 points to it).
+proofsdocdir = $(docdir)/proofs
+dist_proofsdoc_DATA = README.md

@@ -42,12 +42,15 @@ int aniso_error_prefix(int status, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
 /* The calling thread's last message ("" if none). */
+/* A per-thread buffer owned by the library, valid until this thread's next
+ * error; do not free. */
 const char *aniso_error_message(void);
 
 /* Forget the calling thread's last message. */
 void aniso_error_clear(void);
 
 /* A short fixed description of a status code. */
+/* A static string; do not free. */
 const char *aniso_strerror(int status);
 
 #ifdef __cplusplus

@@ -17,6 +17,9 @@ typedef struct aniso_outfile aniso_outfile;
 
 /* Open `path` for writing through a temporary file in the same folder
  * ("-" means standard output, written directly). */
+/* *out is owned by the caller until aniso_outfile_commit or
+ * aniso_outfile_abort frees it. */
+/* The stream is owned by f: do not fclose it (commit or abort does). */
 int aniso_outfile_open(const char *path, aniso_outfile **out);
 FILE *aniso_outfile_stream(aniso_outfile *f);
 /* Flush, close and rename into place; on any failure remove the temporary

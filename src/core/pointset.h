@@ -28,6 +28,7 @@ typedef struct aniso_pointset aniso_pointset;
 
 /* A zero-filled set of n points in d dimensions with R realisations, or NULL
  * with an error recorded (ANISO_ENOMEM, ANISO_EINVAL for a zero or absurd size). */
+/* The caller frees the set with aniso_pointset_free. */
 aniso_pointset *aniso_pointset_alloc(size_t n, size_t d, size_t realizations);
 void aniso_pointset_free(aniso_pointset *ps);
 
@@ -36,19 +37,25 @@ size_t aniso_pointset_dim(const aniso_pointset *ps);
 size_t aniso_pointset_realizations(const aniso_pointset *ps);
 
 /* The n x d row-major coordinates of realisation r. */
+/* The data are owned by ps (borrowed): valid while ps lives, never freed by
+ * the caller. */
 double *aniso_pointset_data(aniso_pointset *ps, size_t r);
 const double *aniso_pointset_const_data(const aniso_pointset *ps, size_t r);
 
 /* Provenance: sampler name (copied, may be NULL) and seed. */
+/* aniso_pointset_sampler returns a string owned by ps (borrowed), valid
+ * while ps lives. */
 void aniso_pointset_set_source(aniso_pointset *ps, const char *sampler, uint64_t seed);
 const char *aniso_pointset_sampler(const aniso_pointset *ps);
 uint64_t aniso_pointset_seed(const aniso_pointset *ps);
 
 /* A new set holding coordinates dims[0..k-1] of ps, in that order. */
+/* The caller frees *out with aniso_pointset_free. */
 int aniso_pointset_project(const aniso_pointset *ps, const size_t *dims, size_t k,
                            aniso_pointset **out);
 
 /* A new set with realisations first..first+count-1 of ps. */
+/* The caller frees *out with aniso_pointset_free. */
 int aniso_pointset_slice(const aniso_pointset *ps, size_t first, size_t count,
                          aniso_pointset **out);
 
@@ -71,10 +78,12 @@ typedef struct {
  * optional header row, whitespace or comma separators.  Blank lines are
  * ignored.  `path` "-" reads standard input.  Every error names the file,
  * the line and the problem. */
+/* The caller frees *out with aniso_pointset_free. */
 int aniso_pointset_read(const char *path, const aniso_read_options *opt,
                         aniso_pointset **out);
 
 /* Read from an open stream; `name` is used in messages. */
+/* The caller frees *out with aniso_pointset_free; fp stays the caller's. */
 int aniso_pointset_read_stream(FILE *fp, const char *name,
                                const aniso_read_options *opt, aniso_pointset **out);
 

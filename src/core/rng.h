@@ -16,9 +16,11 @@ extern "C" {
 #endif
 
 /* The GSL generator type aniso uses (mt19937). */
+/* A static GSL type; do not free. */
 const gsl_rng_type *aniso_rng_type(void);
 
 /* Name of that generator, for provenance records. */
+/* A static string; do not free. */
 const char *aniso_rng_name(void);
 
 /* A generator for stream `stream` of `seed`; NULL when out of memory.

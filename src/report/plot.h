@@ -75,6 +75,7 @@ typedef struct aniso_plot aniso_plot;
 
 /* A new empty figure with this title (enhanced text; may be NULL); NULL with
  * an error recorded when out of memory. */
+/* The caller frees the plot with aniso_plot_free. */
 aniso_plot *aniso_plot_alloc(const char *title);
 void aniso_plot_free(aniso_plot *p);
 
@@ -131,6 +132,7 @@ int aniso_plot_render_batch(const char *dir, const char *const *names, size_t co
 
 /* The gnuplot program that will be run: $ANISO_GNUPLOT, else the configured
  * one. */
+/* A string owned by the library; do not free. */
 const char *aniso_plot_gnuplot_program(void);
 
 /* Check that gnuplot runs (`gnuplot --version`, within timeout seconds; 0:
@@ -140,6 +142,7 @@ int aniso_plot_gnuplot_check(char *version, size_t size, double timeout);
 
 /* A malloc'ed copy of s with gnuplot enhanced-text specials (^ _ @ & ~ { })
  * escaped, so that it prints literally; NULL when out of memory. */
+/* The caller frees it with free(). */
 char *aniso_plot_escape(const char *s);
 
 #ifdef __cplusplus

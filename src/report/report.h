@@ -118,21 +118,27 @@ void aniso_report_result_free(aniso_report_result *r);
 
 /* The report of a sampler (built-in name or "exec:CMD") in folder dir
  * (replaced when complete). */
+/* The caller frees *out with aniso_report_result_free. */
 int aniso_report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
                          aniso_report_result **out);
 
 /* The report of a user's point files, one file per N (any order; each may
  * hold several realisations), in folder dir. */
+/* The caller frees *out with aniso_report_result_free. */
 int aniso_report_input(const char *const *files, size_t count, const char *dir,
                        const aniso_report_options *o, aniso_report_result **out);
 
 /* Reports of every built-in sampler in dir/NAME/ and dir/index.html
  * comparing them.  results gets one entry per sampler (*count of them). */
+/* The caller frees each (*results)[i] with aniso_report_result_free and the
+ * array with free(). */
 int aniso_report_all(const char *dir, const aniso_report_options *o,
                      aniso_report_result ***results, size_t *count);
 
 /* Reports of the samplers specs[0..n-1] in dir/NAME/ and dir/index.html
  * comparing them. */
+/* The caller frees each (*results)[i] with aniso_report_result_free and the
+ * array with free(). */
 int aniso_report_many(const char *dir, const char *const *specs, size_t n,
                       const aniso_report_options *o, aniso_report_result ***results,
                       size_t *count);

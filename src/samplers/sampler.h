@@ -43,9 +43,11 @@ typedef struct {
 } aniso_sampler_type;
 
 /* The registry: a NULL-terminated array of every built-in type. */
+/* A static table; do not free. */
 const aniso_sampler_type *const *aniso_sampler_types(void);
 
 /* The type called `name`, or NULL. */
+/* A static row of the table; do not free. */
 const aniso_sampler_type *aniso_sampler_type_lookup(const char *name);
 
 typedef struct aniso_sampler aniso_sampler;
@@ -53,6 +55,7 @@ typedef struct aniso_sampler aniso_sampler;
 /* A sampler from a spec: a built-in name, or "exec:CMD" for a user's
  * program.  d = 0 takes the type's default dimension.  Errors: unknown
  * name (the message lists the known ones), unsupported dimension. */
+/* The caller frees *out with aniso_sampler_free. */
 int aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out);
 void aniso_sampler_free(aniso_sampler *s);
 
@@ -70,6 +73,8 @@ size_t aniso_sampler_max_realizations(const aniso_sampler *s);
 
 /* The spec the sampler was made from, its dimension, and its type (NULL
  * for exec:). */
+/* Strings and types returned here are owned by s (borrowed), valid while s
+ * lives. */
 const char *aniso_sampler_name(const aniso_sampler *s);
 size_t aniso_sampler_dim(const aniso_sampler *s);
 const aniso_sampler_type *aniso_sampler_get_type(const aniso_sampler *s);
@@ -94,10 +99,12 @@ void aniso_sampler_set_timeout(aniso_sampler *s, double seconds);
 
 /* Generate realisations first .. first+count-1 of n points into a new point
  * set (its realisation i is realisation first+i of the sampler). */
+/* The caller frees *out with aniso_pointset_free. */
 int aniso_sampler_generate_range(aniso_sampler *s, size_t n, uint64_t seed,
                                  size_t first, size_t count, aniso_pointset **out);
 
 /* Generate R realisations 0..R-1 of n points. */
+/* The caller frees *out with aniso_pointset_free. */
 int aniso_sampler_generate(aniso_sampler *s, size_t n, size_t realizations, uint64_t seed,
                            aniso_pointset **out);
 

@@ -45,6 +45,7 @@ typedef enum {
     ANISO_FIT_CI_RESIDUALS = 2    /* from regression residuals */
 } aniso_fit_ci;
 
+/* A static string; do not free. */
 const char *aniso_fit_ci_name(aniso_fit_ci ci);
 
 /* ---- weighted log-log slope --------------------------------------------- */

@@ -40,6 +40,7 @@ typedef struct aniso_nufft_work aniso_nufft_work;
 
 /* A plan for dim = 1 or 2 and modes |nu_i| <= kmax, meeting `tol` (bound on
  * |P~ - P| / N; 0 means 1e-12).  ANISO_ENOCONV if no width meets tol. */
+/* The caller frees *out with aniso_nufft_free. */
 int aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out);
 void aniso_nufft_free(aniso_nufft *p);
 
@@ -53,6 +54,8 @@ double aniso_nufft_error_bound(const aniso_nufft *p);
 double aniso_nufft_cost(const aniso_nufft *p, size_t npoints);
 
 /* Per-thread workspace (grid and transform output), NULL when out of memory. */
+/* The caller frees the workspace with aniso_nufft_work_free (before freeing
+ * p). */
 aniso_nufft_work *aniso_nufft_work_alloc(const aniso_nufft *p);
 void aniso_nufft_work_free(aniso_nufft_work *w);
 

@@ -42,6 +42,7 @@ typedef struct {
     size_t *count;
 } aniso_radial;
 
+/* The caller frees *out with aniso_radial_free. */
 int aniso_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out);
 void aniso_radial_free(aniso_radial *r);
 
@@ -95,6 +96,7 @@ int aniso_line_spectrum(const aniso_pointset *ps, const long *dir, size_t jmax,
                         aniso_spectrum_path *path_used, double *bound);
 
 /* A lattice-direction profile (line spectrum, binned, per realisation). */
+/* The caller frees *out with aniso_profile_free. */
 int aniso_profile_line(const aniso_pointset *ps, const long *dir,
                        const aniso_profile_options *opt, aniso_profile **out);
 
@@ -110,6 +112,8 @@ int aniso_profile_lattice_direction(double angle, long max_lattice, long *p, lon
 
 /* Profiles for a list of angles: lattice directions exactly, the others as
  * cones (one spectrum pass). */
+/* The caller frees each out[i] with aniso_profile_free; out is the caller's
+ * array of count pointers. */
 int aniso_profile_directions(const aniso_pointset *ps, const double *angles, size_t count,
                              const aniso_profile_options *opt, aniso_profile **out);
 

@@ -46,6 +46,7 @@ typedef enum {
 } aniso_spectrum_path;
 
 /* "auto", "exact", "nufft"; and back (ANISO_EINVAL for other names). */
+/* The name is a static string; do not free. */
 const char *aniso_spectrum_path_name(aniso_spectrum_path path);
 int aniso_spectrum_path_parse(const char *name, aniso_spectrum_path *out);
 
@@ -68,6 +69,7 @@ typedef struct aniso_spectrum_plan aniso_spectrum_plan;
 typedef struct aniso_spectrum aniso_spectrum;
 
 /* A plan for point sets of n points in d dimensions. */
+/* The caller frees *out with aniso_spectrum_plan_free. */
 int aniso_spectrum_plan_alloc(const aniso_spectrum_options *opt, size_t n, size_t d,
                               aniso_spectrum_plan **out);
 void aniso_spectrum_plan_free(aniso_spectrum_plan *p);
@@ -83,15 +85,19 @@ double aniso_spectrum_plan_error_bound(const aniso_spectrum_plan *p);
 typedef int (*aniso_spectrum_each_fn)(size_t r, const double *half, void *user);
 
 /* The mean periodogram over the realisations of ps (n and d as planned). */
+/* The caller frees *out with aniso_spectrum_free. */
 int aniso_spectrum_execute(const aniso_spectrum_plan *p, const aniso_pointset *ps,
                            aniso_spectrum **out);
 
 /* The same, also handing each realisation's periodogram to fn; out may be
  * NULL when only the callbacks are wanted. */
+/* The caller frees *out with aniso_spectrum_free; `half` is borrowed for
+ * the call only. */
 int aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *ps,
                                 aniso_spectrum_each_fn fn, void *user, aniso_spectrum **out);
 
 /* One call: plan, execute, free the plan. */
+/* The caller frees *out with aniso_spectrum_free. */
 int aniso_spectrum_compute(const aniso_pointset *ps, const aniso_spectrum_options *opt,
                            aniso_spectrum **out);
 
@@ -110,16 +116,19 @@ unsigned aniso_spectrum_nufft_width(const aniso_spectrum *s);
 
 /* The full window, row-major: values[(u + K) * (2K + 1) + (v + K)] is the
  * mean periodogram at (u, v); filled from the half plane by P(-nu) = P(nu). */
+/* Owned by s (borrowed): valid while s lives, never freed by the caller. */
 const double *aniso_spectrum_values(const aniso_spectrum *s);
 /* The value at (u, v), |u|, |v| <= K (NAN outside the window). */
 double aniso_spectrum_at(const aniso_spectrum *s, long u, long v);
 
 /* A spectrum object from caller-supplied full-window values (copied), for
  * tests and for spectra computed elsewhere. */
+/* The caller frees *out with aniso_spectrum_free; values stay the caller's. */
 int aniso_spectrum_from_values(size_t n, size_t d, size_t realizations, size_t freq,
                                const double *values, aniso_spectrum **out);
 
 /* The BLAS and FFT library names, for provenance. */
+/* Static strings; do not free. */
 const char *aniso_spectrum_blas_name(void);
 const char *aniso_spectrum_fft_name(void);
 

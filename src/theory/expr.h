@@ -48,6 +48,7 @@ typedef struct aniso_expr_defs aniso_expr_defs;
 typedef int (*aniso_expr_cfunc)(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data);
 
 /* A table of user functions; NULL when out of memory. */
+/* The caller frees the table with aniso_expr_defs_free. */
 aniso_expr_defs *aniso_expr_defs_alloc(void);
 void aniso_expr_defs_free(aniso_expr_defs *d);
 
@@ -65,14 +66,17 @@ int aniso_expr_defs_has(const aniso_expr_defs *d, const char *name);
 
 /* Parse text (defs may be NULL).  Errors: ANISO_EFORMAT with "column C:
  * ..." (and *errcol = C), ANISO_ENOMEM. */
+/* The caller frees *out with aniso_expr_free; it does not keep defs. */
 int aniso_expr_parse(const char *text, const aniso_expr_defs *defs, aniso_expr **out,
                      size_t *errcol);
 void aniso_expr_free(aniso_expr *e);
 
 /* The text the expression was parsed from. */
+/* Strings returned here are owned by e (borrowed), valid while e lives. */
 const char *aniso_expr_text(const aniso_expr *e);
 
 /* Free variables, in order of first use, and the column of that use. */
+/* Names are owned by e (borrowed), valid while e lives. */
 size_t aniso_expr_nvars(const aniso_expr *e);
 const char *aniso_expr_var_name(const aniso_expr *e, size_t i);
 size_t aniso_expr_var_column(const aniso_expr *e, size_t i);

@@ -42,20 +42,24 @@ typedef struct aniso_model_spectrum aniso_model_spectrum;
 
 /* The monomial profile gamma min(1, (rho/rho_k)^b); gamma > 0, b >= 0,
  * rho_k > 0.  Errors: ANISO_EINVAL, ANISO_ENOMEM. */
+/* The caller frees *out with aniso_model_profile_free. */
 int aniso_model_profile_monomial(double gamma, double b, double rho_k,
                                  aniso_model_profile **out);
 
 /* The same with an MPFR knee (rho_k = 2^400 is fine). */
+/* The caller frees *out with aniso_model_profile_free. */
 int aniso_model_profile_monomial_mpfr(double gamma, double b, const mpfr_t rho_k,
                                       aniso_model_profile **out);
 
 /* The monomial profile at N = 2^log2_n for a sweep over N: the knee is
  * rho_k = alpha N_k with N_k = a N^c (THEORY.md section 4), computed in
  * MPFR so that N = 2^400 is fine.  alpha, a > 0, c >= 0. */
+/* The caller frees *out with aniso_model_profile_free. */
 int aniso_model_profile_monomial_n(double gamma, double b, double alpha, double a, double c,
                                    double log2_n, aniso_model_profile **out);
 
 /* A measured profile: n >= 2 points, rho increasing and > 0, values > 0. */
+/* The caller frees *out with aniso_model_profile_free. */
 int aniso_model_profile_tabulated(const double *rho, const double *value, size_t n,
                                   aniso_model_profile **out);
 
@@ -67,17 +71,21 @@ double aniso_model_profile_eval_d(const aniso_model_profile *p, double rho);
 
 /* Worst-case envelope C min(1, (rho/rho_min)^-(d+1)); C, rho_min > 0,
  * d >= 1. */
+/* The caller frees *out with aniso_model_spectrum_free. */
 int aniso_model_spectrum_worst(double C, double rho_min, unsigned d,
                                aniso_model_spectrum **out);
 
 /* The disk of radius R (2-D): R^2 J_1^2(2 pi R rho) / rho^2. */
+/* The caller frees *out with aniso_model_spectrum_free. */
 int aniso_model_spectrum_disk(double R, aniso_model_spectrum **out);
 
 /* Best case: C exp(-c rho^2); C, c > 0. */
+/* The caller frees *out with aniso_model_spectrum_free. */
 int aniso_model_spectrum_gaussian(double C, double c, aniso_model_spectrum **out);
 
 /* A tabulated spectrum, as for profiles (values > 0; the last segment must
  * fall faster than rho^-d for the integrals to exist). */
+/* The caller frees *out with aniso_model_spectrum_free. */
 int aniso_model_spectrum_tabulated(const double *rho, const double *value, size_t n,
                                    aniso_model_spectrum **out);
 

@@ -72,9 +72,11 @@ typedef struct {
 typedef struct aniso_prove_table aniso_prove_table;
 
 /* An empty table; NULL when out of memory. */
+/* The caller frees the table with aniso_prove_table_free. */
 aniso_prove_table *aniso_prove_table_alloc(void);
 void aniso_prove_table_free(aniso_prove_table *t);
 
+/* The row is owned by t (borrowed), valid until t changes or is freed. */
 size_t aniso_prove_table_size(const aniso_prove_table *t);
 const aniso_prove_row *aniso_prove_table_row(const aniso_prove_table *t, size_t i);
 

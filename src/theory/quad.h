@@ -99,6 +99,7 @@ int aniso_quad_result_digits(const aniso_quad_result *r);
 typedef struct aniso_quad_workspace aniso_quad_workspace;
 
 /* NULL when out of memory (message recorded). */
+/* The caller frees the workspace with aniso_quad_free. */
 aniso_quad_workspace *aniso_quad_alloc(void);
 void aniso_quad_free(aniso_quad_workspace *w);
 

@@ -51,6 +51,7 @@ typedef struct {
 } aniso_rate;
 
 /* "worst" or "best" (case-insensitive) into *cls; ANISO_EINVAL otherwise. */
+/* The name is a static string; do not free. */
 int aniso_rate_class_parse(const char *s, aniso_rate_class *cls);
 const char *aniso_rate_class_name(aniso_rate_class cls);
 

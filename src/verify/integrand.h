@@ -85,6 +85,7 @@ typedef enum {
 } aniso_integrand_class;
 
 /* "best", "worst", "line" or "unknown". */
+/* A static string; do not free. */
 const char *aniso_integrand_class_name(aniso_integrand_class c);
 
 /* Parameters.  Call aniso_integrand_params_default() first, then set what
@@ -124,6 +125,7 @@ typedef struct {
 } aniso_integrand_info;
 
 /* The built-in integrands (plugin: not included); *count gets how many. */
+/* A static table; do not free. */
 const aniso_integrand_info *aniso_integrand_list(size_t *count);
 
 typedef struct aniso_integrand aniso_integrand;
@@ -133,14 +135,17 @@ typedef struct aniso_integrand aniso_integrand;
  * known ones), a parameter out of range (ANISO_EINVAL), unsupported
  * dimension (ANISO_ENOTSUP), a plugin that cannot be loaded (ANISO_EIO) or
  * lacks a symbol (ANISO_EFORMAT). */
+/* The caller frees *out with aniso_integrand_free. */
 int aniso_integrand_alloc(const char *spec, const aniso_integrand_params *p,
                           aniso_integrand **out);
 void aniso_integrand_free(aniso_integrand *f);
 
+/* Owned by f (borrowed), valid while f lives. */
 const char *aniso_integrand_name(const aniso_integrand *f);
 size_t aniso_integrand_dim(const aniso_integrand *f);
 aniso_integrand_class aniso_integrand_get_class(const aniso_integrand *f);
 /* One line giving the integrand and its parameters, for provenance. */
+/* Owned by f (borrowed), valid while f lives. */
 const char *aniso_integrand_description(const aniso_integrand *f);
 /* 0 for the light field with a non-integer shear (not periodic in u, v). */
 int aniso_integrand_is_periodic(const aniso_integrand *f);
@@ -152,10 +157,12 @@ double aniso_integrand_evaluate(const aniso_integrand *f, const double *x);
 double aniso_integrand_integral(const aniso_integrand *f);
 /* its decimal text (30 significant digits computed with MPFR for the
  * closed forms; 17 for the quadratures and plugins), */
+/* Owned by f (borrowed), valid while f lives. */
 const char *aniso_integrand_integral_text(const aniso_integrand *f);
 /* and a bound on its absolute error (rounding for closed forms). */
 double aniso_integrand_integral_error(const aniso_integrand *f);
 /* How the reference was obtained, e.g. "closed form pi R^2". */
+/* Owned by f (borrowed), valid while f lives. */
 const char *aniso_integrand_integral_method(const aniso_integrand *f);
 
 /* 1 when the torus autocorrelation A(t) = int f(x) f(x + t) dx is known in

@@ -136,6 +136,7 @@ typedef struct {
 
 /* Sweep N for a sampler (its dimension must be the integrand's).  N values
  * are o->n_list, or aniso_sampler_n_sweep(s, n_min, n_max, n_ratio). */
+/* The caller frees *out with aniso_variance_result_free. */
 int aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
                          const aniso_variance_options *o, aniso_variance_result **out);
 
@@ -145,6 +146,7 @@ int aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
  * o->realizations of them (0: all); a set with one realisation is
  * treated as a deterministic sampler: o->realizations shifts of it (0:
  * 1000), or itself once with no_shift. */
+/* The caller frees *out with aniso_variance_result_free. */
 int aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
                                    const aniso_integrand *f, const aniso_variance_options *o,
                                    aniso_variance_result **out);

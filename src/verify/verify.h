@@ -52,6 +52,7 @@ typedef enum {
     ANISO_VERDICT_INCONCLUSIVE = 2
 } aniso_verdict;
 
+/* A static string; do not free. */
 const char *aniso_verdict_name(aniso_verdict v);
 
 typedef struct {
@@ -154,6 +155,7 @@ typedef struct {
  * Gaussian.  Claims get verdicts from this run alone (Holm over its own
  * claims); call aniso_verify_holm() over several results to control the
  * family-wise error across them. */
+/* The caller frees *out with aniso_verify_result_free. */
 int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
                          aniso_verify_result **out);
 
