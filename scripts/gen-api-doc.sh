@@ -89,6 +89,7 @@ function flush(    i, names, sep, text, owner) {
             # a comment with no declaration: a section heading or a note
             text = ""
             for (i = 1; i <= ndoc; i++) text = text doc[i] "\n"
+            sub(/\n+$/, "", text)
             text = trim(text)
             if (text ~ /^-+ .* -+$/) {
                 gsub(/^-+ | -+$/, "", text)
