@@ -218,7 +218,9 @@ main(void)
     tcase_add_test(tc, test_wrong_claim_fails);
     tcase_add_test(tc, test_starved_sweep_inconclusive);
     tcase_set_timeout(tr, 600);
-    tcase_add_test(tr, test_verify_jitter_and_nrooks);
+    /* The full verify of two samplers is the long statistical test of this
+     * suite (over a minute on two cores): the expensive tier only. */
+    aniso_test_add_expensive(tr, test_verify_jitter_and_nrooks);
     suite_add_tcase(s, tc);
     suite_add_tcase(s, tr);
     return aniso_test_run(s);
