@@ -47,14 +47,10 @@ aniso_integrand_autocorrelation(const double *t, size_t d)
 #include "core/pointset.h"
 #include "core/rng.h"
 
-static aniso_integrand *
-make(const char *name, const aniso_integrand_params *p)
-{
-    aniso_integrand *f = NULL;
-    int st = aniso_integrand_alloc(name, p, &f);
-    ck_assert_msg(st == 0, "alloc %s: %s", name, aniso_error_message());
-    return f;
-}
+#include "testutil.h"
+
+/* The shared helper (testutil.c) under the name the tests below use. */
+#define make testutil_integrand
 
 /* ---- registry and parameters -------------------------------------------------- */
 
@@ -777,8 +773,6 @@ START_TEST(test_plugin)
     aniso_integrand_free(f);
 }
 END_TEST
-
-#include "testutil.h"
 
 int
 main(void)

@@ -226,11 +226,8 @@ END_TEST
 
 /* ---- closed forms ---------------------------------------------------------- */
 
-static double
-sinc(double t)
-{
-    return t == 0.0 ? 1.0 : sin(t) / t;
-}
+/* The shared helper (testutil.c) under the name the tests below use. */
+#define sinc testutil_sinc
 
 /* Jitter on an m^d grid, frequency with components nu[0..d-1]:
  * E = 1 - prod sinc^2(pi nu_i / m) and C = |E[S^2]| / N, non-zero only when

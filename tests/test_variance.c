@@ -23,14 +23,10 @@
 #include "core/transform.h"
 #include "verify/variance.h"
 
-static aniso_integrand *
-make(const char *name, const aniso_integrand_params *p)
-{
-    aniso_integrand *f = NULL;
-    int st = aniso_integrand_alloc(name, p, &f);
-    ck_assert_msg(st == 0, "alloc %s: %s", name, aniso_error_message());
-    return f;
-}
+#include "testutil.h"
+
+/* The shared helper (testutil.c) under the name the tests below use. */
+#define make testutil_integrand
 
 static aniso_sampler *
 sampler(const char *name, size_t d)
@@ -61,11 +57,8 @@ var_tol(const aniso_variance_point *p)
     return 5.0 * sqrt((k - 1.0) / (double) p->realizations);
 }
 
-static double
-sinc(double t)
-{
-    return t == 0.0 ? 1.0 : sin(t) / t;
-}
+/* The shared helper (testutil.c) under the name the tests below use. */
+#define sinc testutil_sinc
 
 /* ---- integrands with known variance ------------------------------------------------- */
 
@@ -644,8 +637,6 @@ START_TEST(test_csv)
     aniso_integrand_free(f);
 }
 END_TEST
-
-#include "testutil.h"
 
 int
 main(void)

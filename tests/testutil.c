@@ -7,12 +7,15 @@
 #include <unistd.h>
 
 #include <check.h>
+#include <math.h>
 #include <gsl/gsl_rng.h>
 #include <mpfr.h>
 
+#include "core/error.h"
 #include "core/pointset.h"
 #include "core/rng.h"
 #include "testutil.h"
+#include "verify/integrand.h"
 
 int
 aniso_test_run(Suite *s)
@@ -91,4 +94,20 @@ testutil_uniform_set(size_t n, size_t d, size_t R, uint64_t seed)
     }
     gsl_rng_free(r);
     return ps;
+}
+
+aniso_integrand *
+testutil_integrand(const char *name, const aniso_integrand_params *p)
+{
+    aniso_integrand *f = NULL;
+    int st = aniso_integrand_alloc(name, p, &f);
+
+    ck_assert_msg(st == 0, "alloc %s: %s", name, aniso_error_message());
+    return f;
+}
+
+double
+testutil_sinc(double t)
+{
+    return t == 0.0 ? 1.0 : sin(t) / t;
 }

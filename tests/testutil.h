@@ -14,6 +14,7 @@
 #include <check.h>
 
 #include "core/pointset.h"
+#include "verify/integrand.h"
 
 /* Run every test of suite `s` (CK_NORMAL output), free the runner and the
  * suite, release MPFR's caches, and return the process exit status: 0 when
@@ -47,5 +48,13 @@ void testutil_remove(char *path);
  * Fails the running test when allocation fails.  The caller frees the set
  * with aniso_pointset_free. */
 aniso_pointset *testutil_uniform_set(size_t n, size_t d, size_t R, uint64_t seed);
+
+/* The integrand `name` with parameters p (NULL: defaults); fails the
+ * running test with the library's message when it cannot be made.  The
+ * caller frees it with aniso_integrand_free. */
+aniso_integrand *testutil_integrand(const char *name, const aniso_integrand_params *p);
+
+/* sin(t) / t, 1 at t = 0. */
+double testutil_sinc(double t);
 
 #endif
