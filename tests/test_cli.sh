@@ -83,11 +83,11 @@ cmp -s "$tmp/t1.txt" "$tmp/t2.txt" && ok || bad "thread count changed the output
 expect_msg 3 "nearest" "jitter N=10" "$ANISO" generate --sampler jitter -n 10
 expect 0 "jitter --round" "$ANISO" generate --sampler jitter -n 10 --round
 [ "$(grep -cv '^#' "$tmp/out")" -eq 9 ] && ok || bad "--round did not give N = 9"
-expect_msg 3 "unknown sampler" "unknown sampler" "$ANISO" generate --sampler nope -n 4
+expect_msg 2 "unknown sampler" "unknown sampler" "$ANISO" generate --sampler nope -n 4
 expect_msg 3 "4-dimensional" "stratified4d in 2-D" "$ANISO" generate --sampler stratified4d -n 16 -d 2
-expect_msg 2 "non-negative integer" "bad -n" "$ANISO" generate --sampler random -n abc
+expect_msg 2 "needs an integer in 1..1073741824" "bad -n" "$ANISO" generate --sampler random -n abc
 expect_msg 2 "exactly one" "no sampler" "$ANISO" generate -n 4
-expect_msg 3 "too large" "absurd N" "$ANISO" generate --sampler random -n 99999999999
+expect_msg 2 "must be in 1..1073741824" "absurd N" "$ANISO" generate --sampler random -n 99999999999
 
 # Bad point files: file, line and problem in one line, exit 3.
 printf '0.1 0.2\n0.3 zz\n' >"$tmp/nan.txt"

@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -154,21 +155,53 @@ aniso_cli_parse_sizes(const char *cmd, const char *opt, const char *s, size_t *o
 
 static char command_line[4096];
 
+/* Append a to buf quoted for a POSIX shell; control bytes (a newline
+ * would start a new line in a '# command:' header) are written as $'\n',
+ * $'\x01', so the record stays one line and still reruns. */
+static size_t
+append_arg(char *buf, size_t len, size_t cap, const char *a)
+{
+    const unsigned char *p;
+    int ctrl = 0, quote = strpbrk(a, " \t'\"$\\;|&*?") != NULL || !*a;
+    for (p = (const unsigned char *) a; *p; p++)
+        ctrl |= *p < 0x20 || *p == 0x7f;
+    if (!ctrl)
+        return len + (size_t) snprintf(buf + len, cap - len, "%s%s%s", quote ? "'" : "", a,
+                                       quote ? "'" : "");
+    len += (size_t) snprintf(buf + len, cap - len, "$'");
+    for (p = (const unsigned char *) a; *p && len + 6 < cap; p++) {
+        if (*p == '\n')
+            len += (size_t) snprintf(buf + len, cap - len, "\\n");
+        else if (*p == '\t')
+            len += (size_t) snprintf(buf + len, cap - len, "\\t");
+        else if (*p < 0x20 || *p == 0x7f)
+            len += (size_t) snprintf(buf + len, cap - len, "\\x%02x", *p);
+        else if (*p == '\'' || *p == '\\')
+            len += (size_t) snprintf(buf + len, cap - len, "\\%c", *p);
+        else
+            buf[len++] = (char) *p;
+    }
+    buf[len] = '\0';
+    return len + (size_t) snprintf(buf + len, cap - len, "'");
+}
+
 void
 aniso_cli_set_command_line(int argc, char **argv)
 {
     int i;
     size_t len = 0;
     command_line[0] = '\0';
-    for (i = 0; i < argc && len + 4 < sizeof command_line; i++) {
-        const char *a = argv[i];
-        int quote = strpbrk(a, " \t'\"$\\;|&*?") != NULL || !*a;
-        int w = snprintf(command_line + len, sizeof command_line - len, "%s%s%s%s",
-                         i ? " " : "", quote ? "'" : "", a, quote ? "'" : "");
-        if (w < 0)
+    for (i = 0; i < argc && len + 16 < sizeof command_line; i++) {
+        if (i)
+            command_line[len++] = ' ';
+        command_line[len] = '\0';
+        len = append_arg(command_line, len, sizeof command_line - 8, argv[i]);
+        if (len >= sizeof command_line - 8) {
+            len = sizeof command_line - 8;
             break;
-        len += (size_t) w;
+        }
     }
+    command_line[len] = '\0';
 }
 
 const char *
@@ -196,4 +229,633 @@ aniso_cli_json_pair(const double v[2])
     json_array_append_new(a, aniso_cli_json_number(v[0]));
     json_array_append_new(a, aniso_cli_json_number(v[1]));
     return a;
+}
+
+/* ---- option groups ------------------------------------------------------ */
+
+void
+aniso_cli_common_init(aniso_cli_common *c)
+{
+    memset(c, 0, sizeof *c);
+    c->seed = 1;
+    c->R = 1;
+    c->timeout = 60.0;
+    c->ratio = 2.0;
+}
+
+static size_t
+edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b), i, j, prev[64], cur[64];
+    if (la >= 63 || lb >= 63)
+        return (size_t) -1;
+    for (j = 0; j <= lb; j++)
+        prev[j] = j;
+    for (i = 1; i <= la; i++) {
+        cur[0] = i;
+        for (j = 1; j <= lb; j++) {
+            size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+            size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
+            cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+        memcpy(prev, cur, (lb + 1) * sizeof *prev);
+    }
+    return prev[lb];
+}
+
+const char *
+aniso_cli_suggest(const char *word, const char *const *names, size_t count)
+{
+    const char *best = NULL, *prefix = NULL;
+    size_t i, bestd = (size_t) -1, nprefix = 0, wl = strlen(word);
+    /* Two edits catch a swapped or doubled letter; short words get one so
+     * that 'ab' does not suggest every two-letter name. */
+    size_t limit = wl <= 3 ? 1 : 2;
+    if (!wl)
+        return NULL;
+    for (i = 0; i < count; i++) {
+        size_t d;
+        if (!names[i])
+            continue;
+        d = edit_distance(word, names[i]);
+        if (d < bestd) {
+            bestd = d;
+            best = names[i];
+        }
+        if (strncmp(names[i], word, wl) == 0) {
+            prefix = names[i];
+            nprefix++;
+        }
+    }
+    if (bestd <= limit)
+        return best;
+    return nprefix == 1 ? prefix : NULL;
+}
+
+void
+aniso_cli_note(const aniso_cli_common *c, const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    if (c && c->quiet)
+        return;
+    fprintf(stderr, "aniso %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+/* The shared groups' options, bound to c's fields.  Returns how many. */
+static size_t
+group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
+{
+    size_t k = 0;
+    const double maxn = (double) ANISO_CLI_MAX_N;
+#define OPT(...) (o[k++] = (aniso_cli_opt) { __VA_ARGS__ })
+    if (g & ANISO_CLI_SOURCE) {
+        OPT("sampler", 's', ANISO_CLI_STRING, &c->sampler, 0, 0, 0, "NAME",
+            "built-in sampler (see 'aniso samplers') or 'exec:CMD'", .seen = NULL);
+        OPT("input", 'i', ANISO_CLI_STRINGS, c->inputs, 0, 0, 0, "FILE",
+            "read points instead (aniso, UTK, PSA or CSV format);\nrepeat it: files "
+            "with the same N are realisations\nof that N (a PSA file holds one set)",
+            .cap = ANISO_CLI_MAX_INPUTS, .count = &c->ninputs);
+        OPT("dim", 'd', ANISO_CLI_SIZE, &c->dim, 1, ANISO_MAX_DIM, 0, "D",
+            "the sampler's dimension (default: its own)", .seen = &c->have_dim);
+        OPT("wrap", 0, ANISO_CLI_FLAG, &c->wrap, 0, 0, 0, NULL,
+            "with --input: fold coordinates onto [0,1)", .seen = NULL);
+        OPT("timeout", 0, ANISO_CLI_DOUBLE, &c->timeout, 0, ANISO_CLI_MAX_TIMEOUT,
+            ANISO_CLI_OPEN_MIN, "SEC", "time limit per run of an exec: sampler (default 60)", .seen = NULL);
+    }
+    if (g & ANISO_CLI_SWEEP) {
+        /* -n is one N, --n a list: both fill n_list */
+        OPT(NULL, 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "N",
+            c->help_n ? c->help_n : "one N", .cap = 1, .count = &c->n_count);
+        OPT("n", 0, ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "LIST",
+            "N values, comma-separated (a sweep)", .cap = ANISO_CLI_MAX_NLIST,
+            .count = &c->n_count);
+    } else if (g & ANISO_CLI_N) {
+        OPT("n", 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "N",
+            c->help_n ? c->help_n : "points per realisation", .cap = 1, .count = &c->n_count);
+    }
+    if (g & ANISO_CLI_SWEEP) {
+        OPT("n-range", 0, ANISO_CLI_RANGE, c->n_range, 1, maxn, 0, "LO:HI",
+            "sweep N over the sampler's valid values in [LO,HI]", .seen = &c->have_range);
+        OPT("ratio", 0, ANISO_CLI_DOUBLE, &c->ratio, 1.1, 1e6, 0, "X",
+            "spacing of the sweep (default 2; also --n-ratio)", .seen = &c->have_ratio);
+        OPT("n-ratio", 0, ANISO_CLI_DOUBLE, &c->ratio, 1.1, 1e6, ANISO_CLI_HIDDEN, "X", NULL,
+            .seen = &c->have_ratio);
+    }
+    if (g & ANISO_CLI_REALIZATIONS) {
+        OPT("realizations", 'r', ANISO_CLI_SIZE, &c->R, 1, (double) ANISO_CLI_MAX_R, 0, "R",
+            c->help_r ? c->help_r : "realisations (also --realisations)", .seen = &c->have_r);
+        OPT("realisations", 0, ANISO_CLI_SIZE, &c->R, 1, (double) ANISO_CLI_MAX_R,
+            ANISO_CLI_HIDDEN, "R", NULL, .seen = &c->have_r);
+    }
+    if (g & ANISO_CLI_SEED)
+        OPT("seed", 0, ANISO_CLI_U64, &c->seed, 0, 0, 0, "S",
+            "seed (default 1); same seed, same bits", .seen = &c->have_seed);
+    if (g & ANISO_CLI_ROUND)
+        OPT("round", 0, ANISO_CLI_FLAG, &c->round, 0, 0, 0, NULL,
+            "use the nearest N the sampler can make (says so\non standard error when N changes)", .seen = NULL);
+    if (g & ANISO_CLI_OUTPUT)
+        OPT("output", 'o', ANISO_CLI_STRING, &c->output, 0, 0, 0,
+            c->arg_output ? c->arg_output : "PREFIX",
+            c->help_output ? c->help_output : "output prefix", .seen = &c->have_output);
+    if (g & ANISO_CLI_JSON)
+        OPT("json", 0, ANISO_CLI_FLAG, &c->json, 0, 0, 0, NULL,
+            "print JSON on standard output", .seen = NULL);
+    if (g & ANISO_CLI_QUIET)
+        OPT("quiet", 'q', ANISO_CLI_FLAG, &c->quiet, 0, 0, 0, NULL,
+            "no progress or notes on standard error (errors\nare still printed)", .seen = NULL);
+#undef OPT
+    return k;
+}
+
+static void
+range_text(const aniso_cli_opt *o, char *buf, size_t len)
+{
+    if (o->kind == ANISO_CLI_DOUBLE || o->kind == ANISO_CLI_DOUBLES)
+        snprintf(buf, len, "%s%g, %g]", (o->flags & ANISO_CLI_OPEN_MIN) ? "(" : "[", o->min,
+                 o->max);
+    else
+        snprintf(buf, len, "%.0f..%.0f", o->min, o->max);
+}
+
+/* One scalar value of o's kind (or of a list element's kind) into out. */
+static int
+parse_scalar(const char *cmd, const char *opt, const aniso_cli_opt *o, const char *s,
+             void *out)
+{
+    char range[96], *end;
+    int is_int = o->kind == ANISO_CLI_SIZE || o->kind == ANISO_CLI_SIZES
+                 || o->kind == ANISO_CLI_RANGE;
+    double v;
+    range_text(o, range, sizeof range);
+    errno = 0;
+    v = strtod(s, &end);
+    if (!*s || end == s || *end || !isfinite(v))
+        return aniso_cli_usage_error(cmd, "%s needs %s in %s, not '%s'", opt,
+                                     is_int ? "an integer" : "a number", range, s);
+    if (is_int && (v != floor(v) || strpbrk(s, "xX")))
+        return aniso_cli_usage_error(cmd, "%s needs an integer in %s, not '%s'", opt, range, s);
+    if (v < o->min || v > o->max || ((o->flags & ANISO_CLI_OPEN_MIN) && v == o->min))
+        return aniso_cli_usage_error(cmd, "%s must be in %s, not '%s'", opt, range, s);
+    if (is_int) {
+        /* exact for the decimal digits strtod may have rounded */
+        unsigned long long u = strtoull(s, &end, 10);
+        *(size_t *) out = *end ? (size_t) v : (size_t) u;
+    } else {
+        *(double *) out = v;
+    }
+    return 0;
+}
+
+static int
+set_value(const char *cmd, const char *opt, const aniso_cli_opt *o, const char *arg)
+{
+    char buf[4096], *tok, *save = NULL;
+    size_t n = 0;
+    int st;
+    if (o->seen)
+        *o->seen = 1;
+    if (o->kind != ANISO_CLI_FLAG && (!arg || !*arg))
+        return aniso_cli_usage_error(cmd, "%s needs a value (%s)", opt, o->arg ? o->arg : "");
+    switch (o->kind) {
+    case ANISO_CLI_FLAG: *(int *) o->target = 1; return 0;
+    case ANISO_CLI_STRING: *(const char **) o->target = arg; return 0;
+    case ANISO_CLI_STRINGS:
+        if (*o->count == o->cap)
+            return aniso_cli_usage_error(cmd, "%s is given more than %zu times", opt, o->cap);
+        ((const char **) o->target)[(*o->count)++] = arg;
+        return 0;
+    case ANISO_CLI_U64: return aniso_cli_parse_u64(cmd, opt, arg, (uint64_t *) o->target);
+    case ANISO_CLI_SIZE:
+    case ANISO_CLI_DOUBLE: return parse_scalar(cmd, opt, o, arg, o->target);
+    case ANISO_CLI_RANGE: {
+        size_t *r = o->target;
+        const char *colon = strchr(arg, ':');
+        if (!colon || strlen(arg) >= sizeof buf)
+            return aniso_cli_usage_error(cmd, "%s needs LO:HI, not '%s'", opt, arg);
+        memcpy(buf, arg, (size_t) (colon - arg));
+        buf[colon - arg] = '\0';
+        if ((st = parse_scalar(cmd, opt, o, buf, &r[0]))
+            || (st = parse_scalar(cmd, opt, o, colon + 1, &r[1])))
+            return st;
+        if (r[0] > r[1])
+            return aniso_cli_usage_error(cmd, "%s needs LO <= HI, not '%s'", opt, arg);
+        return 0;
+    }
+    case ANISO_CLI_SIZES:
+    case ANISO_CLI_DOUBLES:
+        if (strlen(arg) >= sizeof buf)
+            return aniso_cli_usage_error(cmd, "%s: list too long", opt);
+        strcpy(buf, arg);
+        for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            void *slot = o->kind == ANISO_CLI_SIZES ? (void *) ((size_t *) o->target + n)
+                                                    : (void *) ((double *) o->target + n);
+            if (n == o->cap)
+                return o->cap == 1
+                    ? aniso_cli_usage_error(cmd, "%s takes one value in 'aniso %s', not '%s'",
+                                            opt, cmd, arg)
+                    : aniso_cli_usage_error(cmd, "%s takes at most %zu values", opt, o->cap);
+            if ((st = parse_scalar(cmd, opt, o, tok, slot)))
+                return st;
+            n++;
+        }
+        if (n == 0)
+            return aniso_cli_usage_error(cmd, "%s needs at least one value", opt);
+        *o->count = n;
+        return 0;
+    }
+    return 0;
+}
+
+static const aniso_cli_opt help_opt = { "help", 'h', ANISO_CLI_FLAG, NULL, 0, 0, 0, NULL,
+                                        "this help (also 'aniso help CMD')", .seen = NULL };
+
+/* Every option of the command: the groups', its own, then --help.  The
+ * array is malloc'ed. */
+static aniso_cli_opt *
+all_opts(const aniso_cli_spec *spec, aniso_cli_common *c, size_t *count)
+{
+    size_t own = 0, k;
+    aniso_cli_opt *all;
+    while (spec->opts && (spec->opts[own].name || spec->opts[own].letter))
+        own++;
+    all = malloc((own + 24) * sizeof *all);
+    if (!all)
+        return NULL;
+    k = group_opts(c, spec->groups, all);
+    if (own)
+        memcpy(all + k, spec->opts, own * sizeof *all);
+    k += own;
+    all[k++] = help_opt;
+    *count = k;
+    return all;
+}
+
+static void
+unknown_option(const char *cmd, const char *typed, const aniso_cli_opt *all, size_t count)
+{
+    const char *names[128];
+    const char *word = typed, *hint;
+    char *eq;
+    char buf[128];
+    size_t i, k = 0;
+    while (*word == '-')
+        word++;
+    snprintf(buf, sizeof buf, "%s", word);
+    if ((eq = strchr(buf, '=')))
+        *eq = '\0';
+    for (i = 0; i < count && k < 128; i++)
+        if (all[i].name)
+            names[k++] = all[i].name;
+    hint = aniso_cli_suggest(buf, names, k);
+    if (hint)
+        aniso_cli_usage_error(cmd, "unknown option '%s' (did you mean '--%s'?)", typed, hint);
+    else
+        aniso_cli_usage_error(cmd, "unknown option '%s'", typed);
+}
+
+static int
+check_sampler_name(const char *cmd, const char *spec)
+{
+    const aniso_sampler_type *const *types = aniso_sampler_types();
+    const char *names[64], *hint;
+    char known[1024] = "";
+    size_t k = 0, len = 0;
+    if (strncmp(spec, "exec:", 5) == 0) {
+        const char *p = spec + 5;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p)
+            return aniso_cli_usage_error(cmd, "--sampler exec: needs a command, e.g. "
+                                         "'exec:./mysampler {n} {seed}'");
+        return 0;
+    }
+    if (aniso_sampler_type_lookup(spec))
+        return 0;
+    for (k = 0; types[k] && k < 64; k++) {
+        names[k] = types[k]->name;
+        len += (size_t) snprintf(known + len, len < sizeof known ? sizeof known - len : 0,
+                                 "%s%s", k ? ", " : "", types[k]->name);
+    }
+    hint = aniso_cli_suggest(spec, names, k);
+    if (hint)
+        return aniso_cli_usage_error(cmd, "unknown sampler '%s' (did you mean '%s'?)", spec,
+                                     hint);
+    return aniso_cli_usage_error(cmd, "unknown sampler '%s' (known: %s; or exec:CMD)", spec,
+                                 known);
+}
+
+/* The groups' rules between options. */
+static int
+check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
+{
+    const char *cmd = spec->name;
+    unsigned g = spec->groups;
+    int st;
+    if (g & ANISO_CLI_SOURCE) {
+        if (c->sampler && c->ninputs)
+            return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --input");
+        if (!(g & ANISO_CLI_SOURCE_OPTIONAL) && !c->sampler && !c->ninputs)
+            return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --input");
+        if (c->sampler && (st = check_sampler_name(cmd, c->sampler)))
+            return st;
+        if (c->ninputs && c->have_r && !(g & ANISO_CLI_INPUT_TAKES_R))
+            return aniso_cli_usage_error(cmd, "-r/--realizations does not apply to --input "
+                                         "(every realisation in the files is used)");
+        if (c->ninputs && c->n_count)
+            return aniso_cli_usage_error(cmd, "-n does not apply to --input (the files' N "
+                                         "is used)");
+        if (c->ninputs && c->have_range)
+            return aniso_cli_usage_error(cmd, "--n-range needs --sampler (with --input, "
+                                         "files of several N make the sweep)");
+        if (c->ninputs && c->have_seed && !(g & ANISO_CLI_INPUT_TAKES_SEED))
+            aniso_cli_note(c, cmd, "warning: --seed has no effect with --input (the points "
+                           "are read, not generated)");
+    }
+    if (c->have_range && c->n_count)
+        return aniso_cli_usage_error(cmd, "give --n LIST or --n-range, not both");
+    if (c->have_output && c->output && !*c->output)
+        return aniso_cli_usage_error(cmd, "-o needs a non-empty name");
+    return 0;
+}
+
+int
+aniso_cli_parse(const aniso_cli_spec *spec, aniso_cli_common *c, int argc, char **argv)
+{
+    const char *cmd = spec->name;
+    size_t count = 0, i, k = 0, nlong = 0;
+    aniso_cli_opt *all;
+    struct option *lo = NULL;
+    char shorts[128] = ":";
+    int ch, st = ANISO_CLI_RUN;
+
+    c->groups = spec->groups;
+    if (!(all = all_opts(spec, c, &count)) || !(lo = calloc(count + 1, sizeof *lo))) {
+        free(all);
+        fprintf(stderr, "aniso %s: out of memory\n", cmd);
+        return ANISO_EXIT_RUNTIME;
+    }
+    k = 1;
+    for (i = 0; i < count; i++) {
+        if (all[i].name)
+            lo[nlong++] = (struct option) { all[i].name,
+                                            all[i].kind == ANISO_CLI_FLAG ? no_argument
+                                                                          : required_argument,
+                                            NULL, (int) (256 + i) };
+        if (all[i].letter && k + 3 < sizeof shorts) {
+            shorts[k++] = (char) all[i].letter;
+            if (all[i].kind != ANISO_CLI_FLAG)
+                shorts[k++] = ':';
+        }
+    }
+    shorts[k] = '\0';
+    opterr = 0;
+    optind = 1;
+    while (st == ANISO_CLI_RUN && (ch = getopt_long(argc, argv, shorts, lo, NULL)) != -1) {
+        const aniso_cli_opt *o = NULL;
+        char name[80];
+        if (ch == '?' || ch == ':') {
+            char typed[80];
+            if (optopt && optopt < 256)
+                snprintf(typed, sizeof typed, "-%c", optopt);
+            else
+                snprintf(typed, sizeof typed, "%s", argv[optind - 1]);
+            if (ch == ':') {
+                st = aniso_cli_usage_error(cmd, "option '%s' needs a value", typed);
+            } else {
+                unknown_option(cmd, typed, all, count);
+                st = ANISO_EXIT_USAGE;
+            }
+            break;
+        }
+        if (ch >= 256) {
+            o = &all[ch - 256];
+            snprintf(name, sizeof name, "--%s", o->name);
+        } else {
+            for (i = 0; i < count && !o; i++)
+                if (all[i].letter == ch)
+                    o = &all[i];
+            snprintf(name, sizeof name, "-%c", ch);
+        }
+        if (!o->target) { /* --help */
+            aniso_cli_help(spec, c);
+            st = ANISO_EXIT_OK;
+            break;
+        }
+        if ((st = set_value(cmd, name, o, optarg)) == 0)
+            st = ANISO_CLI_RUN;
+    }
+    if (st == ANISO_CLI_RUN && optind < argc)
+        st = aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
+    if (st == ANISO_CLI_RUN && (st = check_groups(spec, c)) == 0)
+        st = ANISO_CLI_RUN;
+    free(lo);
+    free(all);
+    return st;
+}
+
+void
+aniso_cli_help(const aniso_cli_spec *spec, const aniso_cli_common *c)
+{
+    aniso_cli_common copy = *c;
+    size_t count = 0, i;
+    aniso_cli_opt *all = all_opts(spec, &copy, &count);
+    printf("Usage: aniso %s\n\n%s\n\n", spec->usage, spec->description);
+    for (i = 0; all && i < count; i++) {
+        const aniso_cli_opt *o = &all[i];
+        char head[64];
+        const char *p, *nl;
+        if ((o->flags & ANISO_CLI_HIDDEN) || !o->help)
+            continue;
+        if (o->letter && o->name)
+            snprintf(head, sizeof head, "-%c, --%s%s%s", o->letter, o->name, o->arg ? " " : "",
+                     o->arg ? o->arg : "");
+        else if (o->letter)
+            snprintf(head, sizeof head, "-%c %s", o->letter, o->arg ? o->arg : "");
+        else
+            snprintf(head, sizeof head, "    --%s%s%s", o->name, o->arg ? " " : "",
+                     o->arg ? o->arg : "");
+        for (p = o->help; p; p = nl ? nl + 1 : NULL) {
+            nl = strchr(p, '\n');
+            printf("  %-24s%s%.*s\n", p == o->help ? head : "",
+                   strlen(head) >= 24 && p == o->help ? " " : "",
+                   (int) (nl ? (size_t) (nl - p) : strlen(p)), p);
+        }
+    }
+    free(all);
+    if (spec->epilog)
+        printf("\n%s", spec->epilog);
+}
+
+/* ---- the point source --------------------------------------------------- */
+
+int
+aniso_cli_sampler(const char *cmd, const aniso_cli_common *c, aniso_sampler **out)
+{
+    int st = aniso_sampler_alloc(c->sampler, c->dim, out);
+    if (st)
+        return aniso_cli_error(cmd, st);
+    aniso_sampler_set_timeout(*out, c->timeout);
+    return 0;
+}
+
+int
+aniso_cli_resolve_n(const char *cmd, const aniso_cli_common *c, aniso_sampler *s, size_t n,
+                    size_t fallback, size_t *out)
+{
+    int st;
+    if (n == 0 && fallback == 0)
+        return aniso_cli_usage_error(cmd, "--sampler needs -n N (at least 1)");
+    if (n == 0) {
+        n = aniso_sampler_round_n(s, fallback);
+    } else if (c->round) {
+        size_t r = aniso_sampler_round_n(s, n);
+        if (r != n)
+            aniso_cli_note(c, cmd, "--round: N = %zu -> %zu (the nearest N '%s' can make)", n,
+                           r, aniso_sampler_name(s));
+        n = r;
+    }
+    if ((st = aniso_sampler_check_n(s, n)))
+        return aniso_cli_error(cmd, st);
+    *out = n;
+    return 0;
+}
+
+size_t
+aniso_cli_realizations(const aniso_cli_common *c, const aniso_sampler *s)
+{
+    return (aniso_sampler_is_deterministic(s) && !c->have_r) ? 1 : c->R;
+}
+
+int
+aniso_cli_generate(const char *cmd, const aniso_cli_common *c, aniso_sampler *s, size_t n,
+                   size_t R, aniso_pointset **out)
+{
+    size_t d = aniso_sampler_dim(s);
+    int st;
+    (void) c;
+    if (n > ANISO_POINTSET_MAX_VALUES / d / R)
+        return aniso_cli_usage_error(cmd, "N x d x R = %zu x %zu x %zu is above the limit of "
+                                     "%zu coordinates; lower -n or -r", n, d, R,
+                                     ANISO_POINTSET_MAX_VALUES);
+    if ((st = aniso_sampler_generate(s, n, R, c->seed, out)))
+        return aniso_cli_error(cmd, st);
+    return 0;
+}
+
+void
+aniso_cli_free_sets(aniso_pointset **sets, size_t count)
+{
+    size_t i;
+    if (!sets)
+        return;
+    for (i = 0; i < count; i++)
+        aniso_pointset_free(sets[i]);
+    free(sets);
+}
+
+/* The realisations of sets[0..k-1] (one N, one d) as one set. */
+static int
+concat_sets(const char *cmd, const aniso_cli_common *c, aniso_pointset **sets,
+            const size_t *files, size_t k, aniso_pointset **out)
+{
+    size_t n = aniso_pointset_n(sets[0]), d = aniso_pointset_dim(sets[0]), R = 0, i, r, at = 0;
+    aniso_pointset *ps;
+    for (i = 0; i < k; i++) {
+        if (aniso_pointset_dim(sets[i]) != d) {
+            fprintf(stderr, "aniso %s: %s has %zu-D points but %s has %zu-D\n", cmd,
+                    c->inputs[files[i]], aniso_pointset_dim(sets[i]), c->inputs[files[0]], d);
+            return ANISO_EXIT_DATA;
+        }
+        R += aniso_pointset_realizations(sets[i]);
+    }
+    if (R > ANISO_POINTSET_MAX_VALUES / n / d)
+        return aniso_cli_usage_error(cmd, "the --input files hold more than %zu coordinates "
+                                     "together", ANISO_POINTSET_MAX_VALUES);
+    if (!(ps = aniso_pointset_alloc(n, d, R)))
+        return aniso_cli_error(cmd, ANISO_ENOMEM);
+    for (i = 0; i < k; i++)
+        for (r = 0; r < aniso_pointset_realizations(sets[i]); r++)
+            memcpy(aniso_pointset_data(ps, at++), aniso_pointset_const_data(sets[i], r),
+                   n * d * sizeof(double));
+    aniso_pointset_set_source(ps, aniso_pointset_sampler(sets[0]), aniso_pointset_seed(sets[0]));
+    *out = ps;
+    return 0;
+}
+
+int
+aniso_cli_read_inputs(const char *cmd, const aniso_cli_common *c, aniso_pointset ***sets,
+                      size_t *count)
+{
+    size_t m = c->ninputs, i, j, k, ngroups = 0;
+    aniso_pointset **read = calloc(m ? m : 1, sizeof *read), **groups = NULL;
+    size_t *order = malloc((m ? m : 1) * sizeof *order);
+    aniso_read_options ro;
+    int st = 0;
+
+    *sets = NULL;
+    *count = 0;
+    if (!read || !order || !(groups = calloc(m ? m : 1, sizeof *groups))) {
+        st = aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
+        goto done;
+    }
+    memset(&ro, 0, sizeof ro);
+    ro.wrap = c->wrap;
+    ro.expect_dim = c->dim;
+    for (i = 0; i < m; i++) {
+        if ((st = aniso_pointset_read(c->inputs[i], &ro, &read[i]))) {
+            st = aniso_cli_error(cmd, st);
+            goto done;
+        }
+        /* insertion sort by N, stable: files of one N keep their order */
+        for (j = i; j > 0 && aniso_pointset_n(read[order[j - 1]]) > aniso_pointset_n(read[i]);
+             j--)
+            order[j] = order[j - 1];
+        order[j] = i;
+    }
+    for (i = 0; i < m; i = j) {
+        aniso_pointset *tmp[ANISO_CLI_MAX_INPUTS] = { NULL };
+        size_t n = aniso_pointset_n(read[order[i]]);
+        for (j = i; j < m && aniso_pointset_n(read[order[j]]) == n; j++)
+            tmp[j - i] = read[order[j]];
+        k = j - i;
+        if (k == 1) {
+            groups[ngroups++] = tmp[0];
+            read[order[i]] = NULL;
+        } else if ((st = concat_sets(cmd, c, tmp, order + i, k, &groups[ngroups++]))) {
+            ngroups--;
+            goto done;
+        }
+    }
+    *sets = groups;
+    *count = ngroups;
+    groups = NULL;
+done:
+    for (i = 0; read && i < m; i++)
+        aniso_pointset_free(read[i]);
+    free(read);
+    free(order);
+    aniso_cli_free_sets(groups, ngroups);
+    return st;
+}
+
+const char *
+aniso_cli_inputs_text(const aniso_cli_common *c)
+{
+    static char buf[4096];
+    size_t i, len = 0;
+    buf[0] = '\0';
+    for (i = 0; i < c->ninputs && len < sizeof buf; i++)
+        len += (size_t) snprintf(buf + len, sizeof buf - len, "%s%s", i ? "," : "", c->inputs[i]);
+    return buf;
+}
+
+size_t
+aniso_cli_default_freq(size_t n)
+{
+    size_t K = (size_t) (2.0 * ceil(sqrt((double) n)));
+    return K < 32 ? 32 : K > ANISO_CLI_FREQ_CAP ? ANISO_CLI_FREQ_CAP : K;
 }

@@ -9,6 +9,9 @@
 
 #include <jansson.h>
 
+#include "../core/pointset.h"
+#include "../samplers/sampler.h"
+
 /* Exit codes (documented in aniso(1)). */
 enum {
     ANISO_EXIT_OK = 0,      /* success; every check passed */
@@ -53,5 +56,164 @@ json_t *aniso_cli_json_pair(const double v[2]);
 
 /* 1 when standard error is a terminal (progress bars only then). */
 int aniso_cli_stderr_is_tty(void);
+
+/* ---- option groups: one table-driven parser ------------------------------
+ *
+ * A command describes its own options as a table of aniso_cli_opt (each
+ * with its value's type, where it goes and its valid range) and names the
+ * shared groups it takes; aniso_cli_parse() parses both, checks every value
+ * against its range (exit 2 with the range), suggests the nearest option for
+ * a typo, and prints the help (the groups' lines written once, here). */
+
+/* Largest values the shared groups accept (stated in the error messages). */
+#define ANISO_CLI_MAX_N ((size_t) 1 << 30)          /* the samplers' limit */
+#define ANISO_CLI_MAX_R ((size_t) 1 << 31)          /* ANISO_POINTSET_MAX_VALUES */
+#define ANISO_CLI_MAX_TIMEOUT 1e6                   /* seconds (11.6 days) */
+#define ANISO_CLI_MAX_INPUTS 256
+#define ANISO_CLI_MAX_NLIST 64
+/* The default spectrum window: max(32, 2 ceil(sqrt N)), capped here; the
+ * same rule and cap as the library's default cone window (profile.c). */
+#define ANISO_CLI_FREQ_CAP 512
+#define ANISO_CLI_MAX_FREQ 4096
+
+/* The shared groups. */
+enum {
+    ANISO_CLI_SOURCE = 1u << 0,       /* -s/--sampler, -i/--input..., -d/--dim, --wrap, --timeout */
+    ANISO_CLI_SEED = 1u << 1,         /* --seed */
+    ANISO_CLI_N = 1u << 2,            /* -n N, --n N: one N */
+    ANISO_CLI_SWEEP = 1u << 3,        /* --n LIST, --n-range LO:HI, --ratio (--n-ratio) */
+    ANISO_CLI_REALIZATIONS = 1u << 4, /* -r/--realizations (--realisations) */
+    ANISO_CLI_ROUND = 1u << 5,        /* --round */
+    ANISO_CLI_OUTPUT = 1u << 6,       /* -o/--output */
+    ANISO_CLI_JSON = 1u << 7,         /* --json */
+    ANISO_CLI_QUIET = 1u << 8,        /* -q/--quiet */
+    /* Policies rather than options: */
+    ANISO_CLI_SOURCE_OPTIONAL = 1u << 16, /* neither --sampler nor --input is allowed */
+    ANISO_CLI_INPUT_TAKES_R = 1u << 17,   /* -r means something with --input */
+    ANISO_CLI_INPUT_TAKES_SEED = 1u << 18 /* --seed means something with --input */
+};
+
+typedef enum {
+    ANISO_CLI_FLAG,    /* no value: *(int *) target = 1 */
+    ANISO_CLI_STRING,  /* *(const char **) target = the value */
+    ANISO_CLI_STRINGS, /* repeatable: target is const char *[cap], *count */
+    ANISO_CLI_SIZE,    /* *(size_t *) target: an integer in [min, max] */
+    ANISO_CLI_U64,     /* *(uint64_t *) target: any non-negative integer */
+    ANISO_CLI_DOUBLE,  /* *(double *) target: a finite number in [min, max] */
+    ANISO_CLI_SIZES,   /* comma-separated integers in [min, max]: size_t[cap], *count */
+    ANISO_CLI_DOUBLES, /* comma-separated numbers in [min, max]: double[cap], *count */
+    ANISO_CLI_RANGE    /* LO:HI with min <= LO <= HI <= max: size_t[2] */
+} aniso_cli_kind;
+
+/* Flags of an option. */
+enum {
+    ANISO_CLI_OPEN_MIN = 1u << 0, /* min itself is not valid: (min, max] */
+    ANISO_CLI_HIDDEN = 1u << 1    /* an alias kept for old scripts: not in the help */
+};
+
+typedef struct {
+    const char *name;  /* long name without "--" (NULL: short only) */
+    int letter;        /* short option, or 0 */
+    aniso_cli_kind kind;
+    void *target;
+    double min, max;   /* valid values (numbers and list elements) */
+    unsigned flags;
+    const char *arg;   /* the value's name in the help ("K") */
+    const char *help;  /* one line, or lines separated by '\n' */
+    size_t cap;        /* lists: capacity of target */
+    size_t *count;     /* lists: how many values were read */
+    int *seen;         /* set to 1 when the option is given (may be NULL) */
+} aniso_cli_opt;
+
+/* What the shared groups parsed.  Set the defaults (aniso_cli_common_init,
+ * then the command's own: R, output, ...) before aniso_cli_parse. */
+typedef struct {
+    unsigned groups;
+    const char *sampler;
+    const char *inputs[ANISO_CLI_MAX_INPUTS];
+    size_t ninputs;
+    size_t dim;              /* 0: the sampler's own */
+    int wrap;
+    double timeout;
+    uint64_t seed;
+    size_t n_list[ANISO_CLI_MAX_NLIST]; /* -n N or --n LIST, in the order given */
+    size_t n_count;
+    size_t n_range[2];
+    double ratio;
+    size_t R;
+    int round;
+    const char *output;
+    int json, quiet;
+    int have_seed, have_range, have_r, have_ratio, have_output, have_dim;
+    /* Help lines the command may override (NULL: the generic text). */
+    const char *help_n, *help_r, *help_output, *arg_output;
+} aniso_cli_common;
+
+/* A command: its name, usage line(s), what it does, its groups and own
+ * options (a table ending with a zero entry; may be NULL), and text after
+ * the options. */
+typedef struct {
+    const char *name, *usage, *description;
+    unsigned groups;
+    const aniso_cli_opt *opts;
+    const char *epilog;
+} aniso_cli_spec;
+
+/* Returned by aniso_cli_parse when the command should go on. */
+#define ANISO_CLI_RUN (-1)
+
+/* Defaults: seed 1, R 1, timeout 60, ratio 2, output NULL. */
+void aniso_cli_common_init(aniso_cli_common *c);
+
+/* Parse argv (argv[0] is the command).  Returns ANISO_CLI_RUN, or the exit
+ * status to return now (0 after --help, 2 for a usage error, with the
+ * message printed).  Checks every value against its range and the groups'
+ * rules: exactly one of --sampler and --input (unless SOURCE_OPTIONAL), a
+ * known sampler name, -r or --seed with --input only where they apply. */
+int aniso_cli_parse(const aniso_cli_spec *spec, aniso_cli_common *c, int argc, char **argv);
+
+/* Print the command's help on standard output. */
+void aniso_cli_help(const aniso_cli_spec *spec, const aniso_cli_common *c);
+
+/* The entry of names[0..count-1] nearest to `word` when it is close enough
+ * to be a typo (edit distance at most 2, or a unique prefix), else NULL. */
+const char *aniso_cli_suggest(const char *word, const char *const *names, size_t count);
+
+/* A note on stderr ("aniso CMD: ...") unless --quiet. */
+void aniso_cli_note(const aniso_cli_common *c, const char *cmd, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* The command's sampler (with --timeout applied), or an exit status.  For
+ * a built-in sampler -d is checked against its dimensions. */
+int aniso_cli_sampler(const char *cmd, const aniso_cli_common *c, aniso_sampler **out);
+
+/* The N to use: n (or `fallback` when 0) rounded with --round (saying so
+ * on stderr when it changes) and checked; an exit status on failure. */
+int aniso_cli_resolve_n(const char *cmd, const aniso_cli_common *c, aniso_sampler *s,
+                        size_t n, size_t fallback, size_t *out);
+
+/* -r, or 1 for a deterministic sampler when -r was not given. */
+size_t aniso_cli_realizations(const aniso_cli_common *c, const aniso_sampler *s);
+
+/* R realisations of N points, with N x d x R checked against
+ * ANISO_POINTSET_MAX_VALUES first (exit 2 naming the limit). */
+int aniso_cli_generate(const char *cmd, const aniso_cli_common *c, aniso_sampler *s,
+                       size_t n, size_t R, aniso_pointset **out);
+
+/* The --input files as point sets, one per N in increasing N: files with
+ * the same N are realisations of that N (a PSA file holds one set, so
+ * several files make several realisations), concatenated in the order
+ * given.  *sets is malloc'ed; free with aniso_cli_free_sets.  An exit
+ * status on failure. */
+int aniso_cli_read_inputs(const char *cmd, const aniso_cli_common *c,
+                          aniso_pointset ***sets, size_t *count);
+void aniso_cli_free_sets(aniso_pointset **sets, size_t count);
+
+/* The inputs joined by commas for provenance lines (static storage). */
+const char *aniso_cli_inputs_text(const aniso_cli_common *c);
+
+/* The default spectrum window for N points (see ANISO_CLI_FREQ_CAP). */
+size_t aniso_cli_default_freq(size_t n);
+
 
 #endif

@@ -1,6 +1,7 @@
 /* cli/main.c: `aniso <command> [options]`: dispatch to one command. */
 #include <config.h>
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -40,20 +41,73 @@ usage(FILE *fp)
                 "their Fourier spectra (Singh & Jarosz 2017).\n\nCommands:\n");
     for (c = commands; c->name; c++)
         fprintf(fp, "  %-10s %s\n", c->name, c->summary);
-    fprintf(fp, "\nRun 'aniso <command> --help' for a command's options.\n"
+    fprintf(fp, "\nRun 'aniso help <command>' (or 'aniso <command> --help') for its options.\n"
                 "Exit status: 0 success, 1 a checked claim failed, 2 usage error,\n"
                 "3 bad input data or N, 4 I/O or runtime failure.  See aniso(1).\n");
 }
 
-int
-main(int argc, char **argv)
+static const aniso_cli_command *
+find(const char *name)
 {
     const aniso_cli_command *c;
+    for (c = commands; c->name; c++)
+        if (strcmp(name, c->name) == 0)
+            return c;
+    return NULL;
+}
 
-    aniso_cli_set_command_line(argc, argv);
+static int
+unknown_command(const char *name)
+{
+    const char *names[32], *hint;
+    size_t k = 0;
+    const aniso_cli_command *c;
+    for (c = commands; c->name && k < 32; c++)
+        names[k++] = c->name;
+    hint = aniso_cli_suggest(name, names, k);
+    if (hint)
+        fprintf(stderr, "aniso: unknown command '%s' (did you mean '%s'?)\n", name, hint);
+    else
+        fprintf(stderr, "aniso: unknown command '%s' (try 'aniso --help')\n", name);
+    return ANISO_EXIT_USAGE;
+}
+
+/* Everything a command printed must reach standard output: a full disk or
+ * a closed pipe is an I/O failure (exit 4), not a success. */
+static int
+finish_stdout(int code)
+{
+    int err = 0;
+    errno = 0;
+    if (fflush(stdout) != 0)
+        err = errno ? errno : EIO;
+    if (ferror(stdout) && !err)
+        err = errno ? errno : EIO;
+    if (fclose(stdout) != 0 && !err)
+        err = errno ? errno : EIO;
+    if (!err)
+        return code;
+    fprintf(stderr, "aniso: stdout: %s\n", strerror(err));
+    return ANISO_EXIT_RUNTIME;
+}
+
+static int
+run(int argc, char **argv)
+{
+    const aniso_cli_command *c;
     if (argc < 2) {
         usage(stderr);
         return ANISO_EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "help") == 0 && argc >= 3) {
+        static char help_flag[] = "--help";
+        char *av[3];
+        if (!(c = find(argv[2])))
+            return unknown_command(argv[2]);
+        av[0] = argv[2];
+        av[1] = help_flag;
+        av[2] = NULL;
+        return c->run(2, av);
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0
         || strcmp(argv[1], "help") == 0) {
@@ -64,9 +118,14 @@ main(int argc, char **argv)
         printf("aniso %s\n", PACKAGE_VERSION);
         return ANISO_EXIT_OK;
     }
-    for (c = commands; c->name; c++)
-        if (strcmp(argv[1], c->name) == 0)
-            return c->run(argc - 1, argv + 1);
-    fprintf(stderr, "aniso: unknown command '%s' (try 'aniso --help')\n", argv[1]);
-    return ANISO_EXIT_USAGE;
+    if ((c = find(argv[1])))
+        return c->run(argc - 1, argv + 1);
+    return unknown_command(argv[1]);
+}
+
+int
+main(int argc, char **argv)
+{
+    aniso_cli_set_command_line(argc, argv);
+    return finish_stdout(run(argc, argv));
 }
