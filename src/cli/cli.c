@@ -375,8 +375,8 @@ static void
 range_text(const aniso_cli_opt *o, char *buf, size_t len)
 {
     if (o->kind == ANISO_CLI_DOUBLE || o->kind == ANISO_CLI_DOUBLES)
-        snprintf(buf, len, "%s%g, %g]", (o->flags & ANISO_CLI_OPEN_MIN) ? "(" : "[", o->min,
-                 o->max);
+        snprintf(buf, len, "%s%g, %g%s", (o->flags & ANISO_CLI_OPEN_MIN) ? "(" : "[", o->min,
+                 o->max, (o->flags & ANISO_CLI_OPEN_MAX) ? ")" : "]");
     else
         snprintf(buf, len, "%.0f..%.0f", o->min, o->max);
 }
@@ -398,7 +398,8 @@ parse_scalar(const char *cmd, const char *opt, const aniso_cli_opt *o, const cha
                                      is_int ? "an integer" : "a number", range, s);
     if (is_int && (v != floor(v) || strpbrk(s, "xX")))
         return aniso_cli_usage_error(cmd, "%s needs an integer in %s, not '%s'", opt, range, s);
-    if (v < o->min || v > o->max || ((o->flags & ANISO_CLI_OPEN_MIN) && v == o->min))
+    if (v < o->min || v > o->max || ((o->flags & ANISO_CLI_OPEN_MIN) && v == o->min)
+        || ((o->flags & ANISO_CLI_OPEN_MAX) && v == o->max))
         return aniso_cli_usage_error(cmd, "%s must be in %s, not '%s'", opt, range, s);
     if (is_int) {
         /* exact for the decimal digits strtod may have rounded */

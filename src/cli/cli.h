@@ -108,7 +108,8 @@ typedef enum {
 /* Flags of an option. */
 enum {
     ANISO_CLI_OPEN_MIN = 1u << 0, /* min itself is not valid: (min, max] */
-    ANISO_CLI_HIDDEN = 1u << 1    /* an alias kept for old scripts: not in the help */
+    ANISO_CLI_HIDDEN = 1u << 1,   /* an alias kept for old scripts: not in the help */
+    ANISO_CLI_OPEN_MAX = 1u << 2  /* max itself is not valid: [min, max) */
 };
 
 typedef struct {

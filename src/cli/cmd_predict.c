@@ -2,7 +2,6 @@
  * direction (b, d, c, class) and its numeric confirmation. */
 #include <config.h>
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,80 +14,59 @@
 #include "cli.h"
 #include "commands.h"
 
-static void
-help(void)
-{
-    printf("Usage: aniso predict --b B --d D [--c C] --class worst|best [--json]\n"
-           "                     [--no-confirm]\n\n"
-           "Print the asymptotic rate of the variance, Var ~ N^-p (log N)^q, for a\n"
-           "sampler whose profile along a direction is monomial with exponent b\n"
-           "(P_S ~ (rho/rho_k)^b below the knee rho_k) and whose knee grows as\n"
-           "rho_k ~ N^c (c = 1/d for an isotropic sampler: N_k = N^(1/d)), for the\n"
-           "worst-case (indicator of a smooth convex body) or best-case (smooth)\n"
-           "integrand class (Singh & Jarosz 2017, supplementary Eq. 24-33):\n\n"
-           "  worst, b > 1:      N^-(1+c)          worst, b = 1:  N^-(1+c) log N\n"
-           "  worst, 0 < b < 1:  N^-(1+b c)        best, b > 0:   N^-(1+b c)\n"
-           "  b = 0 or c = 0:    N^-1\n\n"
-           "p is printed as a fraction and a decimal, with the variance slope -p of\n"
-           "log Var against log N.  The rate is then confirmed by integrating the\n"
-           "monomial profile times the class's model spectrum in MPFR over N = 2^100\n"
-           "and beyond and fitting C N^-p (ln N + c0)^q.\n\n"
-           "  --b B          profile exponent (2, 0.5, 3/2)\n"
-           "  --d D          dimension (>= 1)\n"
-           "  --c C          growth of the knee, rho_k ~ N^C (default 1/D)\n"
-           "  --class CLASS  worst or best\n"
-           "  --json         one JSON object on standard output\n"
-           "  --no-confirm   skip the numeric confirmation\n"
-           "  -h, --help     this help\n\n"
-           "Exit status: 0 (confirmed), 1 the numeric confirmation disagrees, 2 usage.\n");
-}
-
-enum { O_B = 256, O_D, O_C, O_CLASS, O_JSON, O_NOCONF };
-
 int
 aniso_cmd_predict(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        { "b", required_argument, NULL, O_B },
-        { "d", required_argument, NULL, O_D },
-        { "c", required_argument, NULL, O_C },
-        { "class", required_argument, NULL, O_CLASS },
-        { "json", no_argument, NULL, O_JSON },
-        { "no-confirm", no_argument, NULL, O_NOCONF },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
-    };
     const char *bs = NULL, *cs = NULL, *cls_s = NULL;
     long bn = 0, bd = 1, cn = 0, cd = 1;
     size_t d = 0;
-    int json = 0, confirm = 1, c, st, exit_code = ANISO_EXIT_OK;
+    int confirm = 1, no_confirm = 0, json, st, exit_code = ANISO_EXIT_OK;
+    const aniso_cli_opt opts[] = {
+        { "b", 0, ANISO_CLI_STRING, &bs, 0, 0, 0, "B", "profile exponent (2, 0.5, 3/2)",
+          .seen = NULL },
+        { "dim", 'd', ANISO_CLI_SIZE, &d, 1, 64, 0, "D", "dimension, 1..64 (also --d)",
+          .seen = NULL },
+        { "d", 0, ANISO_CLI_SIZE, &d, 1, 64, ANISO_CLI_HIDDEN, "D", NULL, .seen = NULL },
+        { "c", 0, ANISO_CLI_STRING, &cs, 0, 0, 0, "C",
+          "growth of the knee, rho_k ~ N^C (default 1/D)", .seen = NULL },
+        { "class", 0, ANISO_CLI_STRING, &cls_s, 0, 0, 0, "CLASS", "worst or best",
+          .seen = NULL },
+        { "no-confirm", 0, ANISO_CLI_FLAG, &no_confirm, 0, 0, 0, NULL,
+          "skip the numeric confirmation", .seen = NULL },
+        { .name = NULL }
+    };
+    const aniso_cli_spec spec = {
+        "predict", "predict --b B -d D [--c C] --class worst|best [--json] [--no-confirm]",
+        "Print the asymptotic rate of the variance, Var ~ N^-p (log N)^q, for a\n"
+        "sampler whose profile along a direction is monomial with exponent b\n"
+        "(P_S ~ (rho/rho_k)^b below the knee rho_k) and whose knee grows as\n"
+        "rho_k ~ N^c (c = 1/d for an isotropic sampler: N_k = N^(1/d)), for the\n"
+        "worst-case (indicator of a smooth convex body) or best-case (smooth)\n"
+        "integrand class (Singh & Jarosz 2017, supplementary Eq. 24-33):\n\n"
+        "  worst, b > 1:      N^-(1+c)          worst, b = 1:  N^-(1+c) log N\n"
+        "  worst, 0 < b < 1:  N^-(1+b c)        best, b > 0:   N^-(1+b c)\n"
+        "  b = 0 or c = 0:    N^-1\n\n"
+        "p is printed as a fraction and a decimal, with the variance slope -p of\n"
+        "log Var against log N.  The rate is then confirmed by integrating the\n"
+        "monomial profile times the class's model spectrum in MPFR over N = 2^100\n"
+        "and beyond and fitting C N^-p (ln N + c0)^q.",
+        ANISO_CLI_JSON, opts,
+        "Exit status: 0 (confirmed), 1 the numeric confirmation disagrees, 2 usage.\n"
+    };
+    aniso_cli_common com;
     aniso_rate_class cls;
     aniso_rate rate;
     aniso_rate_confirmation cf;
     char rtext[64], ctext[64];
     double b, cc;
 
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        switch (c) {
-        case O_B: bs = optarg; break;
-        case O_D:
-            if ((st = aniso_cli_parse_size("predict", "--d", optarg, &d)))
-                return st;
-            break;
-        case O_C: cs = optarg; break;
-        case O_CLASS: cls_s = optarg; break;
-        case O_JSON: json = 1; break;
-        case O_NOCONF: confirm = 0; break;
-        case 'h': help(); return ANISO_EXIT_OK;
-        default: return aniso_cli_usage_error("predict", "unknown option");
-        }
-    }
-    if (optind < argc)
-        return aniso_cli_usage_error("predict", "unexpected argument '%s'", argv[optind]);
+    aniso_cli_common_init(&com);
+    if ((st = aniso_cli_parse(&spec, &com, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    json = com.json;
+    confirm = !no_confirm;
     if (!bs || !d || !cls_s)
-        return aniso_cli_usage_error("predict", "--b, --d and --class are required");
-    if (d > 64)
-        return aniso_cli_usage_error("predict", "--d must be in 1..64");
+        return aniso_cli_usage_error("predict", "--b, -d and --class are required");
     if (aniso_rate_parse_rational(bs, &bn, &bd) || bn < 0)
         return aniso_cli_usage_error("predict", "--b needs a number >= 0 (2, 0.5, 3/2), not "
                                      "'%s'", bs);

@@ -2,7 +2,6 @@
  * JSON. */
 #include <config.h>
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,18 +11,6 @@
 #include "../samplers/sampler.h"
 #include "cli.h"
 #include "commands.h"
-
-static void
-help(void)
-{
-    printf("Usage: aniso samplers [--json]\n\n"
-           "List the built-in samplers: name, dimensions, which N each can make,\n"
-           "whether it is deterministic, and the algorithm.\n\n"
-           "  --json     one JSON array on standard output\n"
-           "  -h, --help this help\n\n"
-           "Any command that takes --sampler also takes 'exec:CMD' (your program,\n"
-           "with {n} {d} {seed} {realization} substituted) and --input FILE.\n");
-}
 
 static void
 dims_text(const aniso_sampler_type *t, char *buf, size_t len)
@@ -39,25 +26,23 @@ dims_text(const aniso_sampler_type *t, char *buf, size_t len)
 int
 aniso_cmd_samplers(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        { "json", no_argument, NULL, 'j' },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
+    const aniso_cli_spec spec = {
+        "samplers", "samplers [--json]",
+        "List the built-in samplers: name, dimensions, which N each can make,\n"
+        "whether it is deterministic, and the algorithm.",
+        ANISO_CLI_JSON, NULL,
+        "Any command that takes --sampler also takes 'exec:CMD' (your program,\n"
+        "with {n} {d} {seed} {realization} substituted) and --input FILE.\n"
     };
     const aniso_sampler_type *const *types = aniso_sampler_types();
-    int json = 0, c;
+    aniso_cli_common c;
+    int json, st;
     size_t i;
 
-    while ((c = getopt_long(argc, argv, "jh", opts, NULL)) != -1) {
-        switch (c) {
-        case 'j': json = 1; break;
-        case 'h': help(); return ANISO_EXIT_OK;
-        default: return aniso_cli_usage_error("samplers", "unknown option");
-        }
-    }
-    if (optind < argc)
-        return aniso_cli_usage_error("samplers", "unexpected argument '%s'", argv[optind]);
-
+    aniso_cli_common_init(&c);
+    if ((st = aniso_cli_parse(&spec, &c, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    json = c.json;
     if (json) {
         json_t *arr = json_array();
         char *text;
