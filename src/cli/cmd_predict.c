@@ -14,6 +14,98 @@
 #include "cli.h"
 #include "commands.h"
 
+/* What both outputs print. */
+typedef struct {
+    aniso_rate_class cls;
+    const char *bs;
+    double b, cc;
+    size_t d;
+    int confirm;
+    const char *rtext, *ctext;
+    aniso_rate rate;
+    aniso_rate_confirmation cf;
+} prediction;
+
+static int
+print_json(const prediction *pr)
+{
+    aniso_rate_class cls = pr->cls;
+    const char *bs = pr->bs, *rtext = pr->rtext, *ctext = pr->ctext;
+    double b = pr->b, cc = pr->cc;
+    size_t d = pr->d;
+    int confirm = pr->confirm;
+    const aniso_rate rate = pr->rate;
+    const aniso_rate_confirmation cf = pr->cf;
+    json_t *o = json_pack("{s:s, s:s, s:f, s:I, s:s, s:f, s:i, s:f, s:s, s:f, s:b, s:s}",
+                          "class", aniso_rate_class_name(cls), "b", bs, "b_value", b,
+                          "d", (json_int_t) d, "c", ctext, "c_value", cc,
+                          "q", rate.q, "p", rate.p, "rate", rtext,
+                          "variance_slope", -rate.p, "exact", rate.exact,
+                          "regime", rate.regime);
+    char *text;
+    json_object_set_new(o, "p_fraction", json_pack("{s:I, s:I}", "num",
+                                                    (json_int_t) rate.p_num, "den",
+                                                    (json_int_t) rate.p_den));
+    json_object_set_new(o, "bound", json_string("O (the paper's upper bound); Theta for "
+                                               "the model integrand"));
+    if (confirm)
+        json_object_set_new(o, "confirmation",
+                            json_pack("{s:b, s:f, s:i, s:f, s:[f,f,f], s:[f,f,f], s:f, "
+                                      "s:f, s:I, s:s}", "pass", cf.pass,
+                                      "p_fit", cf.p_fit[rate.q < 3 ? rate.q : 2],
+                                      "q_fit", cf.q_fit, "p_error", cf.p_err,
+                                      "p_fit_by_q", cf.p_fit[0], cf.p_fit[1], cf.p_fit[2],
+                                      "rms_by_q", cf.rms[0], cf.rms[1], cf.rms[2],
+                                      "log2_n_lo", cf.log2n_lo, "log2_n_hi", cf.log2n_hi,
+                                      "points", (json_int_t) cf.npoints,
+                                      "model", cf.model));
+    text = json_dumps(o, JSON_INDENT(2));
+    json_decref(o);
+    if (!text)
+        return ANISO_EXIT_RUNTIME;
+    puts(text);
+    free(text);
+    return ANISO_EXIT_OK;
+}
+
+static void
+print_text(const prediction *pr)
+{
+    aniso_rate_class cls = pr->cls;
+    const char *bs = pr->bs, *rtext = pr->rtext, *ctext = pr->ctext;
+    size_t d = pr->d;
+    int confirm = pr->confirm;
+    const aniso_rate rate = pr->rate;
+    const aniso_rate_confirmation cf = pr->cf;
+    char ptext[64];
+    if (rate.p_den == 1)
+        snprintf(ptext, sizeof ptext, "%ld", rate.p_num);
+    else
+        snprintf(ptext, sizeof ptext, "%ld/%ld", rate.p_num, rate.p_den);
+    printf("class %s, b = %s, d = %zu, c = %s (rho_k ~ N^%s)\n", aniso_rate_class_name(cls),
+           bs, d, ctext, ctext);
+    printf("rate: Var = O(%s)   [%s; tight (Theta) when the integrand's energy in the "
+           "cone is bounded below]\n", rtext, rate.regime);
+    if (rate.exact && rate.p_den == 1)
+        printf("p = %s%s\n", ptext, rate.q ? ", times log N" : "");
+    else if (rate.exact)
+        printf("p = %s = %.6g%s\n", ptext, rate.p, rate.q ? ", times log N" : "");
+    else
+        printf("p = %.6g (near %s)%s\n", rate.p, ptext, rate.q ? ", times log N" : "");
+    printf("variance slope (d log Var / d log N): %.6g%s\n", -rate.p,
+           rate.q ? " (plus the log factor)" : "");
+    if (confirm) {
+        int q = rate.q < 3 ? rate.q : 2;
+        printf("numeric confirmation: %s: fitted p = %.5f (error %.2g, needs <= 0.01), "
+               "best log power q = %d (needs %d); residuals q=0 %.2g, q=1 %.2g, q=2 %.2g\n",
+               cf.pass ? "PASS" : "FAIL", cf.p_fit[q], cf.p_err, cf.q_fit, rate.q,
+               cf.rms[0], cf.rms[1], cf.rms[2]);
+        printf("  N range: 2^%.6g .. 2^%.6g (%zu points)\n", cf.log2n_lo, cf.log2n_hi,
+               cf.npoints);
+        printf("  model: %s\n", cf.model);
+    }
+}
+
 int
 aniso_cmd_predict(int argc, char **argv)
 {
@@ -99,65 +191,14 @@ aniso_cmd_predict(int argc, char **argv)
         if (!cf.pass)
             exit_code = ANISO_EXIT_FAIL;
     }
-    if (json) {
-        json_t *o = json_pack("{s:s, s:s, s:f, s:I, s:s, s:f, s:i, s:f, s:s, s:f, s:b, s:s}",
-                              "class", aniso_rate_class_name(cls), "b", bs, "b_value", b,
-                              "d", (json_int_t) d, "c", ctext, "c_value", cc,
-                              "q", rate.q, "p", rate.p, "rate", rtext,
-                              "variance_slope", -rate.p, "exact", rate.exact,
-                              "regime", rate.regime);
-        char *text;
-        json_object_set_new(o, "p_fraction", json_pack("{s:I, s:I}", "num",
-                                                        (json_int_t) rate.p_num, "den",
-                                                        (json_int_t) rate.p_den));
-        json_object_set_new(o, "bound", json_string("O (the paper's upper bound); Theta for "
-                                                   "the model integrand"));
-        if (confirm)
-            json_object_set_new(o, "confirmation",
-                                json_pack("{s:b, s:f, s:i, s:f, s:[f,f,f], s:[f,f,f], s:f, "
-                                          "s:f, s:I, s:s}", "pass", cf.pass,
-                                          "p_fit", cf.p_fit[rate.q < 3 ? rate.q : 2],
-                                          "q_fit", cf.q_fit, "p_error", cf.p_err,
-                                          "p_fit_by_q", cf.p_fit[0], cf.p_fit[1], cf.p_fit[2],
-                                          "rms_by_q", cf.rms[0], cf.rms[1], cf.rms[2],
-                                          "log2_n_lo", cf.log2n_lo, "log2_n_hi", cf.log2n_hi,
-                                          "points", (json_int_t) cf.npoints,
-                                          "model", cf.model));
-        text = json_dumps(o, JSON_INDENT(2));
-        json_decref(o);
-        if (!text) {
-            mpfr_free_cache();
-            return ANISO_EXIT_RUNTIME;
-        }
-        puts(text);
-        free(text);
-    } else {
-        char ptext[64];
-        if (rate.p_den == 1)
-            snprintf(ptext, sizeof ptext, "%ld", rate.p_num);
-        else
-            snprintf(ptext, sizeof ptext, "%ld/%ld", rate.p_num, rate.p_den);
-        printf("class %s, b = %s, d = %zu, c = %s (rho_k ~ N^%s)\n", aniso_rate_class_name(cls),
-               bs, d, ctext, ctext);
-        printf("rate: Var = O(%s)   [%s; tight (Theta) when the integrand's energy in the "
-               "cone is bounded below]\n", rtext, rate.regime);
-        if (rate.exact && rate.p_den == 1)
-            printf("p = %s%s\n", ptext, rate.q ? ", times log N" : "");
-        else if (rate.exact)
-            printf("p = %s = %.6g%s\n", ptext, rate.p, rate.q ? ", times log N" : "");
-        else
-            printf("p = %.6g (near %s)%s\n", rate.p, ptext, rate.q ? ", times log N" : "");
-        printf("variance slope (d log Var / d log N): %.6g%s\n", -rate.p,
-               rate.q ? " (plus the log factor)" : "");
-        if (confirm) {
-            int q = rate.q < 3 ? rate.q : 2;
-            printf("numeric confirmation: %s: fitted p = %.5f (error %.2g, needs <= 0.01), "
-                   "best log power q = %d (needs %d); residuals q=0 %.2g, q=1 %.2g, q=2 %.2g\n",
-                   cf.pass ? "PASS" : "FAIL", cf.p_fit[q], cf.p_err, cf.q_fit, rate.q,
-                   cf.rms[0], cf.rms[1], cf.rms[2]);
-            printf("  N range: 2^%.6g .. 2^%.6g (%zu points)\n", cf.log2n_lo, cf.log2n_hi,
-                   cf.npoints);
-            printf("  model: %s\n", cf.model);
+    {
+        prediction pr = { cls, bs, b, cc, d, confirm, rtext, ctext, rate, cf };
+        if (json) {
+            int code = print_json(&pr);
+            if (code)
+                exit_code = code;
+        } else {
+            print_text(&pr);
         }
     }
     mpfr_free_cache();
