@@ -157,5 +157,67 @@ if command -v python3 >/dev/null 2>&1; then
 fi
 expect_msg 2 "exactly one of" "verify two sources" "$ANISO" verify --sampler jitter --all
 
+
+# Bad option values exit 2 and state the valid range (issue 13).
+expect_msg 2 "must be in 1..64" "-d 65" "$ANISO" generate --sampler jitter -n 16 -d 65
+expect_msg 2 "must be in 1..2147483648" "-r 2^40" "$ANISO" generate --sampler random -n 16 -r 1099511627776
+expect_msg 2 "must be in 1..1073741824" "-n 2^40" "$ANISO" generate --sampler random -n 1099511627776
+expect_msg 2 "above the limit of 2147483648 coordinates" "N x d x R" "$ANISO" generate --sampler random -n 100000 -r 100000
+expect_msg 2 "did you mean 'jitter'" "sampler typo" "$ANISO" generate --sampler jiter -n 16
+expect_msg 2 "exec: needs a command" "empty exec:" "$ANISO" generate --sampler exec: -n 4
+expect_msg 2 "exec: needs a command" "blank exec:" "$ANISO" generate --sampler "exec:  " -n 4
+expect_msg 2 "must be in (0, 1e+06]" "--timeout -1" "$ANISO" generate --sampler "exec:true" -n 4 --timeout -1
+expect_msg 2 "must be in (0, 1e+06]" "--timeout 1e9" "$ANISO" generate --sampler "exec:true" -n 4 --timeout 1e9
+expect_msg 2 "must be in \[-1e+06, 1e+06\]" "--shear 1e300" "$ANISO" generate --sampler stratified4d -n 16 --shear 1e300
+expect_msg 2 "takes one value" "-n LIST in generate" "$ANISO" generate --sampler jitter -n 16,25
+expect_msg 2 "needs a value" "missing value" "$ANISO" generate --sampler jitter -n
+expect_msg 2 "must be in 1..64" "predict -d 65" "$ANISO" predict --b 2 -d 65 --class worst
+
+# Typos get a suggestion; 'aniso help CMD' is the command's --help.
+expect_msg 2 "did you mean 'generate'" "command typo" "$ANISO" genrate
+expect_msg 2 "did you mean '--sampler'" "option typo" "$ANISO" generate --smapler jitter -n 4
+expect_msg 2 "did you mean '--json'" "samplers option typo" "$ANISO" samplers --jsn
+expect 0 "help generate" "$ANISO" help generate
+grep -q "^Usage: aniso generate" "$tmp/out" && ok || bad "aniso help generate prints no usage"
+"$ANISO" generate --help | cmp -s - "$tmp/out" && ok || bad "help generate differs from generate --help"
+expect_msg 2 "did you mean 'profile'" "help typo" "$ANISO" help profle
+for c in samplers generate spectrum profile predict; do
+    "$ANISO" help $c | grep -q -- "--help" && ok || bad "help $c does not list --help"
+done
+"$ANISO" help spectrum | grep -q -- "--quiet" && ok || bad "spectrum help does not document --quiet"
+
+# Output to a full device is an I/O failure (exit 4) with the reason, for
+# every command (the check is in main.c, after the command returns).
+if [ -w /dev/full ]; then
+    for args in "samplers" "samplers --json" "predict --b 2 -d 2 --class worst --no-confirm" \
+                "generate --sampler jitter -n 16" "help verify" "verify --help" \
+                "variance --help" "report --help" "prove --help" "--help" "--version"; do
+        # shellcheck disable=SC2086
+        "$ANISO" $args >/dev/full 2>"$tmp/err"
+        st=$?
+        [ "$st" -eq 4 ] && grep -q "No space left on device" "$tmp/err" && ok \
+            || bad "'$args' > /dev/full: exit $st, $(cat "$tmp/err")"
+    done
+fi
+
+# One vocabulary: aliases kept, --round says when it changes N.
+expect 0 "predict --dim" "$ANISO" predict --b 2 --dim 2 --class worst --no-confirm
+expect 0 "predict --d (old spelling)" "$ANISO" predict --b 2 --d 2 --class worst --no-confirm
+expect 0 "--realisations" "$ANISO" generate --sampler random -n 4 --realisations 3
+[ "$(grep -c '^#$' "$tmp/out")" -eq 2 ] && ok || bad "--realisations 3 did not give 3 realisations"
+expect_msg 0 "--round: N = 10 -> 9" "--round note" "$ANISO" generate --sampler jitter -n 10 --round
+expect 0 "--round quiet" "$ANISO" generate --sampler jitter -n 10 --round --quiet
+[ ! -s "$tmp/err" ] && ok || bad "--quiet still printed the --round note"
+
+# Several --input files are realisations of one N; -r with --input is an
+# error and --seed a warning (never silently ignored).
+expect 0 "two PSA files" "$ANISO" generate --input "$data/psa-jitter16.txt" --input "$data/psa-jitter16.txt"
+grep -q '^# realizations 2$' "$tmp/out" && ok || bad "two PSA files did not give 2 realisations"
+[ "$(grep -cv '^#' "$tmp/out")" -eq 32 ] && ok || bad "two PSA files did not give 2 x 16 points"
+expect_msg 2 "does not apply to --input" "-r with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" -r 4
+expect_msg 2 "does not apply to --input" "-n with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" -n 16
+expect_msg 0 "no effect with --input" "--seed with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" --seed 5
+expect_msg 2 "2 different N" "inputs of two N" "$ANISO" generate --input "$data/psa-jitter16.txt" --input "$tmp/v64.txt"
+
 echo "test_cli.sh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

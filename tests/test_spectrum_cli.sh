@@ -59,5 +59,63 @@ check "directions and scan exit 2" test $? -eq 2
 check "spectrum --help" "$ANISO" spectrum --help
 check "profile --help" "$ANISO" profile --help
 
+
+# Option values out of range exit 2 and name the range (issue 13).
+usage2() { what=$1; pat=$2; shift 2
+    "$@" >/dev/null 2>"$tmp/err"; st=$?
+    if [ "$st" -eq 2 ] && grep -q -- "$pat" "$tmp/err"; then ok; else bad "$what: exit $st, $(cat "$tmp/err")"; fi; }
+usage2 "--bootstrap 1e12" "must be in 0..100000" "$ANISO" profile --sampler jitter -n 64 --bootstrap 1e12
+usage2 "--jmax 1e15" "must be in 1..33554432" "$ANISO" profile --sampler jitter -n 64 --jmax 1e15
+usage2 "--cone 0" "must be in (0, 90]" "$ANISO" profile --sampler jitter -n 64 --cone 0
+usage2 "--cone 91" "must be in (0, 90]" "$ANISO" profile --sampler jitter -n 64 --cone 91
+usage2 "--freq 5000" "must be in 1..4096" "$ANISO" spectrum --sampler jitter -n 64 --freq 5000
+usage2 "--tol 1" "must be in \[0, 1)" "$ANISO" spectrum --sampler jitter -n 64 --tol 1
+usage2 "--shell 0" "must be in (0, 4096]" "$ANISO" spectrum --sampler jitter -n 64 --shell 0
+usage2 "--ratio 1" "must be in \[1.1" "$ANISO" profile --sampler jitter --n-range 64:256 --ratio 1
+usage2 "--scan 0" "must be in 1..3600" "$ANISO" profile --sampler jitter -n 64 --scan 0
+usage2 "spectrum unknown sampler" "unknown sampler" "$ANISO" spectrum --sampler nope -n 64
+usage2 "spectrum -n LIST" "takes one value" "$ANISO" spectrum --sampler jitter --n 64,256
+usage2 "profile --n and --n-range" "not both" "$ANISO" profile --sampler jitter --n 64,256 --n-range 64:256
+usage2 "spectrum -r with --input" "does not apply to --input" "$ANISO" spectrum --input "$tmp/pts.txt" -r 4
+usage2 "profile option typo" "did you mean '--directions'" "$ANISO" profile --sampler jitter --directons 0
+
+# Sweeps: --n LIST, --n-ratio (old spelling of --ratio), and --input files
+# of several N all give c_k.
+if "$ANISO" profile --sampler jitter --n 64,256,1024 -r 4 --directions 0 --bootstrap 10 --json \
+    -o "$tmp/pl" >"$tmp/pl.json" 2>"$tmp/pl.err"; then ok; else bad "profile --n LIST: $(cat "$tmp/pl.err")"; fi
+check "--n LIST c_k" grep -q '"c_k_ci"' "$tmp/pl.json"
+check "--n LIST three N" test "$(grep -c '^N = ' "$tmp/pl-fits.txt")" -eq 3
+check "--n-ratio alias" "$ANISO" profile --sampler jitter --n-range 64:1024 --n-ratio 4 -r 4 --directions 0 --bootstrap 10 -o "$tmp/pr"
+check "--n-ratio 4 gives 3 N" test "$(grep -c '^N = ' "$tmp/pr-fits.txt")" -eq 3
+for n in 64 256 1024; do "$ANISO" generate --sampler jitter -n $n -r 4 --seed 2 -o "$tmp/in$n.txt"; done
+if "$ANISO" profile --input "$tmp/in64.txt" --input "$tmp/in256.txt" --input "$tmp/in1024.txt" \
+    --seed 2 --directions 0 --bootstrap 10 --json -o "$tmp/pi" >"$tmp/pi.json" 2>"$tmp/pi.err"; then ok; else bad "profile inputs sweep: $(cat "$tmp/pi.err")"; fi
+check "inputs sweep c_k" grep -q '"c_k_ci"' "$tmp/pi.json"
+# The same points through --input and through the sampler give the same fits
+# (--seed 2 for both: with --input it seeds the bootstrap).
+"$ANISO" profile --sampler jitter --n 64,256,1024 -r 4 --seed 2 --directions 0 --bootstrap 10 -o "$tmp/ps2" >/dev/null 2>&1
+grep -v '^#' "$tmp/ps2-fits.txt" >"$tmp/ps2-fits.txt.body"
+check "inputs sweep = sampler sweep" sh -c "grep -v '^#' '$tmp/pi-fits.txt' | cmp -s - '$tmp/ps2-fits.txt.body'"
+# Two files of one N are two realisations.
+"$ANISO" generate --sampler jitter -n 256 --seed 9 -o "$tmp/r1.txt"
+"$ANISO" generate --sampler jitter -n 256 --seed 10 -o "$tmp/r2.txt"
+"$ANISO" spectrum --input "$tmp/r1.txt" --input "$tmp/r2.txt" --freq 8 --no-png --json -o "$tmp/two" >"$tmp/two.json" 2>&1
+check "two files, R = 2" grep -q '"realizations": 2' "$tmp/two.json"
+
+# A newline in an argument does not reach the CSV as a line of its own.
+nl='x
+0,0,999'
+"$ANISO" spectrum --sampler jitter -n 64 --freq 4 --no-png -o "$tmp/$nl" >/dev/null 2>&1
+check "escaped newline" test "$(grep -c '^0,0,999' "$tmp/$nl.csv")" -eq 0
+check "escaped newline in header" grep -q "^# command: .*\\\\n0,0,999" "$tmp/$nl.csv"
+
+# Output to a full device exits 4.
+if [ -w /dev/full ]; then
+    "$ANISO" spectrum --sampler jitter -n 64 --freq 4 --no-png --json -o "$tmp/full" >/dev/full 2>"$tmp/err"
+    check "spectrum --json > /dev/full" test $? -eq 4
+    "$ANISO" profile --sampler jitter -n 64 -r 2 --directions 0 --bootstrap 5 -o "$tmp/full" >/dev/full 2>"$tmp/err"
+    check "profile > /dev/full" test $? -eq 4
+fi
+
 echo "$pass passed, $fail failed"
 test "$fail" -eq 0

@@ -77,17 +77,20 @@ unknown_command(const char *name)
 static int
 finish_stdout(int code)
 {
-    int err = 0;
+    /* errno as the command left it: the reason of a write that failed
+     * earlier (stdio keeps only the error flag), if it is one a write gives */
+    int before = errno, err = 0;
+    if (ferror(stdout))
+        err = (before == ENOSPC || before == EIO || before == EPIPE || before == EFBIG
+               || before == EDQUOT || before == EBADF || before == ENXIO) ? before : -1;
     errno = 0;
-    if (fflush(stdout) != 0)
-        err = errno ? errno : EIO;
-    if (ferror(stdout) && !err)
-        err = errno ? errno : EIO;
+    if (fflush(stdout) != 0 && err <= 0)
+        err = errno ? errno : -1;
     if (fclose(stdout) != 0 && !err)
-        err = errno ? errno : EIO;
+        err = errno ? errno : -1;
     if (!err)
         return code;
-    fprintf(stderr, "aniso: stdout: %s\n", strerror(err));
+    fprintf(stderr, "aniso: stdout: %s\n", err > 0 ? strerror(err) : "write error");
     return ANISO_EXIT_RUNTIME;
 }
 
