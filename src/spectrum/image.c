@@ -18,6 +18,10 @@
 #define BAR 20
 #define GLYPH_SCALE 2
 #define LABEL_W 56
+/* room left of the picture for the v axis (letter, labels up to "-4096",
+ * ticks) and below it for the u axis */
+#define LEFT (MARGIN + 8 + 6 + 5 * 4 * GLYPH_SCALE + 8)
+#define BOTTOM (6 + 4 + 5 * GLYPH_SCALE + 6 + 5 * GLYPH_SCALE + MARGIN)
 
 /* 3 x 5 glyphs, one row per 3 bits (MSB = left). */
 static const struct {
@@ -28,7 +32,8 @@ static const struct {
     { '3', { 7, 1, 7, 1, 7 } }, { '4', { 5, 5, 7, 1, 1 } }, { '5', { 7, 4, 7, 1, 7 } },
     { '6', { 7, 4, 7, 5, 7 } }, { '7', { 7, 1, 1, 1, 1 } }, { '8', { 7, 5, 7, 5, 7 } },
     { '9', { 7, 5, 7, 1, 7 } }, { '.', { 0, 0, 0, 0, 2 } }, { '-', { 0, 0, 7, 0, 0 } },
-    { '+', { 0, 2, 7, 2, 0 } }, { 'e', { 0, 7, 7, 4, 7 } }, { ' ', { 0, 0, 0, 0, 0 } },
+    { '+', { 0, 2, 7, 2, 0 } }, { 'e', { 0, 7, 7, 4, 7 } }, { 'u', { 0, 5, 5, 5, 7 } },
+    { 'v', { 0, 5, 5, 5, 2 } }, { 'P', { 7, 5, 7, 4, 4 } }, { ' ', { 0, 0, 0, 0, 0 } },
 };
 
 static const unsigned char *
@@ -104,6 +109,53 @@ label_for(int decade, char *buf, size_t len)
         snprintf(buf, len, "1e%d", decade);
 }
 
+/* Pixel width of s in the built-in font. */
+static long
+text_width(const char *s)
+{
+    size_t n = strlen(s);
+    return n ? (long) (4 * GLYPH_SCALE * n - GLYPH_SCALE) : 0;
+}
+
+/* A frame around the side x side picture at (x0, y0) with ticks and
+ * labels at u, v = -K, -K/2, 0, K/2, K (the centres of those lattice
+ * points' blocks of f pixels), and the axis letters. */
+static void
+draw_axes(canvas *c, long x0, long y0, size_t side, size_t f, long K,
+          const unsigned char col[3])
+{
+    long ticks[5], i, t, nt = 0;
+    char buf[24];
+    ticks[nt++] = -K;
+    if (K >= 4)
+        ticks[nt++] = -K / 2;
+    if (K >= 1)
+        ticks[nt++] = 0;
+    if (K >= 4)
+        ticks[nt++] = K / 2;
+    ticks[nt++] = K;
+    for (i = -1; i <= (long) side; i++) {
+        put(c, x0 - 1, y0 + i, col);
+        put(c, x0 + (long) side, y0 + i, col);
+        put(c, x0 + i, y0 - 1, col);
+        put(c, x0 + i, y0 + (long) side, col);
+    }
+    for (i = 0; i < nt; i++) {
+        long px = x0 + (ticks[i] + K) * (long) f + (long) f / 2;
+        long py = y0 + (K - ticks[i]) * (long) f + (long) f / 2;
+        for (t = 1; t <= 5; t++) {
+            put(c, px, y0 + (long) side + t, col);
+            put(c, x0 - 1 - t, py, col);
+        }
+        snprintf(buf, sizeof buf, "%ld", ticks[i]);
+        text(c, px - text_width(buf) / 2, y0 + (long) side + 9, buf, col);
+        text(c, x0 - 9 - text_width(buf), py - 5 * GLYPH_SCALE / 2, buf, col);
+    }
+    text(c, x0 + (long) side / 2 - GLYPH_SCALE, y0 + (long) side + 9 + 5 * GLYPH_SCALE + 6, "u",
+         col);
+    text(c, MARGIN - 4, y0 + (long) side / 2 - 5 * GLYPH_SCALE / 2, "v", col);
+}
+
 static int
 write_png(const canvas *c, FILE *fp)
 {
@@ -171,9 +223,9 @@ aniso_image_write_spectrum(const aniso_spectrum *s, const char *path)
     if (f < 1)
         f = 1;
     side = W * f;
-    bar_x = MARGIN + side + MARGIN;
+    bar_x = LEFT + side + MARGIN;
     c.w = bar_x + BAR + 6 + LABEL_W;
-    c.h = side + 2 * MARGIN;
+    c.h = side + MARGIN + BOTTOM;
     c.rgb = malloc(3 * c.w * c.h);
     if (!c.rgb)
         return aniso_error(ANISO_ENOMEM, "image: out of memory for %zu x %zu pixels", c.w, c.h);
@@ -191,12 +243,13 @@ aniso_image_write_spectrum(const aniso_spectrum *s, const char *path)
                 p = hi;
             t = p > 0.0 ? (log10(p) - llo) / (lhi - llo) : 0.0;
             colour(t, col);
-            put(&c, (long) (MARGIN + x), (long) (MARGIN + y), col);
+            put(&c, (long) (LEFT + x), (long) (MARGIN + y), col);
         }
     }
+    draw_axes(&c, LEFT, MARGIN, side, f, K, black);
     /* DC: a red ring around its block */
     {
-        double cx = MARGIN + K * (double) f + 0.5 * f, cy = cx;
+        double cx = LEFT + K * (double) f + 0.5 * f, cy = MARGIN + K * (double) f + 0.5 * f;
         double r = 0.5 * f + 3.0;
         int a;
         for (a = 0; a < 720; a++) {
@@ -239,6 +292,7 @@ aniso_image_write_spectrum(const aniso_spectrum *s, const char *path)
         snprintf(buf, sizeof buf, "%.3g", lo);
         text(&c, (long) (bar_x + BAR + 8), (long) (MARGIN + side) - 10, buf, black);
     }
+    text(&c, (long) (bar_x + BAR / 2) - GLYPH_SCALE, 1, "P", black);
     (void) white;
 
     if ((st = aniso_outfile_open(path, &of))) {

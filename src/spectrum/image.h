@@ -6,8 +6,9 @@
  * (viridis-like) between the smallest positive and the largest value off DC
  * (at most 8 decades apart), with a legend bar of the scale whose decades
  * (or, within one decade, its ends) are labelled in a small built-in bitmap
- * font.  DC, which holds N and is left out of the scale, is marked by a red
- * ring.  The file is written through aniso_outfile (temporary file, then
+ * font.  The picture is framed, with ticks and labels at u, v = -K, -K/2,
+ * 0, K/2, K on the bottom and left axes and the letters u and v.  DC, which
+ * holds N and is left out of the scale, is marked by a red ring.  The file is written through aniso_outfile (temporary file, then
  * rename).
  */
 #ifndef ANISO_IMAGE_H
