@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "../core/error.h"
+#include "../verify/integrand.h"
 #include "cli.h"
 
 int
@@ -859,4 +860,29 @@ aniso_cli_default_freq(size_t n)
 {
     size_t K = (size_t) (2.0 * ceil(sqrt((double) n)));
     return K < 32 ? 32 : K > ANISO_CLI_FREQ_CAP ? ANISO_CLI_FREQ_CAP : K;
+}
+
+int
+aniso_cli_check_integrand(const char *cmd, const char *spec)
+{
+    size_t count = 0, i, len = 0;
+    const aniso_integrand_info *list = aniso_integrand_list(&count);
+    const char *names[64], *hint;
+    char known[1024] = "";
+    if (strncmp(spec, "plugin:", 7) == 0)
+        return spec[7] ? 0 : aniso_cli_usage_error(cmd, "plugin: needs the path of a shared "
+                                                   "object, e.g. 'plugin:./f.so'");
+    for (i = 0; i < count && i < 64; i++) {
+        if (strcmp(spec, list[i].name) == 0)
+            return 0;
+        names[i] = list[i].name;
+        len += (size_t) snprintf(known + len, len < sizeof known ? sizeof known - len : 0,
+                                 "%s%s", i ? ", " : "", list[i].name);
+    }
+    hint = aniso_cli_suggest(spec, names, i);
+    if (hint)
+        return aniso_cli_usage_error(cmd, "unknown integrand '%s' (did you mean '%s'?)", spec,
+                                     hint);
+    return aniso_cli_usage_error(cmd, "unknown integrand '%s' (known: %s; or plugin:PATH)",
+                                 spec, known);
 }

@@ -213,6 +213,11 @@ void aniso_cli_free_sets(aniso_pointset **sets, size_t count);
 /* The inputs joined by commas for provenance lines (static storage). */
 const char *aniso_cli_inputs_text(const aniso_cli_common *c);
 
+/* 0 when `spec` names a built-in integrand or is plugin:PATH with a path;
+ * otherwise a usage error (exit 2) with the nearest name or the list.  For
+ * `variance` and `verify` (run it before aniso_integrand_alloc). */
+int aniso_cli_check_integrand(const char *cmd, const char *spec);
+
 /* The default spectrum window for N points (see ANISO_CLI_FREQ_CAP). */
 size_t aniso_cli_default_freq(size_t n);
 
