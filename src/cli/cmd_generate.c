@@ -48,7 +48,7 @@ apply(const char *cmd, const transforms *t, uint64_t seed, aniso_pointset **ps)
 int
 aniso_cmd_generate(int argc, char **argv)
 {
-    static transforms t;
+    transforms t;
     const aniso_cli_opt opts[] = {
         { "shear", 0, ANISO_CLI_DOUBLE, &t.shear, -1e6, 1e6, 0, "S",
           "lens shear x'=frac(x+S u), y'=frac(y+S v) (4-D)", .seen = &t.have_shear },
@@ -78,6 +78,7 @@ aniso_cmd_generate(int argc, char **argv)
     size_t n = 0, nsets = 0;
     int st;
 
+    memset(&t, 0, sizeof t);
     aniso_cli_common_init(&c);
     c.output = "-";
     c.help_r = "realisations (default 1; also --realisations)";

@@ -213,10 +213,10 @@ write_outputs(const provenance *pv, const aniso_radial *rad, const char *f_csv,
 int
 aniso_cmd_spectrum(int argc, char **argv)
 {
-    static size_t dims[2] = { 0, 1 }, ndims, K;
-    static const char *path_name = "auto";
-    static double tol, shell = 1.0;
-    static int zgemm, no_png;
+    size_t dims[2] = { 0, 1 }, ndims = 0, K = 0;
+    const char *path_name = "auto";
+    double tol = 0.0, shell = 1.0;
+    int zgemm = 0, no_png = 0;
     const aniso_cli_opt opts[] = {
         { "dims", 0, ANISO_CLI_SIZES, dims, 0, ANISO_MAX_DIM - 1, 0, "I,J",
           "projection coordinates (default 0,1)", .cap = 2, .count = &ndims },
