@@ -650,8 +650,12 @@ aniso_cli_parse(const aniso_cli_spec *spec, aniso_cli_common *c, int argc, char 
         if ((st = set_value(cmd, name, o, optarg)) == 0)
             st = ANISO_CLI_RUN;
     }
-    if (st == ANISO_CLI_RUN && optind < argc)
+    if (st == ANISO_CLI_RUN && optind < argc && (spec->groups & ANISO_CLI_ARGS)) {
+        c->args = argv + optind;
+        c->nargs = (size_t) (argc - optind);
+    } else if (st == ANISO_CLI_RUN && optind < argc) {
         st = aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
+    }
     if (st == ANISO_CLI_RUN && (st = check_groups(spec, c)) == 0)
         st = ANISO_CLI_RUN;
     free(lo);

@@ -90,7 +90,8 @@ enum {
     /* Policies rather than options: */
     ANISO_CLI_SOURCE_OPTIONAL = 1u << 16, /* neither --sampler nor --input is allowed */
     ANISO_CLI_INPUT_TAKES_R = 1u << 17,   /* -r means something with --input */
-    ANISO_CLI_INPUT_TAKES_SEED = 1u << 18 /* --seed means something with --input */
+    ANISO_CLI_INPUT_TAKES_SEED = 1u << 18, /* --seed means something with --input */
+    ANISO_CLI_ARGS = 1u << 19             /* operands (prove's FILE...): args, nargs */
 };
 
 typedef enum {
@@ -146,6 +147,8 @@ typedef struct {
     const char *output;
     int json, quiet;
     int have_seed, have_range, have_r, have_ratio, have_output, have_dim;
+    char **args;             /* with ANISO_CLI_ARGS: the operands after the options */
+    size_t nargs;
     /* Help lines the command may override (NULL: the generic text). */
     const char *help_n, *help_r, *help_output, *arg_output;
 } aniso_cli_common;
