@@ -154,21 +154,55 @@ aniso_cli_parse_sizes(const char *cmd, const char *opt, const char *s, size_t *o
 
 static char command_line[4096];
 
+/* Append one argument to command_line, quoted for a POSIX shell.  A control
+ * character (a newline could inject a data row after "# command:") is
+ * written as an escape inside $'...', so the record stays one line. */
+static size_t
+append_arg(size_t len, const char *a, int first)
+{
+    const size_t cap = sizeof command_line;
+    const unsigned char *p;
+    int ctrl = 0, quote = strpbrk(a, " \t'\"$\\;|&*?") != NULL || !*a;
+    char esc[8];
+
+    for (p = (const unsigned char *) a; *p; p++)
+        if (*p < 0x20 || *p == 0x7f || *p == '\'')
+            ctrl = 1;
+    if (!first && len + 1 < cap)
+        command_line[len++] = ' ';
+    if (!ctrl) {
+        int w = snprintf(command_line + len, cap - len, "%s%s%s", quote ? "'" : "", a,
+                         quote ? "'" : "");
+        return w < 0 ? len : len + (size_t) w < cap ? len + (size_t) w : cap - 1;
+    }
+    if (len + 2 < cap) {
+        command_line[len++] = '$';
+        command_line[len++] = '\'';
+    }
+    for (p = (const unsigned char *) a; *p && len + 6 < cap; p++) {
+        if (*p == '\n') strcpy(esc, "\\n");
+        else if (*p == '\t') strcpy(esc, "\\t");
+        else if (*p == '\r') strcpy(esc, "\\r");
+        else if (*p < 0x20 || *p == 0x7f) snprintf(esc, sizeof esc, "\\x%02x", *p);
+        else if (*p == '\'' || *p == '\\') { esc[0] = '\\'; esc[1] = (char) *p; esc[2] = 0; }
+        else { esc[0] = (char) *p; esc[1] = 0; }
+        memcpy(command_line + len, esc, strlen(esc));
+        len += strlen(esc);
+    }
+    if (len + 1 < cap)
+        command_line[len++] = '\'';
+    command_line[len] = '\0';
+    return len;
+}
+
 void
 aniso_cli_set_command_line(int argc, char **argv)
 {
     int i;
     size_t len = 0;
     command_line[0] = '\0';
-    for (i = 0; i < argc && len + 4 < sizeof command_line; i++) {
-        const char *a = argv[i];
-        int quote = strpbrk(a, " \t'\"$\\;|&*?") != NULL || !*a;
-        int w = snprintf(command_line + len, sizeof command_line - len, "%s%s%s%s",
-                         i ? " " : "", quote ? "'" : "", a, quote ? "'" : "");
-        if (w < 0)
-            break;
-        len += (size_t) w;
-    }
+    for (i = 0; i < argc && len + 8 < sizeof command_line; i++)
+        len = append_arg(len, argv[i], i == 0);
 }
 
 const char *

@@ -90,33 +90,24 @@ write_header(FILE *fp, const provenance *pv, const char *what)
     fprintf(fp, "# blas: %s\n# fft: %s\n", aniso_spectrum_blas_name(), aniso_spectrum_fft_name());
 }
 
-static int
-write_csv(const char *path, const provenance *pv)
+static void
+write_csv(aniso_outfile *of, const provenance *pv)
 {
-    aniso_outfile *of;
     FILE *fp;
     long K = (long) pv->K, u, v;
-    int st = aniso_outfile_open(path, &of);
-    if (st)
-        return st;
     fp = aniso_outfile_stream(of);
     write_header(fp, pv, "expected periodogram on the window");
     fprintf(fp, "u,v,power\n");
     for (u = -K; u <= K; u++)
         for (v = -K; v <= K; v++)
             fprintf(fp, "%ld,%ld,%.17g\n", u, v, aniso_spectrum_at(pv->s, u, v));
-    return aniso_outfile_commit(of);
 }
 
-static int
-write_radial(const char *path, const provenance *pv, const aniso_radial *r)
+static void
+write_radial(aniso_outfile *of, const provenance *pv, const aniso_radial *r)
 {
-    aniso_outfile *of;
     FILE *fp;
     size_t i;
-    int st = aniso_outfile_open(path, &of);
-    if (st)
-        return st;
     fp = aniso_outfile_stream(of);
     write_header(fp, pv, "radial mean, variance and anisotropy (PSA's definitions)");
     fprintf(fp, "# shells: |nu| in [i w, (i+1) w), w = %g, DC excluded; variance with n-1;\n"
@@ -125,7 +116,24 @@ write_radial(const char *path, const provenance *pv, const aniso_radial *r)
     for (i = 0; i < r->nshells; i++)
         fprintf(fp, "%.10g,%.17g,%.17g,%.10g,%zu\n", r->rho[i], r->mean[i], r->variance[i],
                 r->anisotropy_db[i], r->count[i]);
-    return aniso_outfile_commit(of);
+}
+
+/* The spectrum and its radial profile are one result: commit them together
+ * so that a failure (a full disk) leaves neither. */
+static int
+write_pair(const char *f_csv, const char *f_rad, const provenance *pv, const aniso_radial *r)
+{
+    aniso_outfile *of[2];
+    int st = aniso_outfile_open(f_csv, &of[0]);
+    if (st)
+        return st;
+    if ((st = aniso_outfile_open(f_rad, &of[1]))) {
+        aniso_outfile_abort(of[0]);
+        return st;
+    }
+    write_csv(of[0], pv);
+    write_radial(of[1], pv, r);
+    return aniso_outfile_commit_all(of, 2);
 }
 
 int
@@ -278,9 +286,7 @@ aniso_cmd_spectrum(int argc, char **argv)
     sprintf(f_csv, "%s.csv", prefix);
     sprintf(f_rad, "%s-radial.csv", prefix);
     sprintf(f_png, "%s.png", prefix);
-    if ((st = write_csv(f_csv, &pv)))
-        goto fail;
-    if ((st = write_radial(f_rad, &pv, rad)))
+    if ((st = write_pair(f_csv, f_rad, &pv, rad)))
         goto fail;
     if (png && (st = aniso_image_write_spectrum(s, f_png)))
         goto fail;

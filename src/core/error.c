@@ -1,8 +1,14 @@
 /* error.c: per-thread error messages (see error.h). */
 #include <config.h>
 
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "error.h"
 
@@ -78,4 +84,94 @@ aniso_strerror(int status)
     case ANISO_EFAILED: return "check failed";
     default: return "unknown error";
     }
+}
+
+/* ---- the memory limit ------------------------------------------------------ */
+
+static size_t memory_limit; /* 0: not yet decided */
+static void (*memory_notice)(const char *line);
+
+static size_t
+physical_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || page <= 0)
+        return (size_t) 16 << 30;
+    if ((unsigned long) pages > SIZE_MAX / (unsigned long) page)
+        return SIZE_MAX;
+    return (size_t) pages * (size_t) page;
+}
+
+int
+aniso_memory_parse(const char *s, size_t *bytes)
+{
+    char *end;
+    double v, mult = 1.0;
+
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || errno || !(v > 0) || !isfinite(v))
+        return aniso_error(ANISO_EINVAL, "memory size '%s' is not a positive number of bytes "
+                           "(e.g. 4G, 512M)", s);
+    switch (toupper((unsigned char) *end)) {
+    case 'K': mult = 1024.0; end++; break;
+    case 'M': mult = 1024.0 * 1024.0; end++; break;
+    case 'G': mult = 1024.0 * 1024.0 * 1024.0; end++; break;
+    case 'T': mult = 1024.0 * 1024.0 * 1024.0 * 1024.0; end++; break;
+    default: break;
+    }
+    if (toupper((unsigned char) *end) == 'B' || (*end == 'i' && toupper((unsigned char) end[1]) == 'B'))
+        end += *end == 'i' ? 2 : 1;
+    if (*end)
+        return aniso_error(ANISO_EINVAL, "memory size '%s': unknown suffix '%s' (use K, M, G "
+                           "or T)", s, end);
+    v *= mult;
+    if (v < 1.0 || v >= 18446744073709551615.0)
+        return aniso_error(ANISO_EINVAL, "memory size '%s' is out of range", s);
+    *bytes = (size_t) v;
+    return ANISO_SUCCESS;
+}
+
+void
+aniso_memory_set_limit(size_t bytes)
+{
+    memory_limit = bytes;
+}
+
+size_t
+aniso_memory_limit(void)
+{
+    size_t lim = memory_limit;
+    if (lim == 0) {
+        const char *env = getenv("ANISO_MAX_MEMORY");
+        if (!env || !*env || aniso_memory_parse(env, &lim) != ANISO_SUCCESS)
+            lim = physical_memory();
+    }
+    return lim;
+}
+
+void
+aniso_memory_set_notice(void (*notice)(const char *line))
+{
+    memory_notice = notice;
+}
+
+int
+aniso_memory_check(size_t count, size_t size, const char *what)
+{
+    size_t lim = aniso_memory_limit();
+    double need = (double) count * (double) size;
+    const double gib = 1024.0 * 1024.0 * 1024.0;
+
+    if (size != 0 && (count > SIZE_MAX / size || count * size > lim))
+        return aniso_error(ANISO_ENOMEM, "%s needs %.3g GiB, more than the memory limit of "
+                           "%.3g GiB (lower the size, or raise the limit with --max-memory "
+                           "or ANISO_MAX_MEMORY)", what, need / gib, (double) lim / gib);
+    if (memory_notice && count * size > ANISO_MEMORY_NOTICE) {
+        char line[300];
+        snprintf(line, sizeof line, "%s will use about %.3g GiB of memory (limit %.3g GiB)",
+                 what, need / gib, (double) lim / gib);
+        memory_notice(line);
+    }
+    return ANISO_SUCCESS;
 }

@@ -10,6 +10,7 @@
 #define ANISO_ERROR_H
 
 #include <stdarg.h>
+#include <stddef.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -49,6 +50,40 @@ void aniso_error_clear(void);
 
 /* A short fixed description of a status code. */
 const char *aniso_strerror(int status);
+
+/* ---- the memory limit ----------------------------------------------------
+ *
+ * Every large allocation (point sets, sampler output, spectra) is checked
+ * against one process-wide limit before it is made, so an absurd request
+ * fails at once with a message naming the limit instead of swapping or
+ * being killed.  The default is the machine's physical memory; the
+ * environment variable ANISO_MAX_MEMORY (bytes, or with a K/M/G/T suffix)
+ * and aniso_memory_set_limit() lower or raise it. */
+
+/* Set the limit in bytes (0 restores the default). */
+void aniso_memory_set_limit(size_t bytes);
+
+/* The limit in bytes. */
+size_t aniso_memory_limit(void);
+
+/* Parse a size such as "4G", "512M", "1e9" or "1048576" (K/M/G/T are
+ * binary: 1K = 1024); ANISO_EINVAL with a message for anything else. */
+int aniso_memory_parse(const char *s, size_t *bytes);
+
+/* ANISO_SUCCESS if `count` items of `size` bytes fit the limit, else
+ * ANISO_ENOMEM with "WHAT needs N GiB, more than the memory limit of M GiB
+ * (lower the size, or raise it with --max-memory or ANISO_MAX_MEMORY)";
+ * `what` names the allocation.  Overflow-safe.  When the request is above
+ * ANISO_MEMORY_NOTICE bytes and a notice function is set, it is called
+ * with a one-line estimate first. */
+int aniso_memory_check(size_t count, size_t size, const char *what);
+
+/* Requests above this many bytes are announced to the notice function. */
+#define ANISO_MEMORY_NOTICE ((size_t) 2 << 30)
+
+/* Install a function that receives one-line notices ("WHAT will use about
+ * N GiB of memory"); the library itself never prints.  NULL removes it. */
+void aniso_memory_set_notice(void (*notice)(const char *line));
 
 #ifdef __cplusplus
 }

@@ -1,9 +1,14 @@
 /* exec.c: user sampler programs (see exec.h). */
+/* fopencookie: the sampler's output is parsed as it arrives, through a
+ * stream that enforces the time limit and the size cap. */
+#define _GNU_SOURCE
 #include <config.h>
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -121,7 +126,13 @@ aniso_exec_free(aniso_exec *e)
 void
 aniso_exec_set_timeout(aniso_exec *e, double seconds)
 {
-    e->timeout = seconds > 0 ? seconds : 60.0;
+    /* Beyond a year is "no practical limit"; capping keeps every later
+     * conversion to milliseconds inside an int. */
+    if (!(seconds > 0))
+        seconds = 60.0;
+    if (seconds > ANISO_EXEC_MAX_TIMEOUT)
+        seconds = ANISO_EXEC_MAX_TIMEOUT;
+    e->timeout = seconds;
 }
 
 /* Substitute {n}, {d}, {seed}, {realization} in one word. */
@@ -173,20 +184,187 @@ now_seconds(void)
     return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
 }
 
+/* Milliseconds to poll for, `left` seconds clamped to [0, max_ms]: the
+ * conversion never sees a value outside int. */
+static int
+poll_ms(double left, int max_ms)
+{
+    if (!(left > 0))
+        return 0;
+    if (left * 1000.0 >= (double) max_ms)
+        return max_ms;
+    return (int) (left * 1000.0) + 1;
+}
+
+/* ---- process groups killed on SIGINT / SIGTERM ------------------------- */
+
+/* Running samplers' process groups; the signal handler reads this table, so
+ * slots are plain atomics (no lock can be taken in a handler). */
+#define MAX_RUNNING 256
+static volatile sig_atomic_t running[MAX_RUNNING];
+static struct sigaction old_int, old_term;
+static pthread_once_t handlers_once = PTHREAD_ONCE_INIT;
+
+static void
+kill_running(void)
+{
+    size_t i;
+    for (i = 0; i < MAX_RUNNING; i++) {
+        pid_t g = (pid_t) running[i];
+        if (g > 0)
+            kill(-g, SIGKILL);
+    }
+}
+
+static void
+on_signal(int sig)
+{
+    const struct sigaction *old = sig == SIGINT ? &old_int : &old_term;
+    kill_running();
+    if (!(old->sa_flags & SA_SIGINFO) && old->sa_handler != SIG_DFL
+        && old->sa_handler != SIG_IGN) {
+        old->sa_handler(sig);
+        return;
+    }
+    /* Default action: terminate as the signal would have. */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void
+install_handlers(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    /* A signal the program ignores stays ignored. */
+    if (sigaction(SIGINT, NULL, &old_int) == 0 && old_int.sa_handler != SIG_IGN)
+        sigaction(SIGINT, &sa, NULL);
+    if (sigaction(SIGTERM, NULL, &old_term) == 0 && old_term.sa_handler != SIG_IGN)
+        sigaction(SIGTERM, &sa, NULL);
+}
+
+static int
+register_group(pid_t g)
+{
+    size_t i;
+    pthread_once(&handlers_once, install_handlers);
+    for (i = 0; i < MAX_RUNNING; i++)
+        if (__sync_bool_compare_and_swap(&running[i], 0, (sig_atomic_t) g))
+            return (int) i;
+    return -1; /* more concurrent samplers than slots: still killed on exit paths */
+}
+
+static void
+unregister_group(int slot)
+{
+    if (slot >= 0)
+        running[slot] = 0;
+}
+
+/* ---- reading the output -------------------------------------------------- */
+
+typedef struct {
+    int fd;
+    pid_t pid;
+    double deadline;     /* the time limit */
+    double grace_end;    /* after the child exited: when to stop waiting for EOF */
+    size_t cap, total;
+    int exited, wstatus;
+    int timed_out, too_big, abandoned;
+} pipe_reader;
+
+/* Poll the child; on its exit, start the grace period. */
+static void
+check_child(pipe_reader *c)
+{
+    if (!c->exited && waitpid(c->pid, &c->wstatus, WNOHANG) == c->pid) {
+        c->exited = 1;
+        c->grace_end = now_seconds() + ANISO_EXEC_GRACE;
+    }
+}
+
+static ssize_t
+pipe_read(void *cookie, char *buf, size_t size)
+{
+    pipe_reader *c = cookie;
+
+    for (;;) {
+        struct pollfd p = { c->fd, POLLIN, 0 };
+        double now = now_seconds(), until;
+        int rc;
+
+        check_child(c);
+        if (c->exited && now >= c->grace_end) {
+            /* The sampler is gone but something it started still holds the
+             * pipe: what was printed is the output. */
+            c->abandoned = 1;
+            return 0;
+        }
+        if (!c->exited && now >= c->deadline) {
+            c->timed_out = 1;
+            errno = ETIMEDOUT;
+            return -1;
+        }
+        until = c->exited ? c->grace_end : c->deadline;
+        /* Wake at least every 100 ms to notice the child's exit. */
+        rc = poll(&p, 1, poll_ms(until - now, 100));
+        if (rc < 0 && errno != EINTR)
+            return -1;
+        if (rc > 0) {
+            size_t room = c->cap - c->total + 1;
+            ssize_t got = read(c->fd, buf, size < room ? size : room);
+            if (got < 0 && errno == EINTR)
+                continue;
+            if (got < 0)
+                return -1;
+            c->total += (size_t) got;
+            if (c->total > c->cap) {
+                c->too_big = 1;
+                errno = EFBIG;
+                return -1;
+            }
+            return got;
+        }
+    }
+}
+
+static int
+pipe_close(void *cookie)
+{
+    (void) cookie;
+    return 0;
+}
+
+/* The most bytes a correct sampler prints for n points in d dimensions:
+ * ANISO_EXEC_BYTES_PER_VALUE per coordinate and a fixed allowance for
+ * headers and comments; saturates instead of overflowing. */
+static size_t
+output_cap(size_t n, size_t d)
+{
+    size_t per_point = d * ANISO_EXEC_BYTES_PER_VALUE + 2;
+    if (n > (SIZE_MAX - ANISO_EXEC_HEADER_BYTES) / per_point)
+        return SIZE_MAX;
+    return n * per_point + ANISO_EXEC_HEADER_BYTES;
+}
+
 int
 aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realization,
                double *out)
 {
+    static const cookie_io_functions_t io = { pipe_read, NULL, NULL, pipe_close };
     char **argv;
     int pfd[2];
     posix_spawn_file_actions_t fa;
+    posix_spawnattr_t attr;
     pid_t pid;
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    int status = ANISO_SUCCESS, wstatus = 0, timed_out = 0, rc;
+    pipe_reader c;
+    aniso_pointset *ps = NULL;
+    int status = ANISO_SUCCESS, parse_status = ANISO_SUCCESS, killed = 0, rc, slot;
     size_t i;
-    double deadline;
     char name[300];
+    FILE *fp;
 
     argv = calloc(e->nwords + 1, sizeof *argv);
     if (!argv)
@@ -205,7 +383,15 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
     posix_spawn_file_actions_adddup2(&fa, pfd[1], STDOUT_FILENO);
     posix_spawn_file_actions_addclose(&fa, pfd[1]);
     posix_spawn_file_actions_addclose(&fa, pfd[0]);
-    rc = posix_spawnp(&pid, argv[0], &fa, NULL, argv, environ);
+    /* A sampler that reads its input must not block on aniso's terminal. */
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    /* Its own process group, so that a timeout or a signal to aniso kills
+     * everything the sampler started, not only the program itself. */
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
+    rc = posix_spawnp(&pid, argv[0], &fa, &attr, argv, environ);
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     close(pfd[1]);
     if (rc != 0) {
@@ -214,90 +400,82 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
                              strerror(rc));
         goto done_argv;
     }
+    slot = register_group(pid);
 
-    deadline = now_seconds() + e->timeout;
-    for (;;) {
-        struct pollfd p = { pfd[0], POLLIN, 0 };
-        double left = deadline - now_seconds();
-        ssize_t got;
-        if (left <= 0) {
-            timed_out = 1;
-            break;
-        }
-        rc = poll(&p, 1, (int) (left * 1000) + 1);
-        if (rc < 0 && errno == EINTR)
-            continue;
-        if (rc <= 0) {
-            if (rc == 0)
-                timed_out = 1;
-            break;
-        }
-        if (cap - len < 65536) {
-            char *nb;
-            if (cap > ((size_t) 1 << 34)) {
-                status = aniso_error(ANISO_ECHILD, "exec:%s: output larger than 16 GiB", e->cmd);
-                break;
-            }
-            nb = realloc(buf, cap = cap ? 2 * cap : 1 << 16);
-            if (!nb) {
-                status = aniso_error(ANISO_ENOMEM, "out of memory reading exec:%s", e->cmd);
-                break;
-            }
-            buf = nb;
-        }
-        got = read(pfd[0], buf + len, cap - len - 1);
-        if (got < 0 && errno == EINTR)
-            continue;
-        if (got <= 0)
-            break;
-        len += (size_t) got;
+    memset(&c, 0, sizeof c);
+    c.fd = pfd[0];
+    c.pid = pid;
+    c.deadline = now_seconds() + e->timeout;
+    c.cap = output_cap(n, d);
+    snprintf(name, sizeof name, "exec:%.200s (realisation %zu) output", e->cmd, realization);
+    fp = fopencookie(&c, "r", io);
+    if (!fp) {
+        status = aniso_error(ANISO_ENOMEM, "out of memory");
+    } else {
+        aniso_read_options opt;
+        memset(&opt, 0, sizeof opt);
+        opt.expect_dim = d;
+        parse_status = aniso_pointset_read_stream(fp, name, &opt, &ps);
+        fclose(fp);
     }
     close(pfd[0]);
-    if (timed_out || status)
-        kill(pid, SIGKILL);
-    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
-        ;
+
+    /* Output finished (EOF, error or limit).  Wait for the sampler within
+     * the time limit; kill its group if it is still running after a failure. */
+    if (status || c.timed_out || c.too_big || (parse_status && !c.exited)) {
+        kill(-pid, SIGKILL);
+        killed = 1;
+    }
+    while (!c.exited) {
+        double left = c.deadline - now_seconds();
+        check_child(&c);
+        if (c.exited)
+            break;
+        if (killed) {
+            while (waitpid(pid, &c.wstatus, 0) < 0 && errno == EINTR)
+                ;
+            c.exited = 1;
+            break;
+        }
+        if (left <= 0) {
+            c.timed_out = 1;
+            kill(-pid, SIGKILL);
+            killed = 1;
+            continue;
+        }
+        poll(NULL, 0, poll_ms(left, 20));
+    }
+    /* Whatever the sampler left behind in its group goes with it. */
+    kill(-pid, SIGKILL);
+    unregister_group(slot);
+
     if (status)
-        goto done_buf;
-    if (timed_out) {
+        goto done;
+    if (c.timed_out) {
         status = aniso_error(ANISO_ECHILD, "exec:%s: timed out after %g s (realisation %zu)",
                              e->cmd, e->timeout, realization);
-        goto done_buf;
-    }
-    if (WIFSIGNALED(wstatus)) {
+    } else if (c.too_big) {
+        status = aniso_error(ANISO_ECHILD, "exec:%s: printed more than %zu bytes, the limit "
+                             "for %zu points in %zu dimensions (%d bytes per coordinate) "
+                             "(realisation %zu)", e->cmd, c.cap, n, d,
+                             ANISO_EXEC_BYTES_PER_VALUE, realization);
+    } else if (!killed && WIFSIGNALED(c.wstatus)) {
         status = aniso_error(ANISO_ECHILD, "exec:%s: killed by signal %d (realisation %zu)",
-                             e->cmd, WTERMSIG(wstatus), realization);
-        goto done_buf;
-    }
-    if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) != 0) {
+                             e->cmd, WTERMSIG(c.wstatus), realization);
+    } else if (!killed && WIFEXITED(c.wstatus) && WEXITSTATUS(c.wstatus) != 0) {
         status = aniso_error(ANISO_ECHILD, "exec:%s: exited with status %d (realisation %zu)",
-                             e->cmd, WEXITSTATUS(wstatus), realization);
-        goto done_buf;
+                             e->cmd, WEXITSTATUS(c.wstatus), realization);
+    } else if (parse_status) {
+        status = parse_status; /* the reader's message names the line */
+    } else if (aniso_pointset_n(ps) != n || aniso_pointset_realizations(ps) != 1) {
+        status = aniso_error(ANISO_EFORMAT, "%s: printed %zu realisation(s) of %zu points, "
+                             "expected one of %zu", name, aniso_pointset_realizations(ps),
+                             aniso_pointset_n(ps), n);
+    } else {
+        memcpy(out, aniso_pointset_const_data(ps, 0), n * d * sizeof(double));
     }
-    snprintf(name, sizeof name, "exec:%.200s (realisation %zu) output", e->cmd, realization);
-    {
-        FILE *fp = fmemopen(buf ? buf : (char *) "", len, "r");
-        aniso_pointset *ps = NULL;
-        aniso_read_options opt = { 0, d };
-        if (!fp) {
-            status = aniso_error(ANISO_ENOMEM, "out of memory");
-            goto done_buf;
-        }
-        status = aniso_pointset_read_stream(fp, name, &opt, &ps);
-        fclose(fp);
-        if (status)
-            goto done_buf;
-        if (aniso_pointset_n(ps) != n || aniso_pointset_realizations(ps) != 1) {
-            status = aniso_error(ANISO_EFORMAT, "%s: printed %zu realisation(s) of %zu points, "
-                                 "expected one of %zu", name, aniso_pointset_realizations(ps),
-                                 aniso_pointset_n(ps), n);
-        } else {
-            memcpy(out, aniso_pointset_const_data(ps, 0), n * d * sizeof(double));
-        }
-        aniso_pointset_free(ps);
-    }
-done_buf:
-    free(buf);
+done:
+    aniso_pointset_free(ps);
 done_argv:
     for (i = 0; i < e->nwords; i++)
         free(argv[i]);

@@ -1,12 +1,17 @@
 /* outfile.h: output files that appear whole or not at all.
  *
- * Every file libaniso writes goes through a temporary file in the same
- * folder that is renamed into place on success, so an error or a full disk
- * never leaves a truncated output behind.
+ * A regular file libaniso writes (new, or replacing a regular file) goes
+ * through a temporary file in the same folder that is renamed into place on
+ * success, so an error or a full disk never leaves a truncated output
+ * behind.  A symlink is followed: its regular-file target is replaced, the
+ * link stays.  Anything else (a device such as /dev/null, a FIFO, a path
+ * under /dev or /proc such as /dev/stdout) is written directly, never
+ * replaced; "-" is standard output.  A directory is an error.
  */
 #ifndef ANISO_OUTFILE_H
 #define ANISO_OUTFILE_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 #ifdef __cplusplus
@@ -15,13 +20,17 @@ extern "C" {
 
 typedef struct aniso_outfile aniso_outfile;
 
-/* Open `path` for writing through a temporary file in the same folder
- * ("-" means standard output, written directly). */
+/* Open `path` for writing by the rules above. */
 int aniso_outfile_open(const char *path, aniso_outfile **out);
 FILE *aniso_outfile_stream(aniso_outfile *f);
 /* Flush, close and rename into place; on any failure remove the temporary
  * file and return an error.  Frees f. */
 int aniso_outfile_commit(aniso_outfile *f);
+/* Commit n files together: all are flushed and closed before any is
+ * renamed into place, so a write error leaves none of them (a later rename
+ * failure, which needs the folder to change under us, is still reported).
+ * Frees every fs[i]. */
+int aniso_outfile_commit_all(aniso_outfile **fs, size_t n);
 /* Abandon: remove the temporary file.  Frees f. */
 void aniso_outfile_abort(aniso_outfile *f);
 

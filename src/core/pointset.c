@@ -41,6 +41,8 @@ aniso_pointset_alloc(size_t n, size_t d, size_t realizations)
                     (size_t) ANISO_POINTSET_MAX_VALUES);
         return NULL;
     }
+    if (aniso_memory_check(n * d * realizations, sizeof(double), "the point set") != 0)
+        return NULL;
     ps = calloc(1, sizeof *ps);
     if (!ps) {
         aniso_error(ANISO_ENOMEM, "out of memory allocating a point set");
@@ -182,15 +184,41 @@ typedef struct {
     int seen_data;      /* any non-comment line yet (for CSV header detection) */
 } reader;
 
+/* Quote up to 40 bytes of a token for a message: printable ASCII as is,
+ * anything else as \xHH, so binary input never reaches a terminal raw. */
+static const char *
+quoted(const char *t, char *buf, size_t size)
+{
+    size_t o = 0, i;
+    for (i = 0; t[i] && o + 8 < size; i++) {
+        unsigned char c = (unsigned char) t[i];
+        if (i == 40) {
+            memcpy(buf + o, "...", 3);
+            o += 3;
+            break;
+        }
+        if (c >= 0x20 && c < 0x7f)
+            buf[o++] = (char) c;
+        else
+            o += (size_t) snprintf(buf + o, size - o, "\\x%02x", c);
+    }
+    buf[o] = '\0';
+    return buf;
+}
+
 static int
 push_value(reader *rd, double x)
 {
     if (rd->nv == rd->cap) {
         size_t ncap = rd->cap ? 2 * rd->cap : 4096;
         double *nv;
-        if (ncap > ANISO_POINTSET_MAX_VALUES)
-            return aniso_error(ANISO_ENOMEM, "%s: too many coordinates (more than %zu)",
+        if (rd->cap >= ANISO_POINTSET_MAX_VALUES)
+            return aniso_error(ANISO_ENOMEM, "%s: too many coordinates (the limit is %zu)",
                                rd->name, (size_t) ANISO_POINTSET_MAX_VALUES);
+        if (ncap > ANISO_POINTSET_MAX_VALUES)
+            ncap = ANISO_POINTSET_MAX_VALUES;
+        if (aniso_memory_check(ncap, sizeof *nv, "reading the points") != 0)
+            return aniso_error_prefix(ANISO_ENOMEM, "%s", rd->name);
         nv = realloc(rd->v, ncap * sizeof *nv);
         if (!nv)
             return aniso_error(ANISO_ENOMEM, "%s: out of memory reading points", rd->name);
@@ -299,19 +327,37 @@ tokenize(reader *rd, size_t line, char *s, char **tok, size_t *ntok, size_t max)
 static int
 parse_line(reader *rd, size_t line, char *s)
 {
-    char *tok[ANISO_MAX_DIM + 1];
-    size_t ntok = 0, j;
+    char *all[ANISO_POINTSET_MAX_FIELDS + 1], *tok[ANISO_MAX_DIM + 1];
+    size_t nall = 0, ntok = 0, j;
     double x[ANISO_MAX_DIM];
+    char qb[200];
     int status;
+    const size_t *cols = rd->opt->columns;
+    size_t ncols = rd->opt->ncolumns;
 
-    status = tokenize(rd, line, s, tok, &ntok, ANISO_MAX_DIM + 1);
+    status = tokenize(rd, line, s, all, &nall,
+                      ncols ? ANISO_POINTSET_MAX_FIELDS : ANISO_MAX_DIM + 1);
     if (status)
         return status;
-    if (ntok == 0)
+    if (nall == 0)
         return ANISO_SUCCESS;
-    if (ntok > ANISO_MAX_DIM)
+    if (nall > ANISO_MAX_DIM && !ncols)
         return aniso_error(ANISO_EFORMAT, "%s:%zu: more than %d coordinates on a line",
                            rd->name, line, ANISO_MAX_DIM);
+    if (ncols && !(nall == 1 && is_count_token(all[0], strlen(all[0])) && rd->cur == 0)) {
+        /* Selected columns (numbered from 1), in the order asked. */
+        for (j = 0; j < ncols; j++) {
+            if (cols[j] == 0 || cols[j] > nall)
+                return aniso_error(ANISO_EFORMAT, "%s:%zu: column %zu selected but the line "
+                                   "has %zu fields", rd->name, line, cols[j], nall);
+            tok[j] = all[cols[j] - 1];
+        }
+        ntok = ncols;
+    } else {
+        for (j = 0; j < nall; j++)
+            tok[j] = all[j];
+        ntok = nall;
+    }
 
     /* PSA's count line: one bare non-negative integer where a block may
      * start.  A 1-D point is in [0,1), so only "0" could be confused, and a
@@ -352,7 +398,8 @@ parse_line(reader *rd, size_t line, char *s)
                 }
             }
             return aniso_error(ANISO_EFORMAT, "%s:%zu: field %zu '%s' is not a number",
-                               rd->name, line, j + 1, tok[j]);
+                               rd->name, line, ncols ? cols[j] : j + 1,
+                               quoted(tok[j], qb, sizeof qb));
         }
         if (isnan(x[j]))
             return aniso_error(ANISO_EDOM, "%s:%zu: field %zu is NaN", rd->name, line, j + 1);
@@ -363,7 +410,7 @@ parse_line(reader *rd, size_t line, char *s)
             if (!rd->opt->wrap)
                 return aniso_error(ANISO_EDOM, "%s:%zu: coordinate %s is outside [0,1) "
                                    "(use --wrap to fold it onto the torus)", rd->name, line,
-                                   tok[j]);
+                                   quoted(tok[j], qb, sizeof qb));
             x[j] -= floor(x[j]);
             if (x[j] >= 1.0) /* -1e-20 - floor() rounds to 1 */
                 x[j] = 0.0;
@@ -393,43 +440,128 @@ parse_line(reader *rd, size_t line, char *s)
     return ANISO_SUCCESS;
 }
 
+/* Read one line of at most ANISO_POINTSET_MAX_LINE bytes into *buf (NUL
+ * terminated, without its end-of-line).  Returns 1 for a line, 0 at end of
+ * file, or a negative value after recording an error: binary data (a NUL
+ * or other control byte), a bare CR line ending, or an over-long line.
+ * Reading byte by byte is what lets an endless /dev/zero fail at its first
+ * byte instead of after gigabytes. */
+static int
+read_line(FILE *fp, const char *name, size_t line, char **buf, size_t *cap, int *status)
+{
+    size_t len = 0;
+    int c, any = 0;
+
+    for (;;) {
+        c = getc_unlocked(fp);
+        if (c == EOF)
+            break;
+        any = 1;
+        if (c == '\n')
+            break;
+        if (c == '\r') {
+            int next = getc_unlocked(fp);
+            if (next == '\n' || next == EOF)
+                break;
+            *status = aniso_error(ANISO_EFORMAT, "%s:%zu: bare CR (carriage return) line "
+                                  "endings are not supported: convert them to LF, e.g. "
+                                  "tr '\\r' '\\n'", name, line);
+            return -1;
+        }
+        if ((c < 0x20 && c != '\t' && c != '\f' && c != '\v') || c == 0x7f) {
+            *status = aniso_error(ANISO_EFORMAT, "%s:%zu: binary byte \\x%02x at column %zu: "
+                                  "not a text point file (binary formats such as UTK's .bin "
+                                  "and PSA's .rps are not supported; export the points as "
+                                  "text)", name, line, c, len + 1);
+            return -1;
+        }
+        if (len + 2 > *cap) {
+            size_t ncap = *cap ? 2 * *cap : 256;
+            char *nb;
+            if (len >= ANISO_POINTSET_MAX_LINE) {
+                *status = aniso_error(ANISO_EFORMAT, "%s:%zu: line longer than the limit of "
+                                      "%zu bytes", name, line, (size_t) ANISO_POINTSET_MAX_LINE);
+                return -1;
+            }
+            nb = realloc(*buf, ncap);
+            if (!nb) {
+                *status = aniso_error(ANISO_ENOMEM, "%s: out of memory", name);
+                return -1;
+            }
+            *buf = nb;
+            *cap = ncap;
+        }
+        (*buf)[len++] = (char) c;
+    }
+    if (!any)
+        return 0;
+    if (!*buf) {
+        if (!(*buf = malloc(*cap = 256))) {
+            *status = aniso_error(ANISO_ENOMEM, "%s: out of memory", name);
+            return -1;
+        }
+    }
+    (*buf)[len] = '\0';
+    return 1;
+}
+
+/* A file that is not text at all gets a message naming its format. */
+static int
+reject_known_binary(const char *name)
+{
+    size_t n = strlen(name);
+    if (n >= 4 && strcmp(name + n - 4, ".rps") == 0)
+        return aniso_error(ANISO_ENOTSUP, "%s: PSA's .rps format is not supported: export "
+                           "the points as text (one point per line)", name);
+    return ANISO_SUCCESS;
+}
+
 int
 aniso_pointset_read_stream(FILE *fp, const char *name, const aniso_read_options *opt,
                            aniso_pointset **out)
 {
-    static const aniso_read_options defaults = { 0, 0 };
+    static const aniso_read_options defaults;
     reader rd;
     char *buf = NULL;
     size_t bufcap = 0, line = 0;
-    ssize_t len;
-    int status = ANISO_SUCCESS;
+    int status = ANISO_SUCCESS, got;
 
     memset(&rd, 0, sizeof rd);
     rd.name = name;
     rd.opt = opt ? opt : &defaults;
     rd.count = -1;
+    if (rd.opt->ncolumns > ANISO_MAX_DIM)
+        return aniso_error(ANISO_EINVAL, "%s: %zu columns selected, at most %d", name,
+                           rd.opt->ncolumns, ANISO_MAX_DIM);
+    if ((status = reject_known_binary(name)))
+        return status;
 
-    while ((len = getline(&buf, &bufcap, fp)) >= 0) {
+    flockfile(fp);
+    while ((got = read_line(fp, name, line + 1, &buf, &bufcap, &status)) > 0) {
+        char *s = buf;
         line++;
-        if ((size_t) len != strlen(buf)) {
-            status = aniso_error(ANISO_EFORMAT, "%s:%zu: NUL byte in a text file", name, line);
-            break;
-        }
-        if (is_separator_line(buf)) {
+        /* A UTF-8 byte-order mark (spreadsheet exports) is not data. */
+        if (line == 1 && (unsigned char) s[0] == 0xef && (unsigned char) s[1] == 0xbb
+            && (unsigned char) s[2] == 0xbf)
+            s += 3;
+        if (is_separator_line(s)) {
             if ((status = end_realisation(&rd, line)))
                 break;
             continue;
         }
         {
-            char *s = buf;
-            while (isspace((unsigned char) *s))
-                s++;
-            if (*s == '#' || *s == '%')
+            char *t = s;
+            while (isspace((unsigned char) *t))
+                t++;
+            if (*t == '#' || *t == '%')
                 continue; /* header or comment */
         }
-        if ((status = parse_line(&rd, line, buf)))
+        if ((status = parse_line(&rd, line, s)))
             break;
     }
+    funlockfile(fp);
+    if (got < 0 && !status)
+        status = ANISO_EFORMAT;
     if (!status && ferror(fp))
         status = aniso_error(ANISO_EIO, "%s: read error: %s", name, strerror(errno));
     if (!status)
@@ -437,11 +569,19 @@ aniso_pointset_read_stream(FILE *fp, const char *name, const aniso_read_options 
     if (!status && rd.nreal == 0)
         status = aniso_error(ANISO_EFORMAT, "%s: no points in the file", name);
     if (!status) {
-        aniso_pointset *ps = aniso_pointset_alloc(rd.sizes[0], rd.d, rd.nreal);
+        /* The set adopts the values read (no second copy). */
+        aniso_pointset *ps = calloc(1, sizeof *ps);
+        double *v = rd.v;
+        if (ps && rd.nv < rd.cap && (v = realloc(rd.v, rd.nv * sizeof *v)) == NULL)
+            v = rd.v;
         if (!ps) {
-            status = aniso_error_prefix(ANISO_ENOMEM, "%s", name);
+            status = aniso_error(ANISO_ENOMEM, "%s: out of memory", name);
         } else {
-            memcpy(ps->data, rd.v, rd.nv * sizeof(double));
+            ps->n = rd.sizes[0];
+            ps->d = rd.d;
+            ps->r = rd.nreal;
+            ps->data = v;
+            rd.v = NULL;
             aniso_pointset_set_source(ps, name, 0);
             *out = ps;
         }
@@ -450,6 +590,38 @@ aniso_pointset_read_stream(FILE *fp, const char *name, const aniso_read_options 
     free(rd.v);
     free(rd.sizes);
     return status;
+}
+
+int
+aniso_pointset_parse_columns(const char *spec, size_t *cols, size_t max, size_t *ncols)
+{
+    const char *p = spec;
+    size_t n = 0;
+
+    for (;;) {
+        char *end;
+        unsigned long v;
+        if (!isdigit((unsigned char) *p))
+            return aniso_error(ANISO_EINVAL, "columns '%s': expected column numbers from 1, "
+                               "separated by commas (e.g. 2,3)", spec);
+        errno = 0;
+        v = strtoul(p, &end, 10);
+        if (errno || v == 0 || v > ANISO_POINTSET_MAX_FIELDS)
+            return aniso_error(ANISO_EINVAL, "columns '%s': column %.20s is not in 1..%d",
+                               spec, p, ANISO_POINTSET_MAX_FIELDS);
+        if (n == max)
+            return aniso_error(ANISO_EINVAL, "columns '%s': more than %zu columns", spec, max);
+        cols[n++] = (size_t) v;
+        p = end;
+        if (*p == '\0')
+            break;
+        if (*p != ',')
+            return aniso_error(ANISO_EINVAL, "columns '%s': expected column numbers from 1, "
+                               "separated by commas (e.g. 2,3)", spec);
+        p++;
+    }
+    *ncols = n;
+    return ANISO_SUCCESS;
 }
 
 int

@@ -62,15 +62,36 @@ int aniso_pointset_validate(const aniso_pointset *ps);
 typedef struct {
     int wrap;          /* fold coordinates into [0,1) instead of rejecting them */
     size_t expect_dim; /* if non-zero, the dimension the points must have */
+    /* If ncolumns is non-zero, the point is columns[0..ncolumns-1] of each
+     * row (numbered from 1, as cut(1) does), in that order, and the other
+     * fields (an index column, a weight) are ignored; rows may then have up
+     * to ANISO_POINTSET_MAX_FIELDS fields.  The array is not copied. */
+    const size_t *columns;
+    size_t ncolumns;
 } aniso_read_options;
+
+/* Longest line accepted in a point file (bytes). */
+#define ANISO_POINTSET_MAX_LINE ((size_t) 1 << 20)
+
+/* Most fields on a row when columns are selected. */
+#define ANISO_POINTSET_MAX_FIELDS 1024
+
+/* Parse a column list such as "2,3" (numbers from 1, comma separated) into
+ * cols[0..max-1]; *ncols receives the count.  ANISO_EINVAL with a message
+ * naming the problem otherwise.  For --columns. */
+int aniso_pointset_parse_columns(const char *spec, size_t *cols, size_t max, size_t *ncols);
 
 /* Read a point file.  Accepted: aniso's own format (`#` header lines, one
  * point per line, a line holding `#` between realisations), UTK's (the same
  * without headers), PSA's (a first line holding only the count, then the
  * points; several count-led blocks are several realisations), CSV with an
- * optional header row, whitespace or comma separators.  Blank lines are
- * ignored.  `path` "-" reads standard input.  Every error names the file,
- * the line and the problem. */
+ * optional header row, whitespace or comma separators, LF or CRLF line
+ * endings, an optional UTF-8 byte-order mark.  Blank lines are ignored.
+ * `path` "-" reads standard input.  Every error names the file, the line
+ * and the problem; rejected: bare-CR line endings, binary bytes (shown
+ * escaped), lines over ANISO_POINTSET_MAX_LINE bytes, more values than
+ * ANISO_POINTSET_MAX_VALUES or the memory limit (error.h) allows, PSA's
+ * binary .rps and other binary formats (named as unsupported). */
 int aniso_pointset_read(const char *path, const aniso_read_options *opt,
                         aniso_pointset **out);
 
