@@ -9,8 +9,22 @@ AM_SILENT_RULES([yes])
 AM_PROG_AR
 LT_INIT
 
+dnl libaniso's interface version, by libtool's rules (not the package
+dnl version): on a release, if the interface changed at all, REVISION=0 and
+dnl CURRENT+1, else REVISION+1; if interfaces were added, AGE+1; if any were
+dnl removed or changed incompatibly, AGE=0.
+ANISO_LT_CURRENT=1
+ANISO_LT_REVISION=0
+ANISO_LT_AGE=0
+AC_SUBST([ANISO_LT_CURRENT])
+AC_SUBST([ANISO_LT_REVISION])
+AC_SUBST([ANISO_LT_AGE])
+
+dnl Autoconf 2.70+ AC_PROG_CC selects the newest C standard the compiler
+dnl supports (C11 or later); aniso uses C11 (_Thread_local).
 AC_PROG_CC
-AC_PROG_CC_C99
+AS_CASE([$ac_prog_cc_stdc], [c11|c17|c2x|c23], [],
+  [AC_MSG_ERROR([aniso needs a C11 compiler (found: ${ac_prog_cc_stdc:-unknown})])])
 AC_C_INLINE
 AC_OPENMP
 AC_SUBST([OPENMP_CFLAGS])
@@ -19,14 +33,23 @@ PKG_PROG_PKG_CONFIG
 
 dnl --- required libraries ---------------------------------------------------
 PKG_CHECK_MODULES([GSL], [gsl >= 2.5])
-PKG_CHECK_MODULES([CHECK], [check >= 0.11])
-have_check=yes
+dnl Check is needed only by `make check`: without it the library and the
+dnl program build, and `make check` says what is missing.
+PKG_CHECK_MODULES([CHECK], [check >= 0.11], [have_check=yes],
+  [have_check="no (make check will ask for it: install check >= 0.11)"])
+AM_CONDITIONAL([HAVE_CHECK], [test "x$have_check" = xyes])
 
-dnl MPFR ships mpfr.pc since 4.1; older systems only have the header.
-PKG_CHECK_MODULES([MPFR], [mpfr >= 4.0], [],
+dnl MPFR ships mpfr.pc since 4.1; older systems only have the header, and
+dnl then aniso.pc cannot name it in Requires.private (it lists -lmpfr in
+dnl Libs.private instead).
+PC_REQUIRES_PRIVATE_MPFR=""
+PC_LIBS_PRIVATE_MPFR=""
+PKG_CHECK_MODULES([MPFR], [mpfr >= 4.0], [PC_REQUIRES_PRIVATE_MPFR="mpfr"],
   [AC_CHECK_HEADER([mpfr.h], [], [AC_MSG_ERROR([MPFR not found: install libmpfr-dev])])
-   AC_CHECK_LIB([mpfr], [mpfr_init2], [MPFR_LIBS="-lmpfr -lgmp"],
+   AC_CHECK_LIB([mpfr], [mpfr_init2], [MPFR_LIBS="-lmpfr -lgmp"; PC_LIBS_PRIVATE_MPFR="-lmpfr -lgmp"],
                 [AC_MSG_ERROR([MPFR not found: install libmpfr-dev])], [-lgmp])])
+AC_SUBST([PC_REQUIRES_PRIVATE_MPFR])
+AC_SUBST([PC_LIBS_PRIVATE_MPFR])
 
 PKG_CHECK_MODULES([FFTW], [fftw3 >= 3.3])
 PKG_CHECK_MODULES([JANSSON], [jansson >= 2.10])
@@ -61,6 +84,40 @@ AC_SUBST([CHROMIUM])
 
 AC_CHECK_FUNCS([posix_spawnp pipe2])
 
+dnl dlopen for plugin: integrands: in libc (glibc 2.34+) or in -ldl.
+save_LIBS=$LIBS
+LIBS=""
+AC_SEARCH_LIBS([dlopen], [dl], [DL_LIBS=$LIBS],
+  [AC_MSG_ERROR([dlopen not found: plugin: integrands need it])])
+LIBS=$save_LIBS
+AC_SUBST([DL_LIBS])
+
+dnl --- aniso.pc: what a static link needs beyond Requires ------------------
+dnl (BLAS and OpenMP have no dependable .pc files.)
+PC_LIBS_PRIVATE="$BLAS_LIBS $OPENMP_CFLAGS $DL_LIBS $PC_LIBS_PRIVATE_MPFR -lm"
+AC_SUBST([PC_LIBS_PRIVATE])
+
+dnl --- fuzzing (clang's libFuzzer) ---------------------------------------------
+AC_ARG_ENABLE([fuzzing],
+  [AS_HELP_STRING([--enable-fuzzing],
+    [build the libFuzzer harnesses in tests/fuzz (needs clang: CC=clang)])])
+FUZZ_CFLAGS=""
+AS_IF([test "x$enable_fuzzing" = xyes],
+  [save_CFLAGS=$CFLAGS
+   CFLAGS="$CFLAGS -fsanitize=fuzzer"
+   AC_MSG_CHECKING([whether $CC links libFuzzer harnesses])
+   AC_LINK_IFELSE([AC_LANG_SOURCE([[
+#include <stddef.h>
+#include <stdint.h>
+int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void) d; (void) n; return 0; }
+]])], [AC_MSG_RESULT([yes])],
+     [AC_MSG_RESULT([no])
+      AC_MSG_ERROR([--enable-fuzzing needs clang with libFuzzer (e.g. CC=clang, libclang-rt-dev)])])
+   CFLAGS=$save_CFLAGS
+   FUZZ_CFLAGS="-fsanitize=fuzzer"])
+AM_CONDITIONAL([ENABLE_FUZZING], [test "x$enable_fuzzing" = xyes])
+AC_SUBST([FUZZ_CFLAGS])
+
 AC_ARG_ENABLE([werror],
   [AS_HELP_STRING([--enable-werror], [treat compiler warnings as errors])])
 WARN_CFLAGS="-Wall -Wextra"
@@ -90,6 +147,7 @@ aniso $PACKAGE_VERSION configured
   BLAS ................ $blas_name
   jansson, libpng ..... yes
   Check (make check) .. $have_check
+  fuzzers (make fuzz) . ${enable_fuzzing:-no}
   gnuplot (reports) ... ${GNUPLOT:-no}
   chromium (tests) .... ${CHROMIUM:-no}
   install prefix ...... $prefix

@@ -11,7 +11,13 @@ lib_LTLIBRARIES = libaniso.la
 libaniso_la_SOURCES =
 libaniso_la_LIBADD = $(GSL_LIBS) $(MPFR_LIBS) $(FFTW_LIBS) $(JANSSON_LIBS) $(PNG_LIBS) \
 	$(BLAS_LIBS) -lm
-libaniso_la_LDFLAGS = -version-info 0:0:0 $(OPENMP_CFLAGS)
+# Only the public interface is exported: the samplers' shared helpers
+# (aniso_smp_*) and the process runner (aniso_exec_*) are internal, so they
+# can change without a new library version.  (Tests that use them link the
+# static library: tests/Makefile.am.)
+libaniso_la_LDFLAGS = -version-info $(ANISO_LT_CURRENT):$(ANISO_LT_REVISION):$(ANISO_LT_AGE) \
+	-export-symbols-regex '^aniso_([^se]|s[^m]|sm[^p]|smp[^_]|e[^x]|ex[^e]|exe[^c]|exec[^_])' \
+	$(OPENMP_CFLAGS)
 
 # Installed as include/aniso/aniso.h and include/aniso/LAYER/MODULE.h; the
 # headers include one another by relative path, so the tree works as it is.

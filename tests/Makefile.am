@@ -10,7 +10,10 @@ AM_CFLAGS = $(WARN_CFLAGS) $(OPENMP_CFLAGS) $(CHECK_CFLAGS) $(GSL_CFLAGS) $(MPFR
 	$(FFTW_CFLAGS) $(JANSSON_CFLAGS)
 LDADD = $(top_builddir)/src/libaniso.la $(CHECK_LIBS) $(GSL_LIBS) $(MPFR_LIBS) \
 	$(JANSSON_LIBS) -lm
-AM_LDFLAGS = $(OPENMP_CFLAGS)
+# -static links the uninstalled libaniso statically, so suites that test
+# internal helpers (aniso_smp_*, aniso_exec_*, not exported by the shared
+# library) can reach them.
+AM_LDFLAGS = $(OPENMP_CFLAGS) -static
 
 # Check forks each test by default; the sanitizer build and the thread
 # tests are simpler to read without it.
@@ -24,13 +27,29 @@ TESTS =
 EXTRA_DIST = data
 noinst_HEADERS = testutil.h
 
+TESTS += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh
+EXTRA_DIST += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
+
+# Without Check (configure says so) the suites that need it are replaced
+# by one that fails saying what to install.
+if HAVE_CHECK
 check_PROGRAMS += test_error test_rng test_pointset test_transform
 TESTS += test_error test_rng test_pointset test_transform
-TESTS += test_cli.sh check-layers.sh
-EXTRA_DIST += test_cli.sh check-layers.sh
 
 include samplers.am
 include theory.am
 include spectrum.am
 include verify.am
 include report.am
+include fuzz/fuzz.am
+else
+TESTS += no-check.sh
+no-check.sh:
+	@printf '%s\n' '#!/bin/sh' \
+	  'echo "make check needs the Check unit-test library (>= 0.11), which configure did not find:"' \
+	  'echo "install it (Debian: apt-get install check) and run configure again."' \
+	  'exit 1' > $@ && chmod +x $@
+CLEANFILES = no-check.sh
+fuzz:
+	@echo "make fuzz needs Check and clang: see tests/fuzz/fuzz.am"; exit 1
+endif

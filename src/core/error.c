@@ -144,8 +144,11 @@ aniso_memory_limit(void)
     size_t lim = memory_limit;
     if (lim == 0) {
         const char *env = getenv("ANISO_MAX_MEMORY");
+        /* Half the machine by default: the other half is for the system,
+         * temporary copies and other jobs; a user with a dedicated machine
+         * raises it. */
         if (!env || !*env || aniso_memory_parse(env, &lim) != ANISO_SUCCESS)
-            lim = physical_memory();
+            lim = physical_memory() / 2;
     }
     return lim;
 }

@@ -56,7 +56,7 @@ const char *aniso_strerror(int status);
  * Every large allocation (point sets, sampler output, spectra) is checked
  * against one process-wide limit before it is made, so an absurd request
  * fails at once with a message naming the limit instead of swapping or
- * being killed.  The default is the machine's physical memory; the
+ * being killed.  The default is half the machine's physical memory; the
  * environment variable ANISO_MAX_MEMORY (bytes, or with a K/M/G/T suffix)
  * and aniso_memory_set_limit() lower or raise it. */
 

@@ -475,15 +475,14 @@ read_line(FILE *fp, const char *name, size_t line, char **buf, size_t *cap, int 
                                   "text)", name, line, c, len + 1);
             return -1;
         }
+        if (len >= ANISO_POINTSET_MAX_LINE) {
+            *status = aniso_error(ANISO_EFORMAT, "%s:%zu: line longer than the limit of "
+                                  "%zu bytes", name, line, (size_t) ANISO_POINTSET_MAX_LINE);
+            return -1;
+        }
         if (len + 2 > *cap) {
             size_t ncap = *cap ? 2 * *cap : 256;
-            char *nb;
-            if (len >= ANISO_POINTSET_MAX_LINE) {
-                *status = aniso_error(ANISO_EFORMAT, "%s:%zu: line longer than the limit of "
-                                      "%zu bytes", name, line, (size_t) ANISO_POINTSET_MAX_LINE);
-                return -1;
-            }
-            nb = realloc(*buf, ncap);
+            char *nb = realloc(*buf, ncap);
             if (!nb) {
                 *status = aniso_error(ANISO_ENOMEM, "%s: out of memory", name);
                 return -1;
