@@ -5,7 +5,8 @@ set -eu
 
 PKGS="build-essential autoconf automake libtool autoconf-archive pkg-config
 libgsl-dev libmpfr-dev libgmp-dev check libfftw3-dev libopenblas-dev
-libjansson-dev libpng-dev gnuplot-nox chromium"
+libjansson-dev libpng-dev gnuplot-nox chromium
+clang libclang-rt-dev"
 
 missing=""
 for p in $PKGS; do

@@ -4,7 +4,9 @@
 
 #include <check.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <dirent.h>
@@ -291,6 +293,96 @@ START_TEST(test_validate)
 }
 END_TEST
 
+START_TEST(test_read_columns)
+{
+    /* An index column and a weight around the coordinates: --columns 3,2
+     * takes the middle two, in the order asked. */
+    static const char text[] = "i,x,y,w\n0,0.25,0.5,7\n1,0.75,0.125,9\n";
+    size_t cols[4], ncols = 0;
+    aniso_read_options opt;
+    aniso_pointset *ps = NULL;
+    char *path = testutil_write_temp(text);
+    const double *p;
+
+    ck_assert_int_eq(aniso_pointset_parse_columns("3,2", cols, 4, &ncols), ANISO_SUCCESS);
+    ck_assert_uint_eq(ncols, 2);
+    memset(&opt, 0, sizeof opt);
+    opt.columns = cols;
+    opt.ncolumns = ncols;
+    ck_assert_int_eq(aniso_pointset_read(path, &opt, &ps), ANISO_SUCCESS);
+    ck_assert_uint_eq(aniso_pointset_n(ps), 2);
+    ck_assert_uint_eq(aniso_pointset_dim(ps), 2);
+    p = aniso_pointset_const_data(ps, 0);
+    ck_assert(p[0] == 0.5 && p[1] == 0.25 && p[2] == 0.125 && p[3] == 0.75);
+    aniso_pointset_free(ps);
+    /* A column past the end of a row names both. */
+    cols[0] = 5;
+    opt.ncolumns = 1;
+    ck_assert_int_eq(aniso_pointset_read(path, &opt, &ps), ANISO_EFORMAT);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(),
+                                 ":1: column 5 selected but the line has 4 fields"));
+    testutil_remove(path);
+    ck_assert_int_eq(aniso_pointset_parse_columns("0,2", cols, 4, &ncols), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_pointset_parse_columns("2,", cols, 4, &ncols), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_pointset_parse_columns("1,2,3,4,5", cols, 4, &ncols), ANISO_EINVAL);
+}
+END_TEST
+
+START_TEST(test_read_messages)
+{
+    aniso_pointset *ps = NULL;
+    char *path, rps[4096];
+    size_t n = ANISO_POINTSET_MAX_LINE + 10;
+    char *big = malloc(n + 1);
+
+    /* A UTF-8 byte-order mark before the first point is accepted. */
+    ck_assert_int_eq(read_text("\xef\xbb\xbf" "0.25 0.5\n", 0, 0, &ps), ANISO_SUCCESS);
+    ck_assert_uint_eq(aniso_pointset_n(ps), 1);
+    aniso_pointset_free(ps);
+    expect_error("0.1 0.2\r0.3 0.4\r", ANISO_EFORMAT, ":1:", "bare CR");
+    expect_error("0.1 0.2\n0.3 \x01\n", ANISO_EFORMAT, ":2:", "binary byte \\x01");
+    expect_error("0.1 \xff\n", ANISO_EFORMAT, ":1:", "'\\xff' is not a number");
+    /* The reader stops at the line cap, not at the end of memory. */
+    ck_assert_ptr_nonnull(big);
+    memset(big, '1', n);
+    big[n] = '\0';
+    expect_error(big, ANISO_EFORMAT, ":1:", "longer than the limit");
+    free(big);
+    path = testutil_write_temp("x");
+    snprintf(rps, sizeof rps, "%s.rps", path);
+    ck_assert_int_eq(rename(path, rps), 0);
+    ck_assert_int_eq(aniso_pointset_read(rps, NULL, &ps), ANISO_ENOTSUP);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "PSA's .rps format"));
+    remove(rps);
+    free(path);
+}
+END_TEST
+
+START_TEST(test_memory_limit)
+{
+    size_t b = 0;
+    aniso_pointset *ps;
+    ck_assert_int_eq(aniso_memory_parse("4G", &b), ANISO_SUCCESS);
+    ck_assert_uint_eq(b, (size_t) 4 << 30);
+    ck_assert_int_eq(aniso_memory_parse("1.5K", &b), ANISO_SUCCESS);
+    ck_assert_uint_eq(b, 1536);
+    ck_assert_int_eq(aniso_memory_parse("12MiB", &b), ANISO_SUCCESS);
+    ck_assert_uint_eq(b, (size_t) 12 << 20);
+    ck_assert_int_eq(aniso_memory_parse("-1", &b), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_memory_parse("3X", &b), ANISO_EINVAL);
+    /* 1 MiB holds 131072 doubles: 65536 2-D points fit, one more does not. */
+    aniso_memory_set_limit((size_t) 1 << 20);
+    ps = aniso_pointset_alloc(65536, 2, 1);
+    ck_assert_ptr_nonnull(ps);
+    aniso_pointset_free(ps);
+    ck_assert_ptr_null(aniso_pointset_alloc(65537, 2, 1));
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "more than the memory limit"));
+    ck_assert_int_eq(aniso_memory_check(SIZE_MAX, 8, "x"), ANISO_ENOMEM);
+    aniso_memory_set_limit(0);
+    ck_assert_uint_gt(aniso_memory_limit(), 0);
+}
+END_TEST
+
 int
 main(void)
 {
@@ -313,6 +405,9 @@ main(void)
     tcase_add_test(tc, test_outfile_abort_removes_temp);
     tcase_add_test(tc, test_project_and_slice);
     tcase_add_test(tc, test_validate);
+    tcase_add_test(tc, test_read_columns);
+    tcase_add_test(tc, test_read_messages);
+    tcase_add_test(tc, test_memory_limit);
     suite_add_tcase(s, tc);
     sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
