@@ -272,7 +272,7 @@ typedef struct {
     double grace_end;    /* after the child exited: when to stop waiting for EOF */
     size_t cap, total;
     int exited, wstatus;
-    int timed_out, too_big, abandoned;
+    int eof, timed_out, too_big, abandoned;
 } pipe_reader;
 
 /* Poll the child; on its exit, start the grace period. */
@@ -319,6 +319,8 @@ pipe_read(void *cookie, char *buf, size_t size)
                 continue;
             if (got < 0)
                 return -1;
+            if (got == 0)
+                c->eof = 1;
             c->total += (size_t) got;
             if (c->total > c->cap) {
                 c->too_big = 1;
@@ -420,30 +422,38 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
     }
     close(pfd[0]);
 
-    /* Output finished (EOF, error or limit).  Wait for the sampler within
-     * the time limit; kill its group if it is still running after a failure. */
-    if (status || c.timed_out || c.too_big || (parse_status && !c.exited)) {
+    /* Output finished (EOF, error or limit).  After a failure mid-stream,
+     * kill the group at once; after EOF, wait for the exit status (within
+     * the time limit, or the grace period when the output was already bad:
+     * a program that printed nothing and exited 3 is reported as "exited
+     * with status 3", not as "no points"). */
+    if (status || c.timed_out || c.too_big || (parse_status && !c.eof && !c.exited)) {
         kill(-pid, SIGKILL);
         killed = 1;
     }
-    while (!c.exited) {
-        double left = c.deadline - now_seconds();
-        check_child(&c);
-        if (c.exited)
-            break;
-        if (killed) {
-            while (waitpid(pid, &c.wstatus, 0) < 0 && errno == EINTR)
-                ;
-            c.exited = 1;
-            break;
+    {
+        double patience = c.deadline;
+        if (parse_status && now_seconds() + ANISO_EXEC_GRACE < patience)
+            patience = now_seconds() + ANISO_EXEC_GRACE;
+        while (!c.exited) {
+            check_child(&c);
+            if (c.exited)
+                break;
+            if (killed) {
+                while (waitpid(pid, &c.wstatus, 0) < 0 && errno == EINTR)
+                    ;
+                c.exited = 1;
+                break;
+            }
+            if (now_seconds() >= patience) {
+                if (!parse_status)
+                    c.timed_out = 1;
+                kill(-pid, SIGKILL);
+                killed = 1;
+                continue;
+            }
+            poll(NULL, 0, poll_ms(patience - now_seconds(), 20));
         }
-        if (left <= 0) {
-            c.timed_out = 1;
-            kill(-pid, SIGKILL);
-            killed = 1;
-            continue;
-        }
-        poll(NULL, 0, poll_ms(left, 20));
     }
     /* Whatever the sampler left behind in its group goes with it. */
     kill(-pid, SIGKILL);
