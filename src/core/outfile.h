@@ -22,6 +22,7 @@ typedef struct aniso_outfile aniso_outfile;
 
 /* Open `path` for writing by the rules above. */
 int aniso_outfile_open(const char *path, aniso_outfile **out);
+/* The stream to write to (owned by f: do not close it). */
 FILE *aniso_outfile_stream(aniso_outfile *f);
 /* Flush, close and rename into place; on any failure remove the temporary
  * file and return an error.  Frees f. */
