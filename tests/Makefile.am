@@ -10,9 +10,10 @@ AM_CFLAGS = $(WARN_CFLAGS) $(OPENMP_CFLAGS) $(CHECK_CFLAGS) $(GSL_CFLAGS) $(MPFR
 	$(FFTW_CFLAGS) $(JANSSON_CFLAGS)
 LDADD = libtestutil.la $(top_builddir)/src/libaniso.la $(CHECK_LIBS) $(GSL_LIBS) $(MPFR_LIBS) \
 	$(JANSSON_LIBS) -lm
-# -no-install: test programs run from the build tree without libtool's
-# wrapper scripts relinking them.
-AM_LDFLAGS = $(OPENMP_CFLAGS) -no-install
+# -static links the uninstalled libaniso statically, so suites that test
+# internal helpers (aniso_smp_*, aniso_exec_*, not exported by the shared
+# library) can reach them.
+AM_LDFLAGS = $(OPENMP_CFLAGS) -static
 
 # Check forks each test by default; the sanitizer build and the thread
 # tests are simpler to read without it.
@@ -26,11 +27,6 @@ TESTS =
 EXTRA_DIST = data
 noinst_HEADERS = testutil.h
 
-# The shared test library: the Check runner, the expensive tier, temporary
-# files and point-set helpers, linked into every test program.
-check_LTLIBRARIES = libtestutil.la
-libtestutil_la_SOURCES = testutil.c
-
 # The expensive tier: `make check` runs the quick tests (ANISO_TEST_LEVEL
 # unset); `make check-expensive` also runs the long statistical ones.
 .PHONY: check-expensive
@@ -38,13 +34,34 @@ check-expensive:
 	ANISO_TEST_LEVEL=expensive; export ANISO_TEST_LEVEL; \
 	$(MAKE) $(AM_MAKEFLAGS) check
 
+TESTS += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh
+EXTRA_DIST += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
+
+# Without Check (configure says so) the suites that need it are replaced
+# by one that fails saying what to install.
+if HAVE_CHECK
+# The shared test library: the Check runner, the expensive tier, temporary
+# files and point-set helpers, linked into every test program.
+check_LTLIBRARIES = libtestutil.la
+libtestutil_la_SOURCES = testutil.c
+
 check_PROGRAMS += test_error test_rng test_pointset test_transform
 TESTS += test_error test_rng test_pointset test_transform
-TESTS += test_cli.sh check-layers.sh
-EXTRA_DIST += test_cli.sh check-layers.sh
 
 include samplers.am
 include theory.am
 include spectrum.am
 include verify.am
 include report.am
+include fuzz/fuzz.am
+else
+TESTS += no-check.sh
+no-check.sh:
+	@printf '%s\n' '#!/bin/sh' \
+	  'echo "make check needs the Check unit-test library (>= 0.11), which configure did not find:"' \
+	  'echo "install it (Debian: apt-get install check) and run configure again."' \
+	  'exit 1' > $@ && chmod +x $@
+CLEANFILES = no-check.sh
+fuzz:
+	@echo "make fuzz needs Check and clang: see tests/fuzz/fuzz.am"; exit 1
+endif
