@@ -100,8 +100,10 @@ expect 4 "spectrum with PREFIX-radial.csv unwritable" \
     $ANISO spectrum -s random -n 16 -r 1 --freq 2 --no-png -o "$tmp/pair"
 [ ! -e "$tmp/pair.csv" ] && ok || bad "failed spectrum left PREFIX.csv behind"
 
-## R8 --timeout 1e9 is no integer overflow
-expect 0 "--timeout 1e9" $ANISO generate -s "exec:sh -c 'echo 0.5 0.5'" -n 1 -d 2 --timeout 1e9 -o -
+## R8 --timeout 1e9 is refused with its range (no float-to-integer overflow);
+## the largest accepted timeout runs
+expect_msg 2 "1e+06" "--timeout 1e9" $ANISO generate -s "exec:sh -c 'echo 0.5 0.5'" -n 1 -d 2 --timeout 1e9 -o -
+expect 0 "--timeout 1e6" $ANISO generate -s "exec:sh -c 'echo 0.5 0.5'" -n 1 -d 2 --timeout 1e6 -o -
 
 ## R9 --input /dev/zero fails at once with one line
 start=$(date +%s)
