@@ -45,7 +45,9 @@ help(void)
            "  -f, --integrand NAME      integrand (below) or plugin:PATH.so\n"
            "      --n-range LO:HI       N range (default 16:65536); the sampler's valid N\n"
            "      --n-ratio X           spacing of the sweep (default 2)\n"
-           "      --n LIST              explicit comma-separated N values instead\n"
+           "  -n, --n LIST              explicit comma-separated N values instead\n"
+           "      --n-rule RULE         the N the sampler can make: any, square, pow2,\n"
+           "                            pow4, list (= the --n values); sweeps keep to it\n"
            "  -r, --realizations R      realisations per N (default 1000)\n"
            "      --seed S              seed (default 1); same seed, same bits\n"
            "      --shear S             lens shear x'=frac(x+S u), y'=frac(y+S v) before the\n"
@@ -224,7 +226,7 @@ write_csv(const char *prefix, const aniso_variance_result *r, const aniso_integr
 int
 aniso_cmd_variance(int argc, char **argv)
 {
-    enum { O_SEED = 256, O_NRANGE, O_NRATIO, O_NLIST, O_SHEAR, O_NOSHIFT, O_PMAX, O_PREAL,
+    enum { O_SEED = 256, O_NRANGE, O_NRATIO, O_NLIST, O_NRULE, O_SHEAR, O_NOSHIFT, O_PMAX, O_PREAL,
            O_CONF, O_PPAIRS, O_JSON, O_TIMEOUT, O_RADIUS, O_SIGMA, O_CENTER, O_DIRECTION, O_PSHEAR,
            O_OSHEAR, O_OWIDTH, O_CELLS };
     static const struct option opts[] = {
@@ -233,7 +235,8 @@ aniso_cmd_variance(int argc, char **argv)
         { "integrand", required_argument, NULL, 'f' },
         { "n-range", required_argument, NULL, O_NRANGE },
         { "n-ratio", required_argument, NULL, O_NRATIO },
-        { "n", required_argument, NULL, O_NLIST },
+        { "n", required_argument, NULL, 'n' },
+        { "n-rule", required_argument, NULL, O_NRULE },
         { "realizations", required_argument, NULL, 'r' },
         { "seed", required_argument, NULL, O_SEED },
         { "shear", required_argument, NULL, O_SHEAR },
@@ -264,6 +267,8 @@ aniso_cmd_variance(int argc, char **argv)
     double center[ANISO_MAX_DIM], dirs[ANISO_MAX_DIM], timeout = 60.0, v;
     long dir[ANISO_MAX_DIM];
     int json = 0, have_r = 0, c, st = 0, code = ANISO_EXIT_OK;
+    int have_rule = 0;
+    aniso_n_rule nrule = ANISO_N_ANY;
     aniso_variance_options o;
     aniso_integrand_params p;
     aniso_integrand *f = NULL;
@@ -274,7 +279,7 @@ aniso_cmd_variance(int argc, char **argv)
 
     aniso_variance_options_default(&o);
     aniso_integrand_params_default(&p);
-    while ((c = getopt_long(argc, argv, "s:i:f:r:o:d:h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:i:f:r:o:d:n:h", opts, NULL)) != -1) {
         st = 0;
         switch (c) {
         case 's': sampler = optarg; break;
@@ -290,6 +295,12 @@ aniso_cmd_variance(int argc, char **argv)
             if (!st && o.n_ratio < 1.1)
                 return aniso_cli_usage_error(cmd, "--n-ratio must be at least 1.1");
             break;
+        case O_NRULE:
+            if (aniso_n_rule_parse(optarg, &nrule))
+                return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
+            have_rule = 1;
+            break;
+        case 'n':
         case O_NLIST:
             st = aniso_cli_parse_sizes(cmd, "--n", optarg, nlist, ANISO_VARIANCE_MAX_POINTS, &nn);
             break;
@@ -388,6 +399,12 @@ aniso_cmd_variance(int argc, char **argv)
 
     if (sampler) {
         st = aniso_sampler_alloc(sampler, aniso_integrand_dim(f), &s);
+        /* The N the sampler can make: a rule, or (--n-rule list) the --n list. */
+        if (!st && have_rule && nrule == ANISO_N_LIST)
+            st = nn ? aniso_sampler_set_n_list(s, nlist, nn)
+                    : aniso_error(ANISO_EINVAL, "--n-rule list needs --n LIST");
+        else if (!st && have_rule)
+            st = aniso_sampler_set_n_rule(s, nrule);
         if (!st) {
             aniso_sampler_set_timeout(s, timeout);
             st = aniso_variance_sweep(s, f, &o, &res);

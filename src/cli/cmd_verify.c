@@ -28,28 +28,44 @@ help(void)
            "it where one is known, the slope of the variance that the measured\n"
            "profiles integrate to, the measured variance slope with its interval,\n"
            "and a verdict:\n"
-           "  PASS          |slope - expected| <= half-width + tolerance\n"
-           "  FAIL          outside, significant after Holm-Bonferroni over all claims\n"
-           "  INCONCLUSIVE  interval too wide, sweep not asymptotic, or not significant\n\n"
+           "  FAIL          the claim is rejected by Holm-Bonferroni over every claim of\n"
+           "                the run (family-wise error <= alpha)\n"
+           "  PASS          tight claim N^-p: the slope's whole interval lies within the\n"
+           "                margin m of -p (equivalence, TOST); bound O(N^-p): the\n"
+           "                interval's upper end is <= -p + m\n"
+           "  INCONCLUSIVE  neither (the reason says why); also a PASS withheld because\n"
+           "                the sweep is not yet asymptotic.  Never a significant FAIL.\n"
+           "  THEORY        a spectrum claim rejected while the measured profiles\n"
+           "                integrate to the measured slope at the same N: the monomial\n"
+           "                law is refuted, not the sampler\n\n"
            "  -s, --sampler NAME      sampler (see 'aniso samplers') or 'exec:CMD'\n"
            "  -i, --input FILE        your point sets, one file per N (repeat the option;\n"
            "                          each file may hold several realisations)\n"
            "      --wrap              with --input: fold coordinates onto [0,1)\n"
            "  -d, --dim D             its dimension (default: the sampler's own; 2, 3 or 4)\n"
-           "      --all               every built-in sampler (jitter also in 3-D)\n"
+           "      --all               every built-in sampler, in each dimension its type\n"
+           "                          lists for verify (jitter: 2-D and 3-D)\n"
            "      --n-range LO:HI     variance sweep (default 16:4096)\n"
+           "  -n, --n LIST            the variance sweep's N exactly (comma-separated)\n"
+           "      --n-rule RULE       the N the sampler can make: any, square, pow2, pow4,\n"
+           "                          list (= the --n values); every sweep keeps to it\n"
+           "      --claim 'KEY: RATE' your claim, e.g. 'disk: O(N^-1.5)' or\n"
+           "                          'gaussian: N^-2' (tight); repeatable.  KEY: disk,\n"
+           "                          gaussian, step (2-D), ball (3-D), lf, lf-sheared,\n"
+           "                          gaussian4, occ-near, occ-far (4-D)\n"
+           "      --claims FILE       claims, one per line ('#' starts a comment)\n"
            "      --realizations R    variance realisations per N (default 256)\n"
            "      --profile-range LO:HI  spectrum sweep for c_k (default 256:16384,\n"
            "                          four times larger in 4-D)\n"
            "      --seed S            seed (default 1)\n"
-           "      --tolerance T       model tolerance on slopes (default 0.1)\n"
+           "      --tolerance T       equivalence margin m on slopes (default 0.1)\n"
            "      --max-halfwidth H   INCONCLUSIVE above this half-width (default 0.1)\n"
            "      --alpha A           family-wise error level (default 0.05)\n"
            "      --shear S           light-field plane shear, integer (default 2)\n"
            "      --thorough          larger sweeps: N to 16384, R = 1024\n"
            "      --json              one JSON object on standard output\n"
            "  -h, --help              this help\n\n"
-           "Exit status 1 when any claim FAILs.\n");
+           "Exit status 1 when any claim FAILs (THEORY findings do not fail the sampler).\n");
 }
 
 static json_t *
@@ -75,6 +91,9 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "flat", json_boolean(d->flat));
         json_object_set_new(e, "b_used", aniso_cli_json_number(d->b_used));
         json_object_set_new(e, "c_used", aniso_cli_json_number(d->c_used));
+        json_object_set_new(e, "b_snapped", json_boolean(d->b_snapped));
+        json_object_set_new(e, "c_snapped", json_boolean(d->c_snapped));
+        json_object_set_new(e, "c_undetermined", json_boolean(d->c_undetermined));
         json_array_append_new(dirs, e);
     }
     for (i = 0; i < r->nclaims; i++) {
@@ -96,8 +115,13 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "slope", aniso_cli_json_number(c->slope));
         json_object_set_new(e, "slope_ci", aniso_cli_json_pair(c->slope_ci));
         json_object_set_new(e, "slope_upper_half", aniso_cli_json_number(c->slope_upper));
+        json_object_set_new(e, "model_slope_common", aniso_cli_json_number(c->model_slope_common));
+        json_object_set_new(e, "slope_common", aniso_cli_json_number(c->slope_common));
+        json_object_set_new(e, "slope_common_ci", aniso_cli_json_pair(c->slope_common_ci));
+        json_object_set_new(e, "common_n", aniso_cli_json_pair(c->common_n));
         json_object_set_new(e, "n_range", json_pack("[o, o]", aniso_cli_json_number(c->n_lo), aniso_cli_json_number(c->n_hi)));
         json_object_set_new(e, "tolerance", aniso_cli_json_number(c->tolerance));
+        json_object_set_new(e, "margin", aniso_cli_json_number(c->tolerance));
         json_object_set_new(e, "p_value", aniso_cli_json_number(c->p_value));
         json_object_set_new(e, "p_holm", aniso_cli_json_number(c->p_holm));
         json_object_set_new(e, "verdict", json_string(aniso_verdict_name(c->verdict)));
@@ -116,17 +140,20 @@ print_result(const aniso_verify_result *r)
     printf("== %s (%zu-D%s), %.1f s\n", r->sampler, r->dim,
            r->deterministic ? ", deterministic: one set per N, randomised by a shift" : "",
            r->seconds);
-    printf("  %-30s %-14s %-7s %-7s %s\n", "direction", "b_k [95%]", "N_k", "c_k", "used (b, c)");
+    printf("  %-30s %-14s %-7s %-20s %s\n", "direction", "b_k [95%]", "N_k", "c_k [95%]",
+           "used b, c (s: snapped, f: fitted)");
     for (i = 0; i < r->ndirections; i++) {
         const aniso_verify_direction *d = &r->directions[i];
         char b[48], c[48];
         snprintf(b, sizeof b, "%.2f [%.2f,%.2f]", d->b_k, d->b_k_ci[0], d->b_k_ci[1]);
         if (isfinite(d->c_k))
-            snprintf(c, sizeof c, "%.3f", d->c_k);
+            snprintf(c, sizeof c, "%.3f [%.2f,%.2f]", d->c_k, d->c_k_ci[0], d->c_k_ci[1]);
         else
             snprintf(c, sizeof c, "-");
-        printf("  %-30s %-14s %-7.1f %-7s (%g, %.3g)%s\n", d->label, b, d->N_k, c, d->b_used,
-               d->c_used, d->flat ? " flat" : "");
+        printf("  %-30s %-14s %-7.1f %-20s %.3g%s, %.3g%s%s\n", d->label, b, d->N_k, c,
+               d->b_used, d->b_snapped ? "s" : "f", d->c_used,
+               d->c_undetermined ? " (undetermined)" : d->c_snapped ? "s" : "f",
+               d->flat ? " flat" : "");
     }
     printf("  %-38s %-8s %-12s %-7s %-7s %-22s %s\n", "claim", "source", "rate (O: bound)", "expect",
            "model", "measured [95%]", "verdict");
@@ -156,10 +183,51 @@ progress(void *ctx, const char *sampler, const char *step, double fraction)
     fflush(stderr);
 }
 
+/* Claims from a file, one `KEY: RATE` per line; '#' starts a comment. */
+static int
+read_claims(const char *cmd, const char *path, aniso_verify_user_claim *claims, size_t *n,
+            size_t max)
+{
+    FILE *fp = fopen(path, "r");
+    char line[256];
+    size_t lineno = 0;
+    if (!fp) {
+        aniso_error(ANISO_EIO, "%s: cannot open the claims file", path);
+        return aniso_cli_error(cmd, ANISO_EIO);
+    }
+    while (fgets(line, sizeof line, fp)) {
+        char *h = strchr(line, '#'), *p = line, *e;
+        lineno++;
+        if (h)
+            *h = '\0';
+        e = p + strlen(p);
+        while (e > p && (e[-1] == '\n' || e[-1] == '\r' || e[-1] == ' ' || e[-1] == '\t'))
+            *--e = '\0';
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p)
+            continue;
+        if (*n == max) {
+            fclose(fp);
+            return aniso_cli_usage_error(cmd, "%s:%zu: more than %zu claims", path, lineno, max);
+        }
+        if (aniso_verify_claim_parse(p, &claims[*n])) {
+            char msg[512];
+            snprintf(msg, sizeof msg, "%s", aniso_error_message());
+            fclose(fp);
+            aniso_error(ANISO_EFORMAT, "%s:%zu: %s", path, lineno, msg);
+            return aniso_cli_error(cmd, ANISO_EFORMAT);
+        }
+        (*n)++;
+    }
+    fclose(fp);
+    return 0;
+}
+
 int
 aniso_cmd_verify(int argc, char **argv)
 {
-    enum { O_ALL = 256, O_NRANGE, O_PRANGE, O_SEED, O_TOL, O_HALF, O_ALPHA, O_SHEAR,
+    enum { O_ALL = 256, O_NRANGE, O_NRULE, O_CLAIM, O_CLAIMS, O_PRANGE, O_SEED, O_TOL, O_HALF, O_ALPHA, O_SHEAR,
            O_THOROUGH, O_JSON, O_QUIET, O_WRAP };
     static const struct option opts[] = {
         { "sampler", required_argument, NULL, 's' },
@@ -169,6 +237,10 @@ aniso_cmd_verify(int argc, char **argv)
         { "all", no_argument, NULL, O_ALL },
         { "n-range", required_argument, NULL, O_NRANGE },
         { "realizations", required_argument, NULL, 'r' },
+        { "n", required_argument, NULL, 'n' },
+        { "n-rule", required_argument, NULL, O_NRULE },
+        { "claim", required_argument, NULL, O_CLAIM },
+        { "claims", required_argument, NULL, O_CLAIMS },
         { "profile-range", required_argument, NULL, O_PRANGE },
         { "seed", required_argument, NULL, O_SEED },
         { "tolerance", required_argument, NULL, O_TOL },
@@ -184,14 +256,19 @@ aniso_cmd_verify(int argc, char **argv)
     const char *cmd = "verify", *sampler = NULL;
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
-    size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, m;
+    size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
+    size_t nlist[64], nn = 0;
+    aniso_n_rule nrule = ANISO_N_ANY;
+    int have_rule = 0;
+    aniso_verify_user_claim claims[64];
+    size_t nclaims = 0;
     int all = 0, json = 0, quiet = 0, thorough = 0, wrap = 0, c, st = 0;
     const char *inputs[64];
     size_t ninputs = 0;
     const aniso_sampler_type *const *types = aniso_sampler_types();
 
     aniso_verify_options_default(&vo);
-    while ((c = getopt_long(argc, argv, "s:i:d:r:h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:i:d:r:n:h", opts, NULL)) != -1) {
         st = 0;
         switch (c) {
         case 's': sampler = optarg; break;
@@ -205,6 +282,20 @@ aniso_cmd_verify(int argc, char **argv)
         case O_ALL: all = 1; break;
         case O_NRANGE: st = aniso_cli_parse_range(cmd, "--n-range", optarg, &vo.n_min, &vo.n_max); break;
         case 'r': st = aniso_cli_parse_size(cmd, "--realizations", optarg, &vo.realizations); break;
+        case 'n': st = aniso_cli_parse_sizes(cmd, "--n", optarg, nlist, 64, &nn); break;
+        case O_NRULE:
+            if (aniso_n_rule_parse(optarg, &nrule))
+                return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
+            have_rule = 1;
+            break;
+        case O_CLAIM:
+            if (nclaims == 64)
+                return aniso_cli_usage_error(cmd, "at most 64 claims");
+            if (aniso_verify_claim_parse(optarg, &claims[nclaims]))
+                return aniso_cli_usage_error(cmd, "--claim: %s", aniso_error_message());
+            nclaims++;
+            break;
+        case O_CLAIMS: st = read_claims(cmd, optarg, claims, &nclaims, 64); break;
         case O_PRANGE:
             st = aniso_cli_parse_range(cmd, "--profile-range", optarg, &vo.profile_n_min,
                                        &vo.profile_n_max);
@@ -242,16 +333,32 @@ aniso_cmd_verify(int argc, char **argv)
     }
     if (!quiet && aniso_cli_stderr_is_tty())
         vo.progress = progress;
+    if (have_rule && nrule == ANISO_N_LIST && !nn)
+        return aniso_cli_usage_error(cmd, "--n-rule list needs --n LIST");
+    if (nn) {
+        vo.n_list = nlist;
+        vo.n_count = nn;
+    }
+    vo.user_claims = claims;
+    vo.nuser_claims = nclaims;
+    if (all && (nclaims || have_rule))
+        return aniso_cli_usage_error(cmd, "--claim and --n-rule describe one sampler: not "
+                                     "with --all");
 
     results = calloc(32, sizeof *results);
     if (!results)
         return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
     for (i = 0; (all ? types[i] != NULL : i == 0) && !st; i++) {
         const char *name = all ? types[i]->name : sampler;
-        size_t pass, npasses = (all && !strcmp(name, "jitter")) ? 2 : 1;
+        const size_t *vdims = all ? types[i]->verify_dims : NULL;
+        size_t pass, npasses = 1;
+        while (vdims && vdims[npasses])
+            npasses++;
+        if (vdims && !vdims[0])
+            npasses = 0;
         for (pass = 0; pass < npasses && !st; pass++) {
             aniso_sampler *s = NULL;
-            size_t dim = all ? (pass ? 3 : types[i]->dim_default) : d;
+            size_t dim = all ? (vdims ? vdims[pass] : types[i]->dim_default) : d;
             if (ninputs) {
                 aniso_pointset *sets[64];
                 aniso_read_options ro;
@@ -270,6 +377,12 @@ aniso_cmd_verify(int argc, char **argv)
             } else {
                 st = aniso_sampler_alloc(name, dim, &s);
             }
+            if (!st && have_rule && nrule == ANISO_N_LIST)
+                st = aniso_sampler_set_n_list(s, nlist, nn);
+            else if (!st && have_rule)
+                st = aniso_sampler_set_n_rule(s, nrule);
+            if (!st && nres == 32)
+                st = aniso_error(ANISO_EINVAL, "more than 32 verify runs");
             if (!st)
                 st = aniso_verify_sampler(s, &vo, &results[nres]);
             if (!st)
@@ -292,6 +405,7 @@ aniso_cmd_verify(int argc, char **argv)
             nfail += v == ANISO_VERDICT_FAIL;
             npass += v == ANISO_VERDICT_PASS;
             ninc += v == ANISO_VERDICT_INCONCLUSIVE;
+            ntheory += v == ANISO_VERDICT_THEORY;
         }
     }
     if (json) {
@@ -300,9 +414,19 @@ aniso_cmd_verify(int argc, char **argv)
         for (i = 0; i < nres; i++)
             json_array_append_new(arr, result_json(results[i]));
         json_object_set_new(o, "results", arr);
-        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I}", "claims",
+        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I, s:I}", "claims",
                             (json_int_t) m, "pass", (json_int_t) npass, "fail",
-                            (json_int_t) nfail, "inconclusive", (json_int_t) ninc));
+                            (json_int_t) nfail, "inconclusive", (json_int_t) ninc,
+                            "theory", (json_int_t) ntheory));
+        json_object_set_new(o, "rules", json_pack("{s:s, s:s, s:s, s:s, s:f, s:f}",
+                            "fail", "rejected by Holm-Bonferroni over every claim of the run",
+                            "pass", "tight: the whole interval within margin of -p (TOST); "
+                            "bound: the interval's upper end <= -p + margin",
+                            "inconclusive", "neither; or a PASS withheld (not yet asymptotic, "
+                            "half-width above max_halfwidth)",
+                            "theory", "a rejected spectrum claim whose model integral agrees "
+                            "with the measurement at the same N",
+                            "margin", vo.tolerance, "confidence", vo.confidence));
         json_object_set_new(o, "multiple_testing", json_pack("{s:s, s:f, s:I}", "method",
                             "Holm-Bonferroni", "alpha", vo.alpha, "family", (json_int_t) m));
         json_object_set_new(o, "provenance", json_pack("{s:s, s:I, s:s, s:s}", "version",
@@ -317,9 +441,9 @@ aniso_cmd_verify(int argc, char **argv)
     } else {
         for (i = 0; i < nres; i++)
             print_result(results[i]);
-        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE; family-wise error "
-               "controlled at %.3g by Holm-Bonferroni over all %zu claims.\n", m, npass, nfail,
-               ninc, vo.alpha, m);
+        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE, %zu THEORY; family-wise "
+               "error controlled at %.3g by Holm-Bonferroni over all %zu claims; equivalence "
+               "margin %.2g.\n", m, npass, nfail, ninc, ntheory, vo.alpha, m, vo.tolerance);
     }
     for (i = 0; i < nres; i++)
         aniso_verify_result_free(results[i]);

@@ -21,6 +21,17 @@ cmj_generate(size_t n, size_t d, uint64_t seed, size_t realization, double *out)
     return ANISO_SUCCESS;
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_cmj[] = {
+    { "disk", 3, 2, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: the sqrt(N) off-axis strata dominate" },
+    { "gaussian", 2, 1, 0, 0,
+      "Singh & Jarosz 2017 reasoning: sqrt(N) off-axis strata, b = 2 (empirical)" },
+    { "step", 2, 1, 0, 0,
+      "N strata along the axes (empirical, from the stratification)" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
 const aniso_sampler_type aniso_sampler_cmj = {
     "cmj",
     "2-D correlated multi-jitter, any N (m = floor(sqrt N) columns, N strata in y, "
@@ -34,4 +45,7 @@ const aniso_sampler_type aniso_sampler_cmj = {
     cmj_generate,
     "Kensler 2013, Correlated Multi-Jittered Sampling, Pixar Technical Memo 13-01, "
     "Listing 6",
+    ANISO_N_SQUARE, /* m x m cells complete only at N = m^2 */
+    NULL,
+    rates_cmj,
 };

@@ -164,6 +164,9 @@ const aniso_sampler_type aniso_sampler_halton = {
     halton_generate,
     "Halton 1960, On the efficiency of certain quasi-random sequences of points in "
     "evaluating multi-dimensional integrals, Numer. Math. 2:84-90",
+    ANISO_N_ANY,
+    NULL,
+    NULL,
 };
 
 const aniso_sampler_type aniso_sampler_halton_scrambled = {
@@ -177,4 +180,7 @@ const aniso_sampler_type aniso_sampler_halton_scrambled = {
     halton_scrambled_generate,
     "Halton 1960, Numer. Math. 2:84-90, with random digit permutations (Braaten & Weller "
     "1979, J. Comput. Phys. 33:249-258; pbrt-v4 ScrambledRadicalInverse)",
+    ANISO_N_ANY,
+    NULL,
+    NULL,
 };

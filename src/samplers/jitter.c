@@ -38,6 +38,22 @@ n_round_4(size_t n, size_t d)
     return aniso_smp_n_power_round(n, 4);
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_jitter[] = {
+    { "disk", 3, 2, 0, 1,
+      "Pilleboue et al. 2015, Variance analysis for Monte Carlo integration, ACM TOG 34(4): jitter worst case N^-(1+1/d)" },
+    { "gaussian", 2, 1, 0, 1,
+      "Pilleboue et al. 2015, ACM TOG 34(4): jitter best case N^-(1+2/d)" },
+    { "step", 3, 2, 0, 0,
+      "derivation (not a published theorem): the axis (1,0) has sqrt(N) strata, Var ~ N^-1 N_k^-1" },
+    { "ball", 4, 3, 0, 1,
+      "Pilleboue et al. 2015, ACM TOG 34(4): jitter worst case N^-(1+1/d), d = 3" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
+/* verify --all checks jitter in 2-D and 3-D (the ball). */
+static const size_t dims_jitter[] = { 2, 3, 0 };
+
 const aniso_sampler_type aniso_sampler_jitter = {
     "jitter",
     "one uniform point in each cell of an m^d grid, coordinate 0 fastest",
@@ -48,6 +64,20 @@ const aniso_sampler_type aniso_sampler_jitter = {
     aniso_smp_n_power_round,
     jitter_generate,
     "Cook 1986, Stochastic sampling in computer graphics, ACM TOG 5(1):51-72",
+    ANISO_N_ANY,
+    dims_jitter,
+    rates_jitter,
+};
+
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_stratified4d[] = {
+    { "gaussian4", 3, 2, 0, 1,
+      "Pilleboue et al. 2015, ACM TOG 34(4): jitter best case N^-(1+2/d), d = 4" },
+    { "lf", 3, 2, 0, 0,
+      "derivation: 4-D jitter has N^(1/4) strata along every direction" },
+    { "lf-sheared", 3, 2, 0, 0,
+      "derivation: the XY projection has N^(1/4) strata per axis" },
+    { NULL, 0, 0, 0, 0, NULL }
 };
 
 const aniso_sampler_type aniso_sampler_stratified4d = {
@@ -60,4 +90,7 @@ const aniso_sampler_type aniso_sampler_stratified4d = {
     n_round_4,
     jitter_generate,
     "Cook 1986, Stochastic sampling in computer graphics, ACM TOG 5(1):51-72",
+    ANISO_N_ANY,
+    NULL,
+    rates_stratified4d,
 };

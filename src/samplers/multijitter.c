@@ -47,6 +47,17 @@ multijitter_generate(size_t n, size_t d, uint64_t seed, size_t realization, doub
     return ANISO_SUCCESS;
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_multijitter[] = {
+    { "disk", 3, 2, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: the sqrt(N) off-axis strata dominate" },
+    { "gaussian", 2, 1, 0, 0,
+      "Singh & Jarosz 2017 reasoning: sqrt(N) off-axis strata, b = 2 (empirical)" },
+    { "step", 2, 1, 0, 0,
+      "N strata along the axes (empirical, from the stratification)" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
 const aniso_sampler_type aniso_sampler_multijitter = {
     "multijitter",
     "2-D multi-jitter: one point per cell of an m x n grid and per 1/N stratum of each axis",
@@ -58,4 +69,7 @@ const aniso_sampler_type aniso_sampler_multijitter = {
     mj_n_round,
     multijitter_generate,
     "Chiu, Shirley & Wang 1994, Multi-jittered sampling, Graphics Gems IV, pp. 370-374",
+    ANISO_N_ANY,
+    NULL,
+    rates_multijitter,
 };

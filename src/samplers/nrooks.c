@@ -37,6 +37,17 @@ nrooks_generate(size_t n, size_t d, uint64_t seed, size_t realization, double *o
     return ANISO_SUCCESS;
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_nrooks[] = {
+    { "disk", 1, 1, 0, 1,
+      "Singh & Jarosz 2017, Convergence analysis for anisotropic Monte Carlo sampling spectra, ACM TOG 36(4):137: flat off the axes gives N^-1" },
+    { "gaussian", 1, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: flat off the axes gives N^-1" },
+    { "step", 2, 1, 0, 1,
+      "Stein 1987, Technometrics 29(2): Latin hypercube sampling removes additive parts; the axis has N strata" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
 const aniso_sampler_type aniso_sampler_nrooks = {
     "nrooks",
     "Latin hypercube: one point in each of the N strata of every axis",
@@ -47,4 +58,7 @@ const aniso_sampler_type aniso_sampler_nrooks = {
     aniso_smp_n_any_round,
     nrooks_generate,
     "McKay, Beckman & Conover 1979, Technometrics 21(2):239-245; Shirley 1991 (N-rooks)",
+    ANISO_N_ANY,
+    NULL,
+    rates_nrooks,
 };

@@ -20,6 +20,17 @@ random_generate(size_t n, size_t d, uint64_t seed, size_t realization, double *o
     return ANISO_SUCCESS;
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_random[] = {
+    { "disk", 1, 1, 0, 1,
+      "i.i.d. sampling: Var = sigma^2 / N (any textbook; e.g. Owen, Monte Carlo theory, methods and examples, ch. 2)" },
+    { "gaussian", 1, 1, 0, 1,
+      "i.i.d. sampling: Var = sigma^2 / N (any textbook; e.g. Owen, Monte Carlo theory, methods and examples, ch. 2)" },
+    { "step", 1, 1, 0, 1,
+      "i.i.d. sampling: Var = sigma^2 / N (any textbook; e.g. Owen, Monte Carlo theory, methods and examples, ch. 2)" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
 const aniso_sampler_type aniso_sampler_random = {
     "random",
     "independent uniform points (white noise)",
@@ -30,4 +41,7 @@ const aniso_sampler_type aniso_sampler_random = {
     aniso_smp_n_any_round,
     random_generate,
     "uniform i.i.d. Monte Carlo sampling",
+    ANISO_N_ANY,
+    NULL,
+    rates_random,
 };

@@ -38,4 +38,7 @@ const aniso_sampler_type aniso_sampler_regular = {
     aniso_smp_n_power_round,
     regular_generate,
     "regular grid (product midpoint rule)",
+    ANISO_N_ANY,
+    NULL,
+    NULL,
 };

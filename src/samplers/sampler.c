@@ -55,7 +55,147 @@ struct aniso_sampler {
     aniso_exec *exec;
     aniso_pointset **sets;          /* point files, one per N (owned) */
     size_t nsets;
+    int rule_set;                   /* the user restricted N to `rule` */
+    aniso_n_rule rule;
+    size_t *n_list;                 /* ANISO_N_LIST (owned, increasing) */
+    size_t n_list_count;
 };
+
+const char *
+aniso_n_rule_name(aniso_n_rule r)
+{
+    switch (r) {
+    case ANISO_N_SQUARE: return "square";
+    case ANISO_N_POW2: return "pow2";
+    case ANISO_N_POW4: return "pow4";
+    case ANISO_N_LIST: return "list";
+    default: return "any";
+    }
+}
+
+int
+aniso_n_rule_parse(const char *str, aniso_n_rule *r)
+{
+    static const aniso_n_rule all[] = { ANISO_N_ANY, ANISO_N_SQUARE, ANISO_N_POW2,
+                                        ANISO_N_POW4, ANISO_N_LIST };
+    size_t i;
+    for (i = 0; i < sizeof all / sizeof all[0]; i++)
+        if (!strcmp(str, aniso_n_rule_name(all[i]))) {
+            *r = all[i];
+            return ANISO_SUCCESS;
+        }
+    return aniso_error(ANISO_EINVAL, "unknown N rule '%s' (known: any, square, pow2, pow4, "
+                       "list)", str);
+}
+
+/* 1 when n obeys the rule (list: s's list). */
+static int
+rule_ok(const aniso_sampler *s, aniso_n_rule rule, size_t n)
+{
+    size_t i;
+    switch (rule) {
+    case ANISO_N_SQUARE: return aniso_sampler_iroot(n, 2) != 0;
+    case ANISO_N_POW2: return aniso_sampler_is_pow2(n);
+    case ANISO_N_POW4: return aniso_sampler_is_pow2(n) && (__builtin_ctzl(n) % 2) == 0;
+    case ANISO_N_LIST:
+        for (i = 0; i < s->n_list_count; i++)
+            if (s->n_list[i] == n)
+                return 1;
+        return 0;
+    default: return 1;
+    }
+}
+
+/* The n obeying the rule nearest to n (ties go up). */
+static size_t
+rule_round(const aniso_sampler *s, aniso_n_rule rule, size_t n)
+{
+    size_t a = 1, b, i;
+    if (n < 1)
+        n = 1;
+    switch (rule) {
+    case ANISO_N_SQUARE:
+        a = (size_t) floor(sqrt((double) n));
+        while (a * a > n)
+            a--;
+        while ((a + 1) * (a + 1) <= n)
+            a++;
+        if (a == 0)
+            return 1;
+        b = a + 1;
+        return n - a * a < b * b - n ? a * a : b * b;
+    case ANISO_N_POW2:
+    case ANISO_N_POW4: {
+        size_t step = rule == ANISO_N_POW2 ? 2 : 4;
+        while (a * step <= n)
+            a *= step;
+        b = a * step;
+        return n - a < b - n ? a : b;
+    }
+    case ANISO_N_LIST: {
+        size_t best = s->n_list_count ? s->n_list[0] : n;
+        for (i = 1; i < s->n_list_count; i++) {
+            size_t m = s->n_list[i];
+            size_t dm = m > n ? m - n : n - m, db = best > n ? best - n : n - best;
+            if (dm < db || (dm == db && m > best))
+                best = m;
+        }
+        return best;
+    }
+    default: return n;
+    }
+}
+
+int
+aniso_sampler_set_n_rule(aniso_sampler *s, aniso_n_rule rule)
+{
+    if (rule == ANISO_N_LIST && !s->n_list_count)
+        return aniso_error(ANISO_EINVAL, "%s: N rule 'list' needs a list of N", s->spec);
+    s->rule_set = 1;
+    s->rule = rule;
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_sampler_set_n_list(aniso_sampler *s, const size_t *n, size_t count)
+{
+    size_t *l, i, j;
+    if (count == 0)
+        return aniso_error(ANISO_EINVAL, "%s: an empty list of N", s->spec);
+    l = malloc(count * sizeof *l);
+    if (!l)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (i = 0; i < count; i++) {
+        if (n[i] == 0) {
+            free(l);
+            return aniso_error(ANISO_EINVAL, "%s: N = 0 in the list of N", s->spec);
+        }
+        /* Insertion sort: lists are short. */
+        for (j = i; j > 0 && l[j - 1] > n[i]; j--)
+            l[j] = l[j - 1];
+        l[j] = n[i];
+    }
+    free(s->n_list);
+    s->n_list = l;
+    s->n_list_count = count;
+    s->rule_set = 1;
+    s->rule = ANISO_N_LIST;
+    return ANISO_SUCCESS;
+}
+
+aniso_n_rule
+aniso_sampler_sweep_rule(const aniso_sampler *s)
+{
+    if (s->rule_set)
+        return s->rule;
+    return s->type ? s->type->sweep_rule : ANISO_N_ANY;
+}
+
+const aniso_sampler_rate *
+aniso_sampler_rates(const aniso_sampler *s)
+{
+    return s->type ? s->type->rates : NULL;
+}
 
 int
 aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out)
@@ -188,6 +328,7 @@ aniso_sampler_free(aniso_sampler *s)
         free(s->sets);
     }
     aniso_exec_free(s->exec);
+    free(s->n_list);
     free(s->spec);
     free(s);
 }
@@ -228,10 +369,12 @@ aniso_sampler_round_n(const aniso_sampler *s, size_t n)
         }
         return best;
     }
-    if (!s->type)
-        return n ? n : 1;
     if (n > MAX_N)
         n = MAX_N;
+    if (s->rule_set)
+        n = rule_round(s, s->rule, n);
+    if (!s->type)
+        return n ? n : 1;
     return s->type->n_round(n ? n : 1, s->d);
 }
 
@@ -248,6 +391,10 @@ aniso_sampler_check_n(const aniso_sampler *s, size_t n)
         return aniso_error(ANISO_EINVAL, "%s: no point file has N = %zu; the nearest is %zu",
                            s->spec, n, aniso_sampler_round_n(s, n));
     }
+    if (s->rule_set && !rule_ok(s, s->rule, n))
+        return aniso_error(ANISO_EINVAL, "sampler '%s' is restricted to N rule '%s': N = %zu "
+                           "is not allowed; the nearest allowed is %zu", s->spec,
+                           aniso_n_rule_name(s->rule), n, rule_round(s, s->rule, n));
     if (!s->type || s->type->n_ok(n, s->d))
         return ANISO_SUCCESS;
     return aniso_error(ANISO_EINVAL, "sampler '%s' cannot make N = %zu points in %zu-D: it "
@@ -269,7 +416,15 @@ aniso_sampler_n_sweep(const aniso_sampler *s, size_t lo, size_t hi, double ratio
     for (target = (double) lo; target <= (double) hi * 1.0000001 && count < max;
          target *= ratio) {
         size_t n = aniso_sampler_round_n(s, (size_t) llround(target));
-        if (n >= lo && n <= hi && n > last)
+        aniso_n_rule rule = aniso_sampler_sweep_rule(s);
+        /* A type whose structure is complete only at some N (its
+         * sweep_rule) is swept there: between them the variance jumps. */
+        if (!s->sets && !s->rule_set && rule != ANISO_N_ANY) {
+            n = rule_round(s, rule, (size_t) llround(target));
+            if (s->type && !s->type->n_ok(n, s->d))
+                continue;
+        }
+        if (n >= lo && n <= hi && n > last && (s->sets || !s->rule_set || rule_ok(s, s->rule, n)))
             out[count++] = last = n;
     }
     return count;

@@ -27,6 +27,32 @@ extern "C" {
 typedef int (*aniso_sampler_generate_fn)(size_t n, size_t d, uint64_t seed,
                                          size_t realization, double *out);
 
+/* Which N a sampler makes (or, for a built-in type, at which N its
+ * structure is complete, e.g. correlated multi-jitter's m x m cells). */
+typedef enum {
+    ANISO_N_ANY = 0,
+    ANISO_N_SQUARE,           /* N = m^2 */
+    ANISO_N_POW2,             /* N = 2^k */
+    ANISO_N_POW4,             /* N = 4^k */
+    ANISO_N_LIST              /* a user's list (aniso_sampler_set_n_list) */
+} aniso_n_rule;
+
+/* "any", "square", "pow2", "pow4", "list"; parse returns ANISO_EINVAL for
+ * anything else. */
+const char *aniso_n_rule_name(aniso_n_rule r);
+int aniso_n_rule_parse(const char *s, aniso_n_rule *r);
+
+/* A published convergence rate Var = O(N^-p (log N)^q) for one of
+ * verify's claim keys ("disk", "gaussian", "step", "ball", "lf",
+ * "lf-sheared", "gaussian4", "occ-near", "occ-far"). */
+typedef struct {
+    const char *claim;        /* NULL ends a list */
+    long p_num, p_den;
+    int q;
+    int proven;               /* 1: a theorem; 0: an empirical observation */
+    const char *citation;     /* where it is published, and what it says */
+} aniso_sampler_rate;
+
 typedef struct {
     const char *name;         /* CLI name, e.g. "jitter" */
     const char *description;  /* one line */
@@ -40,6 +66,14 @@ typedef struct {
     size_t (*n_round)(size_t n, size_t d);
     aniso_sampler_generate_fn generate;
     const char *reference;    /* the published algorithm */
+    /* The N at which its structure is complete: the N sweeps use (ANY: all
+     * the N it can make). */
+    aniso_n_rule sweep_rule;
+    /* Dimensions `verify --all` checks it in, 0-terminated (NULL: its
+     * default dimension only). */
+    const size_t *verify_dims;
+    /* Its published rates, ended by a NULL claim (NULL: none known). */
+    const aniso_sampler_rate *rates;
 } aniso_sampler_type;
 
 /* The registry: a NULL-terminated array of every built-in type. */
@@ -87,6 +121,21 @@ size_t aniso_sampler_round_n(const aniso_sampler *s, size_t n);
  * written to out. */
 size_t aniso_sampler_n_sweep(const aniso_sampler *s, size_t lo, size_t hi, double ratio,
                              size_t *out, size_t max);
+
+/* Restrict the N the sampler is asked for to a rule (for exec: samplers:
+ * the N the user's program can make; for a built-in type, intersected
+ * with its own rule).  ANISO_N_LIST needs aniso_sampler_set_n_list. */
+int aniso_sampler_set_n_rule(aniso_sampler *s, aniso_n_rule rule);
+
+/* Restrict the N to a list (copied; increasing order not required). */
+int aniso_sampler_set_n_list(aniso_sampler *s, const size_t *n, size_t count);
+
+/* The rule sweeps follow: the instance's, else the type's sweep_rule. */
+aniso_n_rule aniso_sampler_sweep_rule(const aniso_sampler *s);
+
+/* The published rates of the sampler's type (NULL for exec: and point
+ * sets, and types with none). */
+const aniso_sampler_rate *aniso_sampler_rates(const aniso_sampler *s);
 
 /* For exec: samplers, the time each run of the command may take
  * (default 60 s). */

@@ -115,6 +115,15 @@ cmj_shuffled_generate(size_t n, size_t d, uint64_t seed, size_t realization, dou
     return ANISO_SUCCESS;
 }
 
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_stratified2d[] = {
+    { "lf", 1, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: XU is decorrelated by the shuffle" },
+    { "lf-sheared", 2, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: shear aligns the integrand with XY (sqrt(N) strata)" },
+    { NULL, 0, 0, 0, 0, NULL }
+};
+
 const aniso_sampler_type aniso_sampler_stratified2d = {
     "stratified2d",
     "4-D: (x, y) and (u, v) independent 2-D jitters on sqrt(N) x sqrt(N) grids, (u, v) "
@@ -127,6 +136,18 @@ const aniso_sampler_type aniso_sampler_stratified2d = {
     stratified2d_generate,
     "Cook 1986, ACM TOG 5(1):51-72; padded 2-D strata as in Pharr, Jakob & Humphreys, "
     "Physically Based Rendering (StratifiedSampler); Singh & Jarosz 2017",
+    ANISO_N_ANY,
+    NULL,
+    rates_stratified2d,
+};
+
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_multijitter_shuffled[] = {
+    { "lf", 1, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: XU is decorrelated by the shuffle" },
+    { "lf-sheared", 2, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: shear aligns the integrand with XY (sqrt(N) strata)" },
+    { NULL, 0, 0, 0, 0, NULL }
 };
 
 const aniso_sampler_type aniso_sampler_multijitter_shuffled = {
@@ -141,6 +162,18 @@ const aniso_sampler_type aniso_sampler_multijitter_shuffled = {
     multijitter_shuffled_generate,
     "Chiu, Shirley & Wang 1994, Graphics Gems IV, pp. 370-374; padded as in "
     "Singh & Jarosz 2017, ACM TOG 36(4):137",
+    ANISO_N_ANY,
+    NULL,
+    rates_multijitter_shuffled,
+};
+
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_cmj_shuffled[] = {
+    { "lf", 1, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: XU is decorrelated by the shuffle" },
+    { "lf-sheared", 2, 1, 0, 1,
+      "Singh & Jarosz 2017, ACM TOG 36(4):137: shear aligns the integrand with XY (sqrt(N) strata)" },
+    { NULL, 0, 0, 0, 0, NULL }
 };
 
 const aniso_sampler_type aniso_sampler_cmj_shuffled = {
@@ -155,4 +188,7 @@ const aniso_sampler_type aniso_sampler_cmj_shuffled = {
     cmj_shuffled_generate,
     "Kensler 2013, Pixar Technical Memo 13-01, Listing 6; padded as in "
     "Singh & Jarosz 2017, ACM TOG 36(4):137",
+    ANISO_N_SQUARE, /* m x m cells complete only at N = m^2 */
+    NULL,
+    rates_cmj_shuffled,
 };

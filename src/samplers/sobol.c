@@ -197,6 +197,18 @@ const aniso_sampler_type aniso_sampler_sobol = {
     sobol_generate,
     "Sobol 1967, USSR Comput. Math. Math. Phys. 7(4):86-112; direction numbers of "
     "Joe & Kuo 2008, SIAM J. Sci. Comput. 30(5):2635-2654 (new-joe-kuo-6.21201)",
+    ANISO_N_ANY,
+    NULL,
+    NULL,
+};
+
+/* Published rates verify checks as O() bounds (proven: 1, empirical: 0). */
+static const aniso_sampler_rate rates_sobol_owen[] = {
+    { "disk", 3, 2, 0, 0,
+      "empirical for scrambled nets with edges (He & Wang 2015: about N^-(1+1/(2d-1)))" },
+    { "gaussian", 3, 1, 1, 1,
+      "Owen 1997, Scrambled net variance for integrals of smooth functions, Ann. Stat. 25(4): N^-3 (log N)^(d-1)" },
+    { NULL, 0, 0, 0, 0, NULL }
 };
 
 const aniso_sampler_type aniso_sampler_sobol_owen = {
@@ -210,4 +222,7 @@ const aniso_sampler_type aniso_sampler_sobol_owen = {
     sobol_owen_generate,
     "Owen 1995, Randomly permuted (t,m,s)-nets and (t,s)-sequences, LNS 106:299-317; "
     "hashed per-node scrambling as in Burley 2020, JCGT 9(4); Joe-Kuo 2008 directions",
+    ANISO_N_ANY,
+    NULL,
+    rates_sobol_owen,
 };

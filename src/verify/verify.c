@@ -23,6 +23,7 @@ aniso_verdict_name(aniso_verdict v)
     switch (v) {
     case ANISO_VERDICT_PASS: return "PASS";
     case ANISO_VERDICT_FAIL: return "FAIL";
+    case ANISO_VERDICT_THEORY: return "THEORY";
     default: return "INCONCLUSIVE";
     }
 }
@@ -57,14 +58,19 @@ aniso_verify_p_value(double expected, double slope, const double ci[2], double t
 {
     double z = gsl_cdf_ugaussian_Pinv(0.5 + confidence / 2.0);
     double se = (ci[1] - ci[0]) / (2.0 * z);
-    /* A bound N^-p is contradicted only by a shallower slope (one-sided). */
-    double excess = upper_bound ? slope - expected - tolerance
-                                : fabs(slope - expected) - tolerance;
+    double d = slope - expected, p;
     if (!isfinite(se) || se <= 0.0 || !isfinite(slope) || !isfinite(expected))
         return 1.0;
-    if (excess <= 0.0)
-        return 1.0;
-    return (upper_bound ? 1.0 : 2.0) * gsl_cdf_ugaussian_Q(excess / se);
+    /* A bound N^-p is contradicted only by a shallower slope (one-sided):
+     * the null is "true slope <= -p + m", least favourable at its edge. */
+    if (upper_bound)
+        return gsl_cdf_ugaussian_Q((d - tolerance) / se);
+    /* The null "|true slope + p| <= m": the supremum over it of
+     * P(|estimate + p| >= |d|) is attained at the edge nearest d, where it
+     * is Q((|d| - m)/se) + Q((|d| + m)/se). */
+    p = gsl_cdf_ugaussian_Q((fabs(d) - tolerance) / se)
+        + gsl_cdf_ugaussian_Q((fabs(d) + tolerance) / se);
+    return p > 1.0 ? 1.0 : p;
 }
 
 int
@@ -121,7 +127,9 @@ aniso_verify_decide(double expected, double slope, const double ci[2], double sl
                     char *reason, size_t reason_size)
 {
     double half = (ci[1] - ci[0]) / 2.0;
-    double dist = fabs(slope - expected);
+    double lo = expected - tolerance, hi = expected + tolerance;
+    int inside, transient;
+    char tail[160] = "";
 
     if (!isfinite(expected)) {
         snprintf(reason, reason_size, "no symbolic prediction (the monomial law does not apply)");
@@ -131,40 +139,59 @@ aniso_verify_decide(double expected, double slope, const double ci[2], double sl
         snprintf(reason, reason_size, "no slope could be fitted (too few N with a positive variance)");
         return ANISO_VERDICT_INCONCLUSIVE;
     }
-    if (half > max_halfwidth) {
-        snprintf(reason, reason_size, "interval half-width %.3f exceeds %.3f: more realisations "
-                 "or a longer sweep needed", half, max_halfwidth);
+    /* A sweep still in its transient has no single slope: the upper half
+     * of the sweep differs from the whole, in either direction. */
+    transient = isfinite(slope_upper) && fabs(slope_upper - slope) > tolerance + half;
+    if (transient)
+        snprintf(tail, sizeof tail, "; the upper half of the sweep gives %.3f (whole %.3f): not "
+                 "yet asymptotic", slope_upper, slope);
+    /* A significant rejection is never hidden, not even by the transient
+     * rule: it only withholds a PASS. */
+    if (rejected) {
+        if (upper_bound)
+            snprintf(reason, reason_size, "FAIL rule: rejected by Holm-Bonferroni over all claims "
+                     "of the run (null: true slope <= %.3f + %.2g); slope %.3f [%.3f, %.3f]%s",
+                     expected, tolerance, slope, ci[0], ci[1], tail);
+        else
+            snprintf(reason, reason_size, "FAIL rule: rejected by Holm-Bonferroni over all claims "
+                     "of the run (null: true slope within %.2g of %.3f); slope %.3f [%.3f, %.3f]%s",
+                     tolerance, expected, slope, ci[0], ci[1], tail);
+        return ANISO_VERDICT_FAIL;
+    }
+    inside = upper_bound ? ci[1] <= hi : (ci[0] >= lo && ci[1] <= hi);
+    if (inside && half > max_halfwidth) {
+        snprintf(reason, reason_size, "the interval [%.3f, %.3f] meets the PASS rule but its "
+                 "half-width %.3f exceeds %.3f: more realisations or a longer sweep needed",
+                 ci[0], ci[1], half, max_halfwidth);
         return ANISO_VERDICT_INCONCLUSIVE;
     }
-    if (dist <= half + tolerance) {
-        snprintf(reason, reason_size, "slope %.3f within %.3f (half-width) + %.3f (tolerance) of "
-                 "%.3f", slope, half, tolerance, expected);
+    if (inside && transient) {
+        snprintf(reason, reason_size, "the interval [%.3f, %.3f] meets the PASS rule, but the "
+                 "upper half of the sweep gives %.3f (whole %.3f): not yet asymptotic, no PASS",
+                 ci[0], ci[1], slope_upper, slope);
+        return ANISO_VERDICT_INCONCLUSIVE;
+    }
+    if (inside) {
+        if (upper_bound)
+            snprintf(reason, reason_size, "PASS rule (bound): interval [%.3f, %.3f] ends at or "
+                     "below %.3f + %.2g = %.3f", ci[0], ci[1], expected, tolerance, hi);
+        else
+            snprintf(reason, reason_size, "PASS rule (equivalence, TOST): interval [%.3f, %.3f] "
+                     "lies within %.3f +- %.2g = [%.3f, %.3f]", ci[0], ci[1], expected,
+                     tolerance, lo, hi);
         return ANISO_VERDICT_PASS;
     }
-    if (upper_bound && slope < expected) {
-        snprintf(reason, reason_size, "slope %.3f is steeper than the bound %.3f: the upper "
-                 "bound O(N^%.3f) holds (the sampler converges faster)", slope, expected,
-                 expected);
-        return ANISO_VERDICT_PASS;
-    }
-    /* Outside.  A sweep still in its transient would make any claim look
-     * wrong: compare the upper half of the sweep with the whole. */
-    if (isfinite(slope_upper) && fabs(slope_upper - slope) > tolerance + half
-        && fabs(slope_upper - expected) < dist) {
-        snprintf(reason, reason_size, "slope %.3f is %.3f from %.3f, but the upper half of the "
-                 "sweep gives %.3f: not yet asymptotic", slope, dist, expected, slope_upper);
-        return ANISO_VERDICT_INCONCLUSIVE;
-    }
-    if (!rejected) {
-        snprintf(reason, reason_size, "slope %.3f is %.3f from %.3f (beyond half-width %.3f + "
-                 "tolerance %.3f) but not significant after the Holm correction",
-                 slope, dist, expected, half, tolerance);
-        return ANISO_VERDICT_INCONCLUSIVE;
-    }
-    snprintf(reason, reason_size, "slope %.3f is %.3f from %.3f: beyond half-width %.3f + "
-             "tolerance %.3f, significant after the Holm correction", slope, dist, expected,
-             half, tolerance);
-    return ANISO_VERDICT_FAIL;
+    if (upper_bound)
+        snprintf(reason, reason_size, "interval [%.3f, %.3f] reaches above %.3f (PASS needs its "
+                 "upper end <= %.3f + %.2g), but the bound is not rejected after Holm: more "
+                 "realisations or a longer sweep needed%s", ci[0], ci[1], hi, expected,
+                 tolerance, tail);
+    else
+        snprintf(reason, reason_size, "interval [%.3f, %.3f] is not within %.3f +- %.2g (PASS "
+                 "needs the whole interval inside), and the claim is not rejected after Holm: "
+                 "more realisations or a longer sweep needed%s", ci[0], ci[1], expected,
+                 tolerance, tail);
+    return ANISO_VERDICT_INCONCLUSIVE;
 }
 
 /* ---- direction measurements -------------------------------------------- */
@@ -176,38 +203,62 @@ typedef struct {
     double angle, half_angle;
 } dirspec;
 
-/* The integer nearest x when it lies inside [lo - 0.05, hi + 0.05] and
- * within 0.35 of x; x itself otherwise.  The symbolic rate wants the exact
- * exponent the interval supports. */
-static double
-snap_b(double x, const double ci[2])
+/* The symbolic rate wants the exact exponent when the data single it out,
+ * and the fitted value when they do not: the unwidened interval decides
+ * (an estimate near a candidate proves nothing if the interval also holds
+ * its neighbour). */
+double
+aniso_verify_snap_b(double x, const double ci[2], int *snapped)
 {
-    double lo = isfinite(ci[0]) ? ci[0] : x, hi = isfinite(ci[1]) ? ci[1] : x;
-    double k = floor(x + 0.5);
-    /* Only when the interval (widened by 0.05) singles out one integer
-     * near x: otherwise the fitted value itself is the honest input. */
-    if (k >= lo - 0.05 && k <= hi + 0.05 && fabs(k - x) <= 0.35
-        && !(k - 1 >= lo - 0.05) && !(k + 1 <= hi + 0.05))
-        return k < 0 ? 0 : k;
-    return x < 0 ? 0 : x;
+    double lo = ci[0], hi = ci[1], k;
+    if (snapped)
+        *snapped = 0;
+    if (!isfinite(x))
+        return NAN;
+    if (!isfinite(lo) || !isfinite(hi) || lo > hi)
+        return x < 0 ? NAN : x;
+    k = ceil(lo < 0 ? 0 : lo);
+    /* Integers >= 0 in [lo, hi]: exactly one, k, when k + 1 > hi. */
+    if (k <= hi && k + 1.0 > hi) {
+        if (snapped)
+            *snapped = 1;
+        return k;
+    }
+    /* b < 0 is unphysical: with an interval reaching 0 the boundary is the
+     * honest value, without one there is no rate. */
+    if (x < 0)
+        return hi < 0 ? NAN : 0.0;
+    return x;
 }
 
-/* The simple fraction a growth exponent most likely is, when its interval
- * (widened by 0.02) contains exactly one of the candidates; otherwise the
- * fitted value (an interval that holds both 1/3 and 1/2 cannot say which). */
-static double
-snap_c(double x, const double ci[2])
+static const double c_candidates[] = { 0.0, 0.25, 1.0 / 3.0, 0.5, 2.0 / 3.0, 0.75, 1.0 };
+
+double
+aniso_verify_snap_c(double x, const double ci[2], int *snapped)
 {
-    static const double cand[] = { 0.25, 1.0 / 3.0, 0.5, 2.0 / 3.0, 0.75, 1.0 };
-    double lo = isfinite(ci[0]) ? ci[0] : x, hi = isfinite(ci[1]) ? ci[1] : x;
-    double pick = x;
+    double lo = ci[0], hi = ci[1], pick = NAN;
     size_t i, inside = 0;
-    for (i = 0; i < sizeof cand / sizeof cand[0]; i++)
-        if (cand[i] >= lo - 0.02 && cand[i] <= hi + 0.02 && fabs(cand[i] - x) <= 0.1) {
-            pick = cand[i];
+    if (snapped)
+        *snapped = 0;
+    if (!isfinite(x))
+        return NAN;
+    if (!isfinite(lo) || !isfinite(hi) || lo > hi)
+        return x;
+    for (i = 0; i < sizeof c_candidates / sizeof c_candidates[0]; i++)
+        if (c_candidates[i] >= lo && c_candidates[i] <= hi) {
+            pick = c_candidates[i];
             inside++;
         }
-    return inside == 1 ? pick : x;
+    if (inside == 1) {
+        if (snapped)
+            *snapped = 1;
+        return pick;
+    }
+    /* An interval over three candidates cannot tell 1/4 from 1/2: any
+     * rate built on it would be invented. */
+    if (inside >= 3)
+        return NAN;
+    return x;
 }
 
 typedef struct {
@@ -406,15 +457,32 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
             d->c_k_ci[0] = g.c_k_ci[0];
             d->c_k_ci[1] = g.c_k_ci[1];
         }
-        if (d->flat || !isfinite(d->c_k)) {
-            /* A flat profile has no knee to grow: the rate is N^-1 whatever c. */
-            d->b_used = 0.0;
-            d->c_used = 0.0;
-        } else {
-            d->b_used = snap_b(d->b_k, d->b_k_ci);
-            d->c_used = snap_c(d->c_k, d->c_k_ci);
-            if (d->c_used < 0.0) /* a knee that does not grow gives no gain */
+        {
+            /* Flatness and the log regime are decided by b's interval: b is
+             * 0 only when the interval holds 0 and no other integer. */
+            double b = aniso_verify_snap_b(d->b_k, d->b_k_ci, &d->b_snapped);
+            if (d->flat && !(d->b_snapped && b == 0.0) && isfinite(d->b_k_ci[0])
+                && d->b_k_ci[0] > 0.0)
+                d->flat = 0; /* the fit's point-estimate rule, overruled */
+            if (d->b_snapped && b == 0.0)
+                d->flat = 1;
+            d->b_used = b;
+            if (d->flat) {
+                /* A flat profile has no knee to grow: the rate is N^-1 whatever c. */
+                d->b_used = 0.0;
                 d->c_used = 0.0;
+                d->b_snapped = 1;
+                d->c_snapped = 1;
+            } else if (!isfinite(d->c_k)) {
+                /* Not flat, but no knee was found to follow: no c, no rate. */
+                d->c_used = NAN;
+                d->c_undetermined = 1;
+            } else {
+                d->c_used = aniso_verify_snap_c(d->c_k, d->c_k_ci, &d->c_snapped);
+                d->c_undetermined = !isfinite(d->c_used);
+                if (d->c_used < 0.0) /* a knee that does not grow gives no gain */
+                    d->c_used = 0.0;
+            }
         }
     }
     if (!st) {
@@ -425,7 +493,7 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
          * for all of them. */
         double sw = 0.0, swc = 0.0, pooled, se, pci[2];
         size_t ncones = 0, agree = 0;
-        const double z = 1.959963984540054;
+        const double z = gsl_cdf_ugaussian_Pinv(0.5 + o->confidence / 2.0);
         for (i = 0; i < ds->ndirs; i++) {
             const aniso_verify_direction *d = &ds->dirs[i];
             double sd = (d->c_k_ci[1] - d->c_k_ci[0]) / (2.0 * z);
@@ -442,7 +510,7 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
                 const aniso_verify_direction *d = &ds->dirs[i];
                 if (d->lattice || d->flat || !isfinite(d->c_k))
                     continue;
-                agree += pooled >= d->c_k_ci[0] - 0.02 && pooled <= d->c_k_ci[1] + 0.02;
+                agree += pooled >= d->c_k_ci[0] && pooled <= d->c_k_ci[1];
             }
             if (agree == ncones) {
                 pci[0] = pooled - z * se;
@@ -451,7 +519,8 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
                     aniso_verify_direction *d = &ds->dirs[i];
                     if (d->lattice || d->flat || !isfinite(d->c_k))
                         continue;
-                    d->c_used = snap_c(pooled, pci);
+                    d->c_used = aniso_verify_snap_c(pooled, pci, &d->c_snapped);
+                    d->c_undetermined = !isfinite(d->c_used);
                     if (d->c_used < 0.0)
                         d->c_used = 0.0;
                 }
@@ -477,48 +546,9 @@ direction_clear(aniso_verify_direction *d)
 
 /* ---- claims ---------------------------------------------------------------- */
 
-/* A published expectation: sampler, integrand label prefix, p, tolerance,
- * note. */
-typedef struct {
-    const char *sampler;
-    const char *claim;      /* key: "disk", "gaussian", "step", "ball", "lf", "lf-sheared",
-                             * "gaussian4" */
-    long p_num, p_den;
-    int q;
-    double tolerance;
-    const char *note;
-} published;
-
-static const published published_rates[] = {
-    { "random", "disk", 1, 1, 0, 0.1, "i.i.d. sampling: Var = sigma^2/N" },
-    { "random", "gaussian", 1, 1, 0, 0.1, "i.i.d. sampling: Var = sigma^2/N" },
-    { "random", "step", 1, 1, 0, 0.1, "i.i.d. sampling: Var = sigma^2/N" },
-    { "jitter", "disk", 3, 2, 0, 0.1, "Pilleboue et al. 2015: jitter worst case N^-(1+1/d)" },
-    { "jitter", "gaussian", 2, 1, 0, 0.1, "Pilleboue et al. 2015: jitter best case N^-(1+2/d)" },
-    { "jitter", "step", 3, 2, 0, 0.1, "the axis has sqrt(N) strata: N^-1 N_k^-1" },
-    { "jitter", "ball", 4, 3, 0, 0.1, "Pilleboue et al. 2015: N^-(1+1/d), d = 3" },
-    { "nrooks", "disk", 1, 1, 0, 0.1, "Singh & Jarosz 2017: flat off the axes gives N^-1" },
-    { "nrooks", "gaussian", 1, 1, 0, 0.1, "Singh & Jarosz 2017: flat off the axes gives N^-1" },
-    { "nrooks", "step", 2, 1, 0, 0.15, "the axis has N strata (Stein 1987: LHS removes additive parts)" },
-    { "multijitter", "disk", 3, 2, 0, 0.1, "Singh & Jarosz 2017: the sqrt(N) off-axis strata dominate" },
-    { "multijitter", "gaussian", 2, 1, 0, 0.15, "sqrt(N) off-axis strata, b = 2" },
-    { "multijitter", "step", 2, 1, 0, 0.15, "N strata along the axes" },
-    { "cmj", "disk", 3, 2, 0, 0.1, "Singh & Jarosz 2017: the sqrt(N) off-axis strata dominate" },
-    { "cmj", "gaussian", 2, 1, 0, 0.15, "sqrt(N) off-axis strata, b = 2" },
-    { "cmj", "step", 2, 1, 0, 0.15, "N strata along the axes" },
-    { "sobol-owen", "disk", 3, 2, 0, 0.15, "empirical for scrambled nets with edges (He & Wang 2015: about N^-(1+1/(2d-1)))" },
-    { "sobol-owen", "gaussian", 3, 1, 1, 0.35, "Owen 1997: N^-3 (log N)^(d-1) for smooth integrands" },
-    { "stratified4d", "gaussian4", 3, 2, 0, 0.1, "Pilleboue et al. 2015: jitter best case N^-(1+2/d), d = 4" },
-    { "stratified4d", "lf", 3, 2, 0, 0.15, "4-D jitter: N^(1/4) strata along every direction" },
-    { "stratified4d", "lf-sheared", 3, 2, 0, 0.15, "XY projection: N^(1/4) strata per axis" },
-    { "stratified2d", "lf", 1, 1, 0, 0.15, "Singh & Jarosz 2017: XU is decorrelated by the shuffle" },
-    { "stratified2d", "lf-sheared", 2, 1, 0, 0.15, "Singh & Jarosz 2017: shear aligns the integrand with XY (sqrt(N) strata)" },
-    { "multijitter-shuffled", "lf", 1, 1, 0, 0.15, "Singh & Jarosz 2017: XU is decorrelated by the shuffle" },
-    { "multijitter-shuffled", "lf-sheared", 2, 1, 0, 0.15, "Singh & Jarosz 2017: shear aligns the integrand with XY" },
-    { "cmj-shuffled", "lf", 1, 1, 0, 0.15, "Singh & Jarosz 2017: XU is decorrelated by the shuffle" },
-    { "cmj-shuffled", "lf-sheared", 2, 1, 0, 0.15, "Singh & Jarosz 2017: shear aligns the integrand with XY" },
-    { NULL, NULL, 0, 0, 0, 0, NULL }
-};
+/* What the model integral of a claim is (by construction, not by the
+ * integrand's name). */
+typedef enum { MODEL_NONE = 0, MODEL_DISK, MODEL_GAUSS2, MODEL_STEP_LINE } model_kind;
 
 typedef struct {
     const char *key;            /* published key */
@@ -541,6 +571,7 @@ typedef struct {
     long dir_index2[8];
     aniso_rate_class cls2;
     unsigned d_rate2;
+    model_kind model;
 } claimspec;
 
 static int
@@ -573,37 +604,48 @@ step_line_variance(const double *line, size_t jmax, size_t n)
     return v / (double) n;
 }
 
-/* Slope of the model variance over the profile sweep; NaN with a note when
- * there is no model for this claim. */
+/* Slope of the model variance over the profile sweep's N in [n_lo, n_hi]
+ * (*used gets how many); NaN with a note when there is no model for this
+ * claim.  The integrand's own parameters (cs->params) set its spectrum. */
 static double
-model_slope(const claimspec *cs, const aniso_verify_result *r, char *note, size_t note_size)
+model_slope(const claimspec *cs, const aniso_verify_result *r, double n_lo, double n_hi,
+            size_t *used, char *note, size_t note_size)
 {
     const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
-    size_t nsweep = d0->nsweep, k, i;
+    size_t nsweep = d0->nsweep, k, i, k0 = 0, k1;
     double nv[16], var[16];
     aniso_slope sl;
     aniso_model_spectrum *pf = NULL;
 
-    if (cs->line_claim && cs->step_len == 2) {
-        for (k = 0; k < nsweep; k++) {
+    *used = 0;
+    while (k0 < nsweep && (double) d0->n[k0] < n_lo)
+        k0++;
+    for (k1 = k0; k1 < nsweep && (double) d0->n[k1] <= n_hi; k1++)
+        ;
+    if (k1 < k0 + 2) {
+        snprintf(note, note_size, "fewer than 2 profile N in %.0f..%.0f", n_lo, n_hi);
+        return NAN;
+    }
+
+    if (cs->model == MODEL_STEP_LINE && cs->step_len == 2) {
+        for (k = k0; k < k1; k++) {
             if (!d0->line[k])
                 goto none;
-            nv[k] = (double) d0->n[k];
-            var[k] = step_line_variance(d0->line[k], d0->jmax[k], d0->n[k]);
+            nv[k - k0] = (double) d0->n[k];
+            var[k - k0] = step_line_variance(d0->line[k], d0->jmax[k], d0->n[k]);
         }
         snprintf(note, note_size, "exact lattice-line sum (1/N) sum_odd j P(j)/(pi j)^2 of the "
-                 "measured line spectrum, N = %zu..%zu", d0->n[0], d0->n[nsweep - 1]);
-    } else if (!strcmp(cs->integrand, "disk") || (!strcmp(cs->integrand, "gaussian")
-                                                && cs->d_rate == 2 && !cs->line_claim)) {
-        if (!strcmp(cs->integrand, "disk"))
-            aniso_model_spectrum_disk(0.25, &pf);
+                 "measured line spectrum, N = %zu..%zu", d0->n[k0], d0->n[k1 - 1]);
+    } else if (cs->model == MODEL_DISK || cs->model == MODEL_GAUSS2) {
+        if (cs->model == MODEL_DISK)
+            aniso_model_spectrum_disk(cs->params.radius, &pf);
         else {
-            double sg = 0.1, c2 = 2.0 * M_PI * sg * sg;
+            double sg = cs->params.sigma, c2 = 2.0 * M_PI * sg * sg;
             aniso_model_spectrum_gaussian(c2 * c2, 4.0 * M_PI * M_PI * sg * sg, &pf);
         }
         if (!pf)
             goto none;
-        for (k = 0; k < nsweep; k++) {
+        for (k = k0; k < k1; k++) {
             aniso_model_cone cones[8];
             aniso_model_profile *prof[8];
             size_t nc = 0;
@@ -636,9 +678,9 @@ model_slope(const claimspec *cs, const aniso_verify_result *r, char *note, size_
                     nc++;
                 }
             }
-            nv[k] = (double) d0->n[k];
+            nv[k - k0] = (double) d0->n[k];
             if (!st)
-                st = aniso_model_variance_d(cones, nc, pf, 2, nv[k], &var[k], &abserr);
+                st = aniso_model_variance_d(cones, nc, pf, 2, nv[k - k0], &var[k - k0], &abserr);
             for (i = 0; i < nc; i++)
                 aniso_model_profile_free(prof[i]);
             if (st) {
@@ -648,37 +690,97 @@ model_slope(const claimspec *cs, const aniso_verify_result *r, char *note, size_
         }
         aniso_model_spectrum_free(pf);
         snprintf(note, note_size, "polar integral of the measured cone profiles times the %s "
-                 "spectrum (model.h), N = %zu..%zu", cs->integrand, d0->n[0], d0->n[nsweep - 1]);
+                 "spectrum (model.h), N = %zu..%zu", cs->integrand, d0->n[k0], d0->n[k1 - 1]);
     } else {
         goto none;
     }
-    if (aniso_fit_loglog(nv, var, NULL, nsweep, 0.95, 1, &sl) == 0)
+    if (aniso_fit_loglog(nv, var, NULL, k1 - k0, 0.95, 1, &sl) == 0) {
+        *used = k1 - k0;
         return sl.slope;
+    }
 none:
     snprintf(note, note_size, "no spectrum model for %s in %u-D", cs->integrand, cs->d_rate);
     return NAN;
+}
+
+/* The expected slope of a claim N^-p (log N)^q over a sweep lo..hi: a log
+ * factor steepens nothing asymptotically but flattens a finite sweep by
+ * q / ln N; take it at the sweep's geometric middle. */
+static double
+claim_slope(const aniso_rate *rate, double lo, double hi)
+{
+    double mid = sqrt(lo * hi);
+    if (rate->q && mid > 1.0)
+        return -rate->p + (double) rate->q / log(mid);
+    return -rate->p;
+}
+
+/* Add a fixed-rate claim (published or the user's) on the measurements of
+ * the spectrum claim at index base. */
+static int
+add_fixed_claim(aniso_verify_result *r, size_t base, const char *source, long p_num,
+                long p_den, int q, int upper_bound, const char *rule)
+{
+    aniso_verify_claim *tc;
+    int st = result_add_claim(r, &tc);
+    if (st)
+        return st;
+    *tc = r->claims[base];
+    snprintf(tc->source, sizeof tc->source, "%s", source);
+    tc->upper_bound = upper_bound;
+    memset(&tc->rate, 0, sizeof tc->rate);
+    tc->rate.p_num = p_num;
+    tc->rate.p_den = p_den;
+    tc->rate.q = q;
+    tc->rate.p = (double) p_num / (double) p_den;
+    tc->rate.exact = 1;
+    tc->rate.regime = source;
+    aniso_rate_format(&tc->rate, tc->rate_text, sizeof tc->rate_text);
+    tc->expected_slope = claim_slope(&tc->rate, tc->n_lo, tc->n_hi);
+    snprintf(tc->rule, sizeof tc->rule, "%s", rule);
+    tc->model_slope = tc->model_slope_common = NAN;
+    tc->model_disagrees = 0;
+    snprintf(tc->model_note, sizeof tc->model_note, "-");
+    return ANISO_SUCCESS;
+}
+
+/* "b 1.98 [1.90, 2.07] -> 2" or "c 0.218 [0.130, 0.346] -> fitted 0.218". */
+static void
+describe_exponent(char *buf, size_t size, const char *name, double x, const double ci[2],
+                  double used, int snapped, int undetermined)
+{
+    if (undetermined)
+        snprintf(buf, size, "%s %.3g [%.3g, %.3g] -> undetermined", name, x, ci[0], ci[1]);
+    else if (snapped)
+        snprintf(buf, size, "%s %.3g [%.3g, %.3g] -> snapped %.4g", name, x, ci[0], ci[1], used);
+    else
+        snprintf(buf, size, "%s %.3g [%.3g, %.3g] -> fitted %.3g", name, x, ci[0], ci[1], used);
 }
 
 static int
 run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
            size_t nspec, aniso_verify_result *r)
 {
-    size_t c, i;
+    size_t c, i, u;
     int st = ANISO_SUCCESS;
     const char *name = aniso_sampler_name(s);
-    size_t squares[64], nsq = 0;
+    const aniso_sampler_rate *rates = aniso_sampler_rates(s);
 
-    /* Correlated multi-jitter fills its m x n cells exactly only at N = m n;
-     * at other N the columns are uneven and the variance jumps between
-     * neighbouring N, which a power-of-two sweep mixes into one slope.
-     * Sweep it over squares. */
-    if (!strncmp(name, "cmj", 3)) {
-        double m;
-        for (m = ceil(sqrt((double) o->n_min)); m * m <= (double) o->n_max && nsq < 64;
-             m = ceil(m * sqrt(o->n_ratio > 1.1 ? o->n_ratio : 2.0))) {
-            size_t v = (size_t) (m * m);
-            if (nsq == 0 || v > squares[nsq - 1])
-                squares[nsq++] = v;
+    /* Every user claim must name a claim this dimension has. */
+    for (u = 0; u < o->nuser_claims; u++) {
+        for (c = 0; c < nspec; c++)
+            if (!strcmp(o->user_claims[u].key, specs[c].key))
+                break;
+        if (c == nspec) {
+            char known[256] = "";
+            for (c = 0; c < nspec; c++) {
+                if (c)
+                    strncat(known, ", ", sizeof known - strlen(known) - 1);
+                strncat(known, specs[c].key, sizeof known - strlen(known) - 1);
+            }
+            return aniso_error(ANISO_EINVAL, "claim '%s': no integrand '%s' in a %zu-D verify "
+                               "(known: %s)", o->user_claims[u].text, o->user_claims[u].key,
+                               aniso_sampler_dim(s), known);
         }
     }
 
@@ -689,10 +791,10 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         aniso_variance_result *vr = NULL;
         aniso_verify_claim *cl;
         aniso_rate_direction rd[8];
-        size_t dominant = 0, k;
-        const published *pub;
+        size_t dominant = 0, k, base, used = 0;
         double upper_lo;
         aniso_variance_fit upper;
+        int undetermined = 0;
 
         if (o->progress)
             o->progress(o->progress_ctx, name, cs->label, 0.3 + 0.7 * (double) c / (double) nspec);
@@ -703,9 +805,9 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         vo.n_min = o->n_min;
         vo.n_max = o->n_max;
         vo.n_ratio = o->n_ratio;
-        if (nsq) {
-            vo.n_list = squares;
-            vo.n_count = nsq;
+        if (o->n_list && o->n_count) {
+            vo.n_list = o->n_list;
+            vo.n_count = o->n_count;
         }
         vo.realizations = o->realizations;
         vo.seed = o->seed;
@@ -743,6 +845,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         /* The spectrum claim. */
         if ((st = result_add_claim(r, &cl)))
             break;
+        base = r->nclaims - 1;
         snprintf(cl->integrand, sizeof cl->integrand, "%s", cs->integrand);
         snprintf(cl->label, sizeof cl->label, "%s", cs->label);
         snprintf(cl->integrand_class, sizeof cl->integrand_class, "%s",
@@ -751,14 +854,29 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         cl->sheared = cs->sheared;
         cl->shear = cs->shear;
         cl->sweep = (int) r->nsweeps - 1;
-        for (k = 0; k < cs->ndir; k++) {
+        cl->slope = vr->fit.slope;
+        cl->slope_ci[0] = vr->fit.slope_lo;
+        cl->slope_ci[1] = vr->fit.slope_hi;
+        cl->slope_upper = upper.slope;
+        cl->n_lo = vr->fit.n_min;
+        cl->n_hi = vr->fit.n_max;
+        cl->points = vr->fit.points_used;
+        cl->tolerance = o->tolerance;
+        for (k = 0; k < cs->ndir + cs->ndir2; k++) {
+            const aniso_verify_direction *d =
+                &r->directions[k < cs->ndir ? cs->dir_index[k] : cs->dir_index2[k - cs->ndir]];
+            if (!isfinite(d->b_used) || !isfinite(d->c_used))
+                undetermined = 1;
+        }
+        for (k = 0; k < cs->ndir && !undetermined; k++) {
             const aniso_verify_direction *d = &r->directions[cs->dir_index[k]];
             rd[k].b = d->b_used;
             rd[k].c = d->c_used;
             rd[k].measure = d->lattice ? 1.0 : d->measure;
         }
-        st = aniso_rate_combine(cs->cls, cs->d_rate, rd, cs->ndir, &cl->rate, &dominant);
-        if (!st && cs->ndir2) {
+        if (!undetermined)
+            st = aniso_rate_combine(cs->cls, cs->d_rate, rd, cs->ndir, &cl->rate, &dominant);
+        if (!st && !undetermined && cs->ndir2) {
             aniso_rate r2;
             size_t dom2 = 0;
             for (k = 0; k < cs->ndir2; k++) {
@@ -778,74 +896,118 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             aniso_integrand_free(f);
             break;
         }
-        /* A fitted (unsnapped) input gives a fraction with a large
-         * denominator: that is a measured number, print it as one. */
+        /* A fitted (unsnapped) input gives a measured number, not a
+         * fraction: print it with three significant digits. */
         if (cl->rate.p_den > 24)
             cl->rate.exact = 0;
-        aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
-        cl->expected_slope = -cl->rate.p;
+        if (!undetermined && !cl->rate.exact) {
+            char lg[24] = "";
+            if (cl->rate.q == 1)
+                snprintf(lg, sizeof lg, " log N");
+            else if (cl->rate.q > 1)
+                snprintf(lg, sizeof lg, " (log N)^%d", cl->rate.q);
+            snprintf(cl->rate_text, sizeof cl->rate_text, "N^-%.3g%s (fitted)", cl->rate.p, lg);
+        } else if (!undetermined)
+            aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
+        cl->expected_slope = undetermined ? NAN : claim_slope(&cl->rate, cl->n_lo, cl->n_hi);
         for (k = 0; k < cs->ndir + cs->ndir2; k++)
             if (r->directions[k < cs->ndir ? cs->dir_index[k]
                                            : cs->dir_index2[k - cs->ndir]].zero_region)
                 break;
-        if (k < cs->ndir + cs->ndir2) {
+        if (k < cs->ndir + cs->ndir2 || undetermined) {
+            size_t j;
             cl->expected_slope = NAN;
             cl->rate.p = NAN;
             snprintf(cl->rate_text, sizeof cl->rate_text, "none");
-            snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its first "
-                     "peak (a lattice or net): no monomial law, no symbolic rate",
-                     r->directions[k < cs->ndir ? cs->dir_index[k]
-                                                : cs->dir_index2[k - cs->ndir]].label);
+            if (k < cs->ndir + cs->ndir2)
+                snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its "
+                         "first peak (a lattice or net): no monomial law, no symbolic rate",
+                         r->directions[k < cs->ndir ? cs->dir_index[k]
+                                                    : cs->dir_index2[k - cs->ndir]].label);
+            else
+                for (j = 0; j < cs->ndir + cs->ndir2; j++) {
+                    const aniso_verify_direction *d =
+                        &r->directions[j < cs->ndir ? cs->dir_index[j]
+                                                    : cs->dir_index2[j - cs->ndir]];
+                    char bt[96], ct[96];
+                    if (isfinite(d->b_used) && isfinite(d->c_used))
+                        continue;
+                    describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used,
+                                      d->b_snapped, !isfinite(d->b_used));
+                    describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used,
+                                      d->c_snapped, !isfinite(d->c_used));
+                    snprintf(cl->rule, sizeof cl->rule, "along %s the data do not fix the "
+                             "exponents (%s; %s): no symbolic rate", d->label, bt, ct);
+                    break;
+                }
         } else {
             const aniso_verify_direction *d =
                 &r->directions[dominant < cs->ndir ? cs->dir_index[dominant]
                                                    : cs->dir_index2[dominant - cs->ndir]];
+            char bt[96], ct[96];
+            describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used, d->b_snapped,
+                              0);
+            if (d->flat)
+                snprintf(ct, sizeof ct, "flat: c_k unused");
+            else
+                describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used,
+                                  d->c_snapped, 0);
             snprintf(cl->rule, sizeof cl->rule, "%s%s class; %s over %zu direction%s: dominant %s "
-                     "(b_k = %.2f -> %g, c_k = %.3f -> %.3g; %s)",
+                     "(%s; %s; %s)",
                      cs->ndir2 ? "slower of edge (worst, 1 line) and texture (best); " : "",
                      aniso_rate_class_name(dominant < cs->ndir ? cs->cls : cs->cls2),
                      cs->ndir + cs->ndir2 > 1 ? "infimum" : "one line", cs->ndir + cs->ndir2,
-                     cs->ndir + cs->ndir2 > 1 ? "s" : "",
-                     d->label, d->b_k, d->b_used, d->c_k, d->c_used, cl->rate.regime);
+                     cs->ndir + cs->ndir2 > 1 ? "s" : "", d->label, bt, ct, cl->rate.regime);
         }
-        cl->tolerance = o->tolerance + (cl->rate.q ? 0.05 : 0.0);
-        cl->model_slope = model_slope(cs, r, cl->model_note, sizeof cl->model_note);
-        cl->model_disagrees = isfinite(cl->model_slope) && isfinite(cl->expected_slope)
-                              && fabs(cl->model_slope - cl->expected_slope) > cl->tolerance;
-        cl->slope = vr->fit.slope;
-        cl->slope_ci[0] = vr->fit.slope_lo;
-        cl->slope_ci[1] = vr->fit.slope_hi;
-        cl->slope_upper = upper.slope;
-        cl->n_lo = vr->fit.n_min;
-        cl->n_hi = vr->fit.n_max;
-        cl->points = vr->fit.points_used;
+        cl->model_slope = model_slope(cs, r, 0.0, INFINITY, &used, cl->model_note,
+                                      sizeof cl->model_note);
+        /* The model and the measurement over the N both sweeps share: the
+         * THEORY verdict compares them at the same N. */
+        {
+            char note2[160];
+            aniso_variance_fit common;
+            cl->model_slope_common = model_slope(cs, r, vr->fit.n_min, vr->fit.n_max, &used,
+                                                 note2, sizeof note2);
+            cl->slope_common = cl->slope_common_ci[0] = cl->slope_common_ci[1] = NAN;
+            cl->common_n[0] = cl->common_n[1] = NAN;
+            if (isfinite(cl->model_slope_common)) {
+                const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
+                size_t k0 = 0;
+                while (k0 < d0->nsweep && (double) d0->n[k0] < vr->fit.n_min)
+                    k0++;
+                cl->common_n[0] = (double) d0->n[k0];
+                cl->common_n[1] = (double) d0->n[k0 + used - 1];
+                if (aniso_variance_refit(vr, 0, cl->common_n[0], cl->common_n[1], &common) == 0
+                    && common.points_used >= 2) {
+                    cl->slope_common = common.slope;
+                    cl->slope_common_ci[0] = common.slope_lo;
+                    cl->slope_common_ci[1] = common.slope_hi;
+                }
+            }
+        }
+        cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)
+                              && fabs(cl->model_slope_common - cl->expected_slope)
+                                 > cl->tolerance;
 
-        /* The published claim, where there is one. */
-        for (pub = published_rates; o->theory_claims && pub->sampler; pub++) {
-            aniso_verify_claim *tc, *sc;
-            if (strcmp(pub->sampler, name) || strcmp(pub->claim, cs->key))
+        /* The published claims, from the sampler's type. */
+        for (i = 0; o->theory_claims && rates && rates[i].claim && !st; i++) {
+            char rule[400];
+            if (strcmp(rates[i].claim, cs->key))
                 continue;
-            if ((st = result_add_claim(r, &tc)))
-                break;
-            sc = &r->claims[r->nclaims - 2];
-            *tc = *sc;
-            snprintf(tc->source, sizeof tc->source, "theory");
-            /* Published rates are the papers' O() bounds. */
-            tc->upper_bound = 1;
-            tc->rate.p_num = pub->p_num;
-            tc->rate.p_den = pub->p_den;
-            tc->rate.q = pub->q;
-            tc->rate.p = (double) pub->p_num / (double) pub->p_den;
-            tc->rate.exact = 1;
-            tc->rate.regime = "published";
-            aniso_rate_format(&tc->rate, tc->rate_text, sizeof tc->rate_text);
-            tc->expected_slope = -tc->rate.p;
-            snprintf(tc->rule, sizeof tc->rule, "%s", pub->note);
-            tc->tolerance = pub->tolerance;
-            tc->model_slope = NAN;
-            tc->model_disagrees = 0;
-            snprintf(tc->model_note, sizeof tc->model_note, "-");
-            break;
+            snprintf(rule, sizeof rule, "%s: %s", rates[i].proven ? "proven" : "empirical",
+                     rates[i].citation);
+            st = add_fixed_claim(r, base, "theory", rates[i].p_num, rates[i].p_den, rates[i].q,
+                                 1, rule);
+        }
+        /* The user's claims. */
+        for (u = 0; u < o->nuser_claims && !st; u++) {
+            const aniso_verify_user_claim *uc = &o->user_claims[u];
+            char rule[400];
+            if (strcmp(uc->key, cs->key))
+                continue;
+            snprintf(rule, sizeof rule, "the user's claim '%s'", uc->text);
+            st = add_fixed_claim(r, base, "user", uc->rate.p_num, uc->rate.p_den, uc->rate.q,
+                                 uc->upper_bound, rule);
         }
         aniso_integrand_free(f);
     }
@@ -970,6 +1132,9 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         step->cls = ANISO_RATE_WORST;
         step->d_rate = 1;
         step->line_claim = 1;
+        disk->model = MODEL_DISK;
+        gauss->model = MODEL_GAUSS2;
+        step->model = MODEL_STEP_LINE;
         step->step_dir[0] = 1;
         step->step_len = 2;
         for (i = 0; i < nspec; i++)
@@ -1124,15 +1289,29 @@ aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alph
                                              c->slope_upper, c->tolerance, max_halfwidth,
                                              rej[k], c->upper_bound, c->reason,
                                              sizeof c->reason);
-            /* The symbolic rate rests on the monomial law; when the measured
-             * profiles themselves integrate to another slope, the law, not
-             * the paper's reasoning, is what the measurement contradicts. */
-            if (c->verdict == ANISO_VERDICT_FAIL && c->model_disagrees)
-                c->verdict = ANISO_VERDICT_INCONCLUSIVE,
-                snprintf(c->reason, sizeof c->reason, "measured %.3f is far from the monomial "
-                         "prediction %.3f, but the measured profiles integrate to %.3f: the "
-                         "spectrum is not a monomial in the dominant direction", c->slope,
-                         c->expected_slope, c->model_slope);
+            /* The symbolic rate rests on the monomial law.  When, over the
+             * same N, the measured profiles integrate to the measured slope
+             * while the symbolic rate is elsewhere, the measurement refutes
+             * the symbolic step, not the sampler: a finding about the
+             * theory, shown as such.  Anything else stays a FAIL. */
+            if (c->verdict == ANISO_VERDICT_FAIL && !strcmp(c->source, "spectrum")
+                && c->model_disagrees && isfinite(c->slope_common)
+                && isfinite(c->slope_common_ci[0])
+                && c->model_slope_common >= c->slope_common_ci[0] - c->tolerance
+                && c->model_slope_common <= c->slope_common_ci[1] + c->tolerance) {
+                char big[1024];
+                c->verdict = ANISO_VERDICT_THEORY;
+                snprintf(big, sizeof big, "THEORY rule: the symbolic rate %.3f is "
+                         "rejected, but over N = %.0f..%.0f the measured profiles integrate to "
+                         "%.3f, within the measured %.3f [%.3f, %.3f] +- %.2g: the monomial "
+                         "law, not the sampler, is refuted (%s)", c->expected_slope,
+                         c->common_n[0], c->common_n[1], c->model_slope_common,
+                         c->slope_common, c->slope_common_ci[0], c->slope_common_ci[1],
+                         c->tolerance, c->reason);
+                /* Truncating a long reason is fine: its start says the rule. */
+                memcpy(c->reason, big, sizeof c->reason - 1);
+                c->reason[sizeof c->reason - 1] = '\0';
+            }
         }
     free(p);
     free(adj);
@@ -1154,4 +1333,84 @@ aniso_verify_result_free(aniso_verify_result *r)
     free(r->sweeps);
     free(r->claims);
     free(r);
+}
+
+/* ---- the user's claims ------------------------------------------------------ */
+
+int
+aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c)
+{
+    char buf[128], *p, *colon, *e, num[48];
+    size_t len, i;
+    int bound = 0, paren = 0;
+
+    memset(c, 0, sizeof *c);
+    if (strlen(text) >= sizeof buf || strlen(text) >= sizeof c->text)
+        return aniso_error(ANISO_EINVAL, "claim '%.40s...': too long", text);
+    snprintf(c->text, sizeof c->text, "%s", text);
+    snprintf(buf, sizeof buf, "%s", text);
+    colon = strchr(buf, ':');
+    if (!colon)
+        return aniso_error(ANISO_EINVAL, "claim '%s': expected 'INTEGRAND: RATE', e.g. "
+                           "'disk: O(N^-1.5)'", text);
+    *colon = '\0';
+    /* The key, trimmed. */
+    for (p = buf; *p == ' '; p++)
+        ;
+    for (e = p + strlen(p); e > p && e[-1] == ' '; e--)
+        *--e = '\0';
+    if (!*p || strlen(p) >= sizeof c->key)
+        return aniso_error(ANISO_EINVAL, "claim '%s': no integrand before ':'", text);
+    snprintf(c->key, sizeof c->key, "%s", p);
+    for (p = colon + 1; *p == ' '; p++)
+        ;
+    if (!strncmp(p, "O(", 2)) {
+        bound = 1;
+        paren = 1;
+        p += 2;
+    } else if (!strncmp(p, "Theta(", 6)) {
+        paren = 1;
+        p += 6;
+    }
+    if (strncmp(p, "N^-", 3))
+        return aniso_error(ANISO_EINVAL, "claim '%s': the rate must read N^-P, O(N^-P) or "
+                           "Theta(N^-P)", text);
+    p += 3;
+    for (len = 0; p[len] && (strchr("0123456789./", p[len])) && len + 1 < sizeof num; len++)
+        num[len] = p[len];
+    num[len] = '\0';
+    if (!len || aniso_rate_parse_rational(num, &c->rate.p_num, &c->rate.p_den) != 0
+        || c->rate.p_num <= 0)
+        return aniso_error(ANISO_EINVAL, "claim '%s': exponent '%s' is not a positive number "
+                           "or fraction", text, num);
+    p += len;
+    while (*p == ' ')
+        p++;
+    if (!strncmp(p, "log N", 5)) {
+        c->rate.q = 1;
+        p += 5;
+    } else if (!strncmp(p, "(log N)^", 8)) {
+        long q = strtol(p + 8, &e, 10);
+        if (e == p + 8 || q < 1 || q > 8)
+            return aniso_error(ANISO_EINVAL, "claim '%s': bad log power", text);
+        c->rate.q = (int) q;
+        p = e;
+    }
+    while (*p == ' ')
+        p++;
+    if (paren) {
+        if (*p != ')')
+            return aniso_error(ANISO_EINVAL, "claim '%s': missing ')'", text);
+        p++;
+    }
+    for (i = 0; p[i] == ' '; i++)
+        ;
+    if (p[i])
+        return aniso_error(ANISO_EINVAL, "claim '%s': unexpected '%s' after the rate", text,
+                           p + i);
+    c->rate.p = (double) c->rate.p_num / (double) c->rate.p_den;
+    c->rate.exact = 1;
+    c->rate.regime = "claimed";
+    c->upper_bound = bound;
+    return ANISO_SUCCESS;
 }

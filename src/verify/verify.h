@@ -12,16 +12,33 @@
  *     fits the slope of that model variance;
  *  4. measures the variance over an N sweep with Cranley-Patterson rotation
  *     (variance.h) and fits its log-log slope with an interval;
- *  5. gives each claim a verdict:
- *       PASS          |slope - expected| <= half-width + tolerance (for an
- *                     upper bound, also any steeper slope);
- *       INCONCLUSIVE  the half-width exceeds max_halfwidth, or the slope
- *                     over the upper half of the sweep differs from the
- *                     whole sweep's (not yet asymptotic), or the claim lies
- *                     outside but is not significant after the family-wise
- *                     correction;
- *       FAIL          outside, and significant after Holm-Bonferroni over
- *                     all claims of the run (family-wise error <= alpha).
+ *  5. gives each claim a verdict.  Every claim has an equivalence margin m
+ *     (the option `tolerance`, default 0.1) and a p-value for "the true slope
+ *     lies within m of -p" (tight claims, two-sided) or "the true slope is
+ *     at most -p + m" (upper bounds); the p-values of every claim of the run
+ *     form one Holm-Bonferroni family at level alpha.
+ *       FAIL          the claim is rejected by Holm (family-wise error <= alpha);
+ *       PASS          tight claim N^-p: the whole confidence interval lies in
+ *                     [-p - m, -p + m] (two one-sided tests, TOST); upper
+ *                     bound O(N^-p): the interval's upper end is <= -p + m;
+ *       INCONCLUSIVE  neither, with the reason.  It may replace a PASS (the
+ *                     half-width exceeds max_halfwidth, or the slope over the
+ *                     upper half of the sweep differs from the whole sweep's,
+ *                     in either direction: not yet asymptotic), never a FAIL;
+ *       THEORY        a FAIL of a spectrum-derived claim where the measurement
+ *                     agrees with the model integral of the measured profiles
+ *                     over the same N while the symbolic rate does not: the
+ *                     symbolic step (the monomial law), not the sampler, is
+ *                     what the measurement refutes.  A finding about the
+ *                     theory, counted apart from FAIL.
+ *
+ * Exponents: b_k and c_k enter the symbolic rate snapped to the single
+ * simple value (b: an integer; c: 0, 1/4, 1/3, 1/2, 2/3, 3/4, 1) that their
+ * unwidened interval contains, when it contains exactly one; otherwise as
+ * the fitted value (and the rate is printed as a fitted number with three
+ * significant digits).  b's interval decides flatness (b = 0) and the log
+ * regime (b = 1).  An interval that holds three or more c candidates
+ * leaves c undetermined: no symbolic rate.
  *
  * Two sources of claims: "spectrum" (the rate the measured spectrum
  * implies, the paper's reasoning applied to this sampler) and "theory"
@@ -49,7 +66,8 @@ extern "C" {
 typedef enum {
     ANISO_VERDICT_PASS = 0,
     ANISO_VERDICT_FAIL = 1,
-    ANISO_VERDICT_INCONCLUSIVE = 2
+    ANISO_VERDICT_INCONCLUSIVE = 2,
+    ANISO_VERDICT_THEORY = 3     /* the symbolic step is refuted, not the sampler */
 } aniso_verdict;
 
 const char *aniso_verdict_name(aniso_verdict v);
@@ -57,18 +75,24 @@ const char *aniso_verdict_name(aniso_verdict v);
 typedef struct {
     size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
     double n_ratio;              /* its spacing (default 2) */
+    const size_t *n_list;        /* if set (n_count > 0), the variance sweep's N exactly */
+    size_t n_count;
     size_t realizations;         /* variance realisations per N (default 256) */
     size_t profile_n_min, profile_n_max;  /* profile sweep (default 256 .. 16384; x4 in 4-D) */
     double profile_ratio;        /* default 4 */
     size_t profile_realizations; /* default 32 */
     size_t predict_max_n;        /* dual-form prediction up to this N (default 1024) */
     uint64_t seed;               /* default 1 */
-    double tolerance;            /* default model tolerance (0.1) */
+    double tolerance;            /* equivalence margin m on slopes (0.1) */
     double max_halfwidth;        /* INCONCLUSIVE above this half-width (0.1) */
     double alpha;                /* family-wise error level (0.05) */
     double confidence;           /* of every interval (0.95) */
     double shear;                /* light-field plane shear (2) */
     int theory_claims;           /* include the published-rate claims (1) */
+    /* The user's claims (aniso_verify_claim_parse), checked beside the
+     * spectrum's and the published ones, in the same Holm family. */
+    const struct aniso_verify_user_claim *user_claims;
+    size_t nuser_claims;
     /* Progress (may be NULL): step text and fraction of this sampler done. */
     void (*progress)(void *ctx, const char *sampler, const char *step, double fraction);
     void *progress_ctx;
@@ -93,6 +117,10 @@ typedef struct {
                                  * lattice, a net): no monomial law applies */
     double c_k, c_k_ci[2];      /* growth over the sweep (NaN when flat) */
     double b_used, c_used;      /* the values the symbolic rate used (snapped) */
+    int b_snapped, c_snapped;   /* 1: b_used / c_used is the snapped simple value;
+                                 * 0: the fitted value (the interval holds none
+                                 * or several candidates) */
+    int c_undetermined;         /* c's interval holds >= 3 candidates: no rate */
     /* Mean profile at each N of the sweep (for the model and the report). */
     size_t nbins[16];
     double *rho[16], *mean[16];
@@ -129,7 +157,11 @@ typedef struct {
     /* verdict */
     double p_value, p_holm;
     aniso_verdict verdict;
-    char reason[240];
+    char reason[320];
+    /* The model and the measurement over the N both sweeps share (for the
+     * THEORY verdict; NaN when they share fewer than 2 N). */
+    double model_slope_common, slope_common, slope_common_ci[2];
+    double common_n[2];
 } aniso_verify_claim;
 
 typedef struct {
@@ -180,6 +212,29 @@ aniso_verdict aniso_verify_decide(double expected, double slope, const double ci
  * approximation). */
 double aniso_verify_p_value(double expected, double slope, const double ci[2],
                             double tolerance, double confidence, int upper_bound);
+
+/* A user's claim: `INTEGRAND: RATE` with RATE `N^-P`, `O(N^-P)` or
+ * `Theta(N^-P)`, P a decimal or a fraction ("3/2"), optionally followed
+ * by `log N` or `(log N)^Q`.  INTEGRAND is a claim key: disk, gaussian,
+ * step, ball, lf, lf-sheared, gaussian4, occ-near, occ-far. */
+typedef struct aniso_verify_user_claim {
+    char key[32];
+    aniso_rate rate;
+    int upper_bound;
+    char text[96];               /* as the user wrote it */
+} aniso_verify_user_claim;
+
+/* Parse one `--claim` string into c.  ANISO_EINVAL with a message naming
+ * the problem. */
+int aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c);
+
+/* Snapping (exposed for tests).  x is the fitted value, ci its unwidened
+ * interval; *snapped (may be NULL) says whether a simple value was taken.
+ * snap_b: the one integer >= 0 inside ci, else x (NaN when x < 0 and ci
+ * excludes 0).  snap_c: the one candidate of 0, 1/4, 1/3, 1/2, 2/3, 3/4, 1
+ * inside ci, else x (NaN when ci holds three or more candidates). */
+double aniso_verify_snap_b(double x, const double ci[2], int *snapped);
+double aniso_verify_snap_c(double x, const double ci[2], int *snapped);
 
 /* Holm-Bonferroni: rejected[i] = 1 for the hypotheses rejected at
  * family-wise level alpha; adjusted[i] gets the Holm-adjusted p-values
