@@ -5,6 +5,8 @@
 
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/error.h"
@@ -15,46 +17,219 @@
 
 START_TEST(test_decide_cases)
 {
-    char why[240];
+    char why[320];
     double ci[2] = { -1.55, -1.45 };
     double wide[2] = { -1.8, -1.2 };
-    /* Inside the interval: PASS. */
+    double shallow[2] = { -1.5, -1.3 };
+    /* Tight claim, margin 0.1: the whole interval inside [-1.6, -1.4]: PASS
+     * (two one-sided tests at the interval's level). */
     ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_PASS);
-    /* Within half-width + tolerance: PASS. */
+    ck_assert(strstr(why, "TOST") != NULL);
+    /* -1.62 +- 0.1 = [-1.72, -1.52] does not hold [-1.55, -1.45]: the old
+     * "within half-width + tolerance" rule passed it; equivalence does not. */
     ck_assert_int_eq(aniso_verify_decide(-1.62, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
-                     ANISO_VERDICT_PASS);
-    /* Far outside and rejected: FAIL. */
+                     ANISO_VERDICT_INCONCLUSIVE);
+    ck_assert(strstr(why, "not within") != NULL);
+    /* Jitter's disk -1.486 +- 0.059 cannot PASS both N^-1.437 and N^-3/2
+     * as tight claims: [-1.545, -1.427] is inside -1.5 +- 0.1 only. */
+    {
+        double j[2] = { -1.545, -1.427 };
+        ck_assert_int_eq(aniso_verify_decide(-1.5, -1.486, j, NAN, 0.1, 0.1, 0, 0, why,
+                                             sizeof why), ANISO_VERDICT_PASS);
+        ck_assert_int_eq(aniso_verify_decide(-1.437, -1.486, j, NAN, 0.1, 0.1, 0, 0, why,
+                                             sizeof why), ANISO_VERDICT_INCONCLUSIVE);
+    }
+    /* Rejected: FAIL, whatever else holds. */
     ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 1, 0, why, sizeof why),
                      ANISO_VERDICT_FAIL);
     ck_assert(strstr(why, "Holm") != NULL);
-    /* Outside but not significant after the correction: INCONCLUSIVE. */
+    /* A wide interval does not hide a rejection (the old half-width gate did). */
+    ck_assert_int_eq(aniso_verify_decide(-3.0, -1.5, wide, NAN, 0.1, 0.1, 1, 0, why, sizeof why),
+                     ANISO_VERDICT_FAIL);
+    /* Not rejected and not inside: INCONCLUSIVE. */
     ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
-    /* Too wide: INCONCLUSIVE whatever the distance. */
-    ck_assert_int_eq(aniso_verify_decide(-3.0, -1.5, wide, NAN, 0.1, 0.1, 1, 0, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, wide, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
+                     ANISO_VERDICT_INCONCLUSIVE);
+    /* max_halfwidth withholds a PASS. */
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, NAN, 0.1, 0.04, 0, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
     ck_assert(strstr(why, "half-width") != NULL);
-    /* Transient: the upper half of the sweep heads for the claim. */
-    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, -1.9, 0.1, 0.1, 1, 0, why, sizeof why),
+    /* Transient, symmetric: the upper half heading away from the claim or
+     * toward it withholds a PASS alike, and never hides a FAIL. */
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, -1.3, 0.1, 0.1, 0, 0, why, sizeof why),
                      ANISO_VERDICT_INCONCLUSIVE);
     ck_assert(strstr(why, "asymptotic") != NULL);
-    /* An upper bound: a steeper slope passes, a shallower one fails. */
-    ck_assert_int_eq(aniso_verify_decide(-1.0, -1.5, ci, NAN, 0.1, 0.1, 1, 1, why, sizeof why),
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, -1.7, 0.1, 0.1, 0, 0, why, sizeof why),
+                     ANISO_VERDICT_INCONCLUSIVE);
+    ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, -1.9, 0.1, 0.1, 1, 0, why, sizeof why),
+                     ANISO_VERDICT_FAIL);
+    ck_assert(strstr(why, "asymptotic") != NULL);
+    /* Upper bound O(N^-p): PASS when the upper end <= -p + m. */
+    ck_assert_int_eq(aniso_verify_decide(-1.0, -1.5, ci, NAN, 0.1, 0.1, 0, 1, why, sizeof why),
                      ANISO_VERDICT_PASS);
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.5, ci, NAN, 0.1, 0.1, 0, 1, why, sizeof why),
+                     ANISO_VERDICT_PASS);
+    ck_assert_int_eq(aniso_verify_decide(-1.5, -1.4, shallow, NAN, 0.1, 0.1, 0, 1, why,
+                                         sizeof why), ANISO_VERDICT_INCONCLUSIVE);
     ck_assert_int_eq(aniso_verify_decide(-2.0, -1.5, ci, NAN, 0.1, 0.1, 1, 1, why, sizeof why),
                      ANISO_VERDICT_FAIL);
-    ck_assert(aniso_verify_p_value(-1.0, -1.5, ci, 0.1, 0.95, 1) == 1.0);
+    /* A steeper slope never contradicts a bound. */
+    ck_assert(aniso_verify_p_value(-1.0, -1.5, ci, 0.1, 0.95, 1) > 1.0 - 1e-10);
+    ck_assert(aniso_verify_p_value(-1.0, -1.5, ci, 0.1, 0.95, 1) >= 0.0);
+    ck_assert(aniso_verify_p_value(-2.0, -1.5, ci, 0.1, 0.95, 1) < 1e-10);
+    /* No prediction: INCONCLUSIVE with the reason. */
+    ck_assert_int_eq(aniso_verify_decide(NAN, -1.5, ci, NAN, 0.1, 0.1, 0, 0, why, sizeof why),
+                     ANISO_VERDICT_INCONCLUSIVE);
 }
 END_TEST
 
 START_TEST(test_p_value)
 {
-    double ci[2] = { -1.6, -1.4 };   /* se = 0.1 / 1.96 */
-    /* Within tolerance: p = 1. */
-    ck_assert(aniso_verify_p_value(-1.55, -1.5, ci, 0.1, 0.95, 0) == 1.0);
-    /* Excess 0.1 beyond tolerance = 1.96 se: two-sided p = 0.05. */
-    ck_assert(fabs(aniso_verify_p_value(-1.7, -1.5, ci, 0.1, 0.95, 0) - 0.05) < 1e-9);
+    double ci[2] = { -1.6, -1.4 };   /* se = 0.1 / 1.959964 */
+    double p;
+    /* At the margin's edge the null is least favourable: slope -1.5 vs
+     * claim -1.6 (|d| = m) gives Q(0) + Q(2 m / se) = 0.5 + Q(3.92). */
+    p = aniso_verify_p_value(-1.6, -1.5, ci, 0.1, 0.95, 0);
+    ck_assert(fabs(p - (0.5 + 4.43e-5)) < 1e-6);
+    /* Excess 0.1 beyond the margin = 1.96 se: p = Q(1.96) + Q(5.88) =
+     * 0.025 + 2e-9 (the old two-sided doubling gave 0.05). */
+    p = aniso_verify_p_value(-1.7, -1.5, ci, 0.1, 0.95, 0);
+    ck_assert(fabs(p - 0.025) < 1e-8);
+    /* Bound: slope 0.1 + m above -p: one-sided Q(1.96) = 0.025. */
+    p = aniso_verify_p_value(-1.7, -1.5, ci, 0.1, 0.95, 1);
+    ck_assert(fabs(p - 0.025) < 1e-8);
+}
+END_TEST
+
+START_TEST(test_snap)
+{
+    int sn;
+    double ci[2];
+    /* jitter -d 3, (1,1,1) line: c_k 0.218 [0.130, 0.346] holds 1/4 and
+     * 1/3: the fitted value, not 1/4. */
+    ci[0] = 0.130; ci[1] = 0.346;
+    ck_assert(aniso_verify_snap_c(0.218, ci, &sn) == 0.218);
+    ck_assert_int_eq(sn, 0);
+    /* One candidate inside: snapped. */
+    ci[0] = 0.44; ci[1] = 0.57;
+    ck_assert(aniso_verify_snap_c(0.47, ci, &sn) == 0.5);
+    ck_assert_int_eq(sn, 1);
+    /* Near a candidate but the interval excludes it: fitted (the old rule
+     * snapped anything within 0.1 of the estimate, widened by 0.02). */
+    ci[0] = 0.27; ci[1] = 0.32;
+    ck_assert(aniso_verify_snap_c(0.30, ci, &sn) == 0.30);
+    ck_assert_int_eq(sn, 0);
+    /* Halton-like c_k [-4.0, 5.2]: every candidate inside: no c at all. */
+    ci[0] = -4.0; ci[1] = 5.2;
+    ck_assert(isnan(aniso_verify_snap_c(0.6, ci, &sn)));
+    ck_assert_int_eq(sn, 0);
+    /* snap_b(0.66, [0.60, 0.95]): no integer inside: fitted 0.66, not the
+     * log regime b = 1 the interval excludes. */
+    ci[0] = 0.60; ci[1] = 0.95;
+    ck_assert(aniso_verify_snap_b(0.66, ci, &sn) == 0.66);
+    ck_assert_int_eq(sn, 0);
+    /* b 0.113 [0.031, 0.195] excludes 0: not flat, fitted. */
+    ci[0] = 0.031; ci[1] = 0.195;
+    ck_assert(aniso_verify_snap_b(0.113, ci, &sn) == 0.113);
+    ck_assert_int_eq(sn, 0);
+    /* b [-0.2, 0.4] holds 0 only: flat (b = 0). */
+    ci[0] = -0.2; ci[1] = 0.4;
+    ck_assert(aniso_verify_snap_b(0.1, ci, &sn) == 0.0);
+    ck_assert_int_eq(sn, 1);
+    /* b [0.8, 1.15] holds 1 only: the log regime. */
+    ci[0] = 0.8; ci[1] = 1.15;
+    ck_assert(aniso_verify_snap_b(0.97, ci, &sn) == 1.0);
+    ck_assert_int_eq(sn, 1);
+    /* b [1.6, 2.3]: 2 */
+    ci[0] = 1.6; ci[1] = 2.3;
+    ck_assert(aniso_verify_snap_b(1.98, ci, &sn) == 2.0);
+    /* b [0.7, 2.2] holds 1 and 2: fitted. */
+    ci[0] = 0.7; ci[1] = 2.2;
+    ck_assert(aniso_verify_snap_b(1.4, ci, &sn) == 1.4);
+    ck_assert_int_eq(sn, 0);
+    /* b < 0 with the interval below 0: unphysical, no value. */
+    ci[0] = -0.9; ci[1] = -0.2;
+    ck_assert(isnan(aniso_verify_snap_b(-0.5, ci, &sn)));
+}
+END_TEST
+
+START_TEST(test_claim_parse)
+{
+    aniso_verify_user_claim c;
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: O(N^-1.5)", &c), 0);
+    ck_assert_str_eq(c.key, "disk");
+    ck_assert_int_eq(c.upper_bound, 1);
+    ck_assert_int_eq((int) c.rate.p_num, 3);
+    ck_assert_int_eq((int) c.rate.p_den, 2);
+    ck_assert_int_eq(aniso_verify_claim_parse(" gaussian :N^-2", &c), 0);
+    ck_assert_str_eq(c.key, "gaussian");
+    ck_assert_int_eq(c.upper_bound, 0);
+    ck_assert(c.rate.p == 2.0);
+    ck_assert_int_eq(aniso_verify_claim_parse("ball: Theta(N^-4/3)", &c), 0);
+    ck_assert_int_eq((int) c.rate.p_den, 3);
+    ck_assert_int_eq(aniso_verify_claim_parse("gaussian: O(N^-3 log N)", &c), 0);
+    ck_assert_int_eq(c.rate.q, 1);
+    ck_assert_int_eq(aniso_verify_claim_parse("gaussian: N^-3 (log N)^2", &c), 0);
+    ck_assert_int_eq(c.rate.q, 2);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk N^-1", &c), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: N^1", &c), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: O(N^-1", &c), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: N^-1 extra", &c), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_verify_claim_parse(": N^-1", &c), ANISO_EINVAL);
+}
+END_TEST
+
+/* One claim in a result of its own, for aniso_verify_holm. */
+static aniso_verify_result *
+one_claim(double expected, double slope, double lo, double hi)
+{
+    aniso_verify_result *r = calloc(1, sizeof *r);
+    aniso_verify_claim *c = calloc(1, sizeof *c);
+    ck_assert(r && c);
+    r->claims = c;
+    r->nclaims = 1;
+    snprintf(c->source, sizeof c->source, "spectrum");
+    c->expected_slope = expected;
+    c->slope = slope;
+    c->slope_ci[0] = lo;
+    c->slope_ci[1] = hi;
+    c->slope_upper = NAN;
+    c->tolerance = 0.1;
+    c->model_slope = c->model_slope_common = NAN;
+    c->slope_common = c->slope_common_ci[0] = c->slope_common_ci[1] = NAN;
+    c->p_value = aniso_verify_p_value(expected, slope, c->slope_ci, 0.1, 0.95, 0);
+    return r;
+}
+
+START_TEST(test_theory_demotion)
+{
+    /* Claim -1.0, measured -1.55 [-1.66, -1.43]: rejected (excess 0.45 =
+     * 7.6 se).  Over the same N the model integrates to -1.52: inside the
+     * measured interval, 0.52 from the symbolic rate: THEORY. */
+    aniso_verify_result *r = one_claim(-1.0, -1.55, -1.66, -1.43);
+    aniso_verify_claim *c = &r->claims[0];
+    c->model_slope_common = -1.52;
+    c->slope_common = -1.55;
+    c->slope_common_ci[0] = -1.66;
+    c->slope_common_ci[1] = -1.43;
+    c->model_disagrees = 1;
+    ck_assert_uint_eq(aniso_verify_holm(&r, 1, 0.05, 0.1), 1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_THEORY);
+    ck_assert(strstr(c->reason, "THEORY") != NULL);
+    ck_assert_str_eq(aniso_verdict_name(c->verdict), "THEORY");
+    /* The model at -1.02 disagrees with the measurement too: a FAIL stays
+     * a FAIL (the old rule demoted it without looking). */
+    c->model_slope_common = -1.02;
+    ck_assert_uint_eq(aniso_verify_holm(&r, 1, 0.05, 0.1), 1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    /* No model over the same N: FAIL. */
+    c->model_slope_common = NAN;
+    c->model_disagrees = 0;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    aniso_verify_result_free(r);
 }
 END_TEST
 
@@ -140,14 +315,77 @@ END_TEST
 START_TEST(test_starved_sweep_inconclusive)
 {
     /* R = 8: each log-variance has s.e. sqrt(2/7) = 0.53, the slope's
-     * half-width is ~0.3 > 0.1: INCONCLUSIVE, not a false PASS or FAIL. */
+     * half-width is ~0.3 > 0.1: the true claim N^-1 can neither PASS (the
+     * interval is wider than the margin) nor be rejected (under its null the
+     * p-value is super-uniform; at this fixed seed it is far above 0.05):
+     * INCONCLUSIVE, not a false PASS or FAIL. */
     aniso_variance_result *vr = random_disk_sweep(8);
     double ci[2] = { vr->fit.slope_lo, vr->fit.slope_hi };
-    char why[240];
+    double p = aniso_verify_p_value(-1.0, vr->fit.slope, ci, 0.1, 0.95, 0);
+    int rej;
+    char why[320];
     ck_assert(ci[1] - ci[0] > 0.2);
-    ck_assert_int_eq(aniso_verify_decide(-1.5, vr->fit.slope, ci, NAN, 0.1, 0.1, 1, 0, why,
+    ck_assert_int_eq(aniso_verify_holm_reject(&p, 1, 0.05, &rej, NULL), 0);
+    ck_assert_int_eq(rej, 0);
+    ck_assert_int_eq(aniso_verify_decide(-1.0, vr->fit.slope, ci, NAN, 0.1, 0.1, rej, 0, why,
                                          sizeof why), ANISO_VERDICT_INCONCLUSIVE);
+    ck_assert(strstr(why, "not within") != NULL);
     aniso_variance_result_free(vr);
+}
+END_TEST
+
+/* Small sweeps: a full verify of random points in a few seconds. */
+static void
+small_options(aniso_verify_options *o)
+{
+    aniso_verify_options_default(o);
+    o->n_min = 16;
+    o->n_max = 1024;
+    o->realizations = 200;
+    o->profile_n_min = 256;
+    o->profile_n_max = 1024;
+    o->profile_ratio = 2.0;
+    o->profile_realizations = 8;
+    o->predict_max_n = 0;
+}
+
+START_TEST(test_verify_user_claims)
+{
+    /* The user claims N^-2 for random points on the disk: the truth is
+     * N^-1.  R = 200 at 7 N gives a slope s.e. near 0.03, the excess
+     * 1 - 0.1 is ~30 s.e.: rejected among any number of claims here, FAIL.
+     * The user's O(N^-1) for the Gaussian is a true bound: never FAIL
+     * (its rejection probability is at most alpha; at this seed it
+     * passes). */
+    aniso_verify_options o;
+    aniso_verify_user_claim uc[2];
+    aniso_sampler *s = NULL;
+    aniso_verify_result *r = NULL;
+    size_t i, nuser = 0;
+    small_options(&o);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: N^-2", &uc[0]), 0);
+    ck_assert_int_eq(aniso_verify_claim_parse("gaussian: O(N^-1)", &uc[1]), 0);
+    o.user_claims = uc;
+    o.nuser_claims = 2;
+    ck_assert_int_eq(aniso_sampler_alloc("random", 2, &s), 0);
+    ck_assert_msg(aniso_verify_sampler(s, &o, &r) == 0, "%s", aniso_error_message());
+    for (i = 0; i < r->nclaims; i++) {
+        const aniso_verify_claim *c = &r->claims[i];
+        if (strcmp(c->source, "user"))
+            continue;
+        nuser++;
+        if (!strcmp(c->integrand, "disk"))
+            ck_assert_msg(c->verdict == ANISO_VERDICT_FAIL, "%s", c->reason);
+        else
+            ck_assert_msg(c->verdict != ANISO_VERDICT_FAIL, "%s", c->reason);
+    }
+    ck_assert_uint_eq(nuser, 2);
+    aniso_verify_result_free(r);
+    /* A claim about an integrand the dimension does not have is an error. */
+    ck_assert_int_eq(aniso_verify_claim_parse("ball: N^-2", &uc[0]), 0);
+    o.nuser_claims = 1;
+    ck_assert_int_eq(aniso_verify_sampler(s, &o, &r), ANISO_EINVAL);
+    aniso_sampler_free(s);
 }
 END_TEST
 
@@ -217,8 +455,15 @@ main(void)
     tcase_add_test(tc, test_holm);
     tcase_add_test(tc, test_wrong_claim_fails);
     tcase_add_test(tc, test_starved_sweep_inconclusive);
+    tcase_add_test(tc, test_snap);
+    tcase_add_test(tc, test_claim_parse);
+    tcase_add_test(tc, test_theory_demotion);
+    tcase_set_timeout(tc, 120);
     tcase_set_timeout(tr, 600);
-    tcase_add_test(tr, test_verify_jitter_and_nrooks);
+    tcase_add_test(tr, test_verify_user_claims);
+    /* Full verify of jitter and nrooks: about a minute; the expensive tier. */
+    if (getenv("ANISO_TEST_LEVEL") && !strcmp(getenv("ANISO_TEST_LEVEL"), "expensive"))
+        tcase_add_test(tr, test_verify_jitter_and_nrooks);
     suite_add_tcase(s, tc);
     suite_add_tcase(s, tr);
     sr = srunner_create(s);
