@@ -910,6 +910,64 @@ START_TEST(test_refusals)
 }
 END_TEST
 
+START_TEST(test_n_rule_restrictions)
+{
+    aniso_sampler *s = NULL;
+    size_t n[16], k;
+    aniso_n_rule r;
+    const size_t list[3] = { 100, 10, 1000 };
+
+    ck_assert_int_eq(aniso_n_rule_parse("square", &r), 0);
+    ck_assert_int_eq(r, ANISO_N_SQUARE);
+    ck_assert_int_eq(aniso_n_rule_parse("cubes", &r), ANISO_EINVAL);
+    /* random makes any N; restricted to squares it makes only those. */
+    ck_assert_int_eq(aniso_sampler_alloc("random", 2, &s), 0);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 32), 0);
+    ck_assert_int_eq(aniso_sampler_set_n_rule(s, ANISO_N_SQUARE), 0);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 32), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 36), 0);
+    ck_assert_uint_eq(aniso_sampler_round_n(s, 30), 25);   /* 5 below, 6 above */
+    ck_assert_uint_eq(aniso_sampler_n_sweep(s, 16, 256, 2.0, n, 16), 5);
+    ck_assert_uint_eq(n[1], 36);
+    ck_assert_uint_eq(n[3], 121);
+    ck_assert_int_eq(aniso_sampler_set_n_rule(s, ANISO_N_POW4), 0);
+    ck_assert_uint_eq(aniso_sampler_round_n(s, 100), 64);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 32), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_sampler_set_n_list(s, list, 3), 0);
+    ck_assert_int_eq(aniso_sampler_sweep_rule(s), ANISO_N_LIST);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 50), ANISO_EINVAL);
+    ck_assert_uint_eq(aniso_sampler_n_sweep(s, 1, 5000, 2.0, n, 16), 3);
+    ck_assert_uint_eq(n[0], 10);
+    ck_assert_uint_eq(n[2], 1000);
+    aniso_sampler_free(s);
+    /* cmj makes any N but sweeps over squares (its type's sweep_rule),
+     * where its m x m cells are complete. */
+    ck_assert_int_eq(aniso_sampler_alloc("cmj", 2, &s), 0);
+    ck_assert_int_eq(aniso_sampler_check_n(s, 32), 0);
+    k = aniso_sampler_n_sweep(s, 16, 4096, 2.0, n, 16);
+    ck_assert_uint_eq(k, 9);
+    for (k = 0; k < 9; k++)
+        ck_assert_msg(aniso_sampler_iroot(n[k], 2) != 0, "N = %zu", n[k]);
+    aniso_sampler_free(s);
+    /* Per-sampler knowledge is data: jitter's dimensions for verify and a
+     * published rate with its status and citation. */
+    {
+        const aniso_sampler_type *t = aniso_sampler_type_lookup("jitter");
+        size_t i, found = 0;
+        ck_assert(t->verify_dims && t->verify_dims[0] == 2 && t->verify_dims[1] == 3);
+        for (i = 0; t->rates[i].claim; i++)
+            if (!strcmp(t->rates[i].claim, "disk")) {
+                ck_assert_int_eq((int) t->rates[i].p_num, 3);
+                ck_assert_int_eq((int) t->rates[i].p_den, 2);
+                ck_assert_int_eq(t->rates[i].proven, 1);
+                ck_assert(strstr(t->rates[i].citation, "Pilleboue") != NULL);
+                found = 1;
+            }
+        ck_assert(found);
+    }
+}
+END_TEST
+
 static Suite *
 samplers_suite(void)
 {
@@ -920,6 +978,7 @@ samplers_suite(void)
     tcase_add_test(tc, test_registry);
     tcase_add_loop_test(tc, test_n_rules, 0, count);
     tcase_add_test(tc, test_n_rule_values);
+    tcase_add_test(tc, test_n_rule_restrictions);
     tcase_add_test(tc, test_refusals);
     suite_add_tcase(s, tc);
 

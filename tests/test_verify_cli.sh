@@ -1,0 +1,60 @@
+#!/bin/sh
+# test_verify_cli.sh: `aniso verify` end to end, at sizes that take seconds:
+# a wrong user claim must FAIL with exit 1, a starved sweep must be
+# INCONCLUSIVE for its stated reason, a user's sampler that only makes
+# square N is verified with --n-rule square (and without it verify stops
+# at the first non-square N), and bad claims are usage errors.
+set -u
+ANISO=${ANISO_BIN:-../src/aniso}
+SRC=${TEST_SRCDIR:-.}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# A wrong claim: random points converge as N^-1 on the disk, not N^-2.
+# R = 128 at 6 N gives a slope s.e. of about 0.04; the excess 1 - 0.1
+# (margin) is ~20 s.e.: rejected after Holm among the 8 claims.
+"$ANISO" verify --sampler random --n-range 16:512 --realizations 128 --profile-range 256:1024 \
+    --quiet --claim 'disk: N^-2' >"$tmp/fail.txt" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && ok || bad "wrong claim: exit $rc, want 1 ($(cat "$tmp/err"))"
+grep ' user ' "$tmp/fail.txt" | grep -q 'FAIL$' && ok || bad "wrong claim: the user's claim is not FAIL"
+grep -A1 ' user ' "$tmp/fail.txt" | grep -q 'rejected by Holm' && ok || bad "wrong claim: no FAIL rule"
+
+# Starved: R = 8 gives a slope half-width ~0.3, wider than the 0.1 margin,
+# so the true claim N^-1 can neither PASS nor (at this seed) be rejected.
+"$ANISO" verify --sampler random --n-range 16:256 --realizations 8 --profile-range 256:1024 \
+    --quiet --claim 'disk: N^-1' >"$tmp/inc.txt" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] && ok || bad "starved: exit $rc, want 0 ($(cat "$tmp/err"))"
+grep -A1 ' user ' "$tmp/inc.txt" | grep -q INCONCLUSIVE && ok || bad "starved: not INCONCLUSIVE"
+grep -A1 ' user ' "$tmp/inc.txt" | grep -q "not within -1.000 +- 0.1" \
+    && ok || bad "starved: the reason does not state the PASS rule"
+
+# A user's sampler that only makes squares.
+SQ="exec:$SRC/square-sampler.sh {n} {seed} {realization}"
+"$ANISO" verify --sampler "$SQ" --n-range 16:256 --realizations 8 --profile-range 64:256 \
+    --quiet >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 4 ] && grep -q "not a square" "$tmp/err" && ok \
+    || bad "square sampler without --n-rule: exit $rc, want 4 with its message"
+"$ANISO" verify --sampler "$SQ" --n-rule square --n-range 16:256 --realizations 16 \
+    --profile-range 64:256 --quiet --json >"$tmp/sq.json" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] || [ $rc -eq 1 ] && ok || bad "--n-rule square: exit $rc ($(cat "$tmp/err"))"
+grep -q '"verdict"' "$tmp/sq.json" && ok || bad "--n-rule square: no verdicts"
+
+# Usage errors: exit 2 with the problem named.
+"$ANISO" verify --sampler random --claim 'disk N^-1' >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "INTEGRAND: RATE" "$tmp/err" && ok || bad "malformed claim"
+"$ANISO" verify --sampler random --n-rule cubes >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "cubes" "$tmp/err" && ok || bad "unknown --n-rule"
+printf 'disk: O(N^-1)\n# a comment\nbogus\n' >"$tmp/claims"
+"$ANISO" verify --sampler random --claims "$tmp/claims" >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 3 ] && grep -q "claims:3" "$tmp/err" && ok || bad "claims file error: exit $rc $(cat "$tmp/err")"
+
+echo "test_verify_cli: $pass passed, $fail failed"
+[ $fail -eq 0 ]
