@@ -432,7 +432,11 @@ START_TEST(test_verify_jitter_and_nrooks)
         if (!strcmp(c->integrand, "disk") && !strcmp(c->source, "spectrum"))
             ck_assert(c->rate.p == 1.0);
         if (!strcmp(c->integrand, "step") && !strcmp(c->source, "spectrum")) {
-            ck_assert(c->rate.p == 2.0);
+            /* With 16 realisations over N = 256..4096 the axis line's c_k
+             * interval may hold two candidates (then the fitted value is
+             * used, unsnapped): the rate is 2 or a fitted number within
+             * the 0.1 margin of it. */
+            ck_assert_msg(fabs(c->rate.p - 2.0) <= 0.1, "step rate %g: %s", c->rate.p, c->rule);
             saw_step = 1;
         }
     }
