@@ -32,6 +32,8 @@
 #include <stddef.h>
 #include <mpfr.h>
 
+#include "besselj.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -142,18 +144,6 @@ int aniso_quad_oscillatory(aniso_quad_fn f, void *fparams, const mpfr_t a,
 /* The k-th positive zero j_{n,k} of J_n (n >= 0, k >= 1), at z's precision:
  * McMahon's expansion refined by Newton's method on mpfr_jn. */
 int aniso_quad_besselj_zero(mpfr_t z, long n, unsigned long k);
-
-/* int_X^Y x^mu J_n(x)^2 dx for 0 <= n, 30 <= X < Y <= +inf (Y = inf needs
- * mu < 0), from the Hankel expansion J_n^2 = (1/(pi x)) [(P^2+Q^2) +
- * (P^2-Q^2) cos 2chi - 2PQ sin 2chi], term-wise integrals (the oscillating
- * ones by repeated integration by parts), and rigorous bounds for the
- * truncated P, Q series (DLMF 10.17(iii)) and the integration-by-parts
- * remainders.  abserr receives the bound.  Returns ANISO_SUCCESS,
- * ANISO_EINVAL (X too small, Y <= X, divergent), or ANISO_ENOCONV when the
- * series cannot reach value's precision at this X (the bound is still
- * valid). */
-int aniso_quad_besselj2_power(mpfr_t value, mpfr_t abserr, long n, const mpfr_t mu,
-                              const mpfr_t X, const mpfr_t Y);
 
 /* int_lo^hi x^mu J_n(x)^2 dx for 0 <= lo < hi <= +inf: tanh-sinh zero to
  * zero (breakpoints at the zeros of J_n) from lo up to a cut-off X_c, the

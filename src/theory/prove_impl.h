@@ -1,0 +1,89 @@
+/* prove_impl.h: what the claim-file parser (prove_parse.c) hands to the
+ * runner (prove.c).  Internal to the library; not installed. */
+#ifndef ANISO_PROVE_IMPL_H
+#define ANISO_PROVE_IMPL_H
+
+#include <stddef.h>
+
+#include <mpfr.h>
+
+#include "../core/pointset.h"
+#include "expr.h"
+
+enum { K_IDENTITY, K_INTEGRAL, K_INEQUALITY, K_LIMIT, K_ASYMPTOTIC, K_MC };
+enum { CMP_LE, CMP_LT, CMP_GE, CMP_GT };
+enum { R_LIN, R_LOG, R_INT };
+
+typedef struct {
+    char *var;
+    aniso_expr *lo, *hi;
+    int mode;
+    double elo;       /* mc enumeration: first integer and count */
+    size_t ecount;
+} param;
+
+typedef struct {
+    int kind;
+    char *name;
+    unsigned line;
+    aniso_expr *lhs, *rhs;
+    int cmp;
+    int rel;
+    double tol;
+    int tol_set;
+    param *params;
+    size_t nparams;
+    size_t points;
+    mpfr_prec_t prec;
+    unsigned long seed;
+    /* limit / asymptotic */
+    char *var;
+    int to_zero;
+    aniso_expr *over_lo, *over_hi;
+    aniso_expr *coef, *expo;
+    int has_coef;
+    int q;
+    int bound_o;
+    double ctol;
+    /* mc */
+    size_t samples;
+    double z;
+} step;
+
+typedef struct {
+    char *name;
+    aniso_expr *expr;
+    mpfr_t val;
+    mpfr_prec_t vprec;
+    int needed;       /* used by the step being run */
+} let_entry;
+
+typedef struct {
+    char *name;
+    aniso_pointset *ps;
+    mpfr_t idx;
+} pset_entry;
+
+typedef struct {
+    const char *file;
+    aniso_expr_defs *defs;
+    let_entry *lets;
+    size_t nlets;
+    pset_entry *psets;
+    size_t npsets;
+    step *steps;
+    size_t nsteps;
+    /* current defaults */
+    mpfr_prec_t prec;
+    size_t points;
+    unsigned long seed;
+} claimfile;
+
+/* Parse the whole claim text into cf (cf->file, defaults and defs set by
+ * the caller); ANISO_EFORMAT with "file:line:column: message". */
+int aniso_prove_parse(claimfile *cf, const char *text);
+
+/* Free everything cf holds (not cf itself). */
+void aniso_prove_claimfile_free(claimfile *cf);
+
+#endif
