@@ -6,6 +6,7 @@
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/error.h"
@@ -241,12 +242,20 @@ START_TEST(test_eval_errors)
     ck_assert_int_eq(aniso_expr_eval(e, y), 0);
     ck_assert(mpfr_cmp_d(y, 3.5) == 0);
     aniso_expr_free(e);
-    ck_assert_int_eq(aniso_expr_parse("2 * besselj(1.5, 2)", NULL, &e, &col), 0);
-    ck_assert_int_eq(aniso_expr_eval(e, y), ANISO_EDOM);
+    /* a literal non-integer order is a parse error (column of the order) */
+    ck_assert_int_eq(aniso_expr_parse("2 * besselj(1.5, 2)", NULL, &e, &col), ANISO_EFORMAT);
+    ck_assert_uint_eq(col, 13);
+    /* a computed one cannot be evaluated as written */
+    ck_assert_int_eq(aniso_expr_parse("2 * besselj(3/2, 2)", NULL, &e, &col), 0);
+    ck_assert_int_eq(aniso_expr_eval(e, y), ANISO_EFORMAT);
     ck_assert_ptr_nonnull(strstr(aniso_error_message(), "column 5:"));
     aniso_expr_free(e);
     ck_assert_int_eq(aniso_expr_parse("sum(k, k, 0.5, 3)", NULL, &e, &col), 0);
-    ck_assert_int_eq(aniso_expr_eval(e, y), ANISO_EDOM);
+    ck_assert_int_eq(aniso_expr_eval(e, y), ANISO_EFORMAT);
+    aniso_expr_free(e);
+    /* a sum over 1e8 terms is refused before it runs */
+    ck_assert_int_eq(aniso_expr_parse("sum(k, k, 1, 1e8)", NULL, &e, &col), 0);
+    ck_assert_int_eq(aniso_expr_eval(e, y), ANISO_EFORMAT);
     aniso_expr_free(e);
     /* log of a negative number is NaN, not an error */
     ck_assert_int_eq(aniso_expr_parse("log(-1)", NULL, &e, &col), 0);
@@ -254,6 +263,50 @@ START_TEST(test_eval_errors)
     ck_assert(mpfr_nan_p(y));
     aniso_expr_free(e);
     mpfr_clears(y, v, (mpfr_ptr) 0);
+}
+END_TEST
+
+/* Depth and size limits hold during parsing: 50,000 nested '(', leading
+ * '-' or chained '^' give an error, not a stack overflow; a flat sum of
+ * 250 terms is fine. */
+START_TEST(test_limits)
+{
+    static const char *const pre[] = { "(", "-", "2^" };
+    size_t k, i, col, n = 50000;
+    aniso_expr *e = NULL;
+    mpfr_t y;
+    mpfr_init2(y, 64);
+    for (k = 0; k < 3; k++) {
+        size_t lp = strlen(pre[k]);
+        char *t = malloc(n * (lp + 1) + 8), *q = t;
+        ck_assert_ptr_nonnull(t);
+        for (i = 0; i < n; i++) {
+            memcpy(q, pre[k], lp);
+            q += lp;
+        }
+        *q++ = '1';
+        if (k == 0)
+            for (i = 0; i < n; i++)
+                *q++ = ')';
+        *q = '\0';
+        ck_assert_int_eq(aniso_expr_parse(t, NULL, &e, &col), ANISO_EFORMAT);
+        ck_assert_ptr_nonnull(strstr(aniso_error_message(), "nested more than"));
+        free(t);
+    }
+    {
+        char *t = malloc(250 * 2 + 1), *q = t;
+        for (i = 0; i < 250; i++) {
+            *q++ = i ? '+' : ' ';
+            *q++ = '1';
+        }
+        *q = '\0';
+        ck_assert_int_eq(aniso_expr_parse(t, NULL, &e, &col), 0);
+        ck_assert_int_eq(aniso_expr_eval(e, y), 0);
+        ck_assert(mpfr_cmp_ui(y, 250) == 0);
+        aniso_expr_free(e);
+        free(t);
+    }
+    mpfr_clear(y);
 }
 END_TEST
 
@@ -354,6 +407,7 @@ main(void)
     tcase_add_test(tc, test_defs);
     tcase_add_test(tc, test_parse_errors);
     tcase_add_test(tc, test_eval_errors);
+    tcase_add_test(tc, test_limits);
     tcase_add_test(tc, test_power_law);
     tcase_add_test(tc, test_cfunc_stats);
     suite_add_tcase(s, tc);

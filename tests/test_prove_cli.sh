@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_prove_cli.sh: `aniso prove` passes on every claim file in proofs/,
-# fails (exit 1, a FAIL line) on every deliberately false claim in
+# fails (exit 1, a FAILED line) on every deliberately false claim in
 # tests/data/false-*.claim, rejects a malformed file (exit 3, file:line:col);
 # `aniso predict` agrees with THEORY.md's rate table row by row.
 set -u
@@ -22,7 +22,7 @@ expect() {
     got=$?
     if [ "$got" -eq "$want" ]; then ok; else
         bad "$what: exit $got, expected $want"
-        sed 's/^/  stdout: /' "$tmp/out" | grep -v PASS | head -20
+        sed 's/^/  stdout: /' "$tmp/out" | grep -v PROVED | head -20
         sed 's/^/  stderr: /' "$tmp/err" | head -5
     fi
 }
@@ -33,9 +33,9 @@ grep -q "claim" "$tmp/out" && ok || bad "prove --help says nothing of claim file
 ANISO_PROOFS_DIR=$PROOFS expect 0 "prove on all of $PROOFS" "$ANISO" prove
 nclaims=$(ls "$PROOFS"/*.claim | wc -l)
 [ "$nclaims" -ge 9 ] && ok || bad "only $nclaims claim files in $PROOFS"
-grep -q "^[0-9]* steps in $nclaims files: [0-9]* passed, 0 failed" "$tmp/out" && ok \
+grep -q "^[0-9]* steps in $nclaims files: [0-9]* proved, 0 failed, 0 undecided; 0 malformed files" "$tmp/out" && ok \
     || bad "prove summary: $(tail -n 1 "$tmp/out")"
-if grep -q "FAIL$" "$tmp/out"; then bad "a FAIL line on the true proofs"; else ok; fi
+if grep -q "FAILED$" "$tmp/out"; then bad "a FAILED line on the true proofs"; else ok; fi
 # every file contributes rows
 for f in "$PROOFS"/*.claim; do
     b=$(basename "$f")
@@ -56,12 +56,12 @@ nfalse=0
 for f in "$DATA"/false-*.claim; do
     nfalse=$((nfalse + 1))
     expect 1 "prove $(basename "$f")" "$ANISO" prove "$f"
-    grep -q "FAIL$" "$tmp/out" && ok || bad "$(basename "$f"): no FAIL line"
+    grep -q "FAILED$" "$tmp/out" && ok || bad "$(basename "$f"): no FAILED line"
 done
 [ "$nfalse" -ge 4 ] && ok || bad "only $nfalse false claim files"
 # a true and a false file together: exit 1, both reported
 expect 1 "prove true + false" "$ANISO" prove "$PROOFS/bigO-sum.claim" "$DATA/false-identity.claim"
-grep -q "PASS$" "$tmp/out" && grep -q "FAIL$" "$tmp/out" && ok || bad "mixed run lacks PASS or FAIL"
+grep -q "PROVED$" "$tmp/out" && grep -q "FAILED$" "$tmp/out" && ok || bad "mixed run lacks PROVED or FAILED"
 
 # --- malformed files: exit 3 with file:line:column ----------------------------------
 printf '# a claim with a typo\nidentity a: sin(x = 1\n    for x in [0, 1]\n' >"$tmp/bad.claim"
@@ -70,6 +70,39 @@ grep -q "bad.claim:2:[0-9]*: " "$tmp/err" && ok || bad "malformed: no file:line:
 printf 'identity a: q + 1 = 1\n' >"$tmp/unknown.claim"
 expect 3 "unknown variable" "$ANISO" prove "$tmp/unknown.claim"
 grep -q "unknown.claim:1:13: unknown variable 'q'" "$tmp/err" && ok || bad "unknown variable message: $(cat "$tmp/err")"
+# a step that cannot be evaluated as written is malformed (exit 3, file:line)
+printf 'identity a: log(x) = log(x)\n    for x in [-1, 1] log\n' >"$tmp/m1.claim"
+printf 'identity a: x = x\n    for x in [1, 0]\n' >"$tmp/m2.claim"
+printf 'pointset P jitter d=2 n=4\nidentity a: coord(P, 0, 9, 0) = 0\n' >"$tmp/m3.claim"
+printf 'identity a: sum(1, k, 1, 1e8) = 1e8\n' >"$tmp/m4.claim"
+printf 'seed 1e300\nidentity a: 1 = 1\n' >"$tmp/m5.claim"
+printf 'identity a: besselj(1.5, 2) = 0\n' >"$tmp/m6.claim"
+for m in m1 m2 m3 m4 m5 m6; do
+    expect 3 "malformed $m" "$ANISO" prove "$tmp/$m.claim"
+    grep -q "$m.claim:[12]:" "$tmp/err" && ok || bad "$m: no file:line in '$(cat "$tmp/err")'"
+done
+# a malformed file among good ones: counted in the summary, exit 3
+expect 3 "malformed among good" "$ANISO" prove "$PROOFS/bigO-sum.claim" "$tmp/m1.claim"
+grep -q "; 1 malformed file" "$tmp/out" && ok || bad "summary does not count the malformed file"
+# 50,000 nested parentheses: a clean error, not a crash
+awk 'BEGIN { s = ""; for (i = 0; i < 50000; i++) s = s "("; printf "identity a: %s1", s;
+             s = ""; for (i = 0; i < 50000; i++) s = s ")"; print s " = 1" }' >"$tmp/deep.claim"
+expect 3 "deep nesting" "$ANISO" prove "$tmp/deep.claim"
+grep -q "nested more than" "$tmp/err" && ok || bad "deep nesting: $(cat "$tmp/err")"
+# an exec: point set runs nothing at parse time, nor without --allow-exec
+printf '#!/bin/sh\ntouch "$0.ran"\nprintf "0.1 0.1\\n0.6 0.6\\n"\n' >"$tmp/prog.sh"
+chmod +x "$tmp/prog.sh"
+printf 'pointset P exec:%s d=2 n=2\nidentity a: npoints(P) = 2\n' "$tmp/prog.sh" >"$tmp/exec.claim"
+expect 1 "exec point set without consent" "$ANISO" prove "$tmp/exec.claim"
+[ ! -e "$tmp/prog.sh.ran" ] && ok || bad "prove ran an exec: sampler without --allow-exec"
+grep -q "UNDECIDED$" "$tmp/out" && ok || bad "exec without consent is not UNDECIDED"
+expect 0 "exec point set with --allow-exec" "$ANISO" prove --allow-exec "$tmp/exec.claim"
+[ -e "$tmp/prog.sh.ran" ] && ok || bad "--allow-exec did not run the sampler"
+# inf or NaN on a side is a failure, never skipped
+printf 'identity a: exp(x) - exp(x) = 0\n    for x in [1e19, 1e20]; tol 1 abs\n' >"$tmp/inf.claim"
+expect 1 "identity with an overflow" "$ANISO" prove "$tmp/inf.claim"
+grep -q "FAILED$" "$tmp/out" && ok || bad "overflowing identity not FAILED"
+expect 2 "bad --time-limit" "$ANISO" prove --time-limit -1 "$PROOFS/bigO-sum.claim"
 expect 4 "missing file" "$ANISO" prove "$tmp/no-such.claim"
 expect 2 "prove bad option" "$ANISO" prove --frobnicate
 

@@ -26,20 +26,28 @@
 static void
 help(void)
 {
-    printf("Usage: aniso prove [FILE...] [--json] [--verbose]\n\n"
+    printf("Usage: aniso prove [FILE...] [--json] [--verbose] [--allow-exec] "
+           "[--time-limit S]\n\n"
            "Check the supplementary material's derivations step by step.  Each claim\n"
            "file states its steps in a small expression language evaluated in MPFR:\n"
            "identities at random points (to 1e-40), inequalities with their margin,\n"
            "integrals against closed forms, limits, asymptotic rates fitted over a\n"
            "sweep, and Monte Carlo checks.  Prints file, step, method, measured,\n"
-           "expected, margin (positive when the step holds) and PASS/FAIL.\n\n"
+           "expected, margin (positive when the step holds) and the verdict: PROVED,\n"
+           "FAILED (shown false) or UNDECIDED (out of time or precision; see\n"
+           "proofs/README.md for what each verdict means per step kind).\n\n"
            "With no FILE, checks every *.claim in $ANISO_PROOFS_DIR, else in the\n"
            "installed %s/proofs, else in ./proofs.\n\n"
            "  --json      one JSON object on standard output\n"
            "  -v, --verbose  the details of every step (worst point, error estimates)\n"
+           "  --allow-exec   let point sets run programs (pointset X exec:CMD); without\n"
+           "                 it nothing is run and such steps are UNDECIDED\n"
+           "  --time-limit S CPU seconds per step (default 120, 0 = none); a step\n"
+           "                 that runs out is UNDECIDED\n"
            "  -h, --help  this help\n\n"
-           "Exit status: 0 every step holds, 1 a step failed, 3 a malformed claim file\n"
-           "(file:line:column on standard error), 4 a file that cannot be read.\n",
+           "Exit status: 0 every step PROVED, 1 a step FAILED or UNDECIDED, 3 a malformed\n"
+           "claim file (file:line on standard error; the other files are still\n"
+           "checked), 4 a file that cannot be read.\n",
            ANISO_PKGDATADIR);
 }
 
@@ -120,14 +128,15 @@ print_table(const aniso_prove_table *t, int verbose)
         const aniso_prove_row *r = aniso_prove_table_row(t, i);
         printf("%-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wf, base_name(r->file), ws, r->step,
                wm, r->method, wme, r->measured, we, r->expected, wg, r->margin,
-               r->pass ? "PASS" : "FAIL");
+               aniso_prove_verdict_name(r->verdict));
         if ((verbose || !r->pass) && r->note[0])
             printf("    %s:%u: %s\n", r->file, r->line, r->note);
     }
 }
 
 static json_t *
-table_json(const aniso_prove_table *t, char **files, size_t nfiles, double secs)
+table_json(const aniso_prove_table *t, char **files, size_t nfiles, size_t malformed,
+           double secs)
 {
     json_t *o = json_object(), *steps = json_array(), *fl = json_array();
     size_t i, n = aniso_prove_table_size(t);
@@ -137,13 +146,15 @@ table_json(const aniso_prove_table *t, char **files, size_t nfiles, double secs)
         const aniso_prove_row *r = aniso_prove_table_row(t, i);
         json_t *m = isfinite(r->margin_value) ? json_real(r->margin_value) : json_null();
         json_array_append_new(steps, json_pack("{s:s, s:s, s:i, s:s, s:s, s:s, s:s, s:o, s:b, "
-                                               "s:f, s:s}",
+                                               "s:f, s:s, s:s}",
                                                "file", r->file, "step", r->step,
                                                "line", (int) r->line, "method", r->method,
                                                "measured", r->measured,
                                                "expected", r->expected, "margin", r->margin,
                                                "margin_value", m, "pass", r->pass,
-                                               "seconds", r->seconds, "note", r->note));
+                                               "seconds", r->seconds, "note", r->note,
+                                               "verdict",
+                                               aniso_prove_verdict_name(r->verdict)));
     }
     json_object_set_new(o, "aniso_version", json_string(PACKAGE_VERSION));
     json_object_set_new(o, "command", json_string(aniso_cli_command_line()));
@@ -151,6 +162,14 @@ table_json(const aniso_prove_table *t, char **files, size_t nfiles, double secs)
     json_object_set_new(o, "steps", steps);
     json_object_set_new(o, "passed", json_integer((json_int_t) (n - aniso_prove_table_failures(t))));
     json_object_set_new(o, "failed", json_integer((json_int_t) aniso_prove_table_failures(t)));
+    json_object_set_new(o, "proved",
+                        json_integer((json_int_t) aniso_prove_table_count(t, ANISO_PROVE_PROVED)));
+    json_object_set_new(o, "refuted",
+                        json_integer((json_int_t) aniso_prove_table_count(t, ANISO_PROVE_FAILED)));
+    json_object_set_new(o, "undecided",
+                        json_integer((json_int_t) aniso_prove_table_count(t,
+                                                                          ANISO_PROVE_UNDECIDED)));
+    json_object_set_new(o, "malformed_files", json_integer((json_int_t) malformed));
     json_object_set_new(o, "seconds", json_real(secs));
     return o;
 }
@@ -161,12 +180,17 @@ aniso_cmd_prove(int argc, char **argv)
     static const struct option opts[] = {
         { "json", no_argument, NULL, 'j' },
         { "verbose", no_argument, NULL, 'v' },
+        { "allow-exec", no_argument, NULL, 'x' },
+        { "time-limit", required_argument, NULL, 't' },
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 }
     };
     aniso_prove_table *t = NULL;
     char **files = NULL;
-    size_t nfiles = 0, i;
+    size_t nfiles = 0, i, malformed = 0;
+    int allow_exec = 0;
+    double time_limit = 120;
+    char *end;
     int json = 0, verbose = 0, c, exit_code = ANISO_EXIT_OK, own_list = 0;
     clock_t c0 = clock();
     double secs;
@@ -175,6 +199,13 @@ aniso_cmd_prove(int argc, char **argv)
         switch (c) {
         case 'j': json = 1; break;
         case 'v': verbose = 1; break;
+        case 'x': allow_exec = 1; break;
+        case 't':
+            time_limit = strtod(optarg, &end);
+            if (*end || end == optarg || !(time_limit >= 0) || time_limit > 1e7)
+                return aniso_cli_usage_error("prove", "--time-limit takes CPU seconds in "
+                                             "0..1e7 (0: no limit)");
+            break;
         case 'h': help(); return ANISO_EXIT_OK;
         default: return aniso_cli_usage_error("prove", "unknown option");
         }
@@ -205,10 +236,13 @@ aniso_cmd_prove(int argc, char **argv)
         exit_code = aniso_cli_error("prove", ANISO_ENOMEM);
         goto out;
     }
+    aniso_prove_table_set_allow_exec(t, allow_exec);
+    aniso_prove_table_set_time_limit(t, time_limit);
     for (i = 0; i < nfiles; i++) {
         int st = aniso_prove_file(t, files[i]);
         if (st) {
             int code = aniso_cli_error("prove", st);
+            malformed += st == ANISO_EFORMAT;
             /* a malformed file outranks failed steps; keep checking the rest */
             if (code > exit_code)
                 exit_code = code;
@@ -218,7 +252,7 @@ aniso_cmd_prove(int argc, char **argv)
     if (aniso_prove_table_failures(t) && exit_code == ANISO_EXIT_OK)
         exit_code = ANISO_EXIT_FAIL;
     if (json) {
-        json_t *o = table_json(t, files, nfiles, secs);
+        json_t *o = table_json(t, files, nfiles, malformed, secs);
         char *text = json_dumps(o, JSON_INDENT(2));
         json_decref(o);
         if (text) {
@@ -227,10 +261,14 @@ aniso_cmd_prove(int argc, char **argv)
         } else if (exit_code == ANISO_EXIT_OK)
             exit_code = ANISO_EXIT_RUNTIME;
     } else {
-        size_t n = aniso_prove_table_size(t), f = aniso_prove_table_failures(t);
+        size_t n = aniso_prove_table_size(t);
         print_table(t, verbose);
-        printf("\n%zu step%s in %zu file%s: %zu passed, %zu failed (%.2f s CPU)\n", n,
-               n == 1 ? "" : "s", nfiles, nfiles == 1 ? "" : "s", n - f, f, secs);
+        printf("\n%zu step%s in %zu file%s: %zu proved, %zu failed, %zu undecided; %zu "
+               "malformed file%s (%.2f s CPU)\n", n, n == 1 ? "" : "s", nfiles,
+               nfiles == 1 ? "" : "s", aniso_prove_table_count(t, ANISO_PROVE_PROVED),
+               aniso_prove_table_count(t, ANISO_PROVE_FAILED),
+               aniso_prove_table_count(t, ANISO_PROVE_UNDECIDED), malformed,
+               malformed == 1 ? "" : "s", secs);
     }
 out:
     aniso_prove_table_free(t);

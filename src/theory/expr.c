@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "../core/error.h"
 #include "expr.h"
@@ -110,6 +111,10 @@ struct aniso_expr {
     size_t nvars;
     const aniso_expr_defs *defs;
     aniso_expr_stats stats;
+    size_t nresolved;        /* nodes visited by resolve (the expanded size) */
+    double deadline;         /* CPU seconds (clock()) after which eval stops; 0: none */
+    unsigned tick;           /* evaluations since the last look at the clock */
+    int timed_out;           /* the last evaluation stopped at the deadline */
 };
 
 /* ---- Nodes ------------------------------------------------------------- */
@@ -199,6 +204,8 @@ typedef struct {
     size_t nlocals;
     int status;
     size_t errcol;
+    unsigned depth;      /* current recursion depth of parse_expr/parse_unary */
+    size_t nodes;        /* operator nodes made so far */
 } parser;
 
 static int
@@ -420,6 +427,28 @@ parse_call(parser *P, char *name, size_t st)
             }
             n->bind = NULL;
         }
+        if (b->id == F_BESSELJ || b->id == F_BESSELY || b->id == F_BESSELJZERO
+            || b->id == F_BJ2INT) {
+            /* a literal order that is not an integer is a typo, not a value
+             * to find out about at run time */
+            node *o = n->kids[0];
+            if (o->type == N_NEG)
+                o = o->kids[0];
+            if (o->type == N_NUM) {
+                mpfr_t t;
+                int whole;
+                mpfr_init2(t, 128);
+                mpfr_set_str(t, o->name, 10, MPFR_RNDN);
+                whole = mpfr_integer_p(t);
+                mpfr_clear(t);
+                if (!whole) {
+                    perr(P, o->start, "the order of '%s' must be an integer, not %s", name,
+                         o->name);
+                    node_free(n);
+                    return NULL;
+                }
+            }
+        }
     } else if (d) {
         if (n->nkids != d->nparams) {
             perr(P, st, "'%s' takes %zu argument%s, not %zu", name, d->nparams,
@@ -524,7 +553,16 @@ static node *parse_unary(parser *P);
 static node *
 binary(parser *P, ntype t, node *l, node *r, size_t opcol)
 {
-    node *n = node_new(t, l->start);
+    node *n;
+    /* a chain a + b + c ... is a left-leaning tree as deep as it is long:
+     * bounding the operators bounds every recursion over the tree */
+    if (++P->nodes > ANISO_EXPR_MAX_TERMS) {
+        node_free(l);
+        node_free(r);
+        perr(P, opcol, "more than %d operators in one expression", ANISO_EXPR_MAX_TERMS);
+        return NULL;
+    }
+    n = node_new(t, l->start);
     if (!n || node_add_kid(n, l) || node_add_kid(n, r)) {
         if (n && n->nkids == 1) {
             n->nkids = 0;
@@ -559,8 +597,28 @@ parse_power(parser *P)
     return binary(P, N_POW, b, e, op);
 }
 
+static node *parse_unary_at(parser *P);
+
+/* The recursion guard: every path that nests ('(', a call's arguments, a
+ * unary sign, the exponent of '^') passes through parse_unary or
+ * parse_expr, so counting there bounds the C stack before it overflows. */
 static node *
 parse_unary(parser *P)
+{
+    node *n;
+    if (P->depth >= ANISO_EXPR_MAX_DEPTH) {
+        perr(P, P->pos, "expression nested more than %d deep (parentheses, signs, powers)",
+             ANISO_EXPR_MAX_DEPTH);
+        return NULL;
+    }
+    P->depth++;
+    n = parse_unary_at(P);
+    P->depth--;
+    return n;
+}
+
+static node *
+parse_unary_at(parser *P)
 {
     size_t st;
     skip_ws(P);
@@ -632,6 +690,7 @@ parse_expr(parser *P)
     }
     return l;
 }
+
 
 /* Parse all of s (from offset 0) to an unresolved tree. */
 static int
@@ -709,8 +768,15 @@ resolve(aniso_expr *e, node *n, const scope *sc, int depth)
 {
     size_t i;
     int st;
-    if (depth > 200)
-        return aniso_error(ANISO_EFORMAT, "column %zu: expression nested too deeply", n->col);
+    /* the parser bounds one expression; calls of defined functions expand
+     * their bodies here, so bound the expanded depth and size as well */
+    if (depth > 2 * ANISO_EXPR_MAX_TERMS + ANISO_EXPR_MAX_DEPTH)
+        return aniso_error(ANISO_EFORMAT, "column %zu: expression nested too deeply once "
+                           "its functions are expanded (more than %d levels)", n->col,
+                           2 * ANISO_EXPR_MAX_TERMS + ANISO_EXPR_MAX_DEPTH);
+    if (++e->nresolved > ANISO_EXPR_MAX_EXPANDED)
+        return aniso_error(ANISO_EFORMAT, "column %zu: expression larger than %d nodes once "
+                           "its functions are expanded", n->col, ANISO_EXPR_MAX_EXPANDED);
     switch (n->type) {
     case N_VAR: {
         const scope *s;
@@ -1082,7 +1148,7 @@ static int
 get_long(const node *n, mpfr_srcptr v, const char *what, long *out)
 {
     if (!mpfr_integer_p(v) || !mpfr_fits_slong_p(v, MPFR_RNDN))
-        return aniso_error(ANISO_EDOM, "column %zu: %s must be an integer", n->col, what);
+        return aniso_error(ANISO_EFORMAT, "column %zu: %s must be an integer", n->col, what);
     *out = mpfr_get_si(v, MPFR_RNDN);
     return ANISO_SUCCESS;
 }
@@ -1237,9 +1303,10 @@ ev_sum(aniso_expr *e, node *n, mpfr_prec_t p)
         return st;
     if ((st = get_long(n, hi, "the upper bound of sum/prod", &z)))
         return st;
-    if (z >= a && (unsigned long) (z - a) > 100000000UL)
-        return aniso_error(ANISO_EDOM, "column %zu: sum/prod over more than 1e8 terms",
-                           n->col);
+    if (z >= a && (unsigned long) (z - a) >= (unsigned long) ANISO_EXPR_MAX_SUM_TERMS)
+        return aniso_error(ANISO_EFORMAT, "column %zu: sum/prod over %.0f terms (the limit "
+                           "is %d)", n->col, (double) z - (double) a + 1,
+                           ANISO_EXPR_MAX_SUM_TERMS);
     mpfr_init2(acc, p);
     mpfr_set_ui(acc, prod ? 1 : 0, MPFR_RNDN);
     mpfr_set_prec(n->loopv, 64);
@@ -1306,6 +1373,10 @@ ev_func(aniso_expr *e, node *n, mpfr_prec_t p)
     case F_BESSELY:
         if ((st = get_long(n, a, "the order of besselj/bessely", &k)))
             return st;
+        /* mpfr_jn's cost grows with the order: beyond this it runs for minutes */
+        if (k > ANISO_EXPR_MAX_BESSEL_ORDER || k < -ANISO_EXPR_MAX_BESSEL_ORDER)
+            return aniso_error(ANISO_EFORMAT, "column %zu: Bessel order %ld beyond the "
+                               "limit %d", n->col, k, ANISO_EXPR_MAX_BESSEL_ORDER);
         if (n->fid == F_BESSELJ)
             mpfr_jn(y, k, b, MPFR_RNDN);
         else
@@ -1387,6 +1458,15 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
     mpfr_srcptr a, b;
     size_t i;
     int st;
+
+    /* the clock costs a system call: look at it every 4096 nodes */
+    if (e->deadline > 0 && ++e->tick >= 4096) {
+        e->tick = 0;
+        if ((double) clock() / CLOCKS_PER_SEC > e->deadline) {
+            e->timed_out = 1;
+            return aniso_error(ANISO_ENOCONV, "the time limit ran out");
+        }
+    }
 
     switch (n->type) {
     case N_NUM:
@@ -1477,6 +1557,19 @@ ev(aniso_expr *e, node *n, mpfr_prec_t p, mpfr_srcptr *res)
 
 #undef EVK
 
+void
+aniso_expr_set_deadline(aniso_expr *e, double cpu_seconds)
+{
+    e->deadline = cpu_seconds;
+    e->tick = 0;
+}
+
+int
+aniso_expr_timed_out(const aniso_expr *e)
+{
+    return e->timed_out;
+}
+
 int
 aniso_expr_eval(aniso_expr *e, mpfr_t y)
 {
@@ -1484,6 +1577,7 @@ aniso_expr_eval(aniso_expr *e, mpfr_t y)
     size_t i;
     int st;
     memset(&e->stats, 0, sizeof e->stats);
+    e->timed_out = 0;
     for (i = 0; i < e->nvars; i++)
         if (!e->vars[i]->value)
             return aniso_error(ANISO_EINVAL, "column %zu: variable '%s' has no value",

@@ -85,13 +85,37 @@ int aniso_expr_uses_var(const aniso_expr *e, const char *name);
  * use are ignored. */
 void aniso_expr_set_var(aniso_expr *e, const char *name, mpfr_srcptr value);
 
-/* Evaluate at y's precision.  Errors: an unbound variable (ANISO_EINVAL),
- * a domain error of a function argument (besselj with a non-integer order,
- * sum bounds that are not integers: ANISO_EDOM), an integral that did not
- * converge (ANISO_ENOCONV); messages name the column.  NaN results of
- * ordinary functions (log of a negative number) are returned as NaN, not as
- * errors. */
+/* Limits, checked before the work they bound.  Parsing: parentheses,
+ * unary signs and '^' exponents nested at most ANISO_EXPR_MAX_DEPTH deep,
+ * at most ANISO_EXPR_MAX_TERMS binary operators in one expression (so a
+ * flat sum of thousands of terms is fine), and at most
+ * ANISO_EXPR_MAX_EXPANDED nodes once defined functions are expanded
+ * (ANISO_EFORMAT naming the column).  Evaluation: sum/prod over at most
+ * ANISO_EXPR_MAX_SUM_TERMS terms, Bessel orders up to
+ * ANISO_EXPR_MAX_BESSEL_ORDER in magnitude. */
+#define ANISO_EXPR_MAX_DEPTH 200
+#define ANISO_EXPR_MAX_TERMS 10000
+#define ANISO_EXPR_MAX_EXPANDED 1000000
+#define ANISO_EXPR_MAX_SUM_TERMS 1000000
+#define ANISO_EXPR_MAX_BESSEL_ORDER 10000
+
+/* Evaluate at y's precision.  Errors: an unbound variable (ANISO_EINVAL);
+ * an expression that cannot be evaluated as written (a besselj order or a
+ * sum bound that is not an integer, a sum over more than
+ * ANISO_EXPR_MAX_SUM_TERMS terms, a Bessel order beyond the limit:
+ * ANISO_EFORMAT); a domain error of a built-in's argument (ANISO_EDOM); an
+ * integral that did not converge, or the deadline passed (ANISO_ENOCONV;
+ * aniso_expr_timed_out tells which); messages name the column.  NaN
+ * results of ordinary functions (log of a negative number) are returned as
+ * NaN, not as errors. */
 int aniso_expr_eval(aniso_expr *e, mpfr_t y);
+
+/* Stop evaluations of e once the process CPU clock (clock() /
+ * CLOCKS_PER_SEC) passes cpu_seconds; 0 removes the deadline. */
+void aniso_expr_set_deadline(aniso_expr *e, double cpu_seconds);
+
+/* Whether the last aniso_expr_eval of e stopped at the deadline. */
+int aniso_expr_timed_out(const aniso_expr *e);
 
 /* Statistics of the last evaluation: integrals computed, the largest
  * relative error estimate among them, the deepest precision any used. */

@@ -30,7 +30,37 @@
 struct aniso_prove_table {
     aniso_prove_row *rows;
     size_t n, cap;
+    int allow_exec;
+    double time_limit;    /* CPU seconds per step; 0: none */
 };
+
+const char *
+aniso_prove_verdict_name(int verdict)
+{
+    return verdict == ANISO_PROVE_PROVED ? "PROVED"
+         : verdict == ANISO_PROVE_FAILED ? "FAILED" : "UNDECIDED";
+}
+
+void
+aniso_prove_table_set_allow_exec(aniso_prove_table *t, int allow)
+{
+    t->allow_exec = allow;
+}
+
+void
+aniso_prove_table_set_time_limit(aniso_prove_table *t, double seconds)
+{
+    t->time_limit = seconds > 0 ? seconds : 0;
+}
+
+size_t
+aniso_prove_table_count(const aniso_prove_table *t, int verdict)
+{
+    size_t i, c = 0;
+    for (i = 0; i < t->n; i++)
+        c += t->rows[i].verdict == verdict;
+    return c;
+}
 
 aniso_prove_table *
 aniso_prove_table_alloc(void)
@@ -38,6 +68,8 @@ aniso_prove_table_alloc(void)
     aniso_prove_table *t = calloc(1, sizeof *t);
     if (!t)
         aniso_error(ANISO_ENOMEM, "aniso_prove_table_alloc: out of memory");
+    else
+        t->time_limit = 120;
     return t;
 }
 
@@ -108,16 +140,31 @@ fmt(const char *f, ...)
 
 /* ---- Point sets as functions ------------------------------------------------------------ */
 
-static const pset_entry *
-pset_arg(const claimfile *cf, mpfr_srcptr v)
+/* The point set v names, made on first use (a program only with
+ * allow_exec). */
+static int
+pset_get(claimfile *cf, mpfr_srcptr v, const pset_entry **out)
 {
     long k;
-    if (!mpfr_integer_p(v) || !mpfr_fits_slong_p(v, MPFR_RNDN))
-        return NULL;
-    k = mpfr_get_si(v, MPFR_RNDN);
-    if (k < 0 || (size_t) k >= cf->npsets)
-        return NULL;
-    return &cf->psets[k];
+    pset_entry *e;
+    int st;
+    if (!mpfr_integer_p(v) || !mpfr_fits_slong_p(v, MPFR_RNDN)
+        || (k = mpfr_get_si(v, MPFR_RNDN)) < 0 || (size_t) k >= cf->npsets) {
+        return aniso_error(ANISO_EFORMAT, "the argument must be a point set");
+    }
+    e = &cf->psets[k];
+    *out = e;
+    if (e->ps)
+        return ANISO_SUCCESS;
+    if (e->is_exec && !cf->allow_exec)
+        return aniso_error(ANISO_ENOTSUP, "point set %s (line %u) runs a program: checked "
+                           "only with --allow-exec", e->name, e->line);
+    if ((st = aniso_sampler_generate(e->smp, e->n, e->R, e->seed, &e->ps))) {
+        e->ps = NULL;
+        return aniso_error_prefix(e->is_exec ? st : ANISO_EFORMAT, "point set %s (line %u)",
+                                  e->name, e->line);
+    }
+    return ANISO_SUCCESS;
 }
 
 static int
@@ -125,10 +172,10 @@ get_index(mpfr_srcptr v, size_t max, size_t *out)
 {
     long k;
     if (!mpfr_integer_p(v) || !mpfr_fits_slong_p(v, MPFR_RNDN))
-        return ANISO_EDOM;
+        return ANISO_EFORMAT;
     k = mpfr_get_si(v, MPFR_RNDN);
     if (k < 0 || (size_t) k >= max)
-        return ANISO_EDOM;
+        return ANISO_EFORMAT;
     *out = (size_t) k;
     return ANISO_SUCCESS;
 }
@@ -136,16 +183,18 @@ get_index(mpfr_srcptr v, size_t max, size_t *out)
 static int
 cf_coord(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data)
 {
-    const claimfile *cf = data;
-    const pset_entry *e = pset_arg(cf, args[0]);
+    const pset_entry *e = NULL;
+    int pst = pset_get(data, args[0], &e);
     size_t r, k, j;
     (void) nargs;
-    if (!e)
-        return aniso_error(ANISO_EDOM, "the first argument must be a point set");
+    if (pst)
+        return pst;
     if (get_index(args[1], aniso_pointset_realizations(e->ps), &r)
         || get_index(args[2], aniso_pointset_n(e->ps), &k)
         || get_index(args[3], aniso_pointset_dim(e->ps), &j))
-        return aniso_error(ANISO_EDOM, "coord(%s, r, k, j): index out of range", e->name);
+        return aniso_error(ANISO_EFORMAT, "coord(%s, r, k, j): index out of range (r < %zu, "
+                           "k < %zu, j < %zu)", e->name, aniso_pointset_realizations(e->ps),
+                           aniso_pointset_n(e->ps), aniso_pointset_dim(e->ps));
     mpfr_set_d(y, aniso_pointset_const_data(e->ps, r)[k * aniso_pointset_dim(e->ps) + j],
                MPFR_RNDN);
     return ANISO_SUCCESS;
@@ -154,10 +203,11 @@ cf_coord(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data)
 static int
 cf_npoints(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data)
 {
-    const pset_entry *e = pset_arg(data, args[0]);
+    const pset_entry *e = NULL;
+    int pst = pset_get(data, args[0], &e);
     (void) nargs;
-    if (!e)
-        return aniso_error(ANISO_EDOM, "the argument must be a point set");
+    if (pst)
+        return pst;
     mpfr_set_ui(y, (unsigned long) aniso_pointset_n(e->ps), MPFR_RNDN);
     return ANISO_SUCCESS;
 }
@@ -166,20 +216,22 @@ cf_npoints(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data)
 static int
 cf_periodogram(mpfr_t y, size_t nargs, mpfr_srcptr *args, void *data)
 {
-    const pset_entry *e = pset_arg(data, args[0]);
+    const pset_entry *e = NULL;
+    int pst = pset_get(data, args[0], &e);
     size_t r, n, d, k, j;
     const double *x;
     mpfr_t sc, ss, arg, s, c, twopi;
     mpfr_prec_t p = mpfr_get_prec(y) + 32;
-    if (!e)
-        return aniso_error(ANISO_EDOM, "the first argument must be a point set");
+    if (pst)
+        return pst;
     n = aniso_pointset_n(e->ps);
     d = aniso_pointset_dim(e->ps);
     if (nargs != d + 2)
         return aniso_error(ANISO_EDOM, "periodogram(%s, r, nu_1..nu_%zu) takes %zu arguments",
                            e->name, d, d + 2);
     if (get_index(args[1], aniso_pointset_realizations(e->ps), &r))
-        return aniso_error(ANISO_EDOM, "periodogram(%s, r, ...): no realisation r", e->name);
+        return aniso_error(ANISO_EFORMAT, "periodogram(%s, r, ...): no realisation r",
+                           e->name);
     x = aniso_pointset_const_data(e->ps, r);
     mpfr_inits2(p, sc, ss, arg, s, c, twopi, (mpfr_ptr) 0);
     mpfr_const_pi(twopi, MPFR_RNDN);
@@ -291,23 +343,57 @@ typedef struct {
     char *measured, *expected, *margin, *note, *method;
     double margin_value;
     int pass;
+    int undecided;     /* neither shown nor refuted (budget, precision, consent) */
+    double deadline;   /* CPU seconds at which the step's time runs out; 0: none */
 } verdict;
 
 static void
 vclear(verdict *v)
 {
+    double dl = v->deadline;
     free(v->measured);
     free(v->expected);
     free(v->margin);
     free(v->note);
     free(v->method);
     memset(v, 0, sizeof *v);
+    v->deadline = dl;
+}
+
+static void vfail(verdict *v, const char *why);
+
+static int
+out_of_time(const verdict *v)
+{
+    return v->deadline > 0 && (double) clock() / CLOCKS_PER_SEC > v->deadline;
+}
+
+/* A step whose evaluation stopped with status st: a step that cannot be
+ * evaluated as written (ANISO_EFORMAT) makes the file malformed (st is
+ * returned); running out of time, a method that did not converge or a
+ * program the user did not allow leave it UNDECIDED; any other error
+ * (a domain error, a sign change along a sweep) refutes it. */
+static int
+verror(verdict *v, int st, const char *why)
+{
+    char msg[700];
+    if (st == ANISO_EFORMAT)
+        return st;
+    if (out_of_time(v))
+        snprintf(msg, sizeof msg, "the step's time limit ran out (%s)", why);
+    else
+        snprintf(msg, sizeof msg, "%s", why);
+    vfail(v, msg);
+    v->undecided = out_of_time(v) || st == ANISO_ENOCONV || st == ANISO_ENOTSUP
+                   || st == ANISO_ECHILD;
+    return ANISO_SUCCESS;
 }
 
 static void
 vfail(verdict *v, const char *why)
 {
     vclear(v);
+    v->undecided = 0;
     v->measured = fmt("error");
     v->expected = fmt("-");
     v->margin = fmt("-");
@@ -341,13 +427,19 @@ draw_params(claimfile *cf, step *S, gsl_rng *r, mpfr_t *vals, mpfr_prec_t p)
         }
         a = to_d(lo);
         b = to_d(hi);
+        /* a range that cannot be sampled as written is a malformed step */
+        if (!isfinite(a) || !isfinite(b) || a > b) {
+            mpfr_clears(lo, hi, (mpfr_ptr) 0);
+            return aniso_error(ANISO_EFORMAT, "the range of %s is [%.6g, %.6g]: it must be "
+                               "finite with lo <= hi", pa->var, a, b);
+        }
         mpfr_set_prec(vals[k], p);
         if (pa->mode == R_INT) {
             double fa = ceil(a), fb = floor(b);
             double m = fa + floor(u * (fb - fa + 1));
             if (fb < fa) {
                 mpfr_clears(lo, hi, (mpfr_ptr) 0);
-                return aniso_error(ANISO_EDOM, "range of %s holds no integer", pa->var);
+                return aniso_error(ANISO_EFORMAT, "range of %s holds no integer", pa->var);
             }
             if (m > fb)
                 m = fb;
@@ -355,7 +447,8 @@ draw_params(claimfile *cf, step *S, gsl_rng *r, mpfr_t *vals, mpfr_prec_t p)
         } else if (pa->mode == R_LOG) {
             if (!(a > 0) || !(b > 0)) {
                 mpfr_clears(lo, hi, (mpfr_ptr) 0);
-                return aniso_error(ANISO_EDOM, "a log range of %s needs lo, hi > 0", pa->var);
+                return aniso_error(ANISO_EFORMAT, "a log range of %s needs lo, hi > 0 (it is "
+                                   "[%.6g, %.6g])", pa->var, a, b);
             }
             mpfr_set_d(vals[k], exp(log(a) + u * (log(b) - log(a))), MPFR_RNDN);
         } else
@@ -441,8 +534,10 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         aniso_expr_get_stats(S->rhs, &es);
         if (es.max_relerr > qerr || isnan(es.max_relerr))
             qerr = es.max_relerr;
-        if (mpfr_nan_p(L) || mpfr_nan_p(R)) {
-            nan = 1;
+        /* inf or NaN on either side is a failure to evaluate the claim
+         * there, never a point to skip (inf - inf, inf / inf are NaN) */
+        if (!mpfr_number_p(L) || !mpfr_number_p(R)) {
+            nan = mpfr_nan_p(L) || mpfr_nan_p(R) ? 1 : 2;
             free(worst_pt);
             worst_pt = point_text(S, vals);
             break;
@@ -482,12 +577,14 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         char msg[600];
         snprintf(msg, sizeof msg, "%s%s%s", aniso_error_message(), worst_pt ? " at " : "",
                  worst_pt ? worst_pt : "");
-        vfail(v, msg);
-        st = ANISO_SUCCESS;
+        st = verror(v, st, msg);
     } else if (nan) {
         char msg[600];
-        snprintf(msg, sizeof msg, "a side is NaN at %s", worst_pt ? worst_pt : "the point");
+        snprintf(msg, sizeof msg, "%s is %s at %s", mpfr_number_p(L) ? "RHS" : "LHS",
+                 nan == 1 ? "NaN" : "infinite",
+                 worst_pt && *worst_pt ? worst_pt : "the point");
         vfail(v, msg);
+        v->measured = (free(v->measured), fmt("%s", nan == 1 ? "NaN" : "inf"));
     } else if (S->kind == K_INEQUALITY) {
         int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
         v->pass = strict ? worst > 0 : worst >= 0;
@@ -499,7 +596,9 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
                       worst_pt && *worst_pt ? worst_pt : "(no parameters)");
     } else {
         double dig = worst > 0 ? log10(S->tol / worst) : INFINITY;
-        v->pass = worst <= S->tol;
+        v->pass = worst <= S->tol && !isnan(worst);
+        if (isnan(worst))
+            dig = -INFINITY;
         if (S->kind == K_INTEGRAL && qerr > S->tol) {
             v->pass = 0;
             dig = fmin(dig, log10(S->tol / qerr));
@@ -508,7 +607,8 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         v->measured = fmt("%.3g", worst);
         v->expected = fmt("<= %.3g %s at %zu point%s", S->tol, S->rel ? "rel" : "abs", npts,
                           npts == 1 ? "" : "s");
-        v->margin = isinf(dig) ? fmt("exact") : fmt("%.1f digits", dig);
+        v->margin = isinf(dig) && dig > 0 ? fmt("exact") : isinf(dig) ? fmt("-")
+                  : fmt("%.1f digits", dig);
         v->note = fmt("worst point %s; largest integral error estimate %.3g (relative)",
                       worst_pt && *worst_pt ? worst_pt : "(no parameters)", qerr);
     }
@@ -668,10 +768,8 @@ run_limit(claimfile *cf, step *S, verdict *v)
         bind_globals(cf, S->rhs);
         st = aniso_expr_eval(S->rhs, L);
     }
-    if (st) {
-        vfail(v, aniso_error_message());
-        st = ANISO_SUCCESS;
-    } else {
+    if (st)
+        st = verror(v, st, aniso_error_message()); else {
         for (i = 0; i < n; i++) {
             double e;
             mpfr_sub(d, fs[i], L, MPFR_RNDN);
@@ -759,10 +857,8 @@ run_asymptotic(claimfile *cf, step *S, verdict *v)
     }
     if (!st)
         st = aniso_rate_fit_best(tt, yy, n, fits, &qbest);
-    if (st) {
-        vfail(v, aniso_error_message());
-        st = ANISO_SUCCESS;
-    } else {
+    if (st)
+        st = verror(v, st, aniso_error_message()); else {
         int q = S->q <= 2 ? S->q : 2;
         double s, perr, cfit, crel = 0;
         if (S->bound_o) {
@@ -919,10 +1015,8 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
         mean += dlt / (double) (i + 1);
         m2 += dlt * (x - mean);
     }
-    if (st) {
-        vfail(v, aniso_error_message());
-        st = ANISO_SUCCESS;
-    } else {
+    if (st)
+        st = verror(v, st, aniso_error_message()); else {
         e = to_d(E);
         se = sqrt(m2 / (double) (nsamp - 1) / (double) nsamp);
         zs = se > 0 ? fabs(mean - e) / se : (mean == e ? 0 : INFINITY);
@@ -965,7 +1059,9 @@ add_row(aniso_prove_table *t, const char *file, const step *S, verdict *v, doubl
     r->note = v->note ? v->note : strdup("");
     v->measured = v->expected = v->margin = v->note = NULL;
     r->margin_value = v->margin_value;
-    r->pass = v->pass;
+    r->verdict = v->undecided ? ANISO_PROVE_UNDECIDED
+               : v->pass ? ANISO_PROVE_PROVED : ANISO_PROVE_FAILED;
+    r->pass = r->verdict == ANISO_PROVE_PROVED;
     r->line = S->line;
     r->seconds = secs;
     if (!r->file || !r->step || !r->method || !r->measured || !r->expected || !r->margin
@@ -975,6 +1071,23 @@ add_row(aniso_prove_table *t, const char *file, const step *S, verdict *v, doubl
     }
     t->n++;
     return ANISO_SUCCESS;
+}
+
+/* Give every expression a step may evaluate the step's deadline. */
+static void
+set_deadline(claimfile *cf, step *S, double dl)
+{
+    size_t k;
+    aniso_expr *es[] = { S->lhs, S->rhs, S->over_lo, S->over_hi, S->coef, S->expo };
+    for (k = 0; k < sizeof es / sizeof es[0]; k++)
+        if (es[k])
+            aniso_expr_set_deadline(es[k], dl);
+    for (k = 0; k < S->nparams; k++) {
+        aniso_expr_set_deadline(S->params[k].lo, dl);
+        aniso_expr_set_deadline(S->params[k].hi, dl);
+    }
+    for (k = 0; k < cf->nlets; k++)
+        aniso_expr_set_deadline(cf->lets[k].expr, dl);
 }
 
 int
@@ -989,6 +1102,7 @@ aniso_prove_text(aniso_prove_table *t, const char *name, const char *text)
     cf.prec = 256;
     cf.points = 32;
     cf.seed = 1;
+    cf.allow_exec = t->allow_exec;
     if (!(cf.defs = aniso_expr_defs_alloc()))
         return ANISO_ENOMEM;
     if ((st = register_cfuncs(&cf)) || (st = aniso_prove_parse(&cf, text))) {
@@ -1000,11 +1114,13 @@ aniso_prove_text(aniso_prove_table *t, const char *name, const char *text)
         verdict v;
         clock_t c0 = clock();
         memset(&v, 0, sizeof v);
+        if (t->time_limit > 0)
+            v.deadline = (double) c0 / CLOCKS_PER_SEC + t->time_limit;
+        set_deadline(&cf, S, v.deadline);
         mark_step_lets(&cf, S);
         st = eval_lets(&cf, S->prec);
         if (st) {
-            vfail(&v, aniso_error_message());
-            st = ANISO_SUCCESS;
+            st = verror(&v, st, aniso_error_message());
         } else {
             switch (S->kind) {
             case K_IDENTITY: case K_INTEGRAL: case K_INEQUALITY:
@@ -1021,7 +1137,13 @@ aniso_prove_text(aniso_prove_table *t, const char *name, const char *text)
                 break;
             }
         }
-        if (!st)
+        if (st == ANISO_EFORMAT) {
+            /* the message already names the column: add the step */
+            char msg[700];
+            snprintf(msg, sizeof msg, "%s", aniso_error_message());
+            st = aniso_error(ANISO_EFORMAT, "%s:%u: step '%s' cannot be evaluated as "
+                             "written: %s", name, S->line, S->name, msg);
+        } else if (!st)
             st = add_row(t, name, S, &v, (double) (clock() - c0) / CLOCKS_PER_SEC);
         vclear(&v);
     }

@@ -54,6 +54,20 @@
 extern "C" {
 #endif
 
+/* A step's verdict.  PROVED: the step holds by the rule of its kind
+ * (proofs/README.md says what that rule guarantees); FAILED: it was shown
+ * false (a counterexample point, a fit outside its error, a Monte Carlo
+ * mean too far out); UNDECIDED: neither, within the budget (time, or the
+ * precision needed). */
+enum {
+    ANISO_PROVE_PROVED = 0,
+    ANISO_PROVE_FAILED = 1,
+    ANISO_PROVE_UNDECIDED = 2
+};
+
+/* "PROVED", "FAILED" or "UNDECIDED". */
+const char *aniso_prove_verdict_name(int verdict);
+
 /* One checked step. */
 typedef struct {
     const char *file;      /* as given */
@@ -67,6 +81,7 @@ typedef struct {
     unsigned line;         /* the step's line in the file */
     double seconds;        /* CPU time of the step */
     const char *note;      /* details: worst point, error estimates, failure cause */
+    int verdict;           /* ANISO_PROVE_*; pass == (verdict == ANISO_PROVE_PROVED) */
 } aniso_prove_row;
 
 typedef struct aniso_prove_table aniso_prove_table;
@@ -78,14 +93,30 @@ void aniso_prove_table_free(aniso_prove_table *t);
 size_t aniso_prove_table_size(const aniso_prove_table *t);
 const aniso_prove_row *aniso_prove_table_row(const aniso_prove_table *t, size_t i);
 
-/* Rows that failed. */
+/* Rows not PROVED (FAILED or UNDECIDED). */
 size_t aniso_prove_table_failures(const aniso_prove_table *t);
+
+/* Rows with the given verdict. */
+size_t aniso_prove_table_count(const aniso_prove_table *t, int verdict);
+
+/* Let claim files' point sets run programs (`pointset X exec:CMD ...`).
+ * Off by default: such a step is then UNDECIDED, and nothing is run.
+ * Programs run only when a step that uses the point set is checked,
+ * never while a file is parsed. */
+void aniso_prove_table_set_allow_exec(aniso_prove_table *t, int allow);
+
+/* CPU seconds each step may take (default 120; 0 = no limit); a step
+ * that runs out is UNDECIDED. */
+void aniso_prove_table_set_time_limit(aniso_prove_table *t, double seconds);
 
 /* Check the claim file at path, appending a row per step.  Returns
  * ANISO_SUCCESS when the file could be read and parsed (whatever the
  * verdicts: see the rows), ANISO_EIO when it cannot be read, ANISO_EFORMAT
- * for a malformed file (message "path:line:column: ..."; no rows added),
- * ANISO_ENOMEM. */
+ * for a malformed file (message "path:line:column: ..."): either at parse
+ * time (no rows added), or a step that cannot be evaluated as written (a
+ * log range with a bound <= 0, an inverted range, a coord index out of
+ * range, a sum over too many terms: message "path:line: step NAME: ...",
+ * the rows of the steps before it kept), ANISO_ENOMEM. */
 int aniso_prove_file(aniso_prove_table *t, const char *path);
 
 /* The same for claim text held in memory; name is used in rows and

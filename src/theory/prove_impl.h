@@ -8,6 +8,7 @@
 #include <mpfr.h>
 
 #include "../core/pointset.h"
+#include "../samplers/sampler.h"
 #include "expr.h"
 
 enum { K_IDENTITY, K_INTEGRAL, K_INEQUALITY, K_LIMIT, K_ASYMPTOTIC, K_MC };
@@ -60,8 +61,13 @@ typedef struct {
 
 typedef struct {
     char *name;
-    aniso_pointset *ps;
+    aniso_pointset *ps;      /* made when a step first uses it (NULL before) */
     mpfr_t idx;
+    aniso_sampler *smp;      /* the sampler, checked at parse time, run later */
+    size_t n, R;
+    unsigned long long seed;
+    int is_exec;             /* runs a program: only with allow_exec */
+    unsigned line;
 } pset_entry;
 
 typedef struct {
@@ -77,6 +83,9 @@ typedef struct {
     mpfr_prec_t prec;
     size_t points;
     unsigned long seed;
+    /* set by the runner */
+    int allow_exec;
+    char *pset_error;        /* why a point set could not be made (UNDECIDED) */
 } claimfile;
 
 /* Parse the whole claim text into cf (cf->file, defaults and defs set by

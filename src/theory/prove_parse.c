@@ -82,9 +82,11 @@ aniso_prove_claimfile_free(claimfile *cf)
     for (i = 0; i < cf->npsets; i++) {
         free(cf->psets[i].name);
         aniso_pointset_free(cf->psets[i].ps);
+        aniso_sampler_free(cf->psets[i].smp);
         mpfr_clear(cf->psets[i].idx);
     }
     free(cf->psets);
+    free(cf->pset_error);
     aniso_expr_defs_free(cf->defs);
 }
 
@@ -280,8 +282,11 @@ parse_range(const pctx *P, size_t i, size_t b, aniso_expr **lo, aniso_expr **hi,
     *hi_off = trimmed_start(s, c + 1, close);
     if ((st = parse_expr_at(P, i + 1, c, lo)))
         return st;
-    if ((st = parse_expr_at(P, c + 1, close, hi)))
+    if ((st = parse_expr_at(P, c + 1, close, hi))) {
+        aniso_expr_free(*lo);
+        *lo = NULL;
         return st;
+    }
     *next = close + 1;
     return ANISO_SUCCESS;
 }
@@ -416,8 +421,10 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
                 return perr(P, we, "points must be a whole number in 1..100000");
             S->points = (size_t) v;
         } else if (KW("seed")) {
-            if (v < 0 || v != floor(v))
-                return perr(P, we, "seed must be a non-negative integer");
+            /* 2^53: every integer below it is exact in a double and fits
+             * an unsigned long, so the conversion is defined */
+            if (v < 0 || v != floor(v) || v > 9007199254740992.0)
+                return perr(P, we, "seed must be an integer in 0..2^53");
             S->seed = (unsigned long) v;
         } else if (KW("samples")) {
             if (v < 10 || v > 1e8 || v != floor(v))
@@ -735,7 +742,6 @@ parse_pointset(const pctx *P, size_t i)
     unsigned long long seed = 1;
     char *name = NULL, *sampler = NULL;
     aniso_sampler *smp = NULL;
-    aniso_pointset *ps = NULL;
     pset_entry *np;
     int st;
 
@@ -808,23 +814,37 @@ parse_pointset(const pctx *P, size_t i)
         st = perr(P, sampoff, "a point set needs n >= 1 and realizations >= 1");
         goto fail;
     }
-    if ((st = aniso_sampler_alloc(sampler, d, &smp))
-        || (st = aniso_sampler_generate(smp, n, R, seed, &ps))) {
+    /* check the sampler now, run it only when a step needs the set (an
+     * exec: sampler is a program: parsing a file must not run it) */
+    if (n > ((size_t) 1 << 24) || R > 100000 || n * R > ((size_t) 1 << 26)) {
+        st = perr(P, sampoff, "a point set is limited to n <= 2^24, realizations <= 1e5 "
+                  "and n * realizations <= 2^26");
+        goto fail;
+    }
+    if ((st = aniso_sampler_alloc(sampler, d, &smp))) {
         char msg[512];
         snprintf(msg, sizeof msg, "%s", aniso_error_message());
         st = perr(P, sampoff, "cannot make the point set: %s", msg);
         goto fail;
     }
-    aniso_sampler_free(smp);
-    smp = NULL;
     np = realloc(cf->psets, (cf->npsets + 1) * sizeof *np);
     if (!np) {
         st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
         goto fail;
     }
     cf->psets = np;
+    memset(&np[cf->npsets], 0, sizeof *np);
     np[cf->npsets].name = name;
-    np[cf->npsets].ps = ps;
+    np[cf->npsets].ps = NULL;
+    np[cf->npsets].smp = smp;
+    np[cf->npsets].n = n;
+    np[cf->npsets].R = R;
+    np[cf->npsets].seed = seed;
+    np[cf->npsets].is_exec = strncmp(sampler, "exec:", 5) == 0;
+    {
+        size_t col;
+        loc(P->L, 0, &np[cf->npsets].line, &col);
+    }
     mpfr_init2(np[cf->npsets].idx, 64);
     mpfr_set_ui(np[cf->npsets].idx, (unsigned long) cf->npsets, MPFR_RNDN);
     cf->npsets++;
@@ -834,7 +854,6 @@ fail:
     free(name);
     free(sampler);
     aniso_sampler_free(smp);
-    aniso_pointset_free(ps);
     return st;
 }
 
@@ -1019,8 +1038,8 @@ aniso_prove_parse(claimfile *cf, const char *text)
                 }
                 cf->points = (size_t) v;
             } else {
-                if (v < 0 || v != floor(v)) {
-                    st = perr(&P, we, "seed must be a non-negative integer");
+                if (v < 0 || v != floor(v) || v > 9007199254740992.0) {
+                    st = perr(&P, we, "seed must be an integer in 0..2^53");
                     break;
                 }
                 cf->seed = (unsigned long) v;
