@@ -14,6 +14,9 @@
 #include <string.h>
 #include <time.h>
 
+#include <float.h>
+
+#include <gsl/gsl_multifit.h>
 #include <gsl/gsl_rng.h>
 #include <mpfr.h>
 
@@ -641,6 +644,15 @@ sweep_values(claimfile *cf, step *S, mpfr_prec_t p, mpfr_t lo, mpfr_t hi)
         mpfr_mul_2si(lo, lo, S->to_zero ? -a : a, MPFR_RNDN);
         mpfr_mul_2si(hi, hi, S->to_zero ? -b : b, MPFR_RNDN);
     }
+    if (S->sweep_scale > 1) {
+        /* moved out: the same range in ln V, times the scale */
+        mpfr_log(lo, lo, MPFR_RNDN);
+        mpfr_mul_d(lo, lo, S->sweep_scale, MPFR_RNDN);
+        mpfr_exp(lo, lo, MPFR_RNDN);
+        mpfr_log(hi, hi, MPFR_RNDN);
+        mpfr_mul_d(hi, hi, S->sweep_scale, MPFR_RNDN);
+        mpfr_exp(hi, hi, MPFR_RNDN);
+    }
     (void) p;
     if (mpfr_sgn(lo) <= 0 || mpfr_sgn(hi) <= 0 || !mpfr_number_p(lo) || !mpfr_number_p(hi))
         return aniso_error(ANISO_EDOM, "the sweep range must be positive and finite");
@@ -803,126 +815,303 @@ run_limit(claimfile *cf, step *S, verdict *v)
     return st;
 }
 
+/* log2 of x, for notes that must not print "inf" for V beyond double range. */
+static double
+log2_of(mpfr_srcptr x)
+{
+    mpfr_t t;
+    double r;
+    mpfr_init2(t, 64);
+    mpfr_log2(t, x, MPFR_RNDN);
+    r = mpfr_get_d(t, MPFR_RNDN);
+    mpfr_clear(t);
+    return r;
+}
+
+/* Least squares of g on the columns of X (n x m): coefficients, the
+ * diagonal of (X^T X)^-1 (the covariance for unit noise) and the rms
+ * residual. */
+static int
+lsq(const double *X, const double *g, size_t n, size_t m, double *c, double *covd, double *rms)
+{
+    gsl_matrix *A = gsl_matrix_alloc(n, m), *cov = gsl_matrix_alloc(m, m);
+    gsl_vector *y = gsl_vector_alloc(n), *cc = gsl_vector_alloc(m);
+    gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, m);
+    double chisq = 0, s2;
+    size_t i, k;
+    int st = ANISO_SUCCESS;
+    if (!A || !cov || !y || !cc || !w)
+        st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    else {
+        for (i = 0; i < n; i++) {
+            gsl_vector_set(y, i, g[i]);
+            for (k = 0; k < m; k++)
+                gsl_matrix_set(A, i, k, X[i * m + k]);
+        }
+        if (gsl_multifit_linear(A, y, cc, cov, &chisq, w))
+            st = aniso_error(ANISO_ENOCONV, "the asymptotic fit failed");
+        /* GSL scales the covariance by chisq / (n - m): undo it */
+        s2 = n > m ? chisq / (double) (n - m) : 0;
+        for (k = 0; k < m; k++) {
+            c[k] = gsl_vector_get(cc, k);
+            covd[k] = s2 > 0 ? gsl_matrix_get(cov, k, k) / s2 : 0;
+        }
+        *rms = sqrt(chisq / (double) n);
+    }
+    gsl_multifit_linear_free(w);
+    gsl_vector_free(cc);
+    gsl_vector_free(y);
+    gsl_matrix_free(cov);
+    gsl_matrix_free(A);
+    return st;
+}
+
+/* Inverse powers of u in the fit: they absorb the next-order terms of a
+ * log power, ln(1 + c0/u) = c0/u - c0^2/(2u^2) + ... */
+#define ASY_NINV 4
+#define ASY_MOVES 5
+
+/* f ~ C V^P (ln V)^Q.  Along a geometric sweep of V (u = |ln V|), the
+ * normalised g = ln|f| - P ln V - Q ln u is fitted as
+ *     g = a + delta u + kappa ln u + sum_j lambda_j u^-j   (j = 1..4):
+ * delta is the exponent's error, kappa the log power's (both 0 for a true
+ * Theta claim), a -> ln|C|.  Every tolerance is the fit's own standard
+ * error (8 sigma) with the evaluation noise as its floor, and the residual
+ * must pass a gate set by that noise: a claim whose remainder the fit
+ * cannot absorb (slow convergence, b near 1) moves the sweep out (ln V
+ * times 4, up to 4^5) and is UNDECIDED when it never passes. */
 static int
 run_asymptotic(claimfile *cf, step *S, verdict *v)
 {
-    size_t n = S->points < 4 ? 4 : S->points, i;
-    mpfr_t *xs = calloc(n, sizeof *xs), *fs = calloc(n, sizeof *fs), t;
-    double *tt = calloc(n, sizeof *tt), *yy = calloc(n, sizeof *yy), P = 0, C = 1;
-    aniso_rate_fit_result fits[3];
+    size_t n = S->points < 10 ? 10 : S->points, i, k;
+    const size_t m = 3 + ASY_NINV;
+    mpfr_t *xs = calloc(n, sizeof *xs), *fs = calloc(n, sizeof *fs), t, t2;
+    double *X = calloc(n * m, sizeof *X), *g = calloc(n, sizeof *g), *u = calloc(n, sizeof *u);
+    double P = 0, C = 1, c[3 + ASY_NINV], covd[3 + ASY_NINV], rms = 0, noise = 0, gate = 0;
+    double tol_d = 0, tol_k = 0, tol_a = 0, a0 = 0, se_scale = 0, l2lo = 0, l2hi = 0;
+    double first_l2lo = 0, bias_d = 0, bias_k = 0;
     mpfr_prec_t pu = S->prec;
-    int st, qbest, sign = 0;
-    if (!xs || !fs || !tt || !yy) {
+    int st = ANISO_SUCCESS, sign = 0, moves = 0, gate_ok = 0;
+    char *moved_err = NULL;
+
+    if (!xs || !fs || !X || !g || !u) {
         free(xs);
         free(fs);
-        free(tt);
-        free(yy);
+        free(X);
+        free(g);
+        free(u);
         return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
     }
     for (i = 0; i < n; i++) {
         mpfr_init2(xs[i], 64);
         mpfr_init2(fs[i], 64);
     }
-    mpfr_init2(t, 64);
-    /* the fit needs about 12 good digits */
-    st = stable_sweep(cf, S, n, xs, fs, 1e-12, &pu);
-    if (!st) {
-        mpfr_set_prec(t, pu);
-        bind_globals(cf, S->expo);
-        bind_globals(cf, S->coef);
-        st = aniso_expr_eval(S->expo, t);
-        P = to_d(t);
-        if (!st)
-            st = aniso_expr_eval(S->coef, t);
-        C = to_d(t);
-    }
-    for (i = 0; i < n && !st; i++) {
-        int sg = mpfr_sgn(fs[i]);
-        if (sg == 0 || !mpfr_number_p(fs[i])) {
-            st = aniso_error(ANISO_EDOM, "the expression is %s at %s = %.6g",
-                             mpfr_nan_p(fs[i]) ? "NaN" : "zero or infinite", S->var,
-                             to_d(xs[i]));
+    mpfr_inits2(64, t, t2, (mpfr_ptr) 0);
+    S->sweep_scale = 1;
+    for (moves = 0; moves <= ASY_MOVES && !st; moves++) {
+        double gmax = 1;
+        S->sweep_scale = pow(4.0, moves);
+        /* g needs f to about 22 digits: the fit works in doubles */
+        st = stable_sweep(cf, S, n, xs, fs, 1e-22, &pu);
+        if (st && moves > 0) {
+            /* cannot look further out (a limit of the claim's own terms):
+             * the last sweep's fit stands, undecided */
+            char msg[400];
+            snprintf(msg, sizeof msg, "%s", aniso_error_message());
+            free(moved_err);
+            moved_err = fmt("%s", msg);
+            st = ANISO_SUCCESS;
+            moves--;
             break;
         }
-        if (sign && sg != sign) {
-            st = aniso_error(ANISO_EDOM, "the expression changes sign along the sweep");
-            break;
+        if (!st) {
+            mpfr_set_prec(t, pu);
+            mpfr_set_prec(t2, pu);
+            bind_globals(cf, S->expo);
+            bind_globals(cf, S->coef);
+            st = aniso_expr_eval(S->expo, t);
+            P = to_d(t);
+            if (!st)
+                st = aniso_expr_eval(S->coef, t);
+            C = to_d(t);
         }
-        sign = sg;
-        mpfr_log(t, xs[i], MPFR_RNDN);
-        tt[i] = to_d(t);
-        mpfr_abs(t, fs[i], MPFR_RNDN);
-        mpfr_log(t, t, MPFR_RNDN);
-        yy[i] = to_d(t);
-    }
-    if (!st)
-        st = aniso_rate_fit_best(tt, yy, n, fits, &qbest);
-    if (st)
-        st = verror(v, st, aniso_error_message()); else {
-        int q = S->q <= 2 ? S->q : 2;
-        double s, perr, cfit, crel = 0;
-        if (S->bound_o) {
-            /* f = O(V^P (log V)^Q): the best fit decays faster than V^P
-             * (exponent below P as V -> inf, above it as V -> 0), or at
-             * the rate P with a log power of at most Q */
-            q = qbest;
-            s = fits[q].s;
-            perr = S->to_zero ? P - s : s - P;
-            v->pass = perr < -S->tol || (fabs(perr) <= S->tol && qbest <= S->q);
-            v->margin_value = S->tol - perr;
-        } else {
-            /* Theta: the exponent at the claimed log power, and that log
-             * power the best of q = 0, 1, 2 */
-            s = fits[q].s;
-            perr = s - P;
-            v->pass = fabs(perr) <= S->tol && qbest == S->q;
-            v->margin_value = S->tol - fabs(perr);
-            if (qbest != S->q) {
-                /* the log power is wrong: show the best fit, and a margin
-                 * below zero whatever the exponent's agreement */
-                q = qbest;
-                s = fits[q].s;
-                v->margin_value = -1;
+        sign = 0;
+        for (i = 0; i < n && !st; i++) {
+            int sg = mpfr_sgn(fs[i]);
+            if (sg == 0 || !mpfr_number_p(fs[i])) {
+                st = aniso_error(ANISO_EDOM, "the expression is %s at %s = 2^%.6g",
+                                 mpfr_nan_p(fs[i]) ? "NaN" : "zero or infinite", S->var,
+                                 log2_of(xs[i]));
+                break;
             }
+            if (sign && sg != sign) {
+                st = aniso_error(ANISO_EDOM, "the expression changes sign along the sweep");
+                break;
+            }
+            sign = sg;
+            /* g = ln|f| - P ln V - Q ln u, in MPFR: the terms cancel */
+            mpfr_log(t2, xs[i], MPFR_RNDN);
+            u[i] = fabs(to_d(t2));
+            mpfr_mul_d(t2, t2, P, MPFR_RNDN);
+            mpfr_abs(t, fs[i], MPFR_RNDN);
+            mpfr_log(t, t, MPFR_RNDN);
+            mpfr_sub(t, t, t2, MPFR_RNDN);
+            mpfr_set_d(t2, u[i], MPFR_RNDN);
+            mpfr_log(t2, t2, MPFR_RNDN);
+            mpfr_mul_si(t2, t2, S->q, MPFR_RNDN);
+            mpfr_sub(t, t, t2, MPFR_RNDN);
+            g[i] = to_d(t);
+            if (fabs(g[i]) > gmax)
+                gmax = fabs(g[i]);
         }
-        cfit = exp(fits[q].a) * sign;
-        if (S->has_coef) {
-            crel = fabs(cfit - C) / fabs(C);
-            if (!(crel <= S->ctol))
-                v->pass = 0;
+        if (st)
+            break;
+        l2lo = log2_of(xs[0]);
+        l2hi = log2_of(xs[n - 1]);
+        if (moves == 0)
+            first_l2lo = l2lo;
+        /* columns scaled to order 1 (s = u0/u in (0, 1]) for conditioning */
+        for (i = 0; i < n; i++) {
+            double sc = u[0] / u[i];
+            X[i * m + 0] = 1;
+            X[i * m + 1] = u[i] / u[0];
+            X[i * m + 2] = log(u[i] / u[0]);
+            for (k = 0; k < ASY_NINV; k++)
+                X[i * m + 3 + k] = pow(sc, (double) (k + 1));
         }
-        v->measured = S->has_coef ? fmt("p=%.5f q=%d C=%.6g", s, qbest, cfit)
-                                  : fmt("p=%.5f q=%d", s, qbest);
+        if ((st = lsq(X, g, n, m, c, covd, &rms)))
+            break;
         {
-            char ptxt[64];
-            long num, den;
-            /* show P as a fraction when it is one */
-            double a = fabs(P);
-            den = 1;
-            for (den = 1; den <= 1000; den++) {
-                num = lround(a * (double) den);
-                if (fabs(a * (double) den - (double) num) < 1e-9)
-                    break;
+            /* the truncation of the u^-j series biases the fit where the
+             * residual does not show it: the change when the last term is
+             * dropped estimates that bias */
+            double *Xr = malloc(n * (m - 1) * sizeof *Xr), cr[3 + ASY_NINV], cvr[3 + ASY_NINV];
+            double rr;
+            if (!Xr) {
+                st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+                break;
             }
-            if (den <= 1000 && den > 1)
-                snprintf(ptxt, sizeof ptxt, "%s%ld/%ld", P < 0 ? "-" : "", num, den);
-            else
-                snprintf(ptxt, sizeof ptxt, "%.6g", P);
-            v->expected = S->has_coef
-                ? fmt("%sp=%s q=%d C=%.6g (p +- %g, C +- %g rel)", S->bound_o ? "O: " : "",
-                      ptxt, S->q, C, S->tol, S->ctol)
-                : fmt("%sp=%s q=%d (p +- %g)", S->bound_o ? "O: " : "", ptxt, S->q, S->tol);
+            for (i = 0; i < n; i++)
+                for (k = 0; k + 1 < m; k++)
+                    Xr[i * (m - 1) + k] = X[i * m + k];
+            st = lsq(Xr, g, n, m - 1, cr, cvr, &rr);
+            free(Xr);
+            if (st)
+                break;
+            bias_d = fabs(cr[1] - c[1]) / u[0];
+            bias_k = fabs(cr[2] - c[2]);
         }
-        v->margin = !S->bound_o && qbest != S->q ? fmt("log power %d, not %d", qbest, S->q)
-                                                  : fmt("%.4f", v->margin_value);
-        v->note = fmt("fit ln|f| = a + p ln %s + q ln(|ln %s| + c0) over %s = %.4g .. %.4g "
-                      "(%zu points, %ld bits): residuals q=0 %.2g, q=1 %.2g, q=2 %.2g%s%s",
-                      S->var, S->var, S->var, to_d(xs[0]), to_d(xs[n - 1]), n, (long) pu,
-                      fits[0].rms, fits[1].rms, fits[2].rms,
-                      S->has_coef ? "; constant relative error " : "",
+        /* the noise of g: its rounding to double, and f's own error */
+        noise = 4 * DBL_EPSILON * gmax + 1e-22;
+        gate = 1e3 * noise;
+        se_scale = fmax(rms, noise);
+        tol_d = 8 * se_scale * sqrt(covd[1]) / u[0] + 2 * bias_d;
+        tol_k = 8 * se_scale * sqrt(covd[2]) + 2 * bias_k;
+        if (S->tol_set)
+            tol_d = fmax(tol_d, S->tol);
+        c[1] /= u[0];
+        gate_ok = rms <= gate;
+        if (gate_ok || out_of_time(v))
+            break;
+    }
+    if (moves > ASY_MOVES)
+        moves = ASY_MOVES;
+    if (!st && gate_ok && S->has_coef) {
+        /* the constant: refit with the claimed exponent and log power */
+        double cc[1 + ASY_NINV], cv[1 + ASY_NINV], r2;
+        double *X2 = calloc(n * (1 + ASY_NINV), sizeof *X2);
+        if (!X2)
+            st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+        else {
+            for (i = 0; i < n; i++) {
+                X2[i * (1 + ASY_NINV)] = 1;
+                for (k = 0; k < ASY_NINV; k++)
+                    X2[i * (1 + ASY_NINV) + 1 + k] = pow(u[0] / u[i], (double) (k + 1));
+            }
+            st = lsq(X2, g, n, 1 + ASY_NINV, cc, cv, &r2);
+            a0 = cc[0];
+            tol_a = 8 * fmax(r2, noise) * sqrt(cv[0]);
+            if (!st) {
+                /* bias: the same fit without its last term, on a packed copy */
+                double cr[1 + ASY_NINV], cvr[1 + ASY_NINV], rr;
+                for (i = 0; i < n; i++)
+                    for (k = 0; k < ASY_NINV; k++)
+                        X2[i * ASY_NINV + k] = X2[i * (1 + ASY_NINV) + k];
+                if (!(st = lsq(X2, g, n, ASY_NINV, cr, cvr, &rr)))
+                    tol_a += 2 * fabs(cr[0] - cc[0]);
+            }
+            free(X2);
+            if (S->ctol_set)
+                tol_a = fmax(tol_a, S->ctol);
+        }
+    }
+    if (st)
+        st = verror(v, st, aniso_error_message());
+    else {
+        /* measured exponent: delta along u = |ln V| is -delta in ln V as V -> 0 */
+        double delta = c[1], kappa = c[2], pm = S->to_zero ? P - delta : P + delta;
+        double md = tol_d > 0 ? 1 - fabs(delta) / tol_d : -1;
+        double mk = tol_k > 0 ? 1 - fabs(kappa) / tol_k : -1;
+        double ma = 1, crel = 0, cfit = 0;
+        char ptxt[64], where[200];
+        long num, den;
+        double ab = fabs(P);
+        for (den = 1; den <= 1000; den++) {
+            num = lround(ab * (double) den);
+            if (fabs(ab * (double) den - (double) num) < 1e-9)
+                break;
+        }
+        if (den <= 1000 && den > 1)
+            snprintf(ptxt, sizeof ptxt, "%s%ld/%ld", P < 0 ? "-" : "", num, den);
+        else
+            snprintf(ptxt, sizeof ptxt, "%.6g", P);
+        if (moves)
+            snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g (moved out %d time%s "
+                     "from 2^%.6g)", S->var, l2lo, l2hi, moves, moves == 1 ? "" : "s",
+                     first_l2lo);
+        else
+            snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g", S->var, l2lo, l2hi);
+        if (S->has_coef && gate_ok) {
+            cfit = sign * exp(a0);
+            crel = fabs(cfit - C) / fabs(C);
+            ma = (C * sign > 0 && tol_a > 0) ? 1 - fabs(a0 - log(fabs(C))) / tol_a : -1;
+        }
+        if (!gate_ok) {
+            v->undecided = 1;
+            v->pass = 0;
+            v->margin_value = -1;
+        } else if (S->bound_o) {
+            /* O: a strictly faster power, or the same power with at most the
+             * claimed log power (V^P's exponent error along u: delta) */
+            int faster = delta < -tol_d;
+            v->pass = faster || (fabs(delta) <= tol_d && kappa <= tol_k);
+            v->margin_value = faster ? 1 : fmin(md, kappa <= 0 ? 1 : mk);
+            if (!v->pass && v->margin_value >= 0)
+                v->margin_value = -fabs(v->margin_value) - 1e-9;
+        } else {
+            v->pass = md >= 0 && mk >= 0 && (!S->has_coef || ma >= 0);
+            v->margin_value = fmin(md, fmin(mk, S->has_coef ? ma : 1));
+        }
+        v->measured = S->has_coef && gate_ok
+            ? fmt("p=%.9g q=%.5g C=%.9g", pm, S->q + kappa, cfit)
+            : fmt("p=%.9g q=%.5g", pm, S->q + kappa);
+        v->expected = S->has_coef
+            ? fmt("%sp=%s q=%d C=%.9g", S->bound_o ? "O: " : "", ptxt, S->q, C)
+            : fmt("%sp=%s q=%d", S->bound_o ? "O: " : "", ptxt, S->q);
+        v->margin = !gate_ok ? fmt("fit rms %.2g > gate", rms) : fmt("%.3f", v->margin_value);
+        v->note = fmt("looked over %s (%zu points, %ld bits); fit g = a + delta u + kappa "
+                      "ln u + sum_j lambda_j u^-j of g = ln|f| - P ln %s - Q ln u, u = |ln "
+                      "%s|: rms %.2g (gate %.2g), delta %.3g (tol %.2g), kappa %.3g (tol "
+                      "%.2g)%s%s", where, n, (long) pu, S->var, S->var, rms, gate, delta,
+                      tol_d, kappa, tol_k, S->has_coef ? "; constant relative error " : "",
                       S->has_coef ? "" : "");
         if (S->has_coef) {
-            char *nn = fmt("%s%.3g", v->note, crel);
+            char *nn = fmt("%s%.3g (tol %.2g in ln C)", v->note, crel, tol_a);
+            free(v->note);
+            v->note = nn;
+        }
+        if (moved_err) {
+            char *nn = fmt("%s; could not move further out: %s", v->note, moved_err);
             free(v->note);
             v->note = nn;
         }
@@ -933,9 +1122,11 @@ run_asymptotic(claimfile *cf, step *S, verdict *v)
     }
     free(xs);
     free(fs);
-    free(tt);
-    free(yy);
-    mpfr_clear(t);
+    free(X);
+    free(g);
+    free(u);
+    mpfr_clears(t, t2, (mpfr_ptr) 0);
+    free(moved_err);
     return st;
 }
 
@@ -1025,8 +1216,15 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
         v->measured = fmt("%.6g +- %.2g", mean, se);
         v->expected = fmt("%.6g (within %g SE)", e, S->z);
         v->margin = fmt("%.2f SE", v->margin_value);
-        v->note = fmt("%zu %s at %ld bits, |mean - expected| = %.2f standard errors",
-                      nsamp, enumerate ? "values enumerated" : "random samples", (long) p, zs);
+        /* power: a true mean off by r |E| is rejected with probability
+         * 0.99 when r |E| >= (z + 2.326) SE (one-sided normal quantile) */
+        v->note = fmt("%zu %s at %ld bits, |mean - expected| = %.2f standard errors; "
+                      "detects a relative error of %.2g with probability 0.99 (a 1 %% error "
+                      "needs about %.3g samples)",
+                      nsamp, enumerate ? "values enumerated" : "random samples", (long) p, zs,
+                      e != 0 ? (S->z + 2.326) * se / fabs(e) : INFINITY,
+                      e != 0 ? (double) nsamp * pow((S->z + 2.326) * se / fabs(e) / 0.01, 2)
+                             : INFINITY);
     }
     for (i = 0; i < S->nparams; i++)
         mpfr_clear(vals[i]);

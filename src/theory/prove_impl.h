@@ -44,6 +44,8 @@ typedef struct {
     aniso_expr *coef, *expo;
     int has_coef;
     int q;
+    double sweep_scale;  /* the sweep's log range multiplied by this (moved out) */
+    int ctol_set;
     int bound_o;
     double ctol;
     /* mc */

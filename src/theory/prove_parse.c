@@ -438,6 +438,7 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
             if (!(v > 0))
                 return perr(P, we, "ctol must be > 0");
             S->ctol = v;
+            S->ctol_set = 1;
         }
         return ANISO_SUCCESS;
     }

@@ -1,0 +1,50 @@
+#!/bin/sh
+# test_false_claims.sh: the false-claim suite (issue 12 item 7).  Every
+# single-change false variant in false-claims/variants.txt must be
+# rejected by `aniso prove` (exit 1, the changed step FAILED or UNDECIDED,
+# never PROVED), and the true near-boundary claims in
+# false-claims/true-*.claim (b = 0.99, 1.01, 1.001) must be PROVED.
+set -u
+ANISO=${ANISO_BIN:-../src/aniso}
+SRC=${TEST_SRCDIR:-.}
+PROOFS=${PROOFS_DIR:-$SRC/../proofs}
+DIR=$SRC/false-claims
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+n=0
+while IFS='|' read -r file step rest; do
+    case "$file" in ''|'#'*) continue ;; esac
+    n=$((n + 1))
+    sed -e "$rest" "$PROOFS/$file" >"$tmp/v$n.claim"
+    if cmp -s "$PROOFS/$file" "$tmp/v$n.claim"; then
+        bad "variant $n ($file $step): the change did not apply"
+        continue
+    fi
+    "$ANISO" prove "$tmp/v$n.claim" >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    row=$(grep "^v$n.claim  *$step " "$tmp/out")
+    case "$row" in
+        *FAILED|*UNDECIDED)
+            [ "$rc" -eq 1 ] && ok || bad "variant $n ($file $step): exit $rc, expected 1" ;;
+        *) bad "variant $n ($file $step: $rest) not rejected: ${row:-no row} $(head -c 300 "$tmp/err")" ;;
+    esac
+done <"$DIR/variants.txt"
+[ "$n" -ge 30 ] && ok || bad "only $n false variants"
+
+for f in "$DIR"/true-*.claim; do
+    "$ANISO" prove "$f" >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    if [ "$rc" -eq 0 ] && ! grep -q "FAILED$\|UNDECIDED$" "$tmp/out"; then ok; else
+        bad "$(basename "$f"): exit $rc"
+        grep -A1 "FAILED$\|UNDECIDED$" "$tmp/out" | head -6
+        head -3 "$tmp/err"
+    fi
+done
+
+echo "test_false_claims.sh: $pass passed, $fail failed ($n variants)"
+[ "$fail" -eq 0 ]
