@@ -1174,15 +1174,16 @@ int_integrand(mpfr_t y, const mpfr_t x, void *params)
 
 /* Tolerance an integral inside an expression evaluated at p bits aims for:
  * 3/4 of the bits, relative to int |f| (so that integrals that cancel to
- * zero converge), which leaves a margin of p/4 bits for the checks.  One
- * pass (no confirmation at a second precision): the claim checker's own
- * precision checks guard limits and sweeps, and identities compare with a
- * closed form at 1e-40. */
+ * zero converge), which leaves a margin of p/4 bits for the checks.  Each
+ * value is confirmed at a second precision (1.5 p): an integrand that
+ * loses digits inside (1 - cos(2^-60 x)) gives passes that disagree, and
+ * the reported error is at least their difference, so the estimate the
+ * checker prints bounds the error instead of the rule's noise. */
 static void
 int_options(aniso_quad_options *o, mpfr_prec_t p)
 {
     aniso_quad_options_default(o);
-    o->confirm = 0;
+    o->confirm = 1;
     o->epsrel = ldexp(1.0, -(int) (p * 3 / 4));
     o->rel_to_l1 = 1;
     o->prec = p;
