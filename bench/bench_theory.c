@@ -1,5 +1,6 @@
 /* bench_theory.c: how long `aniso prove` takes over proofs/ (goal: under
- * 10 s in all), and one 60-digit integral; prints a Markdown section for
+ * 30 s CPU in all, issue 12; int() confirmed at two precisions and the
+ * asymptotic sweeps moved out cost about twice the old 7 s), and one 60-digit integral; prints a Markdown section for
  * doc/benchmarks.md. */
 #include <config.h>
 
@@ -92,7 +93,7 @@ main(void)
     }
     printf("| **all %zu files** | %zu | %zu | **%.2f** | %.2f |\n\n", n, steps, failed,
            cpu_total, wall_total);
-    printf("Goal under 10 s: %s.\n\n", cpu_total < 10 ? "met" : "NOT met");
+    printf("Goal under 30 s CPU: %s.\n\n", cpu_total < 30 ? "met" : "NOT met");
 
     /* 60-digit integrals at 256 bits */
     {
