@@ -43,6 +43,41 @@ expect_rows(const char *text, const int *pass, size_t n)
     aniso_prove_table_free(t);
 }
 
+/* Verdicts: a step out of CPU time is UNDECIDED (not FAILED, not a
+ * malformed file); a step that cannot be evaluated as written makes the
+ * file malformed with the step's line, keeping the rows before it. */
+START_TEST(test_verdicts)
+{
+    /* about 1e6 terms of an MPFR log at 256 bits: seconds of CPU, far
+     * over the 0.05 s budget, under the 1e6-term limit */
+    static const char slow[] =
+        "identity quick: 1 + 1 = 2\n"
+        "identity slow: sum(log(k), k, 1, 999999) = 1\n";
+    static const char bad[] =
+        "identity ok: 1 = 1\n"
+        "identity range: x = x\n"
+        "    for x in [1, 0]\n";
+    aniso_prove_table *t = aniso_prove_table_alloc();
+    int st;
+    ck_assert_ptr_nonnull(t);
+    aniso_prove_table_set_time_limit(t, 0.05);
+    st = aniso_prove_text(t, "slow.claim", slow);
+    ck_assert_int_eq(st, 0);
+    ck_assert_uint_eq(aniso_prove_table_size(t), 2);
+    ck_assert_int_eq(aniso_prove_table_row(t, 0)->verdict, ANISO_PROVE_PROVED);
+    ck_assert_int_eq(aniso_prove_table_row(t, 1)->verdict, ANISO_PROVE_UNDECIDED);
+    ck_assert(!aniso_prove_table_row(t, 1)->pass);
+    ck_assert_uint_eq(aniso_prove_table_count(t, ANISO_PROVE_UNDECIDED), 1);
+    ck_assert_uint_eq(aniso_prove_table_failures(t), 1);
+    ck_assert_str_eq(aniso_prove_verdict_name(ANISO_PROVE_UNDECIDED), "UNDECIDED");
+    st = aniso_prove_text(t, "bad.claim", bad);
+    ck_assert_int_eq(st, ANISO_EFORMAT);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "bad.claim:2: step 'range'"));
+    ck_assert_uint_eq(aniso_prove_table_size(t), 3);
+    aniso_prove_table_free(t);
+}
+END_TEST
+
 START_TEST(test_true_steps)
 {
     static const char text[] =
@@ -201,6 +236,7 @@ main(void)
 
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_true_steps);
+    tcase_add_test(tc, test_verdicts);
     tcase_add_test(tc, test_false_steps);
     tcase_add_test(tc, test_malformed);
     tcase_add_test(tc, test_reproducible);
