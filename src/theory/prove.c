@@ -405,6 +405,8 @@ vfail(verdict *v, const char *why)
     v->pass = 0;
 }
 
+static double log2_of(mpfr_srcptr x);
+
 static double
 to_d(mpfr_srcptr x)
 {
@@ -681,7 +683,7 @@ eval_sweep(claimfile *cf, step *S, mpfr_prec_t p, size_t n, mpfr_t *xs, mpfr_t *
         mpfr_mul(xs[i], xs[i], lo, MPFR_RNDN);
         aniso_expr_set_var(S->lhs, S->var, xs[i]);
         if ((st = aniso_expr_eval(S->lhs, fs[i]))) {
-            aniso_error_prefix(st, "at %s = %.6g", S->var, to_d(xs[i]));
+            aniso_error_prefix(st, "at %s = 2^%.6g", S->var, log2_of(xs[i]));
             goto out;
         }
     }
@@ -797,13 +799,22 @@ run_limit(claimfile *cf, step *S, verdict *v)
         }
         v->pass = err_last <= S->tol && (falls || err_first <= S->tol) && !isnan(err_last);
         v->margin_value = err_last > 0 ? log10(S->tol / err_last) : INFINITY;
+        if (isnan(err_last))
+            v->margin_value = -INFINITY;
+        /* the error did not fall: the margin must not read as holding */
+        if (!v->pass && !(v->margin_value < 0))
+            v->margin_value = -0.1;
         v->measured = fmt("%.3g", err_last);
         v->expected = fmt("<= %.3g %s as %s -> %s", S->tol, S->rel ? "rel" : "abs", S->var,
                           S->to_zero ? "0" : "inf");
-        v->margin = isinf(v->margin_value) ? fmt("exact") : fmt("%.1f digits", v->margin_value);
-        v->note = fmt("error %.3g at %s = %.4g falling to %.3g at %s = %.4g (%zu points, %ld "
-                      "bits)%s", err_first, S->var, to_d(xs[0]), err_last, S->var,
-                      to_d(xs[n - 1]), n, (long) pu, falls ? "" : "; the error does not fall");
+        v->margin = isinf(v->margin_value) && v->margin_value > 0 ? fmt("exact")
+                  : isinf(v->margin_value) ? fmt("-")
+                  : !v->pass && !falls ? fmt("does not fall")
+                  : fmt("%.1f digits", v->margin_value);
+        v->note = fmt("error %.3g at %s = 2^%.6g falling to %.3g at %s = 2^%.6g (%zu points, "
+                      "%ld bits)%s", err_first, S->var, log2_of(xs[0]), err_last, S->var,
+                      log2_of(xs[n - 1]), n, (long) pu,
+                      falls ? "" : "; the error does not fall");
     }
     for (i = 0; i < n; i++) {
         mpfr_clear(xs[i]);
