@@ -12,5 +12,6 @@ dist_proofs_DATA = \
 	worst-infimum.claim \
 	best-case.claim \
 	pilleboue-isotropic.claim \
-	shift-variance.claim
+	shift-variance.claim \
+	normalisation.claim
 EXTRA_DIST = README.md

@@ -32,7 +32,7 @@ expect 0 "prove --help" "$ANISO" prove --help
 grep -q "claim" "$tmp/out" && ok || bad "prove --help says nothing of claim files"
 ANISO_PROOFS_DIR=$PROOFS expect 0 "prove on all of $PROOFS" "$ANISO" prove
 nclaims=$(ls "$PROOFS"/*.claim | wc -l)
-[ "$nclaims" -ge 9 ] && ok || bad "only $nclaims claim files in $PROOFS"
+[ "$nclaims" -ge 10 ] && ok || bad "only $nclaims claim files in $PROOFS"
 grep -q "^[0-9]* steps in $nclaims files: [0-9]* proved, 0 failed, 0 undecided; 0 malformed files" "$tmp/out" && ok \
     || bad "prove summary: $(tail -n 1 "$tmp/out")"
 if grep -q "FAILED$" "$tmp/out"; then bad "a FAILED line on the true proofs"; else ok; fi
