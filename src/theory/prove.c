@@ -1186,7 +1186,10 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
             a = ceil(to_d(lo));
             b = floor(to_d(hi));
             S->params[k].elo = a;
-            S->params[k].ecount = b >= a ? (size_t) (b - a + 1) : 0;
+            /* beyond 2^53 the count is not exact (nor enumerable anyway):
+             * never convert such a double to size_t */
+            S->params[k].ecount = b >= a && b - a < 9007199254740992.0 ? (size_t) (b - a + 1)
+                                                                        : 0;
             if (S->params[k].ecount == 0 || total > S->samples / S->params[k].ecount + 1)
                 all_int = 0;
             else
