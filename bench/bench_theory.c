@@ -65,7 +65,7 @@ main(void)
     closedir(d);
     qsort(names, n, sizeof *names, cmp_str);
     printf("Every claim file of proofs/ checked by the library (`aniso prove` does the\n"
-           "same); CPU seconds (goal: under 10 s in all).\n\n");
+           "same); CPU seconds (goal: under 30 s in all).\n\n");
     printf("| file | steps | failed | CPU s | wall s |\n| --- | ---: | ---: | ---: | ---: |\n");
     for (i = 0; i < n; i++) {
         char path[4096];
