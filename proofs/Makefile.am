@@ -12,7 +12,8 @@ dist_proofs_DATA = \
 	worst-infimum.claim \
 	best-case.claim \
 	pilleboue-isotropic.claim \
-	shift-variance.claim
+	shift-variance.claim \
+	normalisation.claim
 
 # The claim language and what each file proves, installed with the other
 # documentation (doc/theory.md section 7 points to it).
