@@ -196,7 +196,7 @@ START_TEST(test_dual_form_fixed_set)
     aniso_integrand_params_default(&p);
     p.dim = 4;
     p.sigma = 0.15;
-    check_dual_form("gaussian", &p, "jitter", 81, 1, 1.5);
+    check_dual_form("gaussian", &p, "jitter", 81, 1, 3.0);
     check_dual_form("gaussian", &p, "random", 81, 1, -2.0);
 }
 END_TEST
@@ -255,6 +255,23 @@ START_TEST(test_prediction_cap_and_unknown_acf)
     ck_assert(strstr(r->prediction_note, "no closed-form") != NULL);
     ck_assert_uint_eq(r->predicted_fit.points_used, 0);
     aniso_variance_result_free(r);
+    {
+        /* A non-integer shear: f o shear has no closed-form A, so no
+         * prediction (and the note says why), though f's A is known. */
+        aniso_integrand_params p;
+        aniso_integrand *g4;
+        aniso_integrand_params_default(&p);
+        p.dim = 4;
+        g4 = make("gaussian", &p);
+        o.shear_set = 1;
+        o.shear = 1.5;
+        r = sweep(s4, g4, &o);
+        ck_assert(isnan(r->points[0].predicted));
+        ck_assert(strstr(r->prediction_note, "not an integer") != NULL);
+        aniso_variance_result_free(r);
+        o.shear_set = 0;
+        aniso_integrand_free(g4);
+    }
     aniso_sampler_free(s);
     aniso_sampler_free(s4);
     aniso_integrand_free(f);
@@ -301,7 +318,7 @@ START_TEST(test_slope_synthetic_noise)
      * Failure probability < 1e-5. */
     gsl_rng *rng = aniso_rng_alloc(17, 0);
     double n[12], v[12], dof[12], x[12], xbar = 0, sxx = 0, sd, sum = 0, sum2 = 0;
-    size_t covered = 0, trials = 2000, t;
+    size_t covered = 0, trials = 2000, t, lof = 0;
     int i;
     for (i = 0; i < 12; i++) {
         n[i] = 16.0 * pow(2.0, i);
@@ -320,8 +337,12 @@ START_TEST(test_slope_synthetic_noise)
         sum += fit.slope;
         sum2 += fit.slope * fit.slope;
         covered += fit.slope_lo <= -1.5 && -1.5 <= fit.slope_hi;
+        lof += fit.lack_of_fit;
         ck_assert(fit.slope_se >= sd * (1 - 1e-9));
     }
+    /* A true power law: the lack-of-fit test at level 0.01 fires on a
+     * Binomial(2000, 0.01) count, mean 20, sd 4.45; 20 + 5 sd = 42. */
+    ck_assert_msg(lof <= 42, "lack of fit on %zu of 2000 straight lines", lof);
     {
         double mean = sum / trials, esd = sqrt(sum2 / trials - mean * mean);
         ck_assert_msg(fabs(mean + 1.5) < 5.0 * sd / sqrt((double) trials), "mean slope %.5f",
@@ -349,6 +370,7 @@ START_TEST(test_slope_lack_of_fit_widens)
     }
     ck_assert_int_eq(aniso_variance_fit_slope(n, v, dof, 8, 0.95, &fit), 0);
     ck_assert(fit.chi2_red > 10.0);
+    ck_assert(fit.lack_of_fit && fit.lof_p < 1e-6);
     ck_assert(fit.slope > -1.5 && fit.slope < -1.2);
     {
         double xbar = 0, sxx = 0;
@@ -358,6 +380,74 @@ START_TEST(test_slope_lack_of_fit_widens)
             sxx += 0.5 * dof[i] * (log(n[i]) - xbar) * (log(n[i]) - xbar);
         ck_assert(fabs(fit.slope_se - sqrt(fit.chi2_red / sxx)) < 1e-9 * fit.slope_se);
     }
+}
+END_TEST
+
+START_TEST(test_slope_staircase_is_lack_of_fit)
+{
+    /* The issue's broken jitter: the variance is equal at N = 32 and 64,
+     * at 128 and 256, ... (a staircase of overall slope -1).  With nu = 255
+     * (R = 256) each ln v has sd sqrt(2/255) = 0.089; a step of ln 2 per
+     * pair leaves residuals of +-0.35 = 4 sd around the line, chi^2 ~ 16
+     * per point: p far below 0.01.  Noise is added (seeded) so that the
+     * test is about data a sweep could give. */
+    gsl_rng *rng = aniso_rng_alloc(29, 0);
+    double n[8], v[8], dof[8];
+    aniso_variance_fit fit;
+    int i;
+    for (i = 0; i < 8; i++) {
+        n[i] = 32.0 * pow(2.0, i);
+        v[i] = pow(n[i - i % 2], -1.0) * exp(gsl_ran_gaussian(rng, sqrt(2.0 / 255.0)));
+        dof[i] = 255.0;
+    }
+    ck_assert_int_eq(aniso_variance_fit_slope(n, v, dof, 8, 0.95, &fit), 0);
+    ck_assert_msg(fit.lack_of_fit && fit.lof_p < 1e-6, "lof p %.3g", fit.lof_p);
+    gsl_rng_free(rng);
+}
+END_TEST
+
+START_TEST(test_identity_self_check)
+{
+    /* Jitter on the disk: the measured variance agrees with the identity
+     * at every N (the check's family-wise false-alarm rate is 1e-4 by
+     * construction).  A measurement doubled at one N must be an internal
+     * error naming that N: R = 256, so the relative sd of a sample variance
+     * is sqrt(2/255) = 8.9 %, of the doubled one 18 % (the check scales by
+     * the larger estimate), z ~ 5.6, p ~ 2e-8, times 5 N: far below 1e-4. */
+    aniso_integrand *f = make("disk", NULL);
+    aniso_sampler *s = sampler("jitter", 2);
+    aniso_variance_options o;
+    aniso_variance_result *r;
+    char buf[4096], line[64];
+    FILE *fp = tmpfile();
+    size_t i;
+    aniso_variance_options_default(&o);
+    o.n_min = 16;
+    o.n_max = 512;
+    o.realizations = 256;
+    o.predict_realizations = 32;
+    o.predict_pairs = 0;
+    r = sweep(s, f, &o);
+    ck_assert_uint_eq(r->identity_points, r->count);
+    for (i = 0; i < r->count; i++)
+        ck_assert(isfinite(r->points[i].identity_z) && r->points[i].identity_p > 0.0);
+    ck_assert_msg(aniso_variance_identity_check(r, 0.0) == ANISO_SUCCESS, "%s",
+                  aniso_error_message());
+    ck_assert_int_eq(aniso_variance_identity_print(r, "  ", fp), 0);
+    rewind(fp);
+    buf[fread(buf, 1, sizeof buf - 1, fp)] = 0;
+    snprintf(line, sizeof line, "identity: %zu N compared", r->count);
+    ck_assert_msg(strstr(buf, line) != NULL, "%s", buf);
+    fclose(fp);
+    r->points[2].variance *= 2.0;
+    aniso_variance_identity_update(r);
+    ck_assert_uint_eq(r->identity_worst, 2);
+    ck_assert_int_eq(aniso_variance_identity_check(r, 0.0), ANISO_EINTERNAL);
+    snprintf(line, sizeof line, "at N = %zu:", r->points[2].n);
+    ck_assert_msg(strstr(aniso_error_message(), line) != NULL, "%s", aniso_error_message());
+    aniso_variance_result_free(r);
+    aniso_sampler_free(s);
+    aniso_integrand_free(f);
 }
 END_TEST
 
@@ -520,20 +610,20 @@ START_TEST(test_lightfield_shear_same_for_every_s)
     /* Single plane with a tiling texture, L = T(x - s u, y - s v): with
      * the samples sheared by the same s the estimate is the 2-D estimate
      * (1/N) sum T(x_k, y_k) of the texture, for every s (integer or not),
-     * to rounding (1e-12).  With the Cranley-Patterson shift (d) after
-     * the shear and integer s it is the 2-D estimate with the shift
-     * (dx - s du, dy - s dv). */
+     * to rounding (1e-12: 256 terms of T <= 1, each argument off by a few
+     * ulps of s u <= 4).  With the Cranley-Patterson shift d, applied before
+     * the shear, it is the 2-D estimate of T at frac(x + d), again for
+     * every real s: x' - s u' = frac(x + dx) + integer. */
     aniso_sampler *smp = sampler("random", 4);
     aniso_pointset *ps = NULL;
-    double svals[6] = { -2.5, 0.3, 1.0, 2.0, 3.7, -3.0 }, est[4];
+    double svals[7] = { -2.5, 0.3, 0.5, 1.0, 1.7, 2.0, -3.0 }, est[4];
     size_t n = 256, R = 4, r, k;
     int i;
     ck_assert_int_eq(aniso_sampler_generate(smp, n, R, 13, &ps), 0);
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < 7; i++) {
         aniso_integrand_params p;
         aniso_integrand *f;
         aniso_variance_options o;
-        int integer = svals[i] == floor(svals[i]);
         aniso_integrand_params_default(&p);
         p.shear = svals[i];
         f = make("lightfield", &p);
@@ -551,22 +641,73 @@ START_TEST(test_lightfield_shear_same_for_every_s)
             ck_assert_msg(fabs(est[r] - s2 / n) < 1e-12, "s=%g r=%zu: %.17g vs %.17g",
                           svals[i], r, est[r], s2 / n);
         }
-        if (integer) {
-            o.no_shift = 0;
-            ck_assert_int_eq(aniso_variance_estimates(ps, 0, f, &o, est), 0);
-            for (r = 0; r < R; r++) {
-                const double *x = aniso_pointset_const_data(ps, r);
-                double sh[4], s2 = 0.0;
-                aniso_transform_shift_vector(77, r, 4, sh);
-                for (k = 0; k < n; k++)
-                    s2 += aniso_integrand_texture(f, x[4 * k] + sh[0] - svals[i] * sh[2],
-                                                  x[4 * k + 1] + sh[1] - svals[i] * sh[3]);
-                ck_assert_msg(fabs(est[r] - s2 / n) < 1e-12, "shifted s=%g r=%zu", svals[i], r);
-            }
+        o.no_shift = 0;
+        ck_assert_int_eq(aniso_variance_estimates(ps, 0, f, &o, est), 0);
+        for (r = 0; r < R; r++) {
+            const double *x = aniso_pointset_const_data(ps, r);
+            double sh[4], s2 = 0.0;
+            aniso_transform_shift_vector(77, r, 4, sh);
+            for (k = 0; k < n; k++)
+                s2 += aniso_integrand_texture(f, aniso_transform_frac(x[4 * k] + sh[0]),
+                                              aniso_transform_frac(x[4 * k + 1] + sh[1]));
+            ck_assert_msg(fabs(est[r] - s2 / n) < 1e-12, "shifted s=%g r=%zu: %.17g vs %.17g",
+                          svals[i], r, est[r], s2 / n);
         }
         aniso_integrand_free(f);
     }
     aniso_pointset_free(ps);
+    aniso_sampler_free(smp);
+}
+END_TEST
+
+START_TEST(test_lightfield_shear_slopes)
+{
+    /* The issue's case: stratified2d (strata in (x, y)) on a light field of
+     * plane shear s, sheared by s, is 2-D stratified integration of the
+     * smooth texture T, so Var ~ N^-2 (doc/theory.md section 4: jitter on
+     * a smooth 2-D function), for every s.  The estimates at s = 0.5 and
+     * s = 1.7 equal those at s = 1 to rounding (previous test), so the
+     * three sweeps give the same variances to 1e-6 relative and the same
+     * slopes to 1e-6; before the fix s = 0.5 gave -1.04.  The slope itself
+     * has a standard error near 0.03 (R = 200, nu = 199 per point: sd of
+     * ln v ~ 0.1 over 7 points spanning ln 64 = 4.2): -2 +- 0.3 is ten
+     * standard errors, room for the pre-asymptotic curvature. */
+    aniso_sampler *smp = sampler("stratified2d", 4);
+    double svals[3] = { 1.0, 0.5, 1.7 }, slope1 = NAN;
+    aniso_variance_result *r1 = NULL;
+    int i;
+    for (i = 0; i < 3; i++) {
+        aniso_integrand_params p;
+        aniso_integrand *f;
+        aniso_variance_options o;
+        aniso_variance_result *r;
+        size_t k;
+        aniso_integrand_params_default(&p);
+        p.shear = svals[i];
+        f = make("lightfield", &p);
+        aniso_variance_options_default(&o);
+        o.n_min = 64;
+        o.n_max = 4096;
+        o.realizations = 200;
+        o.seed = 5;
+        o.shear_set = 1;
+        o.shear = svals[i];
+        r = sweep(smp, f, &o);
+        ck_assert_msg(r->fit.slope < -1.7 && r->fit.slope > -2.3, "s=%g: slope %.3f",
+                      svals[i], r->fit.slope);
+        if (i == 0) {
+            slope1 = r->fit.slope;
+            r1 = r;
+        } else {
+            ck_assert_msg(fabs(r->fit.slope - slope1) < 1e-6, "s=%g: slope %.6f vs %.6f at s=1",
+                          svals[i], r->fit.slope, slope1);
+            for (k = 0; k < r->count; k++)
+                ck_assert(fabs(r->points[k].variance / r1->points[k].variance - 1.0) < 1e-6);
+            aniso_variance_result_free(r);
+        }
+        aniso_integrand_free(f);
+    }
+    aniso_variance_result_free(r1);
     aniso_sampler_free(smp);
 }
 END_TEST
@@ -645,31 +786,52 @@ START_TEST(test_csv)
 }
 END_TEST
 
+/* Each test is its own case (CK_RUN_CASE=name runs one); the slow
+ * statistical ones only at ANISO_TEST_LEVEL=expensive. */
 int
 main(void)
 {
     Suite *s = suite_create("variance");
-    TCase *tc = tcase_create("core");
+    const char *level = getenv("ANISO_TEST_LEVEL");
+    int expensive = level && strcmp(level, "expensive") == 0, failed;
     SRunner *sr;
-    int failed;
+    size_t i;
+    const struct {
+        const char *name;
+        const TTest *test;
+        int expensive;
+    } tests[] = {
+        { "cosine_variance", test_cosine_variance, 1 },
+        { "dual_form_fixed_set", test_dual_form_fixed_set, 0 },
+        { "sweep_prediction_agrees", test_sweep_prediction_agrees, 1 },
+        { "prediction_cap_and_unknown_acf", test_prediction_cap_and_unknown_acf, 0 },
+        { "slope_exact", test_slope_exact, 0 },
+        { "slope_synthetic_noise", test_slope_synthetic_noise, 0 },
+        { "slope_lack_of_fit_widens", test_slope_lack_of_fit_widens, 0 },
+        { "slope_staircase_is_lack_of_fit", test_slope_staircase_is_lack_of_fit, 0 },
+        { "identity_self_check", test_identity_self_check, 0 },
+        { "chisq_interval_coverage", test_chisq_interval_coverage, 0 },
+        { "no_shift_deterministic", test_no_shift_deterministic, 0 },
+        { "thread_count_independence", test_thread_count_independence, 0 },
+        { "pointsets_match_sweep", test_pointsets_match_sweep, 0 },
+        { "lightfield_shear_same_for_every_s", test_lightfield_shear_same_for_every_s, 0 },
+        { "lightfield_shear_slopes", test_lightfield_shear_slopes, 0 },
+        { "errors", test_errors, 0 },
+        { "csv", test_csv, 0 },
+    };
 
     gsl_set_error_handler_off();
-    tcase_set_timeout(tc, 600);
-    tcase_add_test(tc, test_cosine_variance);
-    tcase_add_test(tc, test_dual_form_fixed_set);
-    tcase_add_test(tc, test_sweep_prediction_agrees);
-    tcase_add_test(tc, test_prediction_cap_and_unknown_acf);
-    tcase_add_test(tc, test_slope_exact);
-    tcase_add_test(tc, test_slope_synthetic_noise);
-    tcase_add_test(tc, test_slope_lack_of_fit_widens);
-    tcase_add_test(tc, test_chisq_interval_coverage);
-    tcase_add_test(tc, test_no_shift_deterministic);
-    tcase_add_test(tc, test_thread_count_independence);
-    tcase_add_test(tc, test_pointsets_match_sweep);
-    tcase_add_test(tc, test_lightfield_shear_same_for_every_s);
-    tcase_add_test(tc, test_errors);
-    tcase_add_test(tc, test_csv);
-    suite_add_tcase(s, tc);
+    for (i = 0; i < sizeof tests / sizeof tests[0]; i++) {
+        TCase *tc;
+        if (tests[i].expensive && !expensive)
+            continue;
+        tc = tcase_create(tests[i].name);
+        tcase_set_timeout(tc, 600);
+        tcase_add_test(tc, tests[i].test);
+        suite_add_tcase(s, tc);
+    }
+    if (!expensive)
+        printf("variance: the slow statistical cases run with ANISO_TEST_LEVEL=expensive\n");
     sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);

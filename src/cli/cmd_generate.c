@@ -31,7 +31,8 @@ help(void)
            "      --shear S           lens shear x'=frac(x+S u), y'=frac(y+S v) (4-D)\n"
            "      --shear-matrix M    x'=frac(M x), M given row-major as d*d numbers\n"
            "                          (unit triangular, or integer with det +-1)\n"
-           "      --shift             Cranley-Patterson rotation per realisation\n"
+           "      --shift             Cranley-Patterson rotation per realisation (applied\n"
+           "                          after --shear-matrix, before --shear)\n"
            "      --project I,J,..    keep only these coordinates (numbered from 0)\n"
            "      --wrap              with --input: fold coordinates onto [0,1)\n"
            "      --timeout SEC       time limit per run of an exec: sampler (default 60)\n"
@@ -136,10 +137,12 @@ aniso_cmd_generate(int argc, char **argv)
         }
         st = aniso_transform_shear_matrix(ps, mat);
     }
-    if (!st && have_shear)
-        st = aniso_transform_shear_lens(ps, shear);
+    /* The shift before the lens shear, as `aniso variance` does: then
+     * x' - s u' is frac(x + dx) mod 1 for every real s. */
     if (!st && do_shift)
         st = aniso_transform_shift(ps, seed);
+    if (!st && have_shear)
+        st = aniso_transform_shear_lens(ps, shear);
     if (!st && nproj) {
         aniso_pointset *p = NULL;
         st = aniso_pointset_project(ps, proj, nproj, &p);

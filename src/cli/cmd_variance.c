@@ -33,7 +33,7 @@ help(void)
     printf("Usage: aniso variance (--sampler NAME | --input FILE...) --integrand NAME [options]\n\n"
            "Monte Carlo variance of the estimate (1/N) sum f(x_k) over a sweep of N: every\n"
            "realisation is Cranley-Patterson rotated (a uniform toroidal shift), optionally\n"
-           "lens-sheared first.  Writes PREFIX.csv with n,variance,lower,upper,predicted\n"
+           "lens-sheared after it.  Writes PREFIX.csv with n,variance,lower,upper,predicted\n"
            "(after '#' provenance lines): the sample variance over the realisations, its\n"
            "chi-square confidence interval, and the variance predicted from the same point\n"
            "sets by the exact dual form N^-2 sum_{j,k} A(x_j - x_k) - I^2 (nan where not\n"
@@ -48,9 +48,9 @@ help(void)
            "      --n LIST              explicit comma-separated N values instead\n"
            "  -r, --realizations R      realisations per N (default 1000)\n"
            "      --seed S              seed (default 1); same seed, same bits\n"
-           "      --shear S             lens shear x'=frac(x+S u), y'=frac(y+S v) before the\n"
-           "                            shift (4-D); S may be 'plane' or 'occluder': the\n"
-           "                            light field's own depths\n"
+           "      --shear S             lens shear x'=frac(x+S u), y'=frac(y+S v) after the\n"
+           "                            shift (4-D; any real S); S may be 'plane' or\n"
+           "                            'occluder': the light field's own depths\n"
            "      --no-shift            no rotation: mean squared error about the reference\n"
            "                            and bias (for deterministic QMC)\n"
            "      --predict-max-n N     largest N predicted (O(N^2) pairs; default 4096)\n"
@@ -105,7 +105,7 @@ write_header(FILE *fp, const aniso_variance_result *r, const aniso_integrand *f,
             r->realizations, r->deterministic ? " (one point set per N)" : "",
             (unsigned long long) r->seed, aniso_rng_name());
     if (r->sheared)
-        fprintf(fp, "# shear: %.17g (x'=frac(x+s u), y'=frac(y+s v), before the shift)\n",
+        fprintf(fp, "# shear: %.17g (x'=frac(x+s u), y'=frac(y+s v), after the shift)\n",
                 r->shear);
     if (r->no_shift)
         fprintf(fp, "# shift: none; variance = mean squared error about the reference; "
@@ -136,6 +136,8 @@ fit_json(const aniso_variance_fit *fit)
     json_object_set_new(o, "points_used", json_integer((json_int_t) fit->points_used));
     json_object_set_new(o, "weighted", json_boolean(fit->weighted));
     json_object_set_new(o, "chi2_reduced", aniso_cli_json_number(fit->chi2_red));
+    json_object_set_new(o, "lack_of_fit_p", aniso_cli_json_number(fit->lof_p));
+    json_object_set_new(o, "lack_of_fit", json_boolean(fit->lack_of_fit));
     return o;
 }
 
@@ -153,6 +155,8 @@ result_json(const aniso_variance_result *r, const aniso_integrand *f, const char
     json_object_set_new(o, "measured_fit", fit_json(&r->fit));
     json_object_set_new(o, "predicted_fit", fit_json(&r->predicted_fit));
     json_object_set_new(o, "prediction_note", json_string(r->prediction_note));
+    json_object_set_new(o, "identity_points", json_integer((json_int_t) r->identity_points));
+    json_object_set_new(o, "identity_p", aniso_cli_json_number(r->identity_p_family));
     json_object_set_new(o, "statistic", json_string(r->no_shift ? "mean squared error"
                                                                 : "sample variance"));
     for (i = 0; i < r->count; i++) {
@@ -171,6 +175,8 @@ result_json(const aniso_variance_result *r, const aniso_integrand *f, const char
         json_object_set_new(q, "bias", aniso_cli_json_number(p->bias));
         json_object_set_new(q, "bias_se", aniso_cli_json_number(p->bias_se));
         json_object_set_new(q, "dof", aniso_cli_json_number(p->dof));
+        json_object_set_new(q, "identity_z", aniso_cli_json_number(p->identity_z));
+        json_object_set_new(q, "identity_p", aniso_cli_json_number(p->identity_p));
         json_array_append_new(pts, q);
     }
     json_object_set_new(o, "points", pts);
@@ -414,6 +420,10 @@ aniso_cmd_variance(int argc, char **argv)
     }
     if (!st)
         st = write_csv(prefix, res, f, sampler ? NULL : inputs_text);
+    /* The measurement must agree with the identity from the same sets:
+     * otherwise aniso is wrong, not the sampler (exit 4). */
+    if (!st)
+        st = aniso_variance_identity_check(res, 0.0);
     if (st) {
         code = aniso_cli_error(cmd, st);
     } else if (json) {
@@ -431,6 +441,8 @@ aniso_cmd_variance(int argc, char **argv)
                res->fit.slope_hi, res->confidence, res->count, res->points[0].n,
                res->points[res->count - 1].n);
         printf("predicted: %s\n", res->prediction_note);
+        if (res->identity_points || res->fit.lack_of_fit)
+            aniso_variance_identity_print(res, "  ", stdout);
         printf("wrote %s.csv\n", prefix);
     }
     aniso_variance_result_free(res);

@@ -76,6 +76,7 @@ aniso_strerror(int status)
     case ANISO_ECHILD: return "user command failed";
     case ANISO_ENOCONV: return "no convergence";
     case ANISO_EFAILED: return "check failed";
+    case ANISO_EINTERNAL: return "internal error";
     default: return "unknown error";
     }
 }

@@ -25,7 +25,8 @@ enum {
     ANISO_ENOTSUP = 6,  /* combination not supported (dimension, sampler) */
     ANISO_ECHILD = 7,   /* a user command failed or timed out */
     ANISO_ENOCONV = 8,  /* a numerical method did not converge */
-    ANISO_EFAILED = 9   /* a checked claim failed */
+    ANISO_EFAILED = 9,  /* a checked claim failed */
+    ANISO_EINTERNAL = 10 /* aniso contradicts itself (a self-check failed): a bug */
 };
 
 /* Record a formatted message for status and return status, so that a

@@ -90,6 +90,13 @@ transform_set(const double *x, size_t n, size_t d, size_t r, const aniso_varianc
     double sh[ANISO_MAX_DIM];
     size_t k, j;
     memcpy(y, x, n * d * sizeof *y);
+    /* In estimate_one()'s order: shift, then shear. */
+    if (shift) {
+        aniso_transform_shift_vector(o->seed, r, d, sh);
+        for (k = 0; k < n; k++)
+            for (j = 0; j < d; j++)
+                y[k * d + j] = aniso_transform_frac(y[k * d + j] + sh[j]);
+    }
     if (o->shear_set)
         for (k = 0; k < n; k++) {
             double *p = y + k * d;
@@ -97,12 +104,6 @@ transform_set(const double *x, size_t n, size_t d, size_t r, const aniso_varianc
             p[0] = aniso_transform_frac(p[0] + o->shear * p[2]);
             p[1] = aniso_transform_frac(p[1] + o->shear * p[3]);
         }
-    if (shift) {
-        aniso_transform_shift_vector(o->seed, r, d, sh);
-        for (k = 0; k < n; k++)
-            for (j = 0; j < d; j++)
-                y[k * d + j] = aniso_transform_frac(y[k * d + j] + sh[j]);
-    }
 }
 
 /* One estimate: sheared, shifted by realisation r's shift, summed in order. */
@@ -117,13 +118,18 @@ estimate_one(const double *x, size_t n, size_t d, size_t r, const aniso_integran
         aniso_transform_shift_vector(o->seed, r, d, sh);
     for (k = 0; k < n; k++) {
         memcpy(y, x + k * d, d * sizeof *y);
+        /* Shift, then shear: the shift is in the sheared coordinates, so
+         * x' - s u' = frac(x + dx) + integer for every real s, and a light
+         * field T(x - s u) sheared by its own s is exactly the 2-D estimate
+         * of T.  (Shifting after the shear moves u alone; when u wraps, s
+         * is added to T's argument, a whole period only for integer s.) */
+        if (!o->no_shift)
+            for (j = 0; j < d; j++)
+                y[j] = aniso_transform_frac(y[j] + sh[j]);
         if (o->shear_set) {
             y[0] = aniso_transform_frac(y[0] + o->shear * y[2]);
             y[1] = aniso_transform_frac(y[1] + o->shear * y[3]);
         }
-        if (!o->no_shift)
-            for (j = 0; j < d; j++)
-                y[j] = aniso_transform_frac(y[j] + sh[j]);
         ksum_add(&s, aniso_integrand_evaluate(f, y));
     }
     return ksum_value(&s) / (double) n;
@@ -309,6 +315,7 @@ aniso_variance_fit_slope(const double *n, const double *v, const double *dof, si
     memset(fit, 0, sizeof *fit);
     fit->slope = fit->intercept = fit->slope_se = fit->slope_lo = fit->slope_hi = NAN;
     fit->chi2_red = NAN;
+    fit->lof_p = NAN;
     fit->n_min = fit->n_max = NAN;
     fit->confidence = confidence;
     if (!(confidence > 0.0 && confidence < 1.0))
@@ -362,6 +369,10 @@ aniso_variance_fit_slope(const double *n, const double *v, const double *dof, si
         double scale = 1.0, q;
         if (weighted) {
             fit->chi2_red = chisq / (double) (m - 2);
+            /* The weights are 1/Var(ln v), so a straight line leaves
+             * chi^2 ~ chi^2_{m-2}; a staircase or a bend does not. */
+            fit->lof_p = gsl_cdf_chisq_Q(chisq, (double) (m - 2));
+            fit->lack_of_fit = fit->lof_p < ANISO_VARIANCE_LOF_ALPHA;
             /* Lack of fit widens the interval, never narrows it. */
             if (fit->chi2_red > 1.0)
                 scale = fit->chi2_red;
@@ -439,6 +450,14 @@ prediction_possible(const aniso_integrand *f, const aniso_variance_options *o, c
                  "autocorrelation A(t)", aniso_integrand_name(f));
         return 0;
     }
+    if (o->shear_set && o->shear != floor(o->shear)) {
+        /* The sheared estimator is the shift of f(S y), S the shear; for
+         * integer s, S is a torus automorphism and the pair differences of
+         * S X with A_f are exact; otherwise A_{f o S} has no closed form. */
+        snprintf(note, len, "not computed: the shear %.6g is not an integer, so the sheared "
+                 "integrand's torus autocorrelation has no closed form", o->shear);
+        return 0;
+    }
     if (!aniso_integrand_is_periodic(f)) {
         snprintf(note, len, "not computed: integrand '%s' is not 1-periodic, so the identity "
                  "is not exact", aniso_integrand_name(f));
@@ -480,7 +499,8 @@ predict_sets(const aniso_pointset *ps, size_t P, const aniso_integrand *f,
     if (!y)
         return aniso_error(ANISO_ENOMEM, "out of memory");
     for (i = 0; i < P && !st; i++) {
-        /* Shear only: pair differences do not change under the shift. */
+        /* Shear only (integer s here): S(x + d) = S x + S d mod 1, so the
+         * pair differences of S X are those of every shifted, sheared set. */
         transform_set(aniso_pointset_const_data(ps, i), n, d, 0, o, 0, y);
         st = aniso_variance_dual_form(y, n, f, &vals[i]);
     }
@@ -544,9 +564,109 @@ aniso_variance_result_free(aniso_variance_result *r)
     free(r);
 }
 
+/* The identity's z and p at one point (see aniso_variance_point). */
+static void
+identity_compare(aniso_variance_point *pt, double reference)
+{
+    double v = pt->variance, p = pt->predicted, nu = pt->dof, sp = pt->predicted_se;
+    double scale, vm, vp, vr, se, df, P = (double) pt->predicted_realizations;
+    pt->identity_z = pt->identity_p = NAN;
+    if (!(isfinite(v) && isfinite(p) && nu > 0.0 && isfinite(sp) && P >= 1.0))
+        return;
+    /* Var(v) = 2 sigma^4 / nu (nu already kurtosis-adjusted); sigma^2 taken
+     * as the larger of the two estimates, so a low measurement is not
+     * given a small error of its own making. */
+    scale = v > p ? v : p;
+    vm = 2.0 * scale * scale / nu;
+    vp = sp * sp;
+    /* Rounding: the identity subtracts I^2 from a sum of the same size. */
+    vr = pow(1e-13 * (reference * reference + fabs(p)), 2.0);
+    se = sqrt(vm + vp + vr);
+    if (!(se > 0.0))
+        return;
+    pt->identity_z = (v - p) / se;
+    /* Welch-Satterthwaite: the prediction's se is itself estimated from
+     * P sets (P - 1 degrees of freedom); an exact prediction has none. */
+    df = (vm + vp) * (vm + vp) / (vm * vm / nu + (P >= 2.0 && vp > 0.0 ? vp * vp / (P - 1.0) : 0.0));
+    if (!(df > 0.0) || !isfinite(df))
+        df = nu;
+    pt->identity_p = 2.0 * gsl_cdf_tdist_Q(fabs(pt->identity_z), df);
+}
+
+void
+aniso_variance_identity_update(aniso_variance_result *r)
+{
+    size_t i, m = 0;
+    double pmin = 1.0;
+    r->identity_worst = 0;
+    for (i = 0; i < r->count; i++) {
+        identity_compare(&r->points[i], r->reference);
+        if (isfinite(r->points[i].identity_p)) {
+            m++;
+            if (r->points[i].identity_p < pmin || m == 1) {
+                pmin = r->points[i].identity_p;
+                r->identity_worst = i;
+            }
+        }
+    }
+    r->identity_points = m;
+    r->identity_p_family = m ? (pmin * (double) m < 1.0 ? pmin * (double) m : 1.0) : 1.0;
+}
+
+int
+aniso_variance_identity_check(const aniso_variance_result *r, double alpha)
+{
+    const aniso_variance_point *pt;
+    if (alpha <= 0.0)
+        alpha = ANISO_VARIANCE_IDENTITY_ALPHA;
+    if (r->identity_points == 0 || r->identity_p_family >= alpha)
+        return ANISO_SUCCESS;
+    pt = &r->points[r->identity_worst];
+    return aniso_error(ANISO_EINTERNAL, "internal error: the measured variance disagrees with "
+                       "the exact identity (doc/theory.md section 2) for %s on %s at N = %zu: "
+                       "measured %.6g (%zu realisations, %.4g dof), identity %.6g +- %.3g "
+                       "(%zu sets), z = %.2f, p = %.3g, Bonferroni over %zu N: %.3g < %g",
+                       r->sampler, r->integrand, pt->n, pt->variance, pt->realizations,
+                       pt->dof, pt->predicted, pt->predicted_se, pt->predicted_realizations,
+                       pt->identity_z, pt->identity_p, r->identity_points,
+                       r->identity_p_family, alpha);
+}
+
+int
+aniso_variance_identity_print(const aniso_variance_result *r, const char *prefix, FILE *fp)
+{
+    size_t i;
+    if (!prefix)
+        prefix = "";
+    fprintf(fp, "%s%8s  %-36s  %-24s  %7s  %8s\n", prefix, "N", "measured variance [interval]",
+            "identity +- se", "z", "p");
+    for (i = 0; i < r->count; i++) {
+        const aniso_variance_point *p = &r->points[i];
+        char meas[64], pred[48];
+        snprintf(meas, sizeof meas, "%.4g [%.4g, %.4g]", p->variance, p->lower, p->upper);
+        if (isfinite(p->predicted)) {
+            snprintf(pred, sizeof pred, "%.4g +- %.2g", p->predicted, p->predicted_se);
+            fprintf(fp, "%s%8zu  %-36s  %-24s  %7.2f  %8.3g\n", prefix, p->n, meas, pred,
+                    p->identity_z, p->identity_p);
+        } else
+            fprintf(fp, "%s%8zu  %-36s  %-24s\n", prefix, p->n, meas, "(not predicted)");
+    }
+    if (r->identity_points)
+        fprintf(fp, "%sidentity: %zu N compared, Bonferroni p = %.3g (self-check level %g)\n",
+                prefix, r->identity_points, r->identity_p_family, ANISO_VARIANCE_IDENTITY_ALPHA);
+    else
+        fprintf(fp, "%sidentity: %s\n", prefix, r->prediction_note);
+    if (r->fit.lack_of_fit)
+        fprintf(fp, "%slack of fit: ln(variance) is not a line in ln N (chi^2/dof = %.3g, "
+                "p = %.3g < %g): read the sweep per N, not as the slope %.3f\n", prefix,
+                r->fit.chi2_red, r->fit.lof_p, ANISO_VARIANCE_LOF_ALPHA, r->fit.slope);
+    return ferror(fp) ? aniso_error(ANISO_EIO, "write error") : ANISO_SUCCESS;
+}
+
 static void
 finish_result(aniso_variance_result *r, double t0)
 {
+    aniso_variance_identity_update(r);
     /* A fit failure (too few positive points) leaves NaN slopes. */
     if (refit_points(r->points, r->count, 0, 0.0, INFINITY, r->confidence, &r->fit))
         aniso_error_clear();

@@ -2,10 +2,13 @@
  * predicted from the same point sets, and the log-log convergence slope.
  *
  * For each N the sampler can make (aniso_sampler_n_sweep), R realisations
- * are drawn; realisation r is optionally lens-sheared
- * (x' = frac(x + s u), y' = frac(y + s v), as aniso_transform_shear_lens)
- * and then Cranley-Patterson rotated by aniso_transform_shift_vector(seed,
- * r, ...), and the estimate I_r = (1/N) sum_k f(x_k) is formed.  Then
+ * are drawn; realisation r is Cranley-Patterson rotated by
+ * aniso_transform_shift_vector(seed, r, ...) and then optionally
+ * lens-sheared (x' = frac(x + s u), y' = frac(y + s v), as
+ * aniso_transform_shear_lens), and the estimate I_r = (1/N) sum_k f(x_k)
+ * is formed.  Shifting first (in the sheared coordinates) keeps
+ * x' - s u' = frac(x + dx) mod 1 for every real s: a light field
+ * T(x - s u) sheared by its own s is exactly 2-D integration of T.  Then
  *
  *   variance = sum_r (I_r - mean)^2 / (R - 1), the sample variance, with a
  *   chi-square confidence interval: [nu v / chi2_{nu}(1 - a/2),
@@ -28,15 +31,21 @@
  * predict_realizations and predict_pairs / (N (N - 1) / 2) (more sets
  * where they are cheap: the spread of V(X_r) is largest at small N), at
  * most R.  NaN where not computed: N above the cap, no closed-form A (the
- * light fields), no_shift (the identity needs the shift), or an integrand
- * that is not periodic.  The result's prediction_note says which.
+ * light fields), no_shift (the identity needs the shift), a non-integer
+ * shear (then f o shear has no closed-form A), or an integrand that is not
+ * periodic.  The result's prediction_note says which.
  *
  * slope: weighted least squares (gsl_fit_wlinear) of ln(variance) on ln N
  * with weights nu/2 = 1/Var(ln variance); its covariance is scaled by
  * max(1, chi^2/(n - 2)) (lack of fit widens the interval, never narrows
  * it) and the interval uses the t quantile with n - 2 degrees of freedom.
  * Without intervals (deterministic sampler) the fit is unweighted.  A rate
- * N^-p gives slope -p.
+ * N^-p gives slope -p.  Lack of fit is also tested: chi^2 against chi^2_{n-2}
+ * (lof_p); when it is significant, lack_of_fit is set and the sweep should
+ * be read per N (measured against predicted), not as one slope.
+ *
+ * Self-check: at each predicted N, identity_z and identity_p compare the
+ * measurement with the identity (aniso_variance_identity_check()).
  *
  * Determinism: every estimate depends only on (seed, r, N); realisations
  * run on OpenMP threads, each estimate summed by one thread in point order
@@ -61,6 +70,14 @@ extern "C" {
 /* Most N values in one sweep. */
 #define ANISO_VARIANCE_MAX_POINTS 256
 
+/* Level of the lack-of-fit test of a slope fit (aniso_variance_fit.lack_of_fit). */
+#define ANISO_VARIANCE_LOF_ALPHA 0.01
+
+/* Family-wise level at which a disagreement between the measured variance
+ * and the exact identity is an internal error: small, because a false
+ * alarm stops a run (aniso_variance_identity_check). */
+#define ANISO_VARIANCE_IDENTITY_ALPHA 1e-4
+
 typedef struct {
     size_t n_min, n_max;          /* N range (default 16 .. 65536) */
     double n_ratio;               /* spacing of the sweep (default 2) */
@@ -69,7 +86,7 @@ typedef struct {
     size_t realizations;          /* R (default 1000); at least 2 with the shift */
     uint64_t seed;                /* default 1 */
     int no_shift;                 /* measure unshifted sets: MSE and bias */
-    int shear_set;                /* apply the lens shear `shear` before the shift (d >= 4) */
+    int shear_set;                /* apply the lens shear `shear` after the shift (d >= 4) */
     double shear;
     size_t predict_max_n;         /* largest N predicted (default 4096; 0: none) */
     size_t predict_realizations;  /* least P, realisations in the prediction (default 16) */
@@ -96,6 +113,11 @@ typedef struct {
     double predicted;        /* dual-form prediction (NaN: not computed) */
     double predicted_se;     /* its standard error over the P sets (NaN if P < 2) */
     size_t predicted_realizations; /* P (0: not computed) */
+    /* The exact identity as a self-check: z = (variance - predicted) / se,
+     * se combining the chi-square spread of `variance` and predicted_se;
+     * identity_p its two-sided p-value (Student t with Welch-Satterthwaite
+     * degrees of freedom).  NaN where not predicted. */
+    double identity_z, identity_p;
     double seconds_measure;  /* wall-clock time of the measurement */
     double seconds_predict;  /* and of the prediction */
 } aniso_variance_point;
@@ -106,6 +128,11 @@ typedef struct {
     double slope_lo, slope_hi;/* confidence interval (NaN with fewer than 3 points) */
     double confidence;
     double chi2_red;          /* chi^2 / (n - 2) of the weighted fit (NaN if unweighted) */
+    double lof_p;             /* lack-of-fit p-value: P(chi^2_{n-2} >= chi^2) (NaN if
+                               * unweighted or fewer than 3 points) */
+    int lack_of_fit;          /* lof_p < ANISO_VARIANCE_LOF_ALPHA: ln(variance) is not a
+                               * line in ln N over this range (a staircase, an oscillation,
+                               * curvature); the slope does not summarise the sweep */
     size_t points_used;       /* points with a positive finite variance in range */
     double n_min, n_max;      /* N range fitted */
     int weighted;
@@ -131,6 +158,9 @@ typedef struct {
     aniso_variance_fit predicted_fit; /* slope of the predicted variance where computed
                                        * (points_used 0 if none) */
     char prediction_note[512];     /* how `predicted` was computed or why not */
+    size_t identity_points;        /* N values with an identity comparison */
+    double identity_p_family;      /* Bonferroni-adjusted smallest identity_p (1 if none) */
+    size_t identity_worst;         /* index of the point with the smallest identity_p */
     double seconds;                /* total wall-clock time */
 } aniso_variance_result;
 
@@ -178,6 +208,26 @@ int aniso_variance_fit_slope(const double *n, const double *v, const double *dof
  * result over n_min <= N <= n_max. */
 int aniso_variance_refit(const aniso_variance_result *r, int which, double n_min,
                          double n_max, aniso_variance_fit *fit);
+
+/* The exact identity as a self-check: the measured variance and the
+ * identity's prediction from the same point sets (doc/theory.md section 2)
+ * must agree at every N where both exist.  ANISO_EINTERNAL, with N and both
+ * numbers in the message, when the Bonferroni-adjusted p-value over the
+ * sweep's N is below alpha (0: ANISO_VARIANCE_IDENTITY_ALPHA): that is a bug
+ * in aniso (the estimator, the shift or A), never a property of the
+ * sampler.  ANISO_SUCCESS when nothing was predicted. */
+int aniso_variance_identity_check(const aniso_variance_result *r, double alpha);
+
+/* Recompute every identity_z, identity_p and the result's identity_*
+ * fields from the points' variance, dof and predicted values (done by the
+ * sweeps; call it after changing points). */
+void aniso_variance_identity_update(aniso_variance_result *r);
+
+/* Print one line per N: N, measured variance [interval], the identity's
+ * prediction +- se, z and p (or why there is no prediction), preceded by
+ * `prefix` on each line. */
+int aniso_variance_identity_print(const aniso_variance_result *r, const char *prefix,
+                                  FILE *fp);
 
 /* Write `n,variance,lower,upper,predicted` and one row per N (17
  * significant digits, "nan" where not available). */
