@@ -45,7 +45,8 @@ help(void)
            "      --tolerance T       model tolerance on slopes (default 0.1)\n"
            "      --max-halfwidth H   INCONCLUSIVE above this half-width (default 0.1)\n"
            "      --alpha A           family-wise error level (default 0.05)\n"
-           "      --shear S           light-field plane shear, integer (default 2)\n"
+           "      --shear S           light-field plane shear (default 2; non-integer: no\n"
+           "                          unsheared light-field claim, the field is not periodic)\n"
            "      --thorough          larger sweeps: N to 16384, R = 1024\n"
            "      --json              one JSON object on standard output\n"
            "  -h, --help              this help\n\n"
@@ -144,6 +145,11 @@ print_result(const aniso_verify_result *r)
                c->expected_slope, model, m, aniso_verdict_name(c->verdict));
         printf("      %s; %s\n", c->rule, c->reason);
     }
+    /* issue 11 (model): per N, the measurement beside the exact identity. */
+    for (i = 0; i < r->nsweeps; i++) {
+        printf("  variance sweep: %s\n", r->sweep_label[i]);
+        aniso_variance_identity_print(r->sweeps[i], "    ", stdout);
+    }
 }
 
 static void
@@ -229,9 +235,10 @@ aniso_cmd_verify(int argc, char **argv)
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (vo.realizations < 8)
         return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
-    if (vo.shear != floor(vo.shear))
-        return aniso_cli_usage_error(cmd, "--shear must be an integer (the light field must be "
-                                     "periodic in the lens coordinates)");
+    /* issue 11 (model): any finite shear; the sets are shifted before the
+     * shear, so the sheared light field is exact 2-D integration. */
+    if (!isfinite(vo.shear) || fabs(vo.shear) > 1000.0)
+        return aniso_cli_usage_error(cmd, "--shear must be finite, at most 1000 in magnitude");
     if (!(vo.alpha > 0 && vo.alpha < 1))
         return aniso_cli_usage_error(cmd, "--alpha must be in (0, 1)");
     if (thorough) {

@@ -534,6 +534,7 @@ typedef struct {
     aniso_integrand_params params;
     long step_dir[8];
     size_t step_len;
+    int skip;                   /* issue 11 (model): no claim (e.g. a non-periodic light field) */
     /* A second part with its own class (the occluder pixel: the stripe's
      * edge is a step on one line, the texture behind it smooth); the claim's
      * rate is the slower of the two. */
@@ -694,6 +695,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         double upper_lo;
         aniso_variance_fit upper;
 
+        if (cs->skip)   /* issue 11 (model) */
+            continue;
         if (o->progress)
             o->progress(o->progress_ctx, name, cs->label, 0.3 + 0.7 * (double) c / (double) nspec);
         st = aniso_integrand_alloc(cs->integrand, &cs->params, &f);
@@ -717,6 +720,10 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         vo.shear_set = cs->sheared;
         vo.shear = cs->shear;
         st = aniso_variance_sweep(s, f, &vo, &vr);
+        /* issue 11 (model): the measurement must agree with the exact
+         * identity from the same sets; if not, aniso is wrong (exit 4). */
+        if (!st && (st = aniso_variance_identity_check(vr, 0.0)))
+            aniso_variance_result_free(vr);
         if (st) {
             aniso_integrand_free(f);
             break;
@@ -991,6 +998,11 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         aniso_integrand_params_default(&ball->params);
     } else if (d == 4) {
         long s2 = (long) llround(o.shear);
+        /* issue 11 (model): a non-integer plane shear s is allowed; the
+         * light field is then not periodic in (u, v), so the unsheared claim
+         * has no lattice directions and is skipped, while sheared by s (shift,
+         * then shear) it is exactly 2-D integration of T along (a, b, 0, 0). */
+        int s_int = o.shear == floor(o.shear);
         claimspec *lf = &specs[nspec++], *lfs = &specs[nspec++], *g4 = &specs[nspec++];
         long v[4][4] = { { 1, 0, 0, 0 }, { 0, 0, 1, 0 }, { 1, 0, 1, 0 }, { 1, 1, 1, 1 } };
         for (i = 0; i < 4; i++) {
@@ -999,7 +1011,7 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         }
         /* L = T(x - s u, y - s v): unsheared, the estimator sees directions
          * (a, b, -s a, -s b); sheared by s, (a, b, 0, 0). */
-        if ((st = add_plane_lines(&ds, -s2, lf)))
+        if (s_int && (st = add_plane_lines(&ds, -s2, lf)))
             goto fail;
         for (i = 0; i < nspec; i++)
             aniso_integrand_params_default(&specs[i].params);
@@ -1009,11 +1021,20 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         lf->cls = ANISO_RATE_BEST;
         lf->d_rate = 2;
         lf->params.shear = (double) s2;
+        if (!s_int) {
+            snprintf(lf->label, sizeof lf->label, "lightfield s=%g, no shear", o.shear);
+            lf->params.shear = o.shear;
+            lf->skip = 1;
+        }
         *lfs = *lf;
+        lfs->skip = 0;
         lfs->key = "lf-sheared";
         snprintf(lfs->label, sizeof lfs->label, "lightfield s=%ld, sheared by %ld", s2, s2);
+        if (!s_int)
+            snprintf(lfs->label, sizeof lfs->label, "lightfield s=%g, sheared by %g", o.shear,
+                     o.shear);
         lfs->sheared = 1;
-        lfs->shear = (double) s2;
+        lfs->shear = lf->params.shear;
         lfs->ndir = 0;
         if ((st = add_plane_lines(&ds, 0, lfs)))
             goto fail;
