@@ -185,6 +185,54 @@ START_TEST(test_multijitter_diagonal_c)
 }
 END_TEST
 
+START_TEST(test_jitter_c_from_small_n)
+{
+    /* Jitter's expected periodogram is a function of nu / m alone (m = sqrt N
+     * strata per axis; doc/theory.md section 1), so every radius of its
+     * profile grows as N^(1/2): c = 1/2 exactly.  The issue's case: a sweep
+     * from N = 16 (as point files 16..4096) gave c = 1/3, because the knee
+     * fit's low band, forced to 4 bins, reaches past the knee at small N.
+     * Here the cone verify uses (22.5 degrees, half-angle 15), R = 64,
+     * N = 16..4096 by 4: c must hold 1/2 and exclude 1/3 in its 99.9 %
+     * bootstrap interval (coverage failure 0.1 % for a random seed; the
+     * interval measured at R = 32 is [0.46, 0.54], at R = 128 [0.49, 0.52],
+     * so 1/3 is more than 5 half-widths away).  N = 16 does not resolve the
+     * half level (its rise starts above the first bin) and is excluded. */
+    aniso_sampler *s;
+    aniso_profile_fit f[5];
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_options po = aniso_profile_options_default();
+    aniso_growth g;
+    double nv[5], angle = 22.5;
+    size_t k, n;
+    ck_assert_int_eq(aniso_sampler_alloc("jitter", 2, &s), 0);
+    fo.bootstrap = 100;
+    po.half_angle = 15.0;
+    for (k = 0, n = 16; n <= 4096; n *= 4, k++) {
+        aniso_pointset *ps;
+        aniso_profile *pr;
+        ck_assert_int_eq(aniso_sampler_generate(s, n, 64, 11, &ps), 0);
+        ck_assert_msg(aniso_profile_cones(ps, &angle, 1, &po, &pr) == 0, "%s",
+                      aniso_error_message());
+        fo.seed = 11 + k;
+        ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f[k]), 0);
+        nv[k] = (double) n;
+        aniso_profile_free(pr);
+        aniso_pointset_free(ps);
+    }
+    ck_assert_int_eq(aniso_fit_growth(nv, f, 5, 0.999, &g), 0);
+    ck_assert_int_eq(g.scale, ANISO_GROWTH_HALF_LEVEL);
+    ck_assert_int_eq(g.intervals, ANISO_FIT_CI_BOOTSTRAP);
+    ck_assert_msg(g.c_k_ci[0] <= 0.5 && 0.5 <= g.c_k_ci[1] && g.c_k_ci[0] > 1.0 / 3.0,
+                  "jitter c_k = %.3f [%.3f, %.3f] (from N = %g, %zu excluded)", g.c_k,
+                  g.c_k_ci[0], g.c_k_ci[1], g.n_min_used, g.excluded);
+    ck_assert(g.n_min_used >= 64.0);
+    for (k = 0; k < 5; k++)
+        aniso_profile_fit_clear(&f[k]);
+    aniso_sampler_free(s);
+}
+END_TEST
+
 START_TEST(test_growth_residuals)
 {
     /* deterministic: no replicates, interval from the residuals */
@@ -260,6 +308,7 @@ suite(void)
     tcase_add_test(t, test_loglog);
     tcase_add_test(t, test_monomial_exact_model);
     tcase_add_test(t, test_growth_residuals);
+    tcase_add_test(t, test_jitter_c_from_small_n);
     tcase_add_test(t, test_outliers);
     tcase_add_test(t, test_bootstrap_thread_independence);
     tcase_add_test(t, test_jitter_b_and_rho);

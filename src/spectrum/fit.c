@@ -230,6 +230,34 @@ band_fit(const double *rho, const double *y, const double *c, size_t nb, double 
     return m;
 }
 
+/* The radius where the profile first reaches gamma / 2, interpolated in
+ * log-log between the bins either side; NAN when the first valid bin is
+ * already there (the rise is not resolved at this N) or it is never
+ * reached.  Under P_N(rho) = g(rho / rho_k(N)) it scales exactly as rho_k,
+ * with no model of the rise's shape: the knee fit's band, forced to
+ * min_band bins at small N, reaches past rho_k and biases rho_k up there. */
+static double
+half_level(const double *rho, const double *y, const double *c, size_t nb, double gamma)
+{
+    size_t i, prev = (size_t) -1;
+    double h = 0.5 * gamma;
+    if (!(gamma > 0.0) || !isfinite(gamma))
+        return NAN;
+    for (i = 0; i < nb; i++) {
+        if (!valid_bin(rho[i], y[i], c[i]))
+            continue;
+        if (y[i] >= h) {
+            double t;
+            if (prev == (size_t) -1)
+                return NAN;
+            t = (log(h) - log(y[prev])) / (log(y[i]) - log(y[prev]));
+            return exp(log(rho[prev]) + t * (log(rho[i]) - log(rho[prev])));
+        }
+        prev = i;
+    }
+    return NAN;
+}
+
 int
 aniso_fit_monomial(const double *rho, const double *y, const double *count, size_t nb,
                    const aniso_fit_options *opt, aniso_profile_fit *out)
@@ -246,6 +274,7 @@ aniso_fit_monomial(const double *rho, const double *y, const double *count, size
     out->b_k_ci[0] = out->b_k_ci[1] = out->gamma_k_ci[0] = out->gamma_k_ci[1] = NAN;
     out->rho_k_ci[0] = out->rho_k_ci[1] = out->N_k_ci[0] = out->N_k_ci[1] = NAN;
     out->band_rho_max = NAN;
+    out->rho_half = NAN;
     for (i = 0; i < nb; i++)
         if (valid_bin(rho[i], y[i], count[i])) {
             nvalid++;
@@ -342,6 +371,7 @@ aniso_fit_monomial(const double *rho, const double *y, const double *count, size
     out->A_k = exp(lo_a);
     out->band = band;
     out->band_rho_max = rho[last];
+    out->rho_half = out->flat ? NAN : half_level(rho, y, count, nb, gamma);
     out->b_k_ci[0] = sl.slope_ci[0];
     out->b_k_ci[1] = sl.slope_ci[1];
     return ANISO_SUCCESS;
@@ -390,7 +420,9 @@ aniso_profile_fit_clear(aniso_profile_fit *f)
         return;
     free(f->boot_rho);
     free(f->boot_b);
-    f->boot_rho = f->boot_b = NULL;
+    free(f->boot_rho_half);
+    free(f->boot_gamma);
+    f->boot_rho = f->boot_b = f->boot_rho_half = f->boot_gamma = NULL;
     f->nboot = 0;
 }
 
@@ -437,8 +469,9 @@ aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_pr
     B = o.bootstrap;
     out->boot_rho = malloc(sizeof(double) * B);
     out->boot_b = malloc(sizeof(double) * B);
+    out->boot_rho_half = malloc(sizeof(double) * B);
     boot_g = malloc(sizeof(double) * B);
-    if (!out->boot_rho || !out->boot_b || !boot_g) {
+    if (!out->boot_rho || !out->boot_b || !out->boot_rho_half || !boot_g) {
         free(boot_g);
         aniso_profile_fit_clear(out);
         return aniso_error(ANISO_ENOMEM, "fit: out of memory for %zu replicates", B);
@@ -470,6 +503,7 @@ aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_pr
             aniso_fit_monomial(p->rho, ym, p->count, nb, &o, &f);
             out->boot_rho[rep] = f.flat ? NAN : f.rho_k;
             out->boot_b[rep] = f.b_k;
+            out->boot_rho_half[rep] = f.rho_half;
             boot_g[rep] = f.gamma_k;
         }
         free(ym);
@@ -481,6 +515,8 @@ aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_pr
         aniso_profile_fit_clear(out);
         return aniso_error(ANISO_ENOMEM, "fit: out of memory in the bootstrap");
     }
+    /* Kept (not a copy): gamma_k's growth over a sweep needs replicates. */
+    out->boot_gamma = boot_g;
     out->intervals = ANISO_FIT_CI_BOOTSTRAP;
     percentile(out->boot_b, B, o.level, out->b_k_ci);
     percentile(boot_g, B, o.level, out->gamma_k_ci);
@@ -489,15 +525,35 @@ aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_pr
         out->N_k_ci[0] = out->rho_k_ci[0] / ANISO_FIT_ALPHA;
         out->N_k_ci[1] = out->rho_k_ci[1] / ANISO_FIT_ALPHA;
     }
-    free(boot_g);
     return ANISO_SUCCESS;
 }
 
 /* ---- growth ------------------------------------------------------------------ */
 
-int
-aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
-                 double level, aniso_growth *out)
+/* rho_k (half = 0), rho_half (1) or gamma_k (2) of a fit, and of its
+ * replicate k. */
+static double
+scale_of(const aniso_profile_fit *f, int half)
+{
+    return half == 2 ? f->gamma_k : half ? f->rho_half : f->rho_k;
+}
+
+static double
+scale_rep(const aniso_profile_fit *f, int half, size_t k)
+{
+    return half == 2 ? f->boot_gamma[k] : half ? f->boot_rho_half[k] : f->boot_rho[k];
+}
+
+static int
+defined_at(const aniso_profile_fit *f, int half, double n)
+{
+    double v = scale_of(f, half);
+    return v > 0.0 && isfinite(v) && n > 0.0;
+}
+
+static int
+growth_on(const double *nvals, const aniso_profile_fit *fits, size_t count, double level,
+          int half, aniso_growth *out)
 {
     double *x = NULL, *y = NULL, *w = NULL, *slopes = NULL;
     size_t i, m = 0, B = 0;
@@ -517,9 +573,10 @@ aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t coun
         goto done;
     }
     for (i = 0; i < count; i++) {
-        if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+        if (!defined_at(&fits[i], half, nvals[i]))
             continue;
-        if (fits[i].nboot < 2 || (B && fits[i].nboot != B))
+        if (fits[i].nboot < 2 || (B && fits[i].nboot != B) || (half == 1 && !fits[i].boot_rho_half)
+            || (half == 2 && !fits[i].boot_gamma))
             boot = 0;
         else
             B = fits[i].nboot;
@@ -533,22 +590,24 @@ aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t coun
     }
     m = 0;
     for (i = 0; i < count; i++) {
-        if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+        if (!defined_at(&fits[i], half, nvals[i]))
             continue;
         x[m] = nvals[i];
-        y[m] = fits[i].rho_k;
+        y[m] = scale_of(&fits[i], half);
         w[m] = 1.0;
         if (boot) {
             /* weight 1 / var(log rho_k) from the replicates */
             double s = 0.0, s2 = 0.0;
             size_t k, f = 0;
-            for (k = 0; k < B; k++)
-                if (fits[i].boot_rho[k] > 0.0 && isfinite(fits[i].boot_rho[k])) {
-                    double l = log(fits[i].boot_rho[k]);
+            for (k = 0; k < B; k++) {
+                double v = scale_rep(&fits[i], half, k);
+                if (v > 0.0 && isfinite(v)) {
+                    double l = log(v);
                     s += l;
                     s2 += l * l;
                     f++;
                 }
+            }
             if (f > 2) {
                 double var = (s2 - s * s / (double) f) / (double) (f - 1);
                 w[m] = var > 0.0 ? 1.0 / var : 1.0;
@@ -576,9 +635,9 @@ aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t coun
                 size_t j = 0, ok = 1;
                 aniso_slope sl;
                 for (i = 0; i < count; i++) {
-                    if (!(fits[i].rho_k > 0.0) || !isfinite(fits[i].rho_k) || !(nvals[i] > 0.0))
+                    if (!defined_at(&fits[i], half, nvals[i]))
                         continue;
-                    yb[j] = fits[i].boot_rho[k];
+                    yb[j] = scale_rep(&fits[i], half, k);
                     if (!(yb[j] > 0.0) || !isfinite(yb[j]))
                         ok = 0;
                     j++;
@@ -605,6 +664,44 @@ done:
     free(y);
     free(w);
     free(slopes);
+    return st;
+}
+
+int
+aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                 double level, aniso_growth *out)
+{
+    size_t i, resolved = 0;
+    double nmin = INFINITY;
+    int st;
+    if (!nvals || !fits || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    for (i = 0; i < count; i++)
+        if (defined_at(&fits[i], 1, nvals[i])) {
+            resolved++;
+            if (nvals[i] < nmin)
+                nmin = nvals[i];
+        }
+    /* The half-level radius where at least two N resolve it: unbiased
+     * under pure scaling, where the knee fit is biased low on a sweep that
+     * starts at small N (jitter from N = 16 gave c = 1/3 for 1/2). */
+    if (resolved >= 2) {
+        st = growth_on(nvals, fits, count, level, 1, out);
+        if (st == ANISO_SUCCESS) {
+            out->scale = ANISO_GROWTH_HALF_LEVEL;
+            out->excluded = count - out->npoints;
+            out->n_min_used = nmin;
+            return st;
+        }
+        aniso_error_clear();
+    }
+    st = growth_on(nvals, fits, count, level, 0, out);
+    out->scale = ANISO_GROWTH_KNEE;
+    out->excluded = count - out->npoints;
+    out->n_min_used = NAN;
+    for (i = 0; i < count; i++)
+        if (defined_at(&fits[i], 0, nvals[i]) && !(nvals[i] >= out->n_min_used))
+            out->n_min_used = nvals[i];
     return st;
 }
 
@@ -660,4 +757,22 @@ aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags)
         }
     }
     return ANISO_SUCCESS;
+}
+
+int
+aniso_fit_gamma_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                       double level, aniso_growth *out)
+{
+    size_t i;
+    int st;
+    if (!nvals || !fits || !out)
+        return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    st = growth_on(nvals, fits, count, level, 2, out);
+    out->scale = ANISO_GROWTH_LEVEL;
+    out->excluded = count - out->npoints;
+    out->n_min_used = NAN;
+    for (i = 0; i < count; i++)
+        if (defined_at(&fits[i], 2, nvals[i]) && !(nvals[i] >= out->n_min_used))
+            out->n_min_used = nvals[i];
+    return st;
 }

@@ -103,6 +103,12 @@ typedef struct {
     size_t nboot;                      /* bootstrap replicates kept */
     double *boot_rho;                  /* rho_k per replicate (NAN when undefined) */
     double *boot_b;
+    double rho_half;                   /* where the profile first reaches gamma_k / 2
+                                        * (log-log interpolation); NAN when flat, when
+                                        * the first bin is already there (unresolved)
+                                        * or never */
+    double *boot_rho_half;             /* rho_half per replicate (NULL without) */
+    double *boot_gamma;                /* gamma_k per replicate (NULL without) */
 } aniso_profile_fit;
 
 /* Fit the monomial model to p (see above).  Free with
@@ -117,20 +123,43 @@ int aniso_fit_monomial(const double *rho, const double *y, const double *count, 
 
 /* ---- growth across an N sweep ---------------------------------------------- */
 
+typedef enum {
+    ANISO_GROWTH_KNEE = 0,        /* c_k from the fitted knees rho_k */
+    ANISO_GROWTH_HALF_LEVEL = 1,  /* from the half-level radii rho_half */
+    ANISO_GROWTH_LEVEL = 2        /* the growth of gamma_k (aniso_fit_gamma_growth) */
+} aniso_growth_scale;
+
 typedef struct {
     double c_k, c_k_ci[2];
     aniso_fit_ci intervals;
-    size_t npoints;        /* N values with a defined rho_k */
+    size_t npoints;        /* N values used */
     aniso_slope fit;       /* the point-estimate regression */
+    aniso_growth_scale scale;  /* which radius grew */
+    size_t excluded;       /* N values of the sweep not used (radius undefined) */
+    double n_min_used;     /* smallest N used: the stated minimum range */
 } aniso_growth;
 
-/* c_k in rho_k ~ N^c_k from fits at N = nvals[0..count-1]: weighted
- * regression of log rho_k on log N (weights from the bootstrap spread when
+/* c_k in rho_k ~ N^c_k from fits at N = nvals[0..count-1].  The radius
+ * is rho_half, where the profile first reaches gamma_k / 2, whenever at
+ * least two N resolve it (their rise starts above the first bin; smaller N
+ * are excluded, and n_min_used states the range): it grows as rho_k
+ * whenever the profile keeps its shape, P_N(rho) = g(rho / rho_k(N)), and
+ * needs no fit of the rise, whose band reaches past the knee at small N
+ * and biases c_k low.  Otherwise rho_k itself.  Either way: weighted
+ * regression of log radius on log N (weights from the bootstrap spread when
  * every fit has replicates); the interval is the percentile interval of the
  * replicate-wise slopes, or, without replicates (deterministic samplers),
  * from the residuals of the sweep. */
 int aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
                      double level, aniso_growth *out);
+
+/* The growth of the high-frequency level, gamma_k ~ N^g, over the sweep,
+ * in c_k's fields (c_k = g; same regression and intervals).  The monomial
+ * model's variance carries the factor N^g: a correct jitter has g = 0, a
+ * jitter whose cells in one column share one x offset has gamma_k = sqrt N
+ * along (1,0), g = 1/2, and its axis step converges as N^-1, not N^-3/2. */
+int aniso_fit_gamma_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                           double level, aniso_growth *out);
 
 /* ---- hairlines ------------------------------------------------------------- */
 
