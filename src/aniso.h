@@ -22,6 +22,7 @@
 #include "verify/integrand.h"
 #include "verify/variance.h"
 #include "verify/verify.h"
+#include "verify/modelcheck.h"
 #include "report/plot.h"
 #include "report/report.h"
 

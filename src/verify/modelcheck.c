@@ -1,0 +1,271 @@
+/* modelcheck.c: the monomial model tested against the sampler (see
+ * modelcheck.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/error.h"
+#include "../spectrum/fit.h"
+#include "modelcheck.h"
+
+/* g as a fraction with a small denominator, when it is one. */
+static int
+simple_fraction(double g, long *num, long *den)
+{
+    long q;
+    for (q = 1; q <= 12; q++) {
+        double p = g * (double) q;
+        if (fabs(p - nearbyint(p)) < 1e-12 * (double) q) {
+            *num = (long) nearbyint(p);
+            *den = q;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static long
+gcd_l(long a, long b)
+{
+    if (a < 0) a = -a;
+    if (b < 0) b = -b;
+    while (b) {
+        long t = a % b;
+        a = b;
+        b = t;
+    }
+    return a ? a : 1;
+}
+
+int
+aniso_modelcheck_rate(aniso_rate_class cls, unsigned d, const aniso_modelcheck_direction *dirs,
+                      size_t n, aniso_rate *out, size_t *dominant)
+{
+    size_t k, best = (size_t) -1;
+    aniso_rate r, pick;
+    double pbest = INFINITY;
+    int st;
+
+    memset(&pick, 0, sizeof pick);
+    for (k = 0; k < n; k++) {
+        aniso_rate_direction rd;
+        double p;
+        if (!(dirs[k].measure > 0.0) && n > 1 && dirs[k].measure == 0.0) {
+            /* A line alone is its own claim (aniso_rate_combine's rule);
+             * among several directions only those of non-zero measure count. */
+            size_t j;
+            for (j = 0; j < n && !(dirs[j].measure > 0.0); j++)
+                ;
+            if (j < n)
+                continue;
+        }
+        if (!isfinite(dirs[k].g))
+            return aniso_error(ANISO_EINVAL, "modelcheck: direction %zu has no growth value",
+                               k + 1);
+        rd.b = dirs[k].b;
+        rd.c = dirs[k].c;
+        rd.measure = dirs[k].measure > 0.0 ? dirs[k].measure : 1.0;
+        if ((st = aniso_rate_combine(cls, d, &rd, 1, &r, NULL)))
+            return st;
+        p = r.p - dirs[k].g;
+        if (p < pbest - 1e-12 || (fabs(p - pbest) <= 1e-12 && r.q > pick.q)) {
+            long gn, gd;
+            pbest = p;
+            best = k;
+            pick = r;
+            pick.p = p;
+            if (r.exact && simple_fraction(dirs[k].g, &gn, &gd)) {
+                /* p_num/p_den - gn/gd, reduced */
+                long num = r.p_num * gd - gn * r.p_den, den = r.p_den * gd, g = gcd_l(num, den);
+                pick.p_num = num / g;
+                pick.p_den = den / g;
+            } else if (dirs[k].g != 0.0) {
+                pick.exact = 0;
+                pick.p_num = (long) nearbyint(p * 1000.0);
+                pick.p_den = 1000;
+            }
+        }
+    }
+    if (best == (size_t) -1)
+        return aniso_error(ANISO_EINVAL, "modelcheck: no direction to combine");
+    *out = pick;
+    if (dominant)
+        *dominant = best;
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_modelcheck_variance(const aniso_modelcheck_direction *dirs, size_t n,
+                          const aniso_model_spectrum *pf, unsigned d, double N, double *var)
+{
+    aniso_model_profile **prof;
+    aniso_model_cone *cones;
+    size_t k, m = 0, lines = 0;
+    int st = ANISO_SUCCESS;
+
+    if (n == 0 || !(N > 0.0) || !isfinite(N))
+        return aniso_error(ANISO_EINVAL, "modelcheck: need directions and N > 0");
+    for (k = 0; k < n; k++)
+        lines += !(dirs[k].measure > 0.0);
+    prof = calloc(n, sizeof *prof);
+    cones = calloc(n, sizeof *cones);
+    if (!prof || !cones) {
+        free(prof);
+        free(cones);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (k = 0; k < n && !st; k++) {
+        double level = dirs[k].gamma * pow(N, dirs[k].g);
+        /* Directions of zero measure count only when all are lines (one
+         * line's own integral, measure 1). */
+        if (!(dirs[k].measure > 0.0) && lines < n)
+            continue;
+        st = aniso_model_profile_monomial_n(level, dirs[k].b, ANISO_FIT_ALPHA, dirs[k].a,
+                                            dirs[k].c, log2(N), &prof[k]);
+        if (!st) {
+            cones[m].profile = prof[k];
+            cones[m].measure = dirs[k].measure > 0.0 ? dirs[k].measure : 1.0;
+            m++;
+        }
+    }
+    if (!st)
+        st = aniso_model_variance_d(cones, m, pf, d, N, var, NULL);
+    for (k = 0; k < n; k++)
+        aniso_model_profile_free(prof[k]);
+    free(prof);
+    free(cones);
+    return st;
+}
+
+int
+aniso_modelcheck_local_slope(const aniso_modelcheck_direction *dirs, size_t n,
+                             const aniso_model_spectrum *pf, unsigned d, double N,
+                             double *slope)
+{
+    double lo, hi;
+    int st;
+    if ((st = aniso_modelcheck_variance(dirs, n, pf, d, 0.5 * N, &lo)))
+        return st;
+    if ((st = aniso_modelcheck_variance(dirs, n, pf, d, 2.0 * N, &hi)))
+        return st;
+    if (!(lo > 0.0) || !(hi > 0.0))
+        return aniso_error(ANISO_EDOM, "modelcheck: the model's variance is not positive at "
+                           "N = %g", N);
+    *slope = (log(hi) - log(lo)) / log(4.0);
+    return ANISO_SUCCESS;
+}
+
+void
+aniso_modelcheck_asymptotic_free(aniso_modelcheck_asymptotic_result *r)
+{
+    if (!r)
+        return;
+    free(r->n);
+    free(r->slope);
+    free(r);
+}
+
+int
+aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
+                            const aniso_model_spectrum *pf, unsigned d, double expected,
+                            double tolerance, double n_lo, double n_hi, double n_far,
+                            aniso_modelcheck_asymptotic_result **out)
+{
+    aniso_modelcheck_asymptotic_result *r;
+    long i, i0, i1;
+    int st = ANISO_SUCCESS;
+
+    if (n_far <= 0.0)
+        n_far = ldexp(1.0, 40);
+    if (!(n_lo >= 2.0) || !(n_hi >= n_lo) || !(n_far >= n_hi) || !isfinite(n_far))
+        return aniso_error(ANISO_EINVAL, "modelcheck: need 2 <= n_lo <= n_hi <= n_far");
+    if (!isfinite(expected) || !(tolerance >= 0.0))
+        return aniso_error(ANISO_EINVAL, "modelcheck: need a finite expected slope and a "
+                           "tolerance >= 0");
+    i0 = (long) floor(log2(n_lo));
+    i1 = (long) ceil(log2(n_far));
+    r = calloc(1, sizeof *r);
+    if (!r)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    r->n = malloc((size_t) (i1 - i0 + 1) * sizeof *r->n);
+    r->slope = malloc((size_t) (i1 - i0 + 1) * sizeof *r->slope);
+    if (!r->n || !r->slope) {
+        aniso_modelcheck_asymptotic_free(r);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    r->expected = expected;
+    r->tolerance = tolerance;
+    r->n_far = n_far;
+    r->n_measured = n_hi;
+    for (i = i0; i <= i1 && !st; i++) {
+        r->n[r->count] = ldexp(1.0, (int) i);
+        st = aniso_modelcheck_local_slope(dirs, n, pf, d, r->n[r->count], &r->slope[r->count]);
+        r->count++;
+    }
+    if (!st)
+        st = aniso_modelcheck_local_slope(dirs, n, pf, d, n_hi, &r->slope_measured_end);
+    if (!st)
+        st = aniso_modelcheck_local_slope(dirs, n, pf, d, n_far, &r->slope_far);
+    if (st) {
+        aniso_modelcheck_asymptotic_free(r);
+        return st;
+    }
+    r->holds = fabs(r->slope_far - expected) <= tolerance;
+    r->pre_asymptotic = r->holds && !(fabs(r->slope_measured_end - expected) <= tolerance);
+    if (r->pre_asymptotic)
+        snprintf(r->text, sizeof r->text, "holds asymptotically in the model (local slope "
+                 "%.3f at N = 2^%.0f); the measured range is pre-asymptotic (local slope "
+                 "%.3f at N = %.0f)", r->slope_far, log2(n_far), r->slope_measured_end, n_hi);
+    else if (r->holds)
+        snprintf(r->text, sizeof r->text, "holds in the model from the measured range on "
+                 "(local slope %.3f at N = %.0f, %.3f at N = 2^%.0f)", r->slope_measured_end,
+                 n_hi, r->slope_far, log2(n_far));
+    else
+        snprintf(r->text, sizeof r->text, "does not hold in the model: local slope %.3f at "
+                 "N = 2^%.0f, %.3f from the claimed %.3f (tolerance %.3g)", r->slope_far,
+                 log2(n_far), r->slope_far - expected, expected, tolerance);
+    *out = r;
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_modelcheck_agree(const double *N, const double *model, const double *ref,
+                       const double *ref_se, size_t count, double rel_tol, int *applies,
+                       size_t *worst, char *text, size_t text_size)
+{
+    size_t i, w = 0, used = 0;
+    double excess = -INFINITY;
+    *applies = 1;
+    if (worst)
+        *worst = 0;
+    if (text && text_size)
+        text[0] = 0;
+    for (i = 0; i < count; i++) {
+        double rs, e;
+        if (!(model[i] > 0.0) || !(ref[i] > 0.0) || !isfinite(model[i]) || !isfinite(ref[i]))
+            continue;
+        rs = ref_se && isfinite(ref_se[i]) ? ref_se[i] / ref[i] : 0.0;
+        e = fabs(log(model[i]) - log(ref[i])) - (rel_tol + 3.0 * rs);
+        used++;
+        if (e > excess) {
+            excess = e;
+            w = i;
+        }
+    }
+    if (!used)
+        return aniso_error(ANISO_EINVAL, "modelcheck: no N with both a model and a reference "
+                           "variance");
+    *applies = excess <= 0.0;
+    if (worst)
+        *worst = w;
+    if (text && text_size)
+        snprintf(text, text_size, "%s: at N = %.0f the model's variance is %.4g, the "
+                 "identity's %.4g +- %.2g (a factor %.3g, allowed %.3g)",
+                 *applies ? "the model applies" : "model does not apply", N[w], model[w],
+                 ref[w], ref_se ? ref_se[w] : 0.0, model[w] / ref[w],
+                 exp(rel_tol + 3.0 * (ref_se && isfinite(ref_se[w]) ? ref_se[w] / ref[w] : 0)));
+    return ANISO_SUCCESS;
+}

@@ -1,0 +1,111 @@
+/* modelcheck.h: the paper's monomial model as a hypothesis to test, not
+ * an assumption (doc/theory.md sections 2-4).
+ *
+ * Per direction the model is
+ *     P_S(rho n_k; N) = gamma_k(N) min(1, (rho / rho_k(N))^b_k),
+ *     rho_k(N) = alpha a_k N^c_k,  gamma_k(N) = gamma_k N^g_k,
+ * gamma_k's growth g_k included: a jitter whose cells in one column share
+ * one x offset has gamma_k = sqrt N along (1,0), g = 1/2, and its axis
+ * step converges as N^-1 where the model without g predicts N^-3/2.
+ *
+ *  - aniso_modelcheck_rate: the symbolic rate with growth: a factor N^g
+ *    on a direction's profile multiplies its variance by N^g, so its rate
+ *    N^-p becomes N^-(p - g); the infimum over directions is taken after.
+ *  - aniso_modelcheck_variance: the model's variance at one N (the polar
+ *    integral of model.h, MPFR inside), to set beside the measured one and
+ *    the exact identity at the same N.
+ *  - aniso_modelcheck_agree: at each measured N, the model's variance
+ *    against the identity's (or the measurement's) with its uncertainty;
+ *    where they disagree the model does not describe the sampler, and its
+ *    symbolic claims are "model does not apply" (with the numbers), never
+ *    an invented rate.
+ *  - aniso_modelcheck_asymptotic: an asymptotic rate claim checked where it
+ *    lives, on the fitted model far out (local slopes d ln Var / d ln N up
+ *    to N = 2^40), so that a sweep that has not reached the asymptotic
+ *    range reads "holds asymptotically in the model; the measured range is
+ *    pre-asymptotic (local slope X at N = Y)" instead of a FAIL.
+ */
+#ifndef ANISO_MODELCHECK_H
+#define ANISO_MODELCHECK_H
+
+#include <stddef.h>
+
+#include "../theory/model.h"
+#include "../theory/rate.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One direction (cone or line) of the fitted model. */
+typedef struct {
+    double gamma;     /* gamma_k at N = 1 (the level is gamma N^g) */
+    double g;         /* growth of the level (0: none) */
+    double b;         /* low-frequency exponent */
+    double a, c;      /* N_k = a N^c, rho_k = ANISO_FIT_ALPHA N_k */
+    double measure;   /* solid angle (2-D: radians); 0 for a line */
+} aniso_modelcheck_direction;
+
+/* The symbolic rate with gamma growth: per direction aniso_rate_combine's
+ * rate N^-p (log N)^q, then p - g_k; the result is the slowest direction
+ * of non-zero measure (smallest p - g, then largest q), *dominant its
+ * index (may be NULL).  Exact when p and g are simple fractions (g within
+ * 1e-12 of a fraction with denominator <= 12), else p is a decimal. */
+int aniso_modelcheck_rate(aniso_rate_class cls, unsigned d,
+                          const aniso_modelcheck_direction *dirs, size_t n, aniso_rate *out,
+                          size_t *dominant);
+
+/* The model's variance at N: (1/N) sum_k measure_k int rho^(d-1) P_S P_f
+ * over the directions of non-zero measure. */
+int aniso_modelcheck_variance(const aniso_modelcheck_direction *dirs, size_t n,
+                              const aniso_model_spectrum *pf, unsigned d, double N,
+                              double *var);
+
+/* The model's local slope d ln Var / d ln N at N (central difference over
+ * N/2 .. 2N). */
+int aniso_modelcheck_local_slope(const aniso_modelcheck_direction *dirs, size_t n,
+                                 const aniso_model_spectrum *pf, unsigned d, double N,
+                                 double *slope);
+
+typedef struct {
+    double expected;          /* the claim's slope -p */
+    double tolerance;
+    double slope_measured_end;/* the model's local slope at the largest measured N */
+    double n_measured;        /* that N */
+    double slope_far;         /* the model's local slope at n_far */
+    double n_far;             /* 2^40 unless asked otherwise */
+    size_t count;             /* local slopes at N = 2^i, i = log2 n_lo .. log2 n_far */
+    double *n, *slope;
+    int holds;                /* |slope_far - expected| <= tolerance */
+    int pre_asymptotic;       /* holds, but not yet at the measured range */
+    char text[320];           /* the sentence for the verdict's reason */
+} aniso_modelcheck_asymptotic_result;
+
+/* Check the claim N^-p (expected = -p) on the model far out: local slopes
+ * at N = 2^i from n_lo to n_far (0: 2^40).  holds when the far slope is
+ * within tolerance of expected; pre_asymptotic when it holds but the
+ * model's slope at n_hi (the measured range's end) is not within
+ * tolerance.  Free with aniso_modelcheck_asymptotic_free. */
+int aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
+                                const aniso_model_spectrum *pf, unsigned d, double expected,
+                                double tolerance, double n_lo, double n_hi, double n_far,
+                                aniso_modelcheck_asymptotic_result **out);
+void aniso_modelcheck_asymptotic_free(aniso_modelcheck_asymptotic_result *r);
+
+/* Agreement of the model's variance with a reference (the exact identity,
+ * or the measurement) at count values of N: ref[i] +- ref_se[i] against
+ * model[i], on the log scale with a relative model uncertainty rel_tol
+ * (the fitted parameters' spread; e.g. 0.5 for a factor e^0.5).  Returns
+ * in *applies 1 when every N agrees (|ln model - ln ref| <= rel_tol + 3
+ * ref_se / ref), 0 otherwise with *worst the index of the largest
+ * disagreement; text gets "model does not apply: at N = ..., model ...,
+ * identity ...". */
+int aniso_modelcheck_agree(const double *N, const double *model, const double *ref,
+                           const double *ref_se, size_t count, double rel_tol, int *applies,
+                           size_t *worst, char *text, size_t text_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

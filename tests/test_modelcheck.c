@@ -1,0 +1,247 @@
+/* test_modelcheck.c: the monomial model as a tested hypothesis: gamma_k's
+ * growth and the rate it implies, the asymptotic check far out in the
+ * model, and the model-against-identity agreement. */
+#include <config.h>
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+
+#include "core/error.h"
+#include "core/pointset.h"
+#include "core/rng.h"
+#include "spectrum/fit.h"
+#include "spectrum/profile.h"
+#include "theory/model.h"
+#include "verify/integrand.h"
+#include "verify/modelcheck.h"
+#include "verify/variance.h"
+
+/* A test helper sampler, not a built-in: m x m jitter whose cells in one
+ * column share one x offset (x = (i + u_i) / m for every cell of column
+ * i), y jittered per cell.  Its projection on x is a 1-D jitter of m
+ * points, each repeated m times, so the line spectrum along (1,0) is m
+ * times a 1-D jitter's: gamma_k = m = sqrt N, growing as N^(1/2), with
+ * b = 2 and rho_k ~ m (c = 1/2). */
+static aniso_pointset *
+column_jitter(size_t m, size_t R, uint64_t seed)
+{
+    aniso_pointset *ps = aniso_pointset_alloc(m * m, 2, R);
+    gsl_rng *rng = aniso_rng_alloc(seed, 0);
+    size_t r, i, j;
+    ck_assert(ps && rng);
+    for (r = 0; r < R; r++) {
+        double *x = aniso_pointset_data(ps, r);
+        aniso_rng_reseed(rng, seed, r);
+        for (i = 0; i < m; i++) {
+            double u = gsl_rng_uniform(rng);
+            for (j = 0; j < m; j++) {
+                x[2 * (i * m + j)] = ((double) i + u) / (double) m;
+                x[2 * (i * m + j) + 1] = ((double) j + gsl_rng_uniform(rng)) / (double) m;
+            }
+        }
+    }
+    gsl_rng_free(rng);
+    return ps;
+}
+
+/* Fits along `dir` at N = m^2 for m = 16, 32, 64 (R = 32, 100 bootstrap
+ * replicates); growth of gamma_k and of the knee. */
+static void
+column_growth(const long *dir, aniso_growth *gg, aniso_growth *gc, double *b_top)
+{
+    aniso_profile_fit f[3];
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_options po = aniso_profile_options_default();
+    double nv[3];
+    size_t k, m;
+    fo.bootstrap = 100;
+    for (k = 0, m = 16; m <= 64; m *= 2, k++) {
+        aniso_pointset *ps = column_jitter(m, 32, 40 + k);
+        aniso_profile *pr;
+        ck_assert_msg(aniso_profile_line(ps, dir, &po, &pr) == 0, "%s", aniso_error_message());
+        fo.seed = 40 + k;
+        ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f[k]), 0);
+        nv[k] = (double) (m * m);
+        aniso_profile_free(pr);
+        aniso_pointset_free(ps);
+    }
+    ck_assert_int_eq(aniso_fit_gamma_growth(nv, f, 3, 0.999, gg), 0);
+    ck_assert_int_eq(aniso_fit_growth(nv, f, 3, 0.999, gc), 0);
+    *b_top = f[2].b_k;
+    for (k = 0; k < 3; k++)
+        aniso_profile_fit_clear(&f[k]);
+}
+
+START_TEST(test_column_jitter_gamma_grows)
+{
+    /* Along (1,0): g = 1/2 in the 99.9 % bootstrap interval, which excludes
+     * 0 (gamma is 16, 32, 64 across the sweep: ln 4 of growth against a
+     * per-N relative spread near 1/sqrt(R * bins) of a few %); along (0,1)
+     * the columns are ordinary 1-D jitters of y: g = 0. */
+    const long x[2] = { 1, 0 }, y[2] = { 0, 1 };
+    aniso_growth gg, gc;
+    double b;
+    column_growth(x, &gg, &gc, &b);
+    ck_assert_int_eq(gg.scale, ANISO_GROWTH_LEVEL);
+    ck_assert_msg(gg.c_k_ci[0] <= 0.5 && 0.5 <= gg.c_k_ci[1] && gg.c_k_ci[0] > 0.25,
+                  "(1,0): g = %.3f [%.3f, %.3f]", gg.c_k, gg.c_k_ci[0], gg.c_k_ci[1]);
+    ck_assert_msg(fabs(gc.c_k - 0.5) < 0.1, "(1,0): c = %.3f", gc.c_k);
+    column_growth(y, &gg, &gc, &b);
+    ck_assert_msg(gg.c_k_ci[0] <= 0.0 && 0.0 <= gg.c_k_ci[1] && fabs(gg.c_k) < 0.1,
+                  "(0,1): g = %.3f [%.3f, %.3f]", gg.c_k, gg.c_k_ci[0], gg.c_k_ci[1]);
+}
+END_TEST
+
+START_TEST(test_column_jitter_rate_matches)
+{
+    /* The issue's case: the model without g predicts N^-3/2 for the axis
+     * step of the column-broken jitter, which measures about N^-1.  With
+     * g the symbolic rate is N^-(3/2 - 1/2) = N^-1; from the fitted
+     * (b, c, g) it is within the measurement's interval + 0.1.  The
+     * measurement: the step along (1,0) at N = 64..4096 (squares by 4),
+     * R = 256 realisations of the helper sampler; the slope's standard error
+     * is about sqrt(2/255) / (ln 64 * 0.5) = 0.04 over four N. */
+    const long x[2] = { 1, 0 };
+    aniso_modelcheck_direction dir = { 1.0, 0.5, 2.0, 1.0, 0.5, 0.0 };
+    aniso_rate r, r0;
+    aniso_rate_direction rd = { 2.0, 0.5, 1.0 };
+    aniso_growth gg, gc;
+    aniso_pointset *sets[4];
+    aniso_integrand *f;
+    aniso_integrand_params p;
+    aniso_variance_options o;
+    aniso_variance_result *vr;
+    double b, slope_pred;
+    size_t k, m;
+
+    ck_assert_int_eq(aniso_rate_combine(ANISO_RATE_WORST, 1, &rd, 1, &r0, NULL), 0);
+    ck_assert_int_eq(r0.p_num, 3);
+    ck_assert_int_eq(r0.p_den, 2);
+    ck_assert_int_eq(aniso_modelcheck_rate(ANISO_RATE_WORST, 1, &dir, 1, &r, NULL), 0);
+    ck_assert(r.exact);
+    ck_assert_int_eq(r.p_num, 1);
+    ck_assert_int_eq(r.p_den, 1);
+
+    column_growth(x, &gg, &gc, &b);
+    dir.b = b;
+    dir.c = gc.c_k;
+    dir.g = gg.c_k;
+    ck_assert_int_eq(aniso_modelcheck_rate(ANISO_RATE_WORST, 1, &dir, 1, &r, NULL), 0);
+    slope_pred = -r.p;
+
+    for (k = 0, m = 8; m <= 64; m *= 2, k++)
+        sets[k] = column_jitter(m, 256, 90 + k);
+    aniso_integrand_params_default(&p);
+    p.direction = x;
+    p.direction_len = 2;
+    ck_assert_int_eq(aniso_integrand_alloc("step", &p, &f), 0);
+    aniso_variance_options_default(&o);
+    o.realizations = 0;
+    o.predict_max_n = 0;
+    ck_assert_msg(aniso_variance_sweep_pointsets((const aniso_pointset *const *) sets, 4, f,
+                                                 &o, &vr) == 0, "%s", aniso_error_message());
+    ck_assert_msg(vr->fit.slope_lo < -1.0 && -1.0 < vr->fit.slope_hi && vr->fit.slope_hi < -0.8
+                  && vr->fit.slope_lo > -1.5,
+                  "measured %.3f [%.3f, %.3f]", vr->fit.slope, vr->fit.slope_lo,
+                  vr->fit.slope_hi);
+    if (getenv("ANISO_TEST_VERBOSE"))
+        printf("column jitter: g %.3f [%.3f, %.3f], c %.3f, b %.2f: predicted %.3f, "
+               "measured %.3f [%.3f, %.3f]\n", gg.c_k, gg.c_k_ci[0], gg.c_k_ci[1], gc.c_k, b,
+               slope_pred, vr->fit.slope, vr->fit.slope_lo, vr->fit.slope_hi);
+    ck_assert_msg(slope_pred >= vr->fit.slope_lo - 0.1 && slope_pred <= vr->fit.slope_hi + 0.1,
+                  "predicted %.3f (b %.2f c %.2f g %.2f), measured %.3f [%.3f, %.3f]",
+                  slope_pred, dir.b, dir.c, dir.g, vr->fit.slope, vr->fit.slope_lo,
+                  vr->fit.slope_hi);
+    aniso_variance_result_free(vr);
+    aniso_integrand_free(f);
+    for (k = 0; k < 4; k++)
+        aniso_pointset_free(sets[k]);
+}
+END_TEST
+
+START_TEST(test_asymptotic_far_out)
+{
+    /* Best class (Gaussian spectrum exp(-4 pi^2 sigma^2 rho^2), sigma =
+     * 0.1) with a jitter-like model b = 2, c = 1/2: Var ~ N^-1 rho_k^-2 =
+     * N^-2 once the knee is far beyond the spectrum's width (1.6), and
+     * N^-1 while it is far inside.  With a = 1e-3 the knee is
+     * 0.55e-3 sqrt N: 0.035 at N = 4096 (slope near -1, pre-asymptotic),
+     * 577 at N = 2^40 (slope -2 to 1e-3: the correction is
+     * exp(-c rho_k^2)-small).  With a = 1, the range is asymptotic already. */
+    aniso_modelcheck_direction dir = { 1.0, 0.0, 2.0, 1e-3, 0.5, M_PI };
+    aniso_model_spectrum *pf;
+    aniso_modelcheck_asymptotic_result *res;
+    double s2 = 0.01, v1, v2;
+    ck_assert_int_eq(aniso_model_spectrum_gaussian(1.0, 4.0 * M_PI * M_PI * s2, &pf), 0);
+    ck_assert_msg(aniso_modelcheck_asymptotic(&dir, 1, pf, 2, -2.0, 0.05, 16, 4096, 0, &res)
+                  == 0, "%s", aniso_error_message());
+    ck_assert_msg(fabs(res->slope_far + 2.0) < 1e-3, "far slope %.5f", res->slope_far);
+    ck_assert_msg(res->slope_measured_end > -1.2, "slope at 4096: %.4f", res->slope_measured_end);
+    ck_assert(res->holds && res->pre_asymptotic);
+    ck_assert(strstr(res->text, "holds asymptotically in the model") != NULL);
+    ck_assert(strstr(res->text, "pre-asymptotic (local slope") != NULL);
+    ck_assert_uint_eq(res->count, 40 - 4 + 1);   /* N = 2^4 .. 2^40 */
+    aniso_modelcheck_asymptotic_free(res);
+    /* A wrong claim N^-3 does not hold far out either. */
+    ck_assert_int_eq(aniso_modelcheck_asymptotic(&dir, 1, pf, 2, -3.0, 0.05, 16, 4096, 0, &res),
+                     0);
+    ck_assert(!res->holds && !res->pre_asymptotic);
+    ck_assert(strstr(res->text, "does not hold") != NULL);
+    aniso_modelcheck_asymptotic_free(res);
+    /* gamma growth g multiplies Var by N^g exactly: ratio of the model's
+     * variances at N = 2^30 with and without g = 1/2 is 2^15. */
+    ck_assert_int_eq(aniso_modelcheck_variance(&dir, 1, pf, 2, ldexp(1.0, 30), &v1), 0);
+    dir.g = 0.5;
+    ck_assert_int_eq(aniso_modelcheck_variance(&dir, 1, pf, 2, ldexp(1.0, 30), &v2), 0);
+    ck_assert_msg(fabs(v2 / v1 / ldexp(1.0, 15) - 1.0) < 1e-9, "ratio %.12g", v2 / v1);
+    aniso_model_spectrum_free(pf);
+}
+END_TEST
+
+START_TEST(test_agree)
+{
+    /* Constructed values: within a factor e^0.2 + 3 se agrees; a factor 3
+     * does not, and the text names that N and both numbers. */
+    double N[3] = { 64, 256, 1024 }, model[3] = { 1e-3, 2.6e-4, 6e-5 };
+    double ref[3] = { 1.1e-3, 2.5e-4, 6.2e-5 }, se[3] = { 1e-5, 2e-6, 1e-6 };
+    char text[256];
+    int applies;
+    size_t worst;
+    ck_assert_int_eq(aniso_modelcheck_agree(N, model, ref, se, 3, 0.2, &applies, &worst, text,
+                                            sizeof text), 0);
+    ck_assert(applies);
+    model[2] = 3.0 * ref[2];
+    ck_assert_int_eq(aniso_modelcheck_agree(N, model, ref, se, 3, 0.2, &applies, &worst, text,
+                                            sizeof text), 0);
+    ck_assert(!applies);
+    ck_assert_uint_eq(worst, 2);
+    ck_assert(strstr(text, "model does not apply: at N = 1024") != NULL);
+}
+END_TEST
+
+int
+main(void)
+{
+    Suite *s = suite_create("modelcheck");
+    TCase *tc = tcase_create("core");
+    SRunner *sr;
+    int failed;
+    gsl_set_error_handler_off();
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, test_agree);
+    tcase_add_test(tc, test_asymptotic_far_out);
+    tcase_add_test(tc, test_column_jitter_gamma_grows);
+    tcase_add_test(tc, test_column_jitter_rate_matches);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? 1 : 0;
+}
