@@ -73,6 +73,10 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "N_k", aniso_cli_json_number(d->N_k));
         json_object_set_new(e, "c_k", aniso_cli_json_number(d->c_k));
         json_object_set_new(e, "c_k_ci", aniso_cli_json_pair(d->c_k_ci));
+        json_object_set_new(e, "gamma_k", aniso_cli_json_number(d->gamma_k));
+        json_object_set_new(e, "g_k", aniso_cli_json_number(d->g_k));
+        json_object_set_new(e, "g_k_ci", aniso_cli_json_pair(d->g_k_ci));
+        json_object_set_new(e, "g_used", aniso_cli_json_number(d->g_used));
         json_object_set_new(e, "flat", json_boolean(d->flat));
         json_object_set_new(e, "b_used", aniso_cli_json_number(d->b_used));
         json_object_set_new(e, "c_used", aniso_cli_json_number(d->c_used));
@@ -94,6 +98,12 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "rule", json_string(c->rule));
         json_object_set_new(e, "model_slope", aniso_cli_json_number(c->model_slope));
         json_object_set_new(e, "model", json_string(c->model_note));
+        json_object_set_new(e, "asymptotic_slope", aniso_cli_json_number(c->asymptotic_slope));
+        json_object_set_new(e, "asymptotic_local_slope",
+                            aniso_cli_json_number(c->asymptotic_local));
+        json_object_set_new(e, "asymptotic_holds", json_boolean(c->asymptotic_holds));
+        json_object_set_new(e, "pre_asymptotic", json_boolean(c->asymptotic_pre));
+        json_object_set_new(e, "asymptotic", json_string(c->asymptotic_note));
         json_object_set_new(e, "slope", aniso_cli_json_number(c->slope));
         json_object_set_new(e, "slope_ci", aniso_cli_json_pair(c->slope_ci));
         json_object_set_new(e, "slope_upper_half", aniso_cli_json_number(c->slope_upper));
@@ -144,6 +154,8 @@ print_result(const aniso_verify_result *r)
                               : c->rate_text,
                c->expected_slope, model, m, aniso_verdict_name(c->verdict));
         printf("      %s; %s\n", c->rule, c->reason);
+        if (isfinite(c->asymptotic_slope))   /* issue 11 (model) */
+            printf("      model far out: %s\n", c->asymptotic_note);
     }
     /* issue 11 (model): per N, the measurement beside the exact identity. */
     for (i = 0; i < r->nsweeps; i++) {

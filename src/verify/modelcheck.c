@@ -269,3 +269,96 @@ aniso_modelcheck_agree(const double *N, const double *model, const double *ref,
                  exp(rel_tol + 3.0 * (ref_se && isfinite(ref_se[w]) ? ref_se[w] / ref[w] : 0)));
     return ANISO_SUCCESS;
 }
+
+double
+aniso_modelcheck_snap_growth(double g, const double ci[2])
+{
+    static const double cand[] = { 0.25, 1.0 / 3.0, 0.5, 2.0 / 3.0, 0.75, 1.0 };
+    double lo = isfinite(ci[0]) ? ci[0] : g, hi = isfinite(ci[1]) ? ci[1] : g, pick = NAN;
+    size_t i, inside = 0;
+    if (!isfinite(g) || fabs(g) < 0.05 || (lo <= 0.0 && 0.0 <= hi))
+        return 0.0;
+    for (i = 0; i < sizeof cand / sizeof cand[0]; i++)
+        if (lo <= cand[i] && cand[i] <= hi) {
+            inside++;
+            pick = cand[i];
+        }
+    return inside == 1 ? pick : g;
+}
+
+int
+aniso_modelcheck_rate_growth(aniso_rate_class cls, unsigned d, const aniso_rate_direction *dirs,
+                             const double *g, size_t n, aniso_rate *out, size_t *dominant)
+{
+    aniso_modelcheck_direction md[16];
+    size_t k;
+    int any = 0;
+    for (k = 0; g && k < n; k++)
+        any |= g[k] != 0.0;
+    if (!any || n > 16)
+        return aniso_rate_combine(cls, d, dirs, n, out, dominant);
+    for (k = 0; k < n; k++) {
+        md[k].gamma = 1.0;
+        md[k].g = g[k];
+        md[k].b = dirs[k].b;
+        md[k].a = 1.0;
+        md[k].c = dirs[k].c;
+        md[k].measure = dirs[k].measure;
+    }
+    return aniso_modelcheck_rate(cls, d, md, n, out, dominant);
+}
+
+int
+aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
+                              aniso_rate_class cls, unsigned d, aniso_verify_claim *cl)
+{
+    aniso_modelcheck_direction md[16];
+    aniso_model_spectrum *pf = NULL;
+    aniso_modelcheck_asymptotic_result *res = NULL;
+    size_t k;
+    int st;
+
+    cl->asymptotic_slope = cl->asymptotic_local = NAN;
+    cl->asymptotic_holds = cl->asymptotic_pre = 0;
+    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "-");
+    if (!isfinite(cl->expected_slope) || ndir == 0 || ndir > 16 || !(cl->n_hi >= cl->n_lo)
+        || !(cl->n_lo >= 2.0))
+        return ANISO_SUCCESS;
+    for (k = 0; k < ndir; k++) {
+        const aniso_verify_direction *v = dirs[k];
+        double ntop = v->nsweep ? (double) v->n[v->nsweep - 1] : NAN;
+        md[k].gamma = isfinite(v->gamma_k) && v->gamma_k > 0.0 ? v->gamma_k : 1.0;
+        md[k].g = isfinite(v->g_used) ? v->g_used : 0.0;
+        /* gamma_k was fitted at the largest profile N: the level at N = 1 */
+        if (md[k].g != 0.0 && ntop > 0.0)
+            md[k].gamma /= pow(ntop, md[k].g);
+        md[k].b = v->b_used;
+        md[k].c = v->c_used;
+        md[k].a = 1.0;
+        if (v->N_k > 0.0 && isfinite(v->N_k) && ntop > 0.0)
+            md[k].a = v->N_k / pow(ntop, v->c_used);
+        md[k].measure = v->lattice ? 0.0 : v->measure;
+    }
+    st = cls == ANISO_RATE_BEST
+             ? aniso_model_spectrum_gaussian(1.0, 4.0 * M_PI * M_PI * 0.01, &pf)
+             : aniso_model_spectrum_worst(1.0, 1.0, d, &pf);
+    if (!st)
+        st = aniso_modelcheck_asymptotic(md, ndir, pf, d, cl->expected_slope, cl->tolerance,
+                                         cl->n_lo, cl->n_hi, 0.0, &res);
+    aniso_model_spectrum_free(pf);
+    if (st) {
+        /* No model far out (a spectrum that does not fall fast enough for
+         * this d, a knee at 0): say so, it is not a verdict. */
+        snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "no far-out model: %s",
+                 aniso_error_message());
+        aniso_error_clear();
+        return ANISO_SUCCESS;
+    }
+    cl->asymptotic_slope = res->slope_far;
+    cl->asymptotic_local = res->slope_measured_end;
+    cl->asymptotic_holds = res->holds;
+    cl->asymptotic_pre = res->pre_asymptotic;
+    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "%s", res->text);
+    aniso_modelcheck_asymptotic_free(res);
+    return ANISO_SUCCESS;
+}

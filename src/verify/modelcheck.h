@@ -32,6 +32,7 @@
 
 #include "../theory/model.h"
 #include "../theory/rate.h"
+#include "verify.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -103,6 +104,30 @@ void aniso_modelcheck_asymptotic_free(aniso_modelcheck_asymptotic_result *r);
 int aniso_modelcheck_agree(const double *N, const double *model, const double *ref,
                            const double *ref_se, size_t count, double rel_tol, int *applies,
                            size_t *worst, char *text, size_t text_size);
+
+/* ---- for verify ------------------------------------------------------------ */
+
+/* The growth value the symbolic rate uses: 0 when the interval holds 0 or
+ * |g| < 0.05 (a level that does not grow, to the precision a sweep
+ * gives), else the one simple fraction (1/4, 1/3, 1/2, 2/3, 3/4, 1) in
+ * the interval, else g itself. */
+double aniso_modelcheck_snap_growth(double g, const double ci[2]);
+
+/* aniso_rate_combine with growth g[k] per direction (NULL or all zero:
+ * exactly aniso_rate_combine). */
+int aniso_modelcheck_rate_growth(aniso_rate_class cls, unsigned d,
+                                 const aniso_rate_direction *dirs, const double *g, size_t n,
+                                 aniso_rate *out, size_t *dominant);
+
+/* The asymptotic check of one verify claim on the fitted model of its
+ * directions (b_used, c_used, g_used, gamma_k and N_k at the largest
+ * profile N): expected_slope, tolerance, n_lo, n_hi are read from cl and
+ * its asymptotic_* fields written.  The model spectrum is the class's
+ * envelope (worst: C min(1, rho^-(d+1)); best: a Gaussian of sigma 0.1):
+ * the far slope depends only on the class, the local slope at n_hi is
+ * indicative.  A claim without an expected slope gets NaN fields. */
+int aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
+                                  aniso_rate_class cls, unsigned d, aniso_verify_claim *cl);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,7 @@
 #include "../spectrum/profile.h"
 #include "../theory/rate.h"
 #include "verify.h"
+#include "modelcheck.h"   /* issue 11 (model) */
 
 const char *
 aniso_verdict_name(aniso_verdict v)
@@ -401,6 +402,17 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
             d->zero_region = !isfinite(d->b_k) || (low > 0 && 2 * zero > low);
         }
         d->c_k = d->c_k_ci[0] = d->c_k_ci[1] = NAN;
+        /* issue 11 (model): gamma_k and its growth over the sweep. */
+        d->gamma_k = top->gamma_k;
+        d->g_k = d->g_k_ci[0] = d->g_k_ci[1] = NAN;
+        d->g_used = 0.0;
+        if (aniso_fit_gamma_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
+            d->g_k = g.c_k;
+            d->g_k_ci[0] = g.c_k_ci[0];
+            d->g_k_ci[1] = g.c_k_ci[1];
+            d->g_used = aniso_modelcheck_snap_growth(d->g_k, d->g_k_ci);
+        } else
+            aniso_error_clear();
         if (!d->flat && aniso_fit_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
             d->c_k = g.c_k;
             d->c_k_ci[0] = g.c_k_ci[0];
@@ -764,7 +776,14 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             rd[k].c = d->c_used;
             rd[k].measure = d->lattice ? 1.0 : d->measure;
         }
-        st = aniso_rate_combine(cs->cls, cs->d_rate, rd, cs->ndir, &cl->rate, &dominant);
+        {
+            /* issue 11 (model): the rate with gamma_k's growth (N^-(p - g)). */
+            double gk[8];
+            for (k = 0; k < cs->ndir; k++)
+                gk[k] = r->directions[cs->dir_index[k]].g_used;
+            st = aniso_modelcheck_rate_growth(cs->cls, cs->d_rate, rd, gk, cs->ndir, &cl->rate,
+                                              &dominant);
+        }
         if (!st && cs->ndir2) {
             aniso_rate r2;
             size_t dom2 = 0;
@@ -826,6 +845,13 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         cl->n_lo = vr->fit.n_min;
         cl->n_hi = vr->fit.n_max;
         cl->points = vr->fit.points_used;
+        /* issue 11 (model): the claim checked far out in the fitted model. */
+        {
+            const aniso_verify_direction *dp[8];
+            for (k = 0; k < cs->ndir; k++)
+                dp[k] = &r->directions[cs->dir_index[k]];
+            aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, cl);
+        }
 
         /* The published claim, where there is one. */
         for (pub = published_rates; o->theory_claims && pub->sampler; pub++) {
@@ -852,6 +878,13 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             tc->model_slope = NAN;
             tc->model_disagrees = 0;
             snprintf(tc->model_note, sizeof tc->model_note, "-");
+            {
+                /* issue 11 (model): the published rate far out in the model. */
+                const aniso_verify_direction *dp[8];
+                for (k = 0; k < cs->ndir; k++)
+                    dp[k] = &r->directions[cs->dir_index[k]];
+                aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, tc);
+            }
             break;
         }
         aniso_integrand_free(f);

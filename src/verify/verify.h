@@ -93,6 +93,9 @@ typedef struct {
                                  * lattice, a net): no monomial law applies */
     double c_k, c_k_ci[2];      /* growth over the sweep (NaN when flat) */
     double b_used, c_used;      /* the values the symbolic rate used (snapped) */
+    /* issue 11 (model): the level gamma_k at the largest N and its growth
+     * gamma_k ~ N^g_k over the sweep (modelcheck.h); g_used in the rate. */
+    double gamma_k, g_k, g_k_ci[2], g_used;
     /* Mean profile at each N of the sweep (for the model and the report). */
     size_t nbins[16];
     double *rho[16], *mean[16];
@@ -120,6 +123,12 @@ typedef struct {
     int model_disagrees;         /* the model slope is beyond the tolerance of the
                                   * symbolic rate: the monomial law is inadequate */
     char model_note[160];
+    /* issue 11 (model): the claim checked far out in the fitted model
+     * (aniso_modelcheck_verify_claim): local slope at N = 2^40 and at the
+     * measured range's end; holds; holds but pre-asymptotic; the sentence. */
+    double asymptotic_slope, asymptotic_local;
+    int asymptotic_holds, asymptotic_pre;
+    char asymptotic_note[320];
     /* measurement */
     double slope, slope_ci[2];
     double slope_upper;          /* slope over the upper half of the sweep */
