@@ -299,6 +299,43 @@ START_TEST(test_outliers)
 }
 END_TEST
 
+START_TEST(test_outliers_family_wise)
+{
+    /* 36 directions, b_k = 2 [1.8, 2.2] and N_k = 64 [60, 68] except two:
+     * b = 3.0 [2.7, 3.3] is outside median + 0.5 at its own 95 % but not
+     * after widening to 1 - 0.05/72 (72 tests: z = 3.39 against 1.96, the
+     * lower end 3.0 - 0.3 * 1.73 = 2.48 < 2.5); b = 3.5 [3.1, 3.9] still is
+     * (3.5 - 0.4 * 1.73 = 2.81 > 2.5). */
+    aniso_profile_fit f[36];
+    int flags[36];
+    size_t i;
+    memset(f, 0, sizeof f);
+    for (i = 0; i < 36; i++) {
+        f[i].b_k = 2.0;
+        f[i].b_k_ci[0] = 1.8;
+        f[i].b_k_ci[1] = 2.2;
+        f[i].N_k = 64.0;
+        f[i].N_k_ci[0] = 60.0;
+        f[i].N_k_ci[1] = 68.0;
+    }
+    f[3].b_k = 3.0;
+    f[3].b_k_ci[0] = 2.7;
+    f[3].b_k_ci[1] = 3.3;
+    f[7].b_k = 3.5;
+    f[7].b_k_ci[0] = 3.1;
+    f[7].b_k_ci[1] = 3.9;
+    ck_assert_int_eq(aniso_fit_outliers(f, 36, flags), 0);
+    for (i = 0; i < 36; i++)
+        ck_assert_int_eq(flags[i], i == 7 ? ANISO_FIT_STANDS_B : 0);
+    /* With a looser family-wise alpha the widening is smaller: at alpha =
+     * 0.999 (z(1 - 0.999/144) = 2.46, factor 1.26: 3.0 - 0.3 * 1.26 = 2.62)
+     * direction 3 is flagged. */
+    ck_assert_int_eq(aniso_fit_outliers_fw(f, 36, 0.95, 0.999, flags), 0);
+    ck_assert_int_eq(flags[3], ANISO_FIT_STANDS_B);
+    ck_assert_int_eq(aniso_fit_outliers_fw(f, 36, 0.95, 0.0, flags), ANISO_EINVAL);
+}
+END_TEST
+
 static Suite *
 suite(void)
 {
@@ -310,6 +347,7 @@ suite(void)
     tcase_add_test(t, test_growth_residuals);
     tcase_add_test(t, test_jitter_c_from_small_n);
     tcase_add_test(t, test_outliers);
+    tcase_add_test(t, test_outliers_family_wise);
     tcase_add_test(t, test_bootstrap_thread_independence);
     tcase_add_test(t, test_jitter_b_and_rho);
     tcase_add_test(t, test_random_flat);

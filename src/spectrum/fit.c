@@ -719,10 +719,33 @@ median_of(double *v, size_t n)
 int
 aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags)
 {
+    return aniso_fit_outliers_fw(fits, count, 0.95, 0.05, flags);
+}
+
+/* An interval [lo, hi] around x at level `level`, widened (normal
+ * approximation, each side separately) to level 1 - alpha / m. */
+static void
+widen(double x, double lo, double hi, double level, double alpha, size_t m, double *wlo,
+      double *whi)
+{
+    double z0 = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * level);
+    double z1 = gsl_cdf_ugaussian_Pinv(1.0 - 0.5 * alpha / (double) m), f = z1 / z0;
+    if (!(f > 1.0))
+        f = 1.0;
+    *wlo = x - f * (x - lo);
+    *whi = x + f * (hi - x);
+}
+
+int
+aniso_fit_outliers_fw(const aniso_profile_fit *fits, size_t count, double level, double alpha,
+                      int *flags)
+{
     double *v, mn, mb;
-    size_t i, m;
+    size_t i, m, tested = 0;
     if (!fits || !flags)
         return aniso_error(ANISO_EINVAL, "fit: missing argument");
+    if (!(level > 0.0 && level < 1.0) || !(alpha > 0.0 && alpha < 1.0))
+        return aniso_error(ANISO_EINVAL, "fit: level and alpha must be in (0, 1)");
     for (i = 0; i < count; i++)
         flags[i] = 0;
     if (count < 5) /* too few directions for a median to mean "typical" */
@@ -734,11 +757,19 @@ aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags)
         if (fits[i].N_k > 0.0 && isfinite(fits[i].N_k))
             v[m++] = fits[i].N_k;
     mn = median_of(v, m);
+    tested += m;
     for (i = m = 0; i < count; i++)
         if (isfinite(fits[i].b_k))
             v[m++] = fits[i].b_k;
     mb = median_of(v, m);
+    tested += m;
     free(v);
+    if (!tested)
+        return ANISO_SUCCESS;
+    /* Two tests per direction (N_k, b_k), `tested` in all: Bonferroni, so
+     * an isotropic sampler gets no flag at all with probability >= 1 -
+     * alpha (the 36-angle scan of a jitter flagged 3 of 10 seeds with each
+     * interval at its own 95 %). */
     for (i = 0; i < count; i++) {
         const aniso_profile_fit *f = fits + i;
         double lo, hi;
@@ -746,12 +777,19 @@ aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags)
         if (isfinite(mn) && f->N_k > 0.0 && isfinite(f->N_k)) {
             lo = isfinite(f->N_k_ci[0]) ? f->N_k_ci[0] : f->N_k;
             hi = isfinite(f->N_k_ci[1]) ? f->N_k_ci[1] : f->N_k;
+            /* on the log scale, where the bootstrap spread is symmetric */
+            if (lo > 0.0 && hi > 0.0) {
+                widen(log(f->N_k), log(lo), log(hi), level, alpha, tested, &lo, &hi);
+                lo = exp(lo);
+                hi = exp(hi);
+            }
             if (lo > 2.0 * mn || hi < 0.5 * mn)
                 flags[i] |= ANISO_FIT_STANDS_N;
         }
         if (isfinite(mb) && isfinite(f->b_k)) {
             lo = isfinite(f->b_k_ci[0]) ? f->b_k_ci[0] : f->b_k;
             hi = isfinite(f->b_k_ci[1]) ? f->b_k_ci[1] : f->b_k;
+            widen(f->b_k, lo, hi, level, alpha, tested, &lo, &hi);
             if (lo > mb + 0.5 || hi < mb - 0.5)
                 flags[i] |= ANISO_FIT_STANDS_B;
         }

@@ -170,8 +170,18 @@ enum {
 
 /* For a scan of fits, flags[i] gets the ANISO_FIT_STANDS_* bits of
  * direction i relative to the median over all directions (all zero with
- * fewer than 5 directions). */
+ * fewer than 5 directions), with the family-wise error over all the
+ * directions controlled at 0.05 (below). */
 int aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags);
+
+/* The same with family-wise error control over all directions tested:
+ * each fit's interval (at its own `level`) is widened, in the normal
+ * approximation, to level 1 - alpha / m, m the number of tests (N_k and
+ * b_k of every direction), so that an isotropic sampler gets no flag at
+ * all with probability >= 1 - alpha (Bonferroni).  aniso_fit_outliers is
+ * this at level 0.95, alpha 0.05. */
+int aniso_fit_outliers_fw(const aniso_profile_fit *fits, size_t count, double level,
+                          double alpha, int *flags);
 
 #ifdef __cplusplus
 }
