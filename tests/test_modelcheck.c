@@ -20,6 +20,7 @@
 #include "theory/model.h"
 #include "verify/integrand.h"
 #include "verify/modelcheck.h"
+#include "verify/verify.h"
 #include "verify/variance.h"
 
 /* A test helper sampler, not a built-in: m x m jitter whose cells in one
@@ -225,6 +226,55 @@ START_TEST(test_agree)
 }
 END_TEST
 
+START_TEST(test_verify_shape)
+{
+    /* A jitter-like direction (b = 2, c = 1/2, N_k = 64 at N = 4096) on the
+     * worst class: a sweep whose variance is 3 x the model's passes (a free
+     * constant); one whose variance is the model's times N^0.3 (a rate the
+     * model does not have: ln ratio spans 0.3 ln 256 = 1.66 against a 10 %
+     * tolerance per N) is "model does not apply". */
+    aniso_verify_direction d;
+    const aniso_verify_direction *dp[1] = { &d };
+    aniso_modelcheck_direction md = { 1.0, 0.0, 2.0, 1.0, 0.5, M_PI / 4 };
+    aniso_model_spectrum *pf;
+    aniso_variance_result vr;
+    aniso_variance_point pts[5];
+    aniso_verify_claim cl;
+    size_t i;
+    int pass;
+    memset(&d, 0, sizeof d);
+    d.nsweep = 1;
+    d.n[0] = 4096;
+    d.gamma_k = 1.0;
+    d.N_k = 64.0;
+    d.b_used = 2.0;
+    d.c_used = 0.5;
+    d.measure = M_PI / 4;
+    md.a = 64.0 / 64.0; /* N_k / 4096^(1/2) */
+    ck_assert_int_eq(aniso_model_spectrum_worst(1.0, 1.0, 2, &pf), 0);
+    for (pass = 0; pass < 2; pass++) {
+        memset(&vr, 0, sizeof vr);
+        memset(&cl, 0, sizeof cl);
+        vr.count = 5;
+        vr.points = pts;
+        for (i = 0; i < 5; i++) {
+            double N = 16.0 * pow(4.0, (double) i), m;
+            ck_assert_int_eq(aniso_modelcheck_variance(&md, 1, pf, 2, N, &m), 0);
+            memset(&pts[i], 0, sizeof pts[i]);
+            pts[i].n = (size_t) N;
+            pts[i].variance = pass ? m * pow(N, 0.3) : 3.0 * m;
+            pts[i].dof = 255.0;
+            pts[i].predicted = NAN;
+        }
+        ck_assert_int_eq(aniso_modelcheck_verify_shape(dp, 1, ANISO_RATE_WORST, 2, &vr, &cl), 0);
+        ck_assert_msg(cl.model_applies == !pass, "%s", cl.model_applies_note);
+        if (pass)
+            ck_assert(strstr(cl.model_applies_note, "model does not apply") != NULL);
+    }
+    aniso_model_spectrum_free(pf);
+}
+END_TEST
+
 int
 main(void)
 {
@@ -235,6 +285,7 @@ main(void)
     gsl_set_error_handler_off();
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, test_agree);
+    tcase_add_test(tc, test_verify_shape);
     tcase_add_test(tc, test_asymptotic_far_out);
     tcase_add_test(tc, test_column_jitter_gamma_grows);
     tcase_add_test(tc, test_column_jitter_rate_matches);

@@ -104,6 +104,10 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "asymptotic_holds", json_boolean(c->asymptotic_holds));
         json_object_set_new(e, "pre_asymptotic", json_boolean(c->asymptotic_pre));
         json_object_set_new(e, "asymptotic", json_string(c->asymptotic_note));
+        json_object_set_new(e, "model_applies", c->model_applies < 0
+                                                    ? json_null()
+                                                    : json_boolean(c->model_applies));
+        json_object_set_new(e, "model_applies_note", json_string(c->model_applies_note));
         json_object_set_new(e, "slope", aniso_cli_json_number(c->slope));
         json_object_set_new(e, "slope_ci", aniso_cli_json_pair(c->slope_ci));
         json_object_set_new(e, "slope_upper_half", aniso_cli_json_number(c->slope_upper));
@@ -156,6 +160,8 @@ print_result(const aniso_verify_result *r)
         printf("      %s; %s\n", c->rule, c->reason);
         if (isfinite(c->asymptotic_slope))   /* issue 11 (model) */
             printf("      model far out: %s\n", c->asymptotic_note);
+        if (c->model_applies >= 0)
+            printf("      %s\n", c->model_applies_note);
     }
     /* issue 11 (model): per N, the measurement beside the exact identity. */
     for (i = 0; i < r->nsweeps; i++) {

@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "../core/error.h"
 #include "../spectrum/fit.h"
 #include "modelcheck.h"
@@ -308,22 +310,12 @@ aniso_modelcheck_rate_growth(aniso_rate_class cls, unsigned d, const aniso_rate_
     return aniso_modelcheck_rate(cls, d, md, n, out, dominant);
 }
 
-int
-aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
-                              aniso_rate_class cls, unsigned d, aniso_verify_claim *cl)
+/* The fitted model of verify's directions (see aniso_modelcheck_verify_claim). */
+static void
+fill_model(const aniso_verify_direction *const *dirs, size_t ndir,
+           aniso_modelcheck_direction *md)
 {
-    aniso_modelcheck_direction md[16];
-    aniso_model_spectrum *pf = NULL;
-    aniso_modelcheck_asymptotic_result *res = NULL;
     size_t k;
-    int st;
-
-    cl->asymptotic_slope = cl->asymptotic_local = NAN;
-    cl->asymptotic_holds = cl->asymptotic_pre = 0;
-    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "-");
-    if (!isfinite(cl->expected_slope) || ndir == 0 || ndir > 16 || !(cl->n_hi >= cl->n_lo)
-        || !(cl->n_lo >= 2.0))
-        return ANISO_SUCCESS;
     for (k = 0; k < ndir; k++) {
         const aniso_verify_direction *v = dirs[k];
         double ntop = v->nsweep ? (double) v->n[v->nsweep - 1] : NAN;
@@ -339,9 +331,103 @@ aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t 
             md[k].a = v->N_k / pow(ntop, v->c_used);
         md[k].measure = v->lattice ? 0.0 : v->measure;
     }
-    st = cls == ANISO_RATE_BEST
-             ? aniso_model_spectrum_gaussian(1.0, 4.0 * M_PI * M_PI * 0.01, &pf)
-             : aniso_model_spectrum_worst(1.0, 1.0, d, &pf);
+}
+
+static int
+class_spectrum(aniso_rate_class cls, unsigned d, aniso_model_spectrum **pf)
+{
+    return cls == ANISO_RATE_BEST ? aniso_model_spectrum_gaussian(1.0, 4.0 * M_PI * M_PI * 0.01, pf)
+                                  : aniso_model_spectrum_worst(1.0, 1.0, d, pf);
+}
+
+int
+aniso_modelcheck_verify_shape(const aniso_verify_direction *const *dirs, size_t ndir,
+                              aniso_rate_class cls, unsigned d, const aniso_variance_result *vr,
+                              aniso_verify_claim *cl)
+{
+    aniso_modelcheck_direction md[16];
+    aniso_model_spectrum *pf = NULL;
+    double r[ANISO_VARIANCE_MAX_POINTS], s2[ANISO_VARIANCE_MAX_POINTS];
+    double sw = 0.0, swr = 0.0, mean, chi2 = 0.0, p, rmin = INFINITY, rmax = -INFINITY;
+    const double tau = 0.1;
+    size_t i, m = 0, imin = 0, imax = 0, idx[ANISO_VARIANCE_MAX_POINTS];
+    int st;
+
+    cl->model_applies = -1;
+    snprintf(cl->model_applies_note, sizeof cl->model_applies_note, "not tested");
+    if (ndir == 0 || ndir > 16 || !vr)
+        return ANISO_SUCCESS;
+    for (i = 0; i < ndir; i++)
+        if (!isfinite(dirs[i]->b_used) || !isfinite(dirs[i]->c_used))
+            return ANISO_SUCCESS;
+    fill_model(dirs, ndir, md);
+    if ((st = class_spectrum(cls, d, &pf)))
+        return st;
+    for (i = 0; i < vr->count; i++) {
+        const aniso_variance_point *pt = &vr->points[i];
+        double ref, rel, model;
+        if (isfinite(pt->predicted) && pt->predicted > 0.0) {
+            ref = pt->predicted;
+            rel = isfinite(pt->predicted_se) ? pt->predicted_se / ref : 0.0;
+        } else if (pt->variance > 0.0 && pt->dof > 0.0) {
+            ref = pt->variance;
+            rel = sqrt(2.0 / pt->dof);
+        } else
+            continue;
+        if (aniso_modelcheck_variance(md, ndir, pf, d, (double) pt->n, &model) || !(model > 0.0)) {
+            aniso_error_clear();
+            continue;
+        }
+        r[m] = log(ref / model);
+        s2[m] = rel * rel + tau * tau;
+        idx[m] = i;
+        sw += 1.0 / s2[m];
+        swr += r[m] / s2[m];
+        m++;
+    }
+    aniso_model_spectrum_free(pf);
+    if (m < 3)
+        return ANISO_SUCCESS;
+    mean = swr / sw;
+    for (i = 0; i < m; i++) {
+        chi2 += (r[i] - mean) * (r[i] - mean) / s2[i];
+        if (r[i] < rmin) {
+            rmin = r[i];
+            imin = idx[i];
+        }
+        if (r[i] > rmax) {
+            rmax = r[i];
+            imax = idx[i];
+        }
+    }
+    p = gsl_cdf_chisq_Q(chi2, (double) (m - 1));
+    cl->model_applies = p >= 1e-3;
+    snprintf(cl->model_applies_note, sizeof cl->model_applies_note,
+             "%s: variance / model from %.3g (N = %zu) to %.3g (N = %zu) over %zu N "
+             "(chi^2/dof = %.3g, p = %.2g; tolerance %.0f %% per N)",
+             cl->model_applies ? "the monomial model applies" : "model does not apply",
+             exp(rmin), vr->points[imin].n, exp(rmax), vr->points[imax].n, m,
+             chi2 / (double) (m - 1), p, 100.0 * tau);
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
+                              aniso_rate_class cls, unsigned d, aniso_verify_claim *cl)
+{
+    aniso_modelcheck_direction md[16];
+    aniso_model_spectrum *pf = NULL;
+    aniso_modelcheck_asymptotic_result *res = NULL;
+    int st;
+
+    cl->asymptotic_slope = cl->asymptotic_local = NAN;
+    cl->asymptotic_holds = cl->asymptotic_pre = 0;
+    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "-");
+    if (!isfinite(cl->expected_slope) || ndir == 0 || ndir > 16 || !(cl->n_hi >= cl->n_lo)
+        || !(cl->n_lo >= 2.0))
+        return ANISO_SUCCESS;
+    fill_model(dirs, ndir, md);
+    st = class_spectrum(cls, d, &pf);
     if (!st)
         st = aniso_modelcheck_asymptotic(md, ndir, pf, d, cl->expected_slope, cl->tolerance,
                                          cl->n_lo, cl->n_hi, 0.0, &res);

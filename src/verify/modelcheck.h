@@ -32,6 +32,7 @@
 
 #include "../theory/model.h"
 #include "../theory/rate.h"
+#include "variance.h"
 #include "verify.h"
 
 #ifdef __cplusplus
@@ -128,6 +129,21 @@ int aniso_modelcheck_rate_growth(aniso_rate_class cls, unsigned d,
  * indicative.  A claim without an expected slope gets NaN fields. */
 int aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
                                   aniso_rate_class cls, unsigned d, aniso_verify_claim *cl);
+
+/* Whether the fitted model describes the sampler's variance over the
+ * sweep: at every N of vr, the model's variance (the directions as in
+ * aniso_modelcheck_verify_claim) against the exact identity's prediction
+ * where there is one, else the measurement, up to one free constant (the
+ * class envelope fixes the shape, not the level): chi^2 of ln(ref / model)
+ * about its weighted mean, each point's sd its relative se combined with
+ * a model tolerance of 0.1, against chi^2 with n - 1 degrees of freedom.
+ * cl->model_applies = 0 ("model does not apply", with the ratios) when
+ * p < 0.001, 1 when it applies, -1 when not tested (fewer than 3 N, no
+ * model).  The symbolic rate of a claim whose model does not apply is not
+ * the sampler's rate. */
+int aniso_modelcheck_verify_shape(const aniso_verify_direction *const *dirs, size_t ndir,
+                                  aniso_rate_class cls, unsigned d,
+                                  const aniso_variance_result *vr, aniso_verify_claim *cl);
 
 #ifdef __cplusplus
 }

@@ -851,6 +851,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             for (k = 0; k < cs->ndir; k++)
                 dp[k] = &r->directions[cs->dir_index[k]];
             aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, cl);
+            aniso_modelcheck_verify_shape(dp, cs->ndir, cs->cls, cs->d_rate, vr, cl);
         }
 
         /* The published claim, where there is one. */

@@ -129,6 +129,11 @@ typedef struct {
     double asymptotic_slope, asymptotic_local;
     int asymptotic_holds, asymptotic_pre;
     char asymptotic_note[320];
+    /* issue 11 (model): whether the fitted model describes the measured
+     * sweep (aniso_modelcheck_verify_shape): 1 applies, 0 does not (the
+     * symbolic rate is then not the sampler's), -1 not tested. */
+    int model_applies;
+    char model_applies_note[240];
     /* measurement */
     double slope, slope_ci[2];
     double slope_upper;          /* slope over the upper half of the sweep */
