@@ -409,11 +409,12 @@ END_TEST
 START_TEST(test_identity_self_check)
 {
     /* Jitter on the disk: the measured variance agrees with the identity
-     * at every N (the check's family-wise false-alarm rate is 1e-4 by
-     * construction).  A measurement doubled at one N must be an internal
+     * at every N (the check's family-wise false-alarm rate is 1e-6 by
+     * construction).  A measurement tripled at one N must be an internal
      * error naming that N: R = 256, so the relative sd of a sample variance
-     * is sqrt(2/255) = 8.9 %, of the doubled one 18 % (the check scales by
-     * the larger estimate), z ~ 5.6, p ~ 2e-8, times 5 N: far below 1e-4. */
+     * is sqrt(2/255) = 8.9 %, of the tripled one 27 % of the prediction
+     * (the check scales by the larger estimate), z ~ 7.5, p ~ 1e-13, times
+     * 6 N: far below 1e-6. */
     aniso_integrand *f = make("disk", NULL);
     aniso_sampler *s = sampler("jitter", 2);
     aniso_variance_options o;
@@ -439,7 +440,7 @@ START_TEST(test_identity_self_check)
     snprintf(line, sizeof line, "identity: %zu N compared", r->count);
     ck_assert_msg(strstr(buf, line) != NULL, "%s", buf);
     fclose(fp);
-    r->points[2].variance *= 2.0;
+    r->points[2].variance *= 3.0;
     aniso_variance_identity_update(r);
     ck_assert_uint_eq(r->identity_worst, 2);
     ck_assert_int_eq(aniso_variance_identity_check(r, 0.0), ANISO_EINTERNAL);

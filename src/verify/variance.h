@@ -73,10 +73,12 @@ extern "C" {
 /* Level of the lack-of-fit test of a slope fit (aniso_variance_fit.lack_of_fit). */
 #define ANISO_VARIANCE_LOF_ALPHA 0.01
 
-/* Family-wise level at which a disagreement between the measured variance
- * and the exact identity is an internal error: small, because a false
- * alarm stops a run (aniso_variance_identity_check). */
-#define ANISO_VARIANCE_IDENTITY_ALPHA 1e-4
+/* Family-wise level (per sweep) at which a disagreement between the
+ * measured variance and the exact identity is an internal error: small,
+ * because a false alarm stops a run and `verify --all` checks about 60
+ * sweeps; a real fault (a wrong shift, shear or A) is many sd off
+ * (aniso_variance_identity_check). */
+#define ANISO_VARIANCE_IDENTITY_ALPHA 1e-6
 
 typedef struct {
     size_t n_min, n_max;          /* N range (default 16 .. 65536) */
