@@ -239,8 +239,8 @@ band_fit(const double *rho, const double *y, const double *c, size_t nb, double 
 static double
 half_level(const double *rho, const double *y, const double *c, size_t nb, double gamma)
 {
-    size_t i, prev = (size_t) -1;
-    double h = 0.5 * gamma;
+    size_t i, prev = (size_t) -1, m = 0;
+    double h = 0.5 * gamma, cross = NAN, sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
     if (!(gamma > 0.0) || !isfinite(gamma))
         return NAN;
     for (i = 0; i < nb; i++) {
@@ -251,11 +251,44 @@ half_level(const double *rho, const double *y, const double *c, size_t nb, doubl
             if (prev == (size_t) -1)
                 return NAN;
             t = (log(h) - log(y[prev])) / (log(y[i]) - log(y[prev]));
-            return exp(log(rho[prev]) + t * (log(rho[i]) - log(rho[prev])));
+            cross = exp(log(rho[prev]) + t * (log(rho[i]) - log(rho[prev])));
+            break;
         }
         prev = i;
     }
-    return NAN;
+    if (!isfinite(cross))
+        return NAN;
+    /* The first crossing of one noisy bin comes early where many bins sit
+     * near the level (a line profile at large N): where the rise holds
+     * several bins between 0.3 and 0.7 gamma (up to the first that reaches
+     * 0.7), their count-weighted log-log line crosses gamma / 2 instead. */
+    for (i = 0; i < nb; i++) {
+        double lx, ly;
+        if (!valid_bin(rho[i], y[i], c[i]))
+            continue;
+        if (y[i] >= 0.7 * gamma)
+            break;
+        if (y[i] < 0.3 * gamma)
+            continue;
+        lx = log(rho[i]);
+        ly = log(y[i]);
+        sw += c[i];
+        sx += c[i] * lx;
+        sy += c[i] * ly;
+        sxx += c[i] * lx * lx;
+        sxy += c[i] * lx * ly;
+        m++;
+    }
+    if (m >= 3) {
+        double den = sw * sxx - sx * sx, slope, icpt;
+        if (den > 0.0) {
+            slope = (sw * sxy - sx * sy) / den;
+            icpt = (sy - slope * sx) / sw;
+            if (slope > 0.0 && isfinite(slope))
+                return exp((log(h) - icpt) / slope);
+        }
+    }
+    return cross;
 }
 
 int
