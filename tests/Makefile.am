@@ -29,7 +29,6 @@ noinst_HEADERS = testutil.h
 
 # The expensive tier: `make check` runs the quick tests (ANISO_TEST_LEVEL
 # unset); `make check-expensive` also runs the long statistical ones.
-.PHONY: check-expensive
 check-expensive:
 	ANISO_TEST_LEVEL=expensive; export ANISO_TEST_LEVEL; \
 	$(MAKE) $(AM_MAKEFLAGS) check

@@ -185,6 +185,54 @@ START_TEST(test_multijitter_diagonal_c)
 }
 END_TEST
 
+START_TEST(test_jitter_c_from_small_n)
+{
+    /* Jitter's expected periodogram is a function of nu / m alone (m = sqrt N
+     * strata per axis; doc/theory.md section 1), so every radius of its
+     * profile grows as N^(1/2): c = 1/2 exactly.  The issue's case: a sweep
+     * from N = 16 (as point files 16..4096) gave c = 1/3, because the knee
+     * fit's low band, forced to 4 bins, reaches past the knee at small N.
+     * Here the cone verify uses (22.5 degrees, half-angle 15), R = 64,
+     * N = 16..4096 by 4: c must hold 1/2 and exclude 1/3 in its 99.9 %
+     * bootstrap interval (coverage failure 0.1 % for a random seed; the
+     * interval measured at R = 32 is [0.46, 0.54], at R = 128 [0.49, 0.52],
+     * so 1/3 is more than 5 half-widths away).  N = 16 does not resolve the
+     * half level (its rise starts above the first bin) and is excluded. */
+    aniso_sampler *s;
+    aniso_profile_fit f[5];
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_options po = aniso_profile_options_default();
+    aniso_growth g;
+    double nv[5], angle = 22.5;
+    size_t k, n;
+    ck_assert_int_eq(aniso_sampler_alloc("jitter", 2, &s), 0);
+    fo.bootstrap = 100;
+    po.half_angle = 15.0;
+    for (k = 0, n = 16; n <= 4096; n *= 4, k++) {
+        aniso_pointset *ps;
+        aniso_profile *pr;
+        ck_assert_int_eq(aniso_sampler_generate(s, n, 64, 11, &ps), 0);
+        ck_assert_msg(aniso_profile_cones(ps, &angle, 1, &po, &pr) == 0, "%s",
+                      aniso_error_message());
+        fo.seed = 11 + k;
+        ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f[k]), 0);
+        nv[k] = (double) n;
+        aniso_profile_free(pr);
+        aniso_pointset_free(ps);
+    }
+    ck_assert_int_eq(aniso_fit_growth(nv, f, 5, 0.999, &g), 0);
+    ck_assert_int_eq(g.scale, ANISO_GROWTH_HALF_LEVEL);
+    ck_assert_int_eq(g.intervals, ANISO_FIT_CI_BOOTSTRAP);
+    ck_assert_msg(g.c_k_ci[0] <= 0.5 && 0.5 <= g.c_k_ci[1] && g.c_k_ci[0] > 1.0 / 3.0,
+                  "jitter c_k = %.3f [%.3f, %.3f] (from N = %g, %zu excluded)", g.c_k,
+                  g.c_k_ci[0], g.c_k_ci[1], g.n_min_used, g.excluded);
+    ck_assert(g.n_min_used >= 64.0);
+    for (k = 0; k < 5; k++)
+        aniso_profile_fit_clear(&f[k]);
+    aniso_sampler_free(s);
+}
+END_TEST
+
 START_TEST(test_growth_residuals)
 {
     /* deterministic: no replicates, interval from the residuals */
@@ -251,6 +299,43 @@ START_TEST(test_outliers)
 }
 END_TEST
 
+START_TEST(test_outliers_family_wise)
+{
+    /* 36 directions, b_k = 2 [1.8, 2.2] and N_k = 64 [60, 68] except two:
+     * b = 3.0 [2.7, 3.3] is outside median + 0.5 at its own 95 % but not
+     * after widening to 1 - 0.05/72 (72 tests: z = 3.39 against 1.96, the
+     * lower end 3.0 - 0.3 * 1.73 = 2.48 < 2.5); b = 3.5 [3.1, 3.9] still is
+     * (3.5 - 0.4 * 1.73 = 2.81 > 2.5). */
+    aniso_profile_fit f[36];
+    int flags[36];
+    size_t i;
+    memset(f, 0, sizeof f);
+    for (i = 0; i < 36; i++) {
+        f[i].b_k = 2.0;
+        f[i].b_k_ci[0] = 1.8;
+        f[i].b_k_ci[1] = 2.2;
+        f[i].N_k = 64.0;
+        f[i].N_k_ci[0] = 60.0;
+        f[i].N_k_ci[1] = 68.0;
+    }
+    f[3].b_k = 3.0;
+    f[3].b_k_ci[0] = 2.7;
+    f[3].b_k_ci[1] = 3.3;
+    f[7].b_k = 3.5;
+    f[7].b_k_ci[0] = 3.1;
+    f[7].b_k_ci[1] = 3.9;
+    ck_assert_int_eq(aniso_fit_outliers(f, 36, flags), 0);
+    for (i = 0; i < 36; i++)
+        ck_assert_int_eq(flags[i], i == 7 ? ANISO_FIT_STANDS_B : 0);
+    /* With a looser family-wise alpha the widening is smaller: at alpha =
+     * 0.999 (z(1 - 0.999/144) = 2.46, factor 1.26: 3.0 - 0.3 * 1.26 = 2.62)
+     * direction 3 is flagged. */
+    ck_assert_int_eq(aniso_fit_outliers_fw(f, 36, 0.95, 0.999, flags), 0);
+    ck_assert_int_eq(flags[3], ANISO_FIT_STANDS_B);
+    ck_assert_int_eq(aniso_fit_outliers_fw(f, 36, 0.95, 0.0, flags), ANISO_EINVAL);
+}
+END_TEST
+
 static Suite *
 suite(void)
 {
@@ -260,7 +345,9 @@ suite(void)
     tcase_add_test(t, test_loglog);
     tcase_add_test(t, test_monomial_exact_model);
     tcase_add_test(t, test_growth_residuals);
+    tcase_add_test(t, test_jitter_c_from_small_n);
     tcase_add_test(t, test_outliers);
+    tcase_add_test(t, test_outliers_family_wise);
     tcase_add_test(t, test_bootstrap_thread_independence);
     tcase_add_test(t, test_jitter_b_and_rho);
     tcase_add_test(t, test_random_flat);

@@ -31,10 +31,12 @@ apply(const char *cmd, const transforms *t, uint64_t seed, aniso_pointset **ps)
                                          "points, not %zu", dim * dim, dim, t->nmat);
         st = aniso_transform_shear_matrix(*ps, t->mat);
     }
-    if (!st && t->have_shear)
-        st = aniso_transform_shear_lens(*ps, t->shear);
+    /* The shift before the lens shear, as `aniso variance` does: then
+     * x' - s u' is frac(x + dx) mod 1 for every real s. */
     if (!st && t->shift)
         st = aniso_transform_shift(*ps, seed);
+    if (!st && t->have_shear)
+        st = aniso_transform_shear_lens(*ps, t->shear);
     if (!st && t->nproj) {
         aniso_pointset *p = NULL;
         if (!(st = aniso_pointset_project(*ps, t->proj, t->nproj, &p))) {
@@ -56,7 +58,7 @@ aniso_cmd_generate(int argc, char **argv)
           "x'=frac(M x), M given row-major as d*d numbers\n(unit triangular, or integer "
           "with det +-1)", .cap = ANISO_MAX_DIM * ANISO_MAX_DIM, .count = &t.nmat },
         { "shift", 0, ANISO_CLI_FLAG, &t.shift, 0, 0, 0, NULL,
-          "Cranley-Patterson rotation per realisation (uses --seed)", .seen = NULL },
+          "Cranley-Patterson rotation per realisation (uses --seed;\napplied after --shear-matrix, before --shear)", .seen = NULL },
         { "project", 0, ANISO_CLI_SIZES, t.proj, 0, ANISO_MAX_DIM - 1, 0, "I,J,..",
           "keep only these coordinates (numbered from 0)", .cap = ANISO_MAX_DIM,
           .count = &t.nproj },

@@ -61,7 +61,8 @@ help(void)
            "      --tolerance T       equivalence margin m on slopes (default 0.1)\n"
            "      --max-halfwidth H   INCONCLUSIVE above this half-width (default 0.1)\n"
            "      --alpha A           family-wise error level (default 0.05)\n"
-           "      --shear S           light-field plane shear, integer (default 2)\n"
+           "      --shear S           light-field plane shear (default 2; non-integer: no\n"
+           "                          unsheared light-field claim, the field is not periodic)\n"
            "      --thorough          larger sweeps: N to 16384, R = 1024\n"
            "      --json              one JSON object on standard output\n"
            "  -h, --help              this help\n\n"
@@ -88,6 +89,10 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "N_k", aniso_cli_json_number(d->N_k));
         json_object_set_new(e, "c_k", aniso_cli_json_number(d->c_k));
         json_object_set_new(e, "c_k_ci", aniso_cli_json_pair(d->c_k_ci));
+        json_object_set_new(e, "gamma_k", aniso_cli_json_number(d->gamma_k));
+        json_object_set_new(e, "g_k", aniso_cli_json_number(d->g_k));
+        json_object_set_new(e, "g_k_ci", aniso_cli_json_pair(d->g_k_ci));
+        json_object_set_new(e, "g_used", aniso_cli_json_number(d->g_used));
         json_object_set_new(e, "flat", json_boolean(d->flat));
         json_object_set_new(e, "b_used", aniso_cli_json_number(d->b_used));
         json_object_set_new(e, "c_used", aniso_cli_json_number(d->c_used));
@@ -112,6 +117,16 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "rule", json_string(c->rule));
         json_object_set_new(e, "model_slope", aniso_cli_json_number(c->model_slope));
         json_object_set_new(e, "model", json_string(c->model_note));
+        json_object_set_new(e, "asymptotic_slope", aniso_cli_json_number(c->asymptotic_slope));
+        json_object_set_new(e, "asymptotic_local_slope",
+                            aniso_cli_json_number(c->asymptotic_local));
+        json_object_set_new(e, "asymptotic_holds", json_boolean(c->asymptotic_holds));
+        json_object_set_new(e, "pre_asymptotic", json_boolean(c->asymptotic_pre));
+        json_object_set_new(e, "asymptotic", json_string(c->asymptotic_note));
+        json_object_set_new(e, "model_applies", c->model_applies < 0
+                                                    ? json_null()
+                                                    : json_boolean(c->model_applies));
+        json_object_set_new(e, "model_applies_note", json_string(c->model_applies_note));
         json_object_set_new(e, "slope", aniso_cli_json_number(c->slope));
         json_object_set_new(e, "slope_ci", aniso_cli_json_pair(c->slope_ci));
         json_object_set_new(e, "slope_upper_half", aniso_cli_json_number(c->slope_upper));
@@ -170,6 +185,15 @@ print_result(const aniso_verify_result *r)
                               : c->rate_text,
                c->expected_slope, model, m, aniso_verdict_name(c->verdict));
         printf("      %s; %s\n", c->rule, c->reason);
+        if (isfinite(c->asymptotic_slope))   /* issue 11 (model) */
+            printf("      model far out: %s\n", c->asymptotic_note);
+        if (c->model_applies >= 0)
+            printf("      %s\n", c->model_applies_note);
+    }
+    /* issue 11 (model): per N, the measurement beside the exact identity. */
+    for (i = 0; i < r->nsweeps; i++) {
+        printf("  variance sweep: %s\n", r->sweep_label[i]);
+        aniso_variance_identity_print(r->sweeps[i], "    ", stdout);
     }
 }
 
@@ -320,9 +344,10 @@ aniso_cmd_verify(int argc, char **argv)
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (vo.realizations < 8)
         return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
-    if (vo.shear != floor(vo.shear))
-        return aniso_cli_usage_error(cmd, "--shear must be an integer (the light field must be "
-                                     "periodic in the lens coordinates)");
+    /* issue 11 (model): any finite shear; the sets are shifted before the
+     * shear, so the sheared light field is exact 2-D integration. */
+    if (!isfinite(vo.shear) || fabs(vo.shear) > 1000.0)
+        return aniso_cli_usage_error(cmd, "--shear must be finite, at most 1000 in magnitude");
     if (!(vo.alpha > 0 && vo.alpha < 1))
         return aniso_cli_usage_error(cmd, "--alpha must be in (0, 1)");
     if (thorough) {

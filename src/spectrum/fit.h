@@ -104,6 +104,12 @@ typedef struct {
     size_t nboot;                      /* bootstrap replicates kept */
     double *boot_rho;                  /* rho_k per replicate (NAN when undefined) */
     double *boot_b;
+    double rho_half;                   /* where the profile first reaches gamma_k / 2
+                                        * (log-log interpolation); NAN when flat, when
+                                        * the first bin is already there (unresolved)
+                                        * or never */
+    double *boot_rho_half;             /* rho_half per replicate (NULL without) */
+    double *boot_gamma;                /* gamma_k per replicate (NULL without) */
 } aniso_profile_fit;
 
 /* Fit the monomial model to p (see above).  Free with
@@ -118,20 +124,43 @@ int aniso_fit_monomial(const double *rho, const double *y, const double *count, 
 
 /* ---- growth across an N sweep ---------------------------------------------- */
 
+typedef enum {
+    ANISO_GROWTH_KNEE = 0,        /* c_k from the fitted knees rho_k */
+    ANISO_GROWTH_HALF_LEVEL = 1,  /* from the half-level radii rho_half */
+    ANISO_GROWTH_LEVEL = 2        /* the growth of gamma_k (aniso_fit_gamma_growth) */
+} aniso_growth_scale;
+
 typedef struct {
     double c_k, c_k_ci[2];
     aniso_fit_ci intervals;
-    size_t npoints;        /* N values with a defined rho_k */
+    size_t npoints;        /* N values used */
     aniso_slope fit;       /* the point-estimate regression */
+    aniso_growth_scale scale;  /* which radius grew */
+    size_t excluded;       /* N values of the sweep not used (radius undefined) */
+    double n_min_used;     /* smallest N used: the stated minimum range */
 } aniso_growth;
 
-/* c_k in rho_k ~ N^c_k from fits at N = nvals[0..count-1]: weighted
- * regression of log rho_k on log N (weights from the bootstrap spread when
+/* c_k in rho_k ~ N^c_k from fits at N = nvals[0..count-1].  The radius
+ * is rho_half, where the profile first reaches gamma_k / 2, whenever at
+ * least two N resolve it (their rise starts above the first bin; smaller N
+ * are excluded, and n_min_used states the range): it grows as rho_k
+ * whenever the profile keeps its shape, P_N(rho) = g(rho / rho_k(N)), and
+ * needs no fit of the rise, whose band reaches past the knee at small N
+ * and biases c_k low.  Otherwise rho_k itself.  Either way: weighted
+ * regression of log radius on log N (weights from the bootstrap spread when
  * every fit has replicates); the interval is the percentile interval of the
  * replicate-wise slopes, or, without replicates (deterministic samplers),
  * from the residuals of the sweep. */
 int aniso_fit_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
                      double level, aniso_growth *out);
+
+/* The growth of the high-frequency level, gamma_k ~ N^g, over the sweep,
+ * in c_k's fields (c_k = g; same regression and intervals).  The monomial
+ * model's variance carries the factor N^g: a correct jitter has g = 0, a
+ * jitter whose cells in one column share one x offset has gamma_k = sqrt N
+ * along (1,0), g = 1/2, and its axis step converges as N^-1, not N^-3/2. */
+int aniso_fit_gamma_growth(const double *nvals, const aniso_profile_fit *fits, size_t count,
+                           double level, aniso_growth *out);
 
 /* ---- hairlines ------------------------------------------------------------- */
 
@@ -142,8 +171,18 @@ enum {
 
 /* For a scan of fits, flags[i] gets the ANISO_FIT_STANDS_* bits of
  * direction i relative to the median over all directions (all zero with
- * fewer than 5 directions). */
+ * fewer than 5 directions), with the family-wise error over all the
+ * directions controlled at 0.05 (below). */
 int aniso_fit_outliers(const aniso_profile_fit *fits, size_t count, int *flags);
+
+/* The same with family-wise error control over all directions tested:
+ * each fit's interval (at its own `level`) is widened, in the normal
+ * approximation, to level 1 - alpha / m, m the number of tests (N_k and
+ * b_k of every direction), so that an isotropic sampler gets no flag at
+ * all with probability >= 1 - alpha (Bonferroni).  aniso_fit_outliers is
+ * this at level 0.95, alpha 0.05. */
+int aniso_fit_outliers_fw(const aniso_profile_fit *fits, size_t count, double level,
+                          double alpha, int *flags);
 
 #ifdef __cplusplus
 }

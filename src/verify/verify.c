@@ -16,6 +16,7 @@
 #include "../spectrum/profile.h"
 #include "../theory/rate.h"
 #include "verify.h"
+#include "modelcheck.h"   /* issue 11 (model) */
 
 const char *
 aniso_verdict_name(aniso_verdict v)
@@ -452,6 +453,17 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
             d->zero_region = !isfinite(d->b_k) || (low > 0 && 2 * zero > low);
         }
         d->c_k = d->c_k_ci[0] = d->c_k_ci[1] = NAN;
+        /* issue 11 (model): gamma_k and its growth over the sweep. */
+        d->gamma_k = top->gamma_k;
+        d->g_k = d->g_k_ci[0] = d->g_k_ci[1] = NAN;
+        d->g_used = 0.0;
+        if (aniso_fit_gamma_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
+            d->g_k = g.c_k;
+            d->g_k_ci[0] = g.c_k_ci[0];
+            d->g_k_ci[1] = g.c_k_ci[1];
+            d->g_used = aniso_modelcheck_snap_growth(d->g_k, d->g_k_ci);
+        } else
+            aniso_error_clear();
         if (!d->flat && aniso_fit_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
             d->c_k = g.c_k;
             d->c_k_ci[0] = g.c_k_ci[0];
@@ -564,6 +576,7 @@ typedef struct {
     aniso_integrand_params params;
     long step_dir[8];
     size_t step_len;
+    int skip;                   /* issue 11 (model): no claim (e.g. a non-periodic light field) */
     /* A second part with its own class (the occluder pixel: the stripe's
      * edge is a step on one line, the texture behind it smooth); the claim's
      * rate is the slower of the two. */
@@ -757,6 +770,18 @@ describe_exponent(char *buf, size_t size, const char *name, double x, const doub
         snprintf(buf, size, "%s %.3g [%.3g, %.3g] -> fitted %.3g", name, x, ci[0], ci[1], used);
 }
 
+/* issue 11 (model): a fixed-rate claim (published or the user's) checked far
+ * out in the model fitted to the directions of its spec. */
+static void
+model_far_out(const aniso_verify_result *r, const claimspec *cs, aniso_verify_claim *tc)
+{
+    const aniso_verify_direction *dp[8];
+    size_t k;
+    for (k = 0; k < cs->ndir; k++)
+        dp[k] = &r->directions[cs->dir_index[k]];
+    aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, tc);
+}
+
 static int
 run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
            size_t nspec, aniso_verify_result *r)
@@ -796,6 +821,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         aniso_variance_fit upper;
         int undetermined = 0;
 
+        if (cs->skip)   /* issue 11 (model) */
+            continue;
         if (o->progress)
             o->progress(o->progress_ctx, name, cs->label, 0.3 + 0.7 * (double) c / (double) nspec);
         st = aniso_integrand_alloc(cs->integrand, &cs->params, &f);
@@ -819,6 +846,10 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         vo.shear_set = cs->sheared;
         vo.shear = cs->shear;
         st = aniso_variance_sweep(s, f, &vo, &vr);
+        /* issue 11 (model): the measurement must agree with the exact
+         * identity from the same sets; if not, aniso is wrong (exit 4). */
+        if (!st && (st = aniso_variance_identity_check(vr, 0.0)))
+            aniso_variance_result_free(vr);
         if (st) {
             aniso_integrand_free(f);
             break;
@@ -874,8 +905,14 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             rd[k].c = d->c_used;
             rd[k].measure = d->lattice ? 1.0 : d->measure;
         }
-        if (!undetermined)
-            st = aniso_rate_combine(cs->cls, cs->d_rate, rd, cs->ndir, &cl->rate, &dominant);
+        if (!undetermined) {
+            /* issue 11 (model): the rate with gamma_k's growth (N^-(p - g)). */
+            double gk[8];
+            for (k = 0; k < cs->ndir; k++)
+                gk[k] = r->directions[cs->dir_index[k]].g_used;
+            st = aniso_modelcheck_rate_growth(cs->cls, cs->d_rate, rd, gk, cs->ndir, &cl->rate,
+                                              &dominant);
+        }
         if (!st && !undetermined && cs->ndir2) {
             aniso_rate r2;
             size_t dom2 = 0;
@@ -988,6 +1025,14 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)
                               && fabs(cl->model_slope_common - cl->expected_slope)
                                  > cl->tolerance;
+        /* issue 11 (model): the claim checked far out in the fitted model. */
+        {
+            const aniso_verify_direction *dp[8];
+            for (k = 0; k < cs->ndir; k++)
+                dp[k] = &r->directions[cs->dir_index[k]];
+            aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, cl);
+            aniso_modelcheck_verify_shape(dp, cs->ndir, cs->cls, cs->d_rate, vr, cl);
+        }
 
         /* The published claims, from the sampler's type. */
         for (i = 0; o->theory_claims && rates && rates[i].claim && !st; i++) {
@@ -998,6 +1043,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
                      rates[i].citation);
             st = add_fixed_claim(r, base, "theory", rates[i].p_num, rates[i].p_den, rates[i].q,
                                  1, rule);
+            if (!st)
+                model_far_out(r, cs, &r->claims[r->nclaims - 1]);
         }
         /* The user's claims. */
         for (u = 0; u < o->nuser_claims && !st; u++) {
@@ -1008,6 +1055,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             snprintf(rule, sizeof rule, "the user's claim '%s'", uc->text);
             st = add_fixed_claim(r, base, "user", uc->rate.p_num, uc->rate.p_den, uc->rate.q,
                                  uc->upper_bound, rule);
+            if (!st)
+                model_far_out(r, cs, &r->claims[r->nclaims - 1]);
         }
         aniso_integrand_free(f);
     }
@@ -1156,6 +1205,11 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         aniso_integrand_params_default(&ball->params);
     } else if (d == 4) {
         long s2 = (long) llround(o.shear);
+        /* issue 11 (model): a non-integer plane shear s is allowed; the
+         * light field is then not periodic in (u, v), so the unsheared claim
+         * has no lattice directions and is skipped, while sheared by s (shift,
+         * then shear) it is exactly 2-D integration of T along (a, b, 0, 0). */
+        int s_int = o.shear == floor(o.shear);
         claimspec *lf = &specs[nspec++], *lfs = &specs[nspec++], *g4 = &specs[nspec++];
         long v[4][4] = { { 1, 0, 0, 0 }, { 0, 0, 1, 0 }, { 1, 0, 1, 0 }, { 1, 1, 1, 1 } };
         for (i = 0; i < 4; i++) {
@@ -1164,7 +1218,7 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         }
         /* L = T(x - s u, y - s v): unsheared, the estimator sees directions
          * (a, b, -s a, -s b); sheared by s, (a, b, 0, 0). */
-        if ((st = add_plane_lines(&ds, -s2, lf)))
+        if (s_int && (st = add_plane_lines(&ds, -s2, lf)))
             goto fail;
         for (i = 0; i < nspec; i++)
             aniso_integrand_params_default(&specs[i].params);
@@ -1174,11 +1228,20 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
         lf->cls = ANISO_RATE_BEST;
         lf->d_rate = 2;
         lf->params.shear = (double) s2;
+        if (!s_int) {
+            snprintf(lf->label, sizeof lf->label, "lightfield s=%g, no shear", o.shear);
+            lf->params.shear = o.shear;
+            lf->skip = 1;
+        }
         *lfs = *lf;
+        lfs->skip = 0;
         lfs->key = "lf-sheared";
         snprintf(lfs->label, sizeof lfs->label, "lightfield s=%ld, sheared by %ld", s2, s2);
+        if (!s_int)
+            snprintf(lfs->label, sizeof lfs->label, "lightfield s=%g, sheared by %g", o.shear,
+                     o.shear);
         lfs->sheared = 1;
-        lfs->shear = (double) s2;
+        lfs->shear = lf->params.shear;
         lfs->ndir = 0;
         if ((st = add_plane_lines(&ds, 0, lfs)))
             goto fail;

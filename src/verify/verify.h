@@ -122,6 +122,9 @@ typedef struct {
                                  * 0: the fitted value (the interval holds none
                                  * or several candidates) */
     int c_undetermined;         /* c's interval holds >= 3 candidates: no rate */
+    /* issue 11 (model): the level gamma_k at the largest N and its growth
+     * gamma_k ~ N^g_k over the sweep (modelcheck.h); g_used in the rate. */
+    double gamma_k, g_k, g_k_ci[2], g_used;
     /* Mean profile at each N of the sweep (for the model and the report). */
     size_t nbins[16];
     double *rho[16], *mean[16];
@@ -149,6 +152,17 @@ typedef struct {
     int model_disagrees;         /* the model slope is beyond the tolerance of the
                                   * symbolic rate: the monomial law is inadequate */
     char model_note[160];
+    /* issue 11 (model): the claim checked far out in the fitted model
+     * (aniso_modelcheck_verify_claim): local slope at N = 2^40 and at the
+     * measured range's end; holds; holds but pre-asymptotic; the sentence. */
+    double asymptotic_slope, asymptotic_local;
+    int asymptotic_holds, asymptotic_pre;
+    char asymptotic_note[320];
+    /* issue 11 (model): whether the fitted model describes the measured
+     * sweep (aniso_modelcheck_verify_shape): 1 applies, 0 does not (the
+     * symbolic rate is then not the sampler's), -1 not tested. */
+    int model_applies;
+    char model_applies_note[240];
     /* measurement */
     double slope, slope_ci[2];
     double slope_upper;          /* slope over the upper half of the sweep */
