@@ -1,8 +1,8 @@
 /* test_report.c: gnuplot figures (plot.h) and convergence reports
  * (report.h): files written, figures drawn or honestly not drawn,
  * report.json valid against doc/report-schema.json, every file the page
- * refers to present, a user's point file, folder replacement, and the
- * provisional verdict rule.  Sizes are tiny so the suite stays fast. */
+ * refers to present, a user's point file (judged by verify, the one
+ * verdict engine), and folder replacement.  Sizes are tiny so the suite stays fast. */
 #include <config.h>
 
 #include <check.h>
@@ -624,8 +624,9 @@ START_TEST(test_report_input)
                                                                        0), "n")), 64);
     for (i = 0; i < json_array_size(json_object_get(doc, "verdicts")); i++) {
         json_t *row = json_array_get(json_object_get(doc, "verdicts"), i);
-        ck_assert_str_eq(json_string_value(json_object_get(row, "source")),
-                         "report (provisional rule)");
+        /* one verdict engine: point files are judged by verify too */
+        ck_assert_int_eq(strncmp(json_string_value(json_object_get(row, "source")),
+                                 "verify: ", 8), 0);
     }
     json_decref(doc);
     aniso_report_result_free(r);
@@ -665,8 +666,28 @@ START_TEST(test_report_without_gnuplot)
     ck_assert_str_eq(json_string_value(json_object_get(doc, "status")), "incomplete");
     ck_assert(json_is_null(json_object_get(json_object_get(doc, "provenance"), "gnuplot")));
     ck_assert_uint_gt(json_array_size(json_object_get(doc, "verdicts")), 0);
-    json_decref(doc);
     html = slurp(dir, "index.html");
+    {
+        /* At a glance, every verdict that is not a PASS says why: its
+         * reason appears once there and once in the Verdicts table. */
+        size_t i, nonpass = 0;
+        for (i = 0; i < json_array_size(json_object_get(doc, "verdicts")); i++) {
+            json_t *row = json_array_get(json_object_get(doc, "verdicts"), i);
+            const char *why = json_string_value(json_object_get(row, "reason"));
+            const char *p;
+            size_t seen = 0;
+            if (strcmp(json_string_value(json_object_get(row, "verdict")), "PASS") == 0
+                || strpbrk(why, "<>&\""))
+                continue;
+            nonpass++;
+            for (p = html; (p = strstr(p, why)); p++)
+                seen++;
+            ck_assert_msg(seen >= 2, "reason '%s' shown %zu times", why, seen);
+        }
+        /* tiny sizes: the intervals are too wide for a PASS */
+        ck_assert_uint_gt(nonpass, 0);
+    }
+    json_decref(doc);
     ck_assert_ptr_nonnull(strstr(html, "Figure not drawn"));
     ck_assert_ptr_nonnull(strstr(html, "gnuplot-nox"));
     ck_assert_ptr_null(strstr(html, "<img"));   /* no broken pictures */
@@ -735,36 +756,6 @@ START_TEST(test_report_prove_status)
 }
 END_TEST
 
-START_TEST(test_judge)
-{
-    aniso_report_verdict v;
-    memset(&v, 0, sizeof v);
-    v.tolerance = 0.1;
-    v.threshold = 0.1;
-    v.expected_slope = -1.5;
-    v.measured_slope = -1.45;
-    v.measured_ci[0] = -1.5 + 0.02;  /* [-1.48, -1.40]: -1.5 within 0.1 of it */
-    v.measured_ci[1] = -1.40;
-    aniso_report_judge(&v);
-    ck_assert_int_eq(v.verdict, ANISO_VERDICT_PASS);
-    v.expected_slope = -1.0;          /* 0.3 away */
-    aniso_report_judge(&v);
-    ck_assert_int_eq(v.verdict, ANISO_VERDICT_FAIL);
-    ck_assert_ptr_nonnull(strstr(v.reason, "outside"));
-    v.measured_ci[0] = -1.9;          /* half-width 0.25 > 0.1 */
-    aniso_report_judge(&v);
-    ck_assert_int_eq(v.verdict, ANISO_VERDICT_INCONCLUSIVE);
-    v.measured_ci[0] = NAN;           /* no interval */
-    aniso_report_judge(&v);
-    ck_assert_int_eq(v.verdict, ANISO_VERDICT_INCONCLUSIVE);
-    v.measured_ci[0] = -1.5;
-    v.expected_slope = NAN;           /* no prediction */
-    v.reason[0] = '\0';
-    aniso_report_judge(&v);
-    ck_assert_int_eq(v.verdict, ANISO_VERDICT_INCONCLUSIVE);
-}
-END_TEST
-
 START_TEST(test_folder_name)
 {
     ck_assert_str_eq(aniso_report_folder_name("jitter"), "jitter");
@@ -784,7 +775,6 @@ report_suite(void)
     tcase_add_test(tp, test_plot_render);
     tcase_add_test(tp, test_plot_batch_failure);
     tcase_add_test(tp, test_plot_no_gnuplot);
-    tcase_add_test(tr, test_judge);
     tcase_add_test(tr, test_folder_name);
     tcase_add_test(tr, test_report_sampler);
     tcase_add_test(tr, test_report_4d);

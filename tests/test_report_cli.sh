@@ -2,7 +2,7 @@
 # test_report_cli.sh: `aniso report` as a user runs it (tiny sizes so that it
 # takes seconds): the folder and its files, the message saying where the page
 # is, no progress bar when standard error is not a terminal, a user's point
-# file, several samplers with their comparison page, usage errors; then the
+# files (with the same verdicts as `aniso verify --input`), several samplers with their comparison page, usage errors; then the
 # page rendered in headless Chromium: a screenshot that is not blank, and
 # every image loaded.  The Chromium part is skipped (exit 77) when Chromium
 # is not installed.
@@ -28,9 +28,25 @@ check "unknown sampler: exit 3" test $? -eq 3
 check "unknown sampler: message" grep -q "no-such-sampler" "$tmp/err"
 check "unknown sampler: no folder" test ! -e "$tmp/x/no-such-sampler"
 
-# one sampler
+# one sampler; an interrupted earlier run left its temporary folder, which
+# this run removes (nobody holds its lock), while a live run's is kept
+mkdir -p "$tmp/r/.jitter.tmp-AbC123" "$tmp/r/.jitter.tmp-LiVe00"
+echo stale >"$tmp/r/.jitter.tmp-AbC123/report.json"
+holder=""
+if command -v flock >/dev/null 2>&1; then
+    flock -x "$tmp/r/.jitter.tmp-LiVe00" sh -c 'echo $$ >"$0"; exec sleep 600' "$tmp/holder.pid" &
+    holder=$!
+    i=0; while [ ! -s "$tmp/holder.pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+fi
 "$ANISO" report --sampler jitter --tiny --no-prove -o "$tmp/r" >"$tmp/out" 2>"$tmp/err"
 rc=$?
+check "stale temporary folder removed" test ! -e "$tmp/r/.jitter.tmp-AbC123"
+if [ -n "$holder" ]; then
+    check "live temporary folder kept" test -d "$tmp/r/.jitter.tmp-LiVe00"
+    kill "$(cat "$tmp/holder.pid")" 2>/dev/null
+    wait "$holder" 2>/dev/null
+fi
+rm -rf "$tmp/r/.jitter.tmp-LiVe00"
 if [ $rc -eq 0 ]; then ok; else bad "report jitter: exit $rc: $(cat "$tmp/err")"; fi
 check "says where the page is" grep -q "open $tmp/r/jitter/index.html" "$tmp/out"
 check "index.html" test -s "$tmp/r/jitter/index.html"
@@ -49,13 +65,36 @@ if command -v gnuplot >/dev/null 2>&1; then
     check "script redraws" sh -c "cd '$tmp/r/jitter' && rm -f radial-XY.png && gnuplot radial-XY.gp && test -s radial-XY.png"
 fi
 
-# a user's point file
-"$ANISO" generate --sampler jitter -n 64 -r 4 --seed 3 -o "$tmp/mine.txt" >/dev/null 2>&1
-"$ANISO" report --input "$tmp/mine.txt" --tiny --no-prove -o "$tmp/r" >"$tmp/out2" 2>"$tmp/err2"
+# a user's point files, one per N: judged by verify, the one verdict engine,
+# so `report --input` and `verify --input` at the same sizes and seed give
+# the same verdicts with the same reasons, claim by claim.
+for n in 16 64 256 1024; do
+    "$ANISO" generate --sampler jitter -n $n -r 4 --seed 3 -o "$tmp/mine-$n.txt" >/dev/null 2>&1
+done
+set -- --input "$tmp/mine-16.txt" --input "$tmp/mine-64.txt" --input "$tmp/mine-256.txt" \
+    --input "$tmp/mine-1024.txt" --n-range 16:1024 --profile-range 16:1024 -r 32 --seed 5
+"$ANISO" report "$@" --tiny --no-prove -o "$tmp/r" >"$tmp/out2" 2>"$tmp/err2"
 rc=$?
 if [ $rc -eq 0 ]; then ok; else bad "report --input: exit $rc: $(cat "$tmp/err2")"; fi
-check "input folder" test -s "$tmp/r/mine/index.html"
-check "input kind" grep -q '"kind": "input"' "$tmp/r/mine/report.json"
+check "input folder" test -s "$tmp/r/mine-16/index.html"
+check "input kind" grep -q '"kind": "input"' "$tmp/r/mine-16/report.json"
+check "input reproduce has the sizes" grep -q -- '--n-range 16:1024 -r 32 --profile-range 16:1024' "$tmp/r/mine-16/report.json"
+"$ANISO" verify "$@" --json >"$tmp/verify.json" 2>"$tmp/err5"
+check "verify --input: exit 0 or 1" test $? -le 1
+if command -v jq >/dev/null 2>&1; then
+    jq -r '.verdicts[] | "\(.verdict) \(.reason)"' "$tmp/r/mine-16/report.json" >"$tmp/v-report"
+    jq -r '.results[].claims[] | "\(.verdict) \(.reason)"' "$tmp/verify.json" >"$tmp/v-verify"
+    check "input: some verdicts" test -s "$tmp/v-verify"
+    if cmp -s "$tmp/v-report" "$tmp/v-verify"; then ok; else
+        bad "report --input and verify --input disagree: $(diff "$tmp/v-report" "$tmp/v-verify")"
+    fi
+else
+    echo "test_report_cli: jq is not installed: the verdict comparison is skipped"
+fi
+# one file is one N: verify cannot fit a rate, and the report says so
+"$ANISO" report --input "$tmp/mine-64.txt" --tiny --no-prove -o "$tmp/r1" >"$tmp/out6" 2>"$tmp/err6"
+check "one input file: exit 4" test $? -eq 4
+check "one input file: reason" grep -q "fewer than 2 valid N" "$tmp/err6"
 
 # several samplers and their comparison page
 "$ANISO" report --sampler random --sampler stratified2d --tiny --no-prove -o "$tmp/m" >"$tmp/out3" 2>"$tmp/err3"

@@ -52,7 +52,9 @@ help(void)
            "3 minutes on 2 cores.  Figures need gnuplot (ANISO_GNUPLOT overrides its\n"
            "path); without it the page says so and keeps the data and scripts.\n\n"
            "Exit status: 0 every report complete; 4 some piece failed (said on the page\n"
-           "and below) or a folder could not be written; 2 usage; 3 bad input.\n");
+           "and below) or a folder could not be written; 2 usage; 3 bad input.\n\n"
+           "Every verdict is `aniso verify`'s: the same sizes and seed give the same\n"
+           "verdicts for a sampler, an exec: sampler or point files (--input).\n");
 }
 
 typedef struct {
@@ -121,7 +123,7 @@ print_result(const aniso_report_result *r)
 int
 aniso_cmd_report(int argc, char **argv)
 {
-    enum { O_ALL = 256, O_SEED, O_THOROUGH, O_TINY, O_PROOFS, O_NOPROVE };
+    enum { O_ALL = 256, O_SEED, O_THOROUGH, O_TINY, O_PROOFS, O_NOPROVE, O_NRANGE, O_PRANGE };
     static const struct option opts[] = {
         { "sampler", required_argument, NULL, 's' },
         { "input", required_argument, NULL, 'i' },
@@ -133,6 +135,10 @@ aniso_cmd_report(int argc, char **argv)
         { "tiny", no_argument, NULL, O_TINY },
         { "proofs", required_argument, NULL, O_PROOFS },
         { "no-prove", no_argument, NULL, O_NOPROVE },
+        { "n-range", required_argument, NULL, O_NRANGE },
+        { "profile-range", required_argument, NULL, O_PRANGE },
+        { "realizations", required_argument, NULL, 'r' },
+        { "realisations", required_argument, NULL, 'r' },
         { "quiet", no_argument, NULL, 'q' },
         { "help", no_argument, NULL, 'h' },
         { NULL, 0, NULL, 0 }
@@ -146,7 +152,7 @@ aniso_cmd_report(int argc, char **argv)
 
     aniso_report_options_default(&o);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "s:i:o:d:qh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:i:o:d:r:qh", opts, NULL)) != -1) {
         st = 0;
         switch (c) {
         case 's':
@@ -169,6 +175,17 @@ aniso_cmd_report(int argc, char **argv)
         case O_TINY: o.tiny = 1; break;
         case O_PROOFS: o.proofs_dir = optarg; break;
         case O_NOPROVE: o.no_prove = 1; break;
+        case O_NRANGE:
+            st = aniso_cli_parse_range(cmd, "--n-range", optarg, &o.variance_n_min,
+                                       &o.variance_n_max);
+            break;
+        case O_PRANGE:
+            st = aniso_cli_parse_range(cmd, "--profile-range", optarg, &o.profile_n_min,
+                                       &o.profile_n_max);
+            break;
+        case 'r':
+            st = aniso_cli_parse_size(cmd, "--realizations", optarg, &o.variance_realizations);
+            break;
         case 'q': quiet = 1; break;
         case 'h': help(); return ANISO_EXIT_OK;
         default: return aniso_cli_usage_error(cmd, "unknown option");
@@ -184,6 +201,8 @@ aniso_cmd_report(int argc, char **argv)
         return aniso_cli_usage_error(cmd, "-o needs a folder");
     if (o.thorough && o.tiny)
         return aniso_cli_usage_error(cmd, "give --thorough or --tiny, not both");
+    if (o.variance_realizations && o.variance_realizations < 8)
+        return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
     if (d && !sampler)
         return aniso_cli_usage_error(cmd, "--dim goes with --sampler");
     o.dim = d;

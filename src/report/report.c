@@ -24,6 +24,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <time.h>
@@ -53,7 +54,6 @@
 #define MAX_N 64            /* N values in a profile sweep */
 #define MAX_DIRS 16         /* table directions */
 #define MAX_PROJ 4          /* 2-D projections shown */
-#define MAX_SWEEPS 12       /* variance sweeps per sampler */
 #define CONFIDENCE 0.95
 #define MODEL_TOLERANCE 0.1
 #define INCONCLUSIVE_HALF_WIDTH 0.1
@@ -236,8 +236,50 @@ split_dir(const char *dir, char **parent, char **base)
 }
 
 /* A fresh hidden folder beside dir: PARENT/.BASE.tmp-XXXXXX. */
+/* Remove the temporary folders of earlier runs for parent/base that were
+ * interrupted (".BASE.tmp-XXXXXX" and its ".old"): a folder is stale when
+ * no process holds its lock (see make_temp_dir). */
+static void
+remove_stale_temps(const char *parent, const char *base)
+{
+    DIR *d = opendir(parent);
+    struct dirent *e;
+    size_t np = strlen(base) + 6;
+    char *prefix = malloc(np + 1);
+    if (!d || !prefix) {
+        if (d)
+            closedir(d);
+        free(prefix);
+        return;
+    }
+    snprintf(prefix, np + 1, ".%s.tmp-", base);
+    while ((e = readdir(d))) {
+        const char *rest;
+        char *p;
+        int fd;
+        if (strncmp(e->d_name, prefix, np) != 0)
+            continue;
+        rest = e->d_name + np;
+        if (strlen(rest) != 6 && !(strlen(rest) == 10 && strcmp(rest + 6, ".old") == 0))
+            continue;
+        if (!(p = path_join(parent, e->d_name)))
+            continue;
+        fd = open(p, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        if (fd >= 0) {
+            if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+                remove_tree(p);
+            close(fd);
+        }
+        free(p);
+    }
+    closedir(d);
+    free(prefix);
+}
+
+/* A new temporary folder beside dir for building it, locked (*lock: its
+ * descriptor, or -1) while this run lives. */
 static int
-make_temp_dir(const char *dir, char **tmp)
+make_temp_dir(const char *dir, char **tmp, int *lock)
 {
     char *parent = NULL, *base = NULL, *t;
     size_t n;
@@ -257,6 +299,7 @@ make_temp_dir(const char *dir, char **tmp)
         free(base);
         return aniso_error(ANISO_ENOMEM, "out of memory");
     }
+    remove_stale_temps(parent, base);
     snprintf(t, n, "%s/.%s.tmp-XXXXXX", parent, base);
     free(parent);
     free(base);
@@ -269,6 +312,13 @@ make_temp_dir(const char *dir, char **tmp)
     um = umask(0);
     umask(um);
     chmod(t, 0777 & ~um);
+    /* Held until the run ends (the kernel drops it if the process dies), so
+     * that a later run can tell a live temporary folder from a stale one. */
+    *lock = open(t, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (*lock >= 0 && flock(*lock, LOCK_EX | LOCK_NB) != 0) {
+        close(*lock);
+        *lock = -1;
+    }
     *tmp = t;
     return ANISO_SUCCESS;
 }
@@ -375,6 +425,21 @@ put_ci(FILE *fp, double x, double lo, double hi)
                 fmt(c, sizeof c, hi));
 }
 
+/* A fitted exponent that must be >= 0 (b_k, c_k): a negative fit is a
+ * failure of the fit, not a measurement, and is flagged as one. */
+static void
+put_fitted(FILE *fp, const char *name, double x, double lo, double hi)
+{
+    if (!(isfinite(x) && x < 0)) {
+        put_ci(fp, x, lo, hi);
+        return;
+    }
+    fprintf(fp, "<span class=\"unphysical\">outside its range (%s &ge; 0): the fit gave ",
+            name);
+    put_ci(fp, x, lo, hi);
+    fputs("</span>", fp);
+}
+
 /* s with & < > " escaped for HTML, into buf (truncated to size). */
 static const char *
 esc(char *buf, size_t size, const char *s)
@@ -438,27 +503,19 @@ typedef struct {
     int have_growth;
 } direction;
 
+/* What the variance JSON of one sweep says about its integrand. */
 typedef struct {
     char id[96];           /* file-name part, e.g. "disk", "lightfield-sheared" */
     char spec[256];
     aniso_integrand_class cls;
-    int sheared;           /* 0 none; 1 by the (near) depth; 2 by the far depth */
+    int sheared;
     double shear;
-    char shear_note[64];   /* "by the plane's depth" */
-    long step_dir[ANISO_MAX_DIM];
-    size_t step_len;
-    aniso_integrand *f;    /* NULL when it could not be made */
-    /* what the claim is computed from */
-    int claimable;
-    int worst;             /* worst-case class (else best) */
-    unsigned claim_d;      /* dimension of the integrand's spectrum */
-    size_t cdir[MAX_DIRS]; /* directions (indices into rctx.dirs) */
-    size_t ncdir;
-    char claim_note[200];  /* why the claim uses these directions, or why none */
+    char shear_note[64];
 } sweep_spec;
 
 typedef struct {
     aniso_report_options o;
+    aniso_report_options given;   /* as the caller gave them (for "reproduce") */
     char name[256];
     char kind[16];                /* builtin, exec, input */
     char *dir, *tmp;
@@ -480,9 +537,8 @@ typedef struct {
     int gnuplot_ok;
     char gnuplot_msg[512], gnuplot_version[128];
     const json_t *prove;
-    /* variance sweeps */
-    sweep_spec sw[MAX_SWEEPS];
-    size_t nsw;
+    aniso_sampler *vsmp;          /* point files as a sampler, for verify (owns copies) */
+    int tmp_lock;                 /* lock on tmp (see make_temp_dir), -1 or 0: none */
     /* profile sweep */
     size_t pn[MAX_N], npn, ispec;  /* N values, index of the spectrum N */
     direction dirs[MAX_DIRS];
@@ -1765,219 +1821,6 @@ out:
 
 /* ---- variance sweeps ------------------------------------------------------------------------ */
 
-/* The index of direction v in c->dirs, added (with this label) if new;
- * MAX_DIRS when the table is full. */
-static size_t
-dir_index(rctx *c, const long *v, const char *label, const char *plain)
-{
-    size_t i, j;
-    for (i = 0; i < c->ndirs; i++) {
-        int same = 1, opp = 1;
-        for (j = 0; j < c->d; j++) {
-            same &= c->dirs[i].vec[j] == v[j];
-            opp &= c->dirs[i].vec[j] == -v[j];
-        }
-        if (same || opp)
-            return i;
-    }
-    if (c->ndirs >= MAX_DIRS)
-        return MAX_DIRS;
-    add_dir(c, v, label, plain);
-    return c->ndirs - 1;
-}
-
-static void
-claim_dirs_all(sweep_spec *w, size_t ntable)
-{
-    size_t i;
-    for (i = 0; i < ntable && w->ncdir < MAX_DIRS; i++)
-        w->cdir[w->ncdir++] = i;
-}
-
-/* Lattice directions of the plane spanned by (1,0,a,0) and (0,1,0,a) of a
- * 4-D set: where the spectrum of T(x + a u, y + a v) lies. */
-static void
-claim_dirs_plane(rctx *c, sweep_spec *w, long a)
-{
-    long v[4][4] = { { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 1, 1, 0, 0 }, { 1, -1, 0, 0 } };
-    static const char *const nm[4] = { "x", "y", "diag", "antidiag" };
-    size_t i, k;
-    for (i = 0; i < 4; i++) {
-        char label[64], plain[64];
-        v[i][2] = v[i][0] * a;
-        v[i][3] = v[i][1] * a;
-        if (a == 0) {
-            snprintf(label, sizeof label, "%s (%ld,%ld,0,0)",
-                     i < 2 ? (i ? "y axis" : "x axis") : (i == 2 ? "XY diagonal" : "XY anti-diagonal"),
-                     v[i][0], v[i][1]);
-            snprintf(plain, sizeof plain, "%s", i == 0 ? "x" : i == 1 ? "y" : i == 2 ? "xy-diag"
-                                                                                   : "xy-antidiag");
-        } else {
-            snprintf(label, sizeof label, "(%ld,%ld,%ld,%ld): %s of T(x%+ldu, y%+ldv)", v[i][0],
-                     v[i][1], v[i][2], v[i][3], nm[i], a, a);
-            snprintf(plain, sizeof plain, "plane%+ld-%s", a, nm[i]);
-        }
-        k = dir_index(c, v[i], label, plain);
-        if (k < MAX_DIRS)
-            w->cdir[w->ncdir++] = k;
-    }
-}
-
-static int
-is_integer(double x)
-{
-    return isfinite(x) && fabs(x) < 1e6 && x == floor(x);
-}
-
-/* The integrands of the variance section, their shears, and the directions
- * each claim is computed from (added to the direction table). */
-static void
-prepare_sweeps(rctx *c)
-{
-    sweep_spec *sw = c->sw;
-    size_t n = 0, i, ntable = c->ndirs;
-#define ADD(idv, specv, clsv) do { memset(&sw[n], 0, sizeof sw[n]); \
-        snprintf(sw[n].id, sizeof sw[n].id, "%s", idv); \
-        snprintf(sw[n].spec, sizeof sw[n].spec, "%s", specv); \
-        sw[n].cls = clsv; sw[n].shear = NAN; n++; } while (0)
-    ADD("gaussian", "gaussian", ANISO_INTEGRAND_BEST);
-    if (c->d == 1) {
-        ADD("step-x", "step", ANISO_INTEGRAND_LINE);
-        sw[n - 1].step_dir[0] = 1;
-        sw[n - 1].step_len = 1;
-    } else if (c->d == 2) {
-        ADD("disk", "disk", ANISO_INTEGRAND_WORST);
-        ADD("step-x", "step", ANISO_INTEGRAND_LINE);
-        sw[n - 1].step_dir[0] = 1;
-        sw[n - 1].step_dir[1] = 0;
-        sw[n - 1].step_len = 2;
-    } else if (c->d == 3) {
-        ADD("ball", "ball", ANISO_INTEGRAND_WORST);
-    } else if (c->d == 4) {
-        ADD("lightfield", "lightfield", ANISO_INTEGRAND_BEST);
-        ADD("lightfield-sheared", "lightfield", ANISO_INTEGRAND_BEST);
-        sw[n - 1].sheared = 1;
-        snprintf(sw[n - 1].shear_note, sizeof sw[n - 1].shear_note, "by the plane's depth");
-        ADD("occluder", "lightfield-occluder", ANISO_INTEGRAND_LINE);
-        ADD("occluder-sheared-near", "lightfield-occluder", ANISO_INTEGRAND_LINE);
-        sw[n - 1].sheared = 1;
-        snprintf(sw[n - 1].shear_note, sizeof sw[n - 1].shear_note,
-                 "by the nearest depth (occluder)");
-        ADD("occluder-sheared-far", "lightfield-occluder", ANISO_INTEGRAND_LINE);
-        sw[n - 1].sheared = 2;
-        snprintf(sw[n - 1].shear_note, sizeof sw[n - 1].shear_note,
-                 "by the farthest depth (textured plane)");
-    }
-#undef ADD
-    c->nsw = n;
-    for (i = 0; i < n; i++) {
-        sweep_spec *w = &sw[i];
-        aniso_integrand_params ip;
-        double plane = NAN, occ = NAN, s;
-        int st;
-        aniso_integrand_params_default(&ip);
-        ip.dim = c->d;
-        if (w->step_len) {
-            ip.direction = w->step_dir;
-            ip.direction_len = w->step_len;
-        }
-        if ((st = aniso_integrand_alloc(w->spec, &ip, &w->f))) {
-            problem_lib(c, "variance", w->id, st);
-            w->f = NULL;
-            snprintf(w->claim_note, sizeof w->claim_note, "the integrand could not be made");
-            continue;
-        }
-        if (strncmp(w->spec, "lightfield", 10) == 0) {
-            if (aniso_integrand_lightfield_shears(w->f, &plane, &occ) != ANISO_SUCCESS)
-                aniso_error_clear();
-        }
-        if (w->sheared)
-            w->shear = strcmp(w->spec, "lightfield") == 0 || w->sheared == 2 ? plane : occ;
-        s = w->sheared ? w->shear : 0.0;
-        /* Where the integrand's spectral energy lies decides the directions. */
-        switch (w->cls) {
-        case ANISO_INTEGRAND_BEST: case ANISO_INTEGRAND_WORST:
-            w->worst = w->cls == ANISO_INTEGRAND_WORST;
-            if (strcmp(w->spec, "lightfield") == 0) {
-                /* L(x + s u, y + s v, u, v) = T(x + (s - s_plane) u, ...): its spectrum is
-                 * the 2-D plane spanned by (1,0,s-s_p,0) and (0,1,0,s-s_p). */
-                double a = s - plane;
-                w->claim_d = 2;
-                if (!is_integer(a)) {
-                    snprintf(w->claim_note, sizeof w->claim_note, "the shear offset %.3g is not "
-                             "an integer, so the texture's plane holds no lattice direction",
-                             a);
-                    break;
-                }
-                claim_dirs_plane(c, w, (long) a);
-                w->claimable = w->ncdir > 0;
-                snprintf(w->claim_note, sizeof w->claim_note, "the texture's spectrum lies in "
-                         "the plane of (1,0,%ld,0) and (0,1,0,%ld): the infimum over its "
-                         "directions, 2-D best case", (long) a, (long) a);
-            } else {
-                w->claim_d = (unsigned) c->d;
-                claim_dirs_all(w, ntable);
-                w->claimable = w->ncdir > 0;
-                snprintf(w->claim_note, sizeof w->claim_note, "the infimum over the %zu measured "
-                         "directions (each taken as a cone of equal measure)", w->ncdir);
-            }
-            break;
-        case ANISO_INTEGRAND_LINE:
-            w->worst = 1;
-            w->claim_d = 1;
-            if (strcmp(w->spec, "step") == 0) {
-                size_t k = dir_index(c, w->step_dir, "step direction", "step");
-                if (k < MAX_DIRS)
-                    w->cdir[w->ncdir++] = k;
-                w->claimable = w->ncdir > 0;
-                snprintf(w->claim_note, sizeof w->claim_note, "a step's spectrum lies on one "
-                         "lattice line, |f^(j p)|^2 ~ j^-2: the 1-D worst case along it");
-            } else {
-                /* The occluder's edge frac(x + (s - s1) u) < w: the line (1,0,s-s1,0). */
-                double a = s - occ;
-                long v[ANISO_MAX_DIM];
-                char label[64], plain[64];
-                size_t k;
-                if (!is_integer(a)) {
-                    snprintf(w->claim_note, sizeof w->claim_note, "the shear offset %.3g is not "
-                             "an integer: the occluder's edge is on no lattice line", a);
-                    break;
-                }
-                memset(v, 0, sizeof v);
-                v[0] = 1;
-                v[2] = (long) a;
-                snprintf(label, sizeof label, "(1,0,%ld,0): occluder edge", (long) a);
-                snprintf(plain, sizeof plain, "edge%+ld", (long) a);
-                k = dir_index(c, v, label, plain);
-                if (k < MAX_DIRS)
-                    w->cdir[w->ncdir++] = k;
-                w->claimable = w->ncdir > 0;
-                snprintf(w->claim_note, sizeof w->claim_note, "the occluder's edge puts its "
-                         "energy on the lattice line (1,0,%ld,0) (~ j^-2): the 1-D worst case "
-                         "along it, which dominates the smooth texture", (long) a);
-            }
-            break;
-        default:
-            snprintf(w->claim_note, sizeof w->claim_note, "no rule for this integrand class");
-        }
-    }
-}
-
-static const char *
-class_label(aniso_integrand_class k)
-{
-    switch (k) {
-    case ANISO_INTEGRAND_BEST: return "smooth (best case)";
-    case ANISO_INTEGRAND_WORST: return "convex body (worst case)";
-    case ANISO_INTEGRAND_LINE: return "discontinuous along lines";
-    default: return "user integrand";
-    }
-}
-
-/* The rate the theory predicts for one sweep from the measured directional
- * fits.  Returns 1 and fills v's expectation, or 0 with the reason in why. */
-static int predict_rate(rctx *c, const sweep_spec *sw, const aniso_integrand *f,
-                        aniso_report_verdict *v, char *why, size_t whysize);
 static void section_variance(rctx *c);
 static void pretty_rate(char *buf, size_t size, const char *text, double slope, double q);
 
@@ -2229,263 +2072,6 @@ verdict_json_add(json_t *arr, const aniso_report_verdict *v)
     json_array_append_new(arr, o);
 }
 
-void
-aniso_report_judge(aniso_report_verdict *v)
-{
-    double lo = v->measured_ci[0], hi = v->measured_ci[1];
-    double half = 0.5 * (hi - lo), tol = isfinite(v->tolerance) ? v->tolerance : 0.0;
-    double thr = isfinite(v->threshold) ? v->threshold : INCONCLUSIVE_HALF_WIDTH;
-    if (!isfinite(v->expected_slope)) {
-        v->verdict = ANISO_VERDICT_INCONCLUSIVE;
-        if (!v->reason[0])
-            snprintf(v->reason, sizeof v->reason, "no predicted rate");
-        return;
-    }
-    if (!isfinite(v->measured_slope) || !isfinite(lo) || !isfinite(hi)) {
-        v->verdict = ANISO_VERDICT_INCONCLUSIVE;
-        snprintf(v->reason, sizeof v->reason, "no confidence interval for the measured slope "
-                 "(fewer than 3 usable N)");
-        return;
-    }
-    if (half > thr) {
-        v->verdict = ANISO_VERDICT_INCONCLUSIVE;
-        snprintf(v->reason, sizeof v->reason, "the slope's interval is too wide: half-width "
-                 "%.3g > %.3g", half, thr);
-        return;
-    }
-    if (v->expected_slope >= lo - tol && v->expected_slope <= hi + tol) {
-        v->verdict = ANISO_VERDICT_PASS;
-        snprintf(v->reason, sizeof v->reason, "%.3f lies in [%.3f, %.3f] ± %.2g",
-                 v->expected_slope, lo, hi, tol);
-    } else {
-        v->verdict = ANISO_VERDICT_FAIL;
-        snprintf(v->reason, sizeof v->reason, "%.3f lies outside [%.3f, %.3f] ± %.2g (by %.3f)",
-                 v->expected_slope, lo, hi, tol,
-                 v->expected_slope < lo - tol ? lo - tol - v->expected_slope
-                                              : v->expected_slope - hi - tol);
-    }
-}
-
-static void
-section_variance_own(rctx *c)
-{
-    size_t i;
-    json_t *arr = json_array(), *ver = json_array();
-    json_object_set_new(c->doc, "variance", arr);
-    json_object_set_new(c->doc, "verdicts", ver);
-
-    for (i = 0; i < c->nsw; i++) {
-        sweep_spec *w = &c->sw[i];
-        const aniso_integrand *f = w->f;
-        aniso_variance_options vo;
-        aniso_variance_result *r = NULL;
-        aniso_report_verdict v;
-        json_t *o;
-        char what[128], why[256];
-        int st, have_theory;
-
-        snprintf(what, sizeof what, "variance: %s", w->id);
-        progress(c, what, 0.45 + 0.45 * (double) i / (double) c->nsw);
-        if (!f) {
-            o = variance_json(w, NULL, NULL);
-            json_object_set_new(o, "integrand", json_string(w->spec));
-            json_object_set_new(o, "error", json_string("the integrand could not be made"));
-            json_array_append_new(arr, o);
-            continue;
-        }
-        aniso_variance_options_default(&vo);
-        vo.n_min = c->o.variance_n_min;
-        vo.n_max = c->o.variance_n_max;
-        vo.n_ratio = c->o.variance_ratio;
-        vo.realizations = c->o.variance_realizations;
-        vo.seed = c->o.seed;
-        vo.predict_max_n = c->o.predict_max_n;
-        vo.predict_realizations = c->o.predict_realizations;
-        vo.confidence = CONFIDENCE;
-        if (w->sheared && isfinite(w->shear)) {
-            vo.shear_set = 1;
-            vo.shear = w->shear;
-        }
-        if (c->smp && c->type) {
-            st = aniso_variance_sweep(c->smp, f, &vo, &r);
-        } else {
-            size_t nv[ANISO_VARIANCE_MAX_POINTS], cnt, k, got = 0;
-            aniso_pointset **sets;
-            cnt = n_sweep(c, vo.n_min, vo.n_max, vo.n_ratio, nv, ANISO_VARIANCE_MAX_POINTS);
-            sets = calloc(cnt ? cnt : 1, sizeof *sets);
-            st = sets ? ANISO_SUCCESS : aniso_error(ANISO_ENOMEM, "out of memory");
-            for (k = 0; k < cnt && !st; k++) {
-                st = get_set(c, nv[k], c->smp ? c->o.exec_realizations : (size_t) -1, &sets[k]);
-                if (!st)
-                    got++;
-            }
-            if (!st && got == 0)
-                st = aniso_error(ANISO_EINVAL, "no point sets for the sweep");
-            if (!st)
-                st = aniso_variance_sweep_pointsets((const aniso_pointset *const *) sets, got, f,
-                                                    &vo, &r);
-            for (k = 0; k < got; k++)
-                aniso_pointset_free(sets[k]);
-            free(sets);
-        }
-        if (st) {
-            problem_lib(c, "variance", w->id, st);
-            o = variance_json(w, f, NULL);
-            json_object_set_new(o, "error", json_string(c->res->problems
-                                                            ? c->res->messages[c->res->problems - 1]
-                                                            : "failed"));
-            json_array_append_new(arr, o);
-            continue;
-        }
-        o = variance_json(w, f, r);
-
-        /* The claim and its verdict. */
-        memset(&v, 0, sizeof v);
-        snprintf(v.integrand, sizeof v.integrand, "%s", aniso_integrand_name(f));
-        snprintf(v.integrand_class, sizeof v.integrand_class, "%s",
-                 aniso_integrand_class_name(w->cls));
-        v.sheared = w->sheared != 0;
-        v.shear = w->shear;
-        v.measured_slope = r->fit.slope;
-        v.measured_ci[0] = r->fit.slope_lo;
-        v.measured_ci[1] = r->fit.slope_hi;
-        v.n_min = r->fit.n_min;
-        v.n_max = r->fit.n_max;
-        v.tolerance = MODEL_TOLERANCE;
-        v.threshold = INCONCLUSIVE_HALF_WIDTH;
-        v.expected_slope = v.log_power = NAN;
-        snprintf(v.source, sizeof v.source, "report (provisional rule)");
-        why[0] = '\0';
-        have_theory = predict_rate(c, w, f, &v, why, sizeof why);
-        if (!have_theory) {
-            snprintf(v.claim, sizeof v.claim, "Var[%s%s%s] has the rate its spectrum predicts",
-                     aniso_integrand_name(f), w->sheared ? ", sheared " : "",
-                     w->sheared ? w->shear_note : "");
-            snprintf(v.expected_text, sizeof v.expected_text, "none");
-            snprintf(v.reason, sizeof v.reason, "no prediction: %s", why);
-            snprintf(v.basis, sizeof v.basis, "%s", w->claim_note);
-        }
-        aniso_report_judge(&v);
-        verdict_json_add(ver, &v);
-        c->res->verdicts++;
-        if (v.verdict == ANISO_VERDICT_PASS)
-            c->res->pass++;
-        else if (v.verdict == ANISO_VERDICT_FAIL)
-            c->res->fail++;
-        else
-            c->res->inconclusive++;
-        {
-            json_t *t = json_object();
-            json_object_set_new(t, "available", json_boolean(have_theory));
-            json_object_set_new(t, "slope", jnum(v.expected_slope));
-            json_object_set_new(t, "log_power", jnum(v.log_power));
-            json_object_set_new(t, "text", json_string(have_theory ? v.expected_text : why));
-            json_object_set_new(t, "basis", json_string(v.basis));
-            json_object_set_new(o, "theory", t);
-        }
-        json_object_set_new(o, "verdict", json_string(aniso_verdict_name(v.verdict)));
-        {
-            theory_line tl;
-            memset(&tl, 0, sizeof tl);
-            tl.slope = v.expected_slope;
-            tl.q = v.log_power;
-            snprintf(tl.text, sizeof tl.text, "%s", v.expected_text);
-            snprintf(tl.who, sizeof tl.who, "predicted");
-            json_object_set_new(o, "figure",
-                                jstr(variance_figure(c, w->id, aniso_integrand_name(f),
-                                                     class_label(w->cls), r, &tl,
-                                                     have_theory ? 1 : 0)));
-        }
-        json_array_append_new(arr, o);
-        aniso_variance_result_free(r);
-    }
-}
-
-/* ---- predicted rates ---------------------------------------------------------------------- */
-
-static int
-predict_rate(rctx *c, const sweep_spec *w, const aniso_integrand *f, aniso_report_verdict *v,
-             char *why, size_t whysize)
-{
-    aniso_rate_direction rd[MAX_DIRS];
-    size_t idx[MAX_DIRS], m = 0, dom = 0, i, skipped = 0;
-    aniso_rate rate;
-    aniso_rate_class cls = w->worst ? ANISO_RATE_WORST : ANISO_RATE_BEST;
-    char rt[64], ex[96];
-    int st;
-
-    if (!w->claimable) {
-        snprintf(why, whysize, "%s", w->claim_note);
-        return 0;
-    }
-    for (i = 0; i < w->ncdir; i++) {
-        const direction *dr = &c->dirs[w->cdir[i]];
-        const aniso_profile_fit *ft;
-        double b, cc;
-        if (!c->npn || !dr->have[c->ispec]) {
-            skipped++;
-            continue;
-        }
-        ft = &dr->fit[c->ispec];
-        if (ft->flat) {
-            b = 0.0;
-            cc = 0.0;
-        } else {
-            b = ft->b_k > 0 ? ft->b_k : 0.0;
-            cc = dr->have_growth ? dr->growth.c_k : NAN;
-            if (isfinite(cc) && cc < 0)
-                cc = 0.0;
-        }
-        if (!isfinite(b) || !isfinite(cc)) {
-            skipped++;
-            continue;
-        }
-        rd[m].b = b;
-        rd[m].c = cc;
-        rd[m].measure = 1.0;
-        idx[m++] = w->cdir[i];
-    }
-    if (m == 0) {
-        snprintf(why, whysize, "no direction of the claim has a fitted b_k and c_k (%s)",
-                 w->claim_note);
-        return 0;
-    }
-    if (m == 1)
-        st = aniso_rate_predict(cls, rd[0].b, w->claim_d, rd[0].c, &rate);
-    else
-        st = aniso_rate_combine(cls, w->claim_d, rd, m, &rate, &dom);
-    if (st) {
-        snprintf(why, whysize, "the rate module refused the inputs: %s", aniso_error_message());
-        aniso_error_clear();
-        return 0;
-    }
-    if (aniso_rate_format(&rate, rt, sizeof rt) != ANISO_SUCCESS) {
-        aniso_error_clear();
-        snprintf(rt, sizeof rt, "N^-%.4g", rate.p);
-    } else {
-        char pr[64];
-        pretty_rate(pr, sizeof pr, rt, -rate.p, rate.q);
-        snprintf(rt, sizeof rt, "%s", pr);
-    }
-    v->expected_slope = -rate.p;
-    v->log_power = rate.q;
-    snprintf(v->expected_text, sizeof v->expected_text, "%s", rt);
-    if (w->sheared)
-        snprintf(ex, sizeof ex, ", sheared %s (s = %g)", w->shear_note, w->shear);
-    else
-        ex[0] = '\0';
-    snprintf(v->claim, sizeof v->claim, "Var[%s%s] = O(%s)", aniso_integrand_name(f), ex, rt);
-    {
-        const direction *dd = &c->dirs[idx[dom]];
-        snprintf(v->basis, sizeof v->basis, "%s %s in %u-D; set by %s: b_k = %.3g, c_k = %.3g "
-                 "(%s)%s; %s", aniso_rate_class_name(cls), rate.regime ? rate.regime : "",
-                 w->claim_d, dd->label, rd[dom].b, rd[dom].c,
-                 rate.exact ? "rational" : "inexact",
-                 skipped ? "; some directions had no fit" : "", w->claim_note);
-    }
-    return 1;
-}
-
 /* ---- `aniso prove` status ------------------------------------------------------------------- */
 
 static int
@@ -2651,7 +2237,7 @@ static const char *const page_css =
     "font-size:.85em;color:#fff}"
     ".PASS{background:#1e8449}.FAIL{background:#c0392b}.INCONCLUSIVE{background:#b9770e}"
     ".problems{background:#fff3f0;border:1px solid #c0392b;border-radius:6px;padding:8px 16px}"
-    ".muted{color:#666}"
+    ".muted{color:#666}.unphysical{color:#c0392b}"
     "details{margin:6px 0}summary{cursor:pointer;color:#15324f}"
     "td img{display:block}"
     "table.mini{margin:0;font-size:.85em;background:transparent}"
@@ -2837,6 +2423,12 @@ html_sampler(FILE *fp, const json_t *doc)
             put_num(fp, get_d(x, "expected_slope"));
             fputs("</td><td>", fp);
             put_badge(fp, get_s(x, "verdict"));
+            /* Only a PASS needs no explanation at a glance. */
+            if (get_s(x, "verdict") && strcmp(get_s(x, "verdict"), "PASS") != 0) {
+                fputs("<br><span class=\"muted\">", fp);
+                html_esc(fp, get_s(x, "reason"));
+                fputs("</span>", fp);
+            }
             fputs("</td></tr>\n", fp);
         }
         if (!json_array_size(ver))
@@ -2966,7 +2558,8 @@ html_sampler(FILE *fp, const json_t *doc)
         free(vec);
         put_num(fp, get_d(y, "n"));
         fputs("</td><td class=\"num\">", fp);
-        put_ci(fp, get_d(y, "b_k"), get_ci(y, "b_k_ci", 0), get_ci(y, "b_k_ci", 1));
+        put_fitted(fp, "b<sub>k</sub>", get_d(y, "b_k"), get_ci(y, "b_k_ci", 0),
+                   get_ci(y, "b_k_ci", 1));
         fputs("</td><td class=\"num\">", fp);
         put_num(fp, get_d(y, "gamma_k"));
         fputs("</td><td class=\"num\">", fp);
@@ -2974,7 +2567,8 @@ html_sampler(FILE *fp, const json_t *doc)
         fputs("</td><td class=\"num\">", fp);
         put_ci(fp, get_d(y, "N_k"), get_ci(y, "N_k_ci", 0), get_ci(y, "N_k_ci", 1));
         fputs("</td><td class=\"num\">", fp);
-        put_ci(fp, get_d(y, "c_k"), get_ci(y, "c_k_ci", 0), get_ci(y, "c_k_ci", 1));
+        put_fitted(fp, "c<sub>k</sub>", get_d(y, "c_k"), get_ci(y, "c_k_ci", 0),
+                   get_ci(y, "c_k_ci", 1));
         fputs("</td><td>", fp);
         if (!json_is_true(json_object_get(y, "fitted")))
             fputs("no fit (see problems)", fp);
@@ -3172,11 +2766,13 @@ html_sampler(FILE *fp, const json_t *doc)
             if (json_is_true(json_object_get(y, "flat")))
                 fputs(", flat", fp);
             fputs("</td><td class=\"num\">", fp);
-            put_ci(fp, get_d(y, "b_k"), get_ci(y, "b_k_ci", 0), get_ci(y, "b_k_ci", 1));
+            put_fitted(fp, "b<sub>k</sub>", get_d(y, "b_k"), get_ci(y, "b_k_ci", 0),
+                   get_ci(y, "b_k_ci", 1));
             fputs("</td><td class=\"num\">", fp);
             put_num(fp, get_d(y, "N_k"));
             fputs("</td><td class=\"num\">", fp);
-            put_ci(fp, get_d(y, "c_k"), get_ci(y, "c_k_ci", 0), get_ci(y, "c_k_ci", 1));
+            put_fitted(fp, "c<sub>k</sub>", get_d(y, "c_k"), get_ci(y, "c_k_ci", 0),
+                   get_ci(y, "c_k_ci", 1));
             fputs("</td><td class=\"num\">(", fp);
             put_num(fp, get_d(y, "b_used"));
             fputs(", ", fp);
@@ -3283,11 +2879,14 @@ write_json_file(const char *dir, const char *name, const json_t *doc)
         free(path);
         return st;
     }
+    errno = 0;
     if (json_dumpf(doc, aniso_outfile_stream(f), JSON_INDENT(1) | JSON_PRESERVE_ORDER
                                                      | JSON_REAL_PRECISION(17)) != 0
         || fputc('\n', aniso_outfile_stream(f)) == EOF) {
+        int e = errno;
         aniso_outfile_abort(f);
-        st = aniso_error(ANISO_EIO, "%s: write error", path);
+        st = aniso_error(ANISO_EIO, "%s: write error: %s", path,
+                         e ? strerror(e) : "the document could not be encoded");
         free(path);
         return st;
     }
@@ -3308,10 +2907,13 @@ write_html_file(const char *dir, const char *name, void (*fn)(FILE *, const json
         free(path);
         return st;
     }
+    errno = 0;
     fn(aniso_outfile_stream(f), doc);
     if (ferror(aniso_outfile_stream(f))) {
+        int e = errno;
         aniso_outfile_abort(f);
-        st = aniso_error(ANISO_EIO, "%s: write error", path);
+        st = aniso_error(ANISO_EIO, "%s: write error: %s", path,
+                         e ? strerror(e) : "unknown cause");
         free(path);
         return st;
     }
@@ -3378,8 +2980,7 @@ rctx_free(rctx *c)
         for (k = 0; k < MAX_N; k++)
             if (c->dirs[i].have[k])
                 aniso_profile_fit_clear(&c->dirs[i].fit[k]);
-    for (i = 0; i < c->nsw; i++)
-        aniso_integrand_free(c->sw[i].f);
+    aniso_sampler_free(c->vsmp);
     for (i = 0; i < c->ncache; i++)
         aniso_pointset_free(c->cache[i]);
     free(c->cache);
@@ -3387,6 +2988,8 @@ rctx_free(rctx *c)
         remove_tree(c->tmp);
         free(c->tmp);
     }
+    if (c->tmp_lock > 0)
+        close(c->tmp_lock);
     free(c->dir);
     json_decref(c->doc);
 }
@@ -3426,6 +3029,29 @@ draw_figures(rctx *c)
                 "are written)", failed, c->gnuplot_msg);
     free(ok);
     free(msgs);
+}
+
+/* The sizes the caller set beyond the mode's (g: as given, r: resolved),
+ * as `aniso report` options, before the "-o DIR" that ends cmd. */
+static void
+append_size_flags(const aniso_report_options *g, const aniso_report_options *r, char *cmd,
+                  size_t size)
+{
+    char flags[256] = "", *o = strstr(cmd, " -o ");
+    size_t k = 0;
+    if (g->variance_n_min || g->variance_n_max)
+        k += (size_t) snprintf(flags + k, sizeof flags - k, " --n-range %zu:%zu",
+                               r->variance_n_min, r->variance_n_max);
+    if (g->variance_realizations && k < sizeof flags)
+        k += (size_t) snprintf(flags + k, sizeof flags - k, " -r %zu",
+                               r->variance_realizations);
+    if ((g->profile_n_min || g->profile_n_max) && k < sizeof flags)
+        snprintf(flags + k, sizeof flags - k, " --profile-range %zu:%zu", r->profile_n_min,
+                 r->profile_n_max);
+    if (flags[0] && o && strlen(cmd) + strlen(flags) < size) {
+        memmove(o + strlen(flags), o, strlen(o) + 1);
+        memcpy(o, flags, strlen(flags));
+    }
 }
 
 static void
@@ -3479,6 +3105,7 @@ build_header(rctx *c)
                      (unsigned long long) c->o.seed,
                      c->o.thorough ? " --thorough" : c->o.tiny ? " --tiny" : "", qd);
     }
+    append_size_flags(&c->given, &c->o, cmd, sizeof cmd);
     json_object_set_new(pv, "command", json_string(c->o.command_line ? c->o.command_line : cmd));
     json_object_set_new(pv, "reproduce", json_string(cmd));
     json_object_set_new(pv, "seed", json_integer((json_int_t) c->o.seed));
@@ -3546,7 +3173,7 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     c->problems = json_array();
     if (!c->doc || !c->figures || !c->problems)
         return aniso_error(ANISO_ENOMEM, "out of memory");
-    if ((st = make_temp_dir(c->dir, &c->tmp)))
+    if ((st = make_temp_dir(c->dir, &c->tmp, &c->tmp_lock)))
         return st;
     progress(c, "starting", 0.0);
 
@@ -3636,6 +3263,7 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
     if (!c)
         return aniso_error(ANISO_ENOMEM, "out of memory");
     c->o = *o;
+    c->given = *o;
     resolve(&c->o);
     c->base = base;
     c->span = span;
@@ -3712,6 +3340,30 @@ cmp_sets(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* The point files as a sampler for verify, which then judges them by the
+ * same rules as `aniso verify --input` (named, as there, by the first
+ * file).  The sampler owns copies: the report keeps its own sets. */
+static int
+input_sampler(rctx *c, const char *name)
+{
+    aniso_pointset **copies = calloc(c->ninputs, sizeof *copies);
+    size_t i, ncopy = 0;
+    int st = ANISO_SUCCESS;
+    if (!copies)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (i = 0; i < c->ninputs && !st; i++)
+        if (!(st = aniso_pointset_slice(c->inputs[i], 0,
+                                        aniso_pointset_realizations(c->inputs[i]), &copies[i])))
+            ncopy++;
+    if (!st)
+        st = aniso_sampler_alloc_sets(name, copies, ncopy, &c->vsmp);
+    if (st)
+        for (i = 0; i < ncopy; i++)
+            aniso_pointset_free(copies[i]);
+    free(copies);
+    return st;
+}
+
 int
 aniso_report_input(const char *const *files, size_t count, const char *dir,
                    const aniso_report_options *o, aniso_report_result **out)
@@ -3734,6 +3386,7 @@ aniso_report_input(const char *const *files, size_t count, const char *dir,
     if (!c)
         return aniso_error(ANISO_ENOMEM, "out of memory");
     c->o = *o;
+    c->given = *o;
     resolve(&c->o);
     c->span = 1.0;
     check_gnuplot(c);
@@ -3775,6 +3428,8 @@ aniso_report_input(const char *const *files, size_t count, const char *dir,
         if (aniso_pointset_realizations(c->inputs[i]) > 1)
             c->deterministic = 0;
     }
+    if ((st = input_sampler(c, files[0])))
+        goto fail;
     if (!(c->dir = strdup(dir))) {
         st = aniso_error(ANISO_ENOMEM, "out of memory");
         goto fail;
@@ -3819,6 +3474,33 @@ put_thumb(FILE *fp, const json_t *doc, const char *folder, const char *fig, cons
     fputs("\" width=\"180\" alt=\"", fp);
     html_esc(fp, alt);
     fputs("\"></a>", fp);
+}
+
+/* Why a sweep's verdict on the comparison page is not PASS: the reason of
+ * the claim it shows (same integrand and shear, same verdict, the
+ * spectrum's claim first). */
+static void
+put_sweep_reason(FILE *fp, const json_t *doc, const json_t *sweep)
+{
+    const char *verdict = get_s(sweep, "verdict"), *integrand = get_s(sweep, "integrand");
+    const json_t *v, *best = NULL;
+    size_t i;
+    if (!verdict || !integrand || strcmp(verdict, "PASS") == 0)
+        return;
+    json_array_foreach(json_object_get(doc, "verdicts"), i, v) {
+        const char *vi = get_s(v, "integrand"), *vv = get_s(v, "verdict");
+        if (!vi || !vv || strcmp(vi, integrand) || strcmp(vv, verdict)
+            || json_is_true(json_object_get(v, "sheared"))
+                   != json_is_true(json_object_get(sweep, "sheared")))
+            continue;
+        if (!best || (get_s(v, "source") && strcmp(get_s(v, "source"), "verify: spectrum") == 0))
+            best = v;
+    }
+    if (best && get_s(best, "reason")) {
+        fputs("<br><span class=\"muted\">", fp);
+        html_esc(fp, get_s(best, "reason"));
+        fputs("</span>", fp);
+    }
 }
 
 static void
@@ -3906,14 +3588,22 @@ html_index(FILE *fp, const json_t *sum)
             fputs("<tr><td>", fp);
             html_esc(fp, get_s(y, "label"));
             fputs("</td><td class=\"num\">", fp);
-            if (isfinite(get_d(y, "b_k")))
-                snprintf(b1, sizeof b1, "%.2f", get_d(y, "b_k"));
-            else
-                snprintf(b1, sizeof b1, "&ndash;");
-            fputs(b1, fp);
+            if (isfinite(get_d(y, "b_k")) && get_d(y, "b_k") < 0) {
+                fprintf(fp, "<span class=\"unphysical\" title=\"outside its range (b_k &ge; 0): "
+                        "the fit gave %.2f\">n/a</span>", get_d(y, "b_k"));
+            } else {
+                if (isfinite(get_d(y, "b_k")))
+                    snprintf(b1, sizeof b1, "%.2f", get_d(y, "b_k"));
+                else
+                    snprintf(b1, sizeof b1, "&ndash;");
+                fputs(b1, fp);
+            }
             fputs("</td><td class=\"num\">", fp);
             if (json_is_true(json_object_get(y, "flat")))
                 fputs("<i>flat</i>", fp);
+            else if (isfinite(get_d(y, "c_k")) && get_d(y, "c_k") < 0)
+                fprintf(fp, "<span class=\"unphysical\" title=\"outside its range (c_k &ge; 0): "
+                        "the fit gave %.2f\">n/a</span>", get_d(y, "c_k"));
             else if (isfinite(get_d(y, "c_k"))) {
                 snprintf(b1, sizeof b1, "%.2f", get_d(y, "c_k"));
                 fputs(b1, fp);
@@ -3944,6 +3634,7 @@ html_index(FILE *fp, const json_t *sum)
                 fputs("&ndash;", fp);
             fputs("</td><td>", fp);
             put_badge(fp, get_s(y, "verdict"));
+            put_sweep_reason(fp, doc, y);
             fputs("</td></tr>", fp);
         }
         fputs("</table>", fp);
@@ -4240,12 +3931,19 @@ section_variance_verify(rctx *c)
     json_t *arr, *ver, *dirs;
     size_t k, i;
     int st;
+    aniso_sampler *s = c->smp ? c->smp : c->vsmp;
 
+    if (!s) {
+        problem(c, "verdicts", "no sampler and no point files to verify");
+        return ANISO_EINVAL;
+    }
     aniso_verify_options_default(&vo);
     vo.n_min = c->o.variance_n_min;
     vo.n_max = c->o.variance_n_max;
     vo.n_ratio = c->o.variance_ratio;
-    vo.realizations = c->type ? c->o.variance_realizations : c->o.exec_realizations;
+    /* Every run of an exec: sampler is a process: it gets its own (smaller)
+     * realisation count; point files are rotated, which is cheap. */
+    vo.realizations = c->smp && !c->type ? c->o.exec_realizations : c->o.variance_realizations;
     vo.profile_n_min = c->o.profile_n_min;
     vo.profile_n_max = c->o.profile_n_max;
     vo.profile_ratio = c->o.profile_ratio;
@@ -4261,7 +3959,7 @@ section_variance_verify(rctx *c)
     vo.progress = verify_progress;
     vo.progress_ctx = c;
     progress(c, "verify", 0.40);
-    if ((st = aniso_verify_sampler(c->smp, &vo, &r))) {
+    if ((st = aniso_verify_sampler(s, &vo, &r))) {
         problem_lib(c, "verdicts", "aniso verify", st);
         return st;
     }
@@ -4364,16 +4062,14 @@ section_variance_verify(rctx *c)
     return ANISO_SUCCESS;
 }
 
+/* Every verdict comes from verify (one engine for built-in samplers,
+ * exec: samplers and point files); when verify cannot run, the page says
+ * why and shows no verdicts rather than a second opinion. */
 static void
 section_variance(rctx *c)
 {
-    /* verify takes samplers of 2, 3 or 4 dimensions; point files and other
-     * dimensions get the report's own sweeps and provisional rule. */
-    if (c->smp && c->d >= 2 && c->d <= 4) {
-        if (section_variance_verify(c) == ANISO_SUCCESS)
-            return;
-        problem(c, "verdicts", "falling back to the report's own sweeps and provisional rule");
+    if (section_variance_verify(c) != ANISO_SUCCESS) {
+        json_object_set_new(c->doc, "variance", json_array());
+        json_object_set_new(c->doc, "verdicts", json_array());
     }
-    prepare_sweeps(c);
-    section_variance_own(c);
 }

@@ -1,9 +1,12 @@
 /* report.h: one sampler's convergence report (a folder with index.html,
  * report.json and the figures), and a page comparing all built-in samplers.
  *
- * The report holds no mathematics: it runs the library (sampler, spectrum,
- * profile, fit, variance, integrand, rate, prove) with the sizes of
- * aniso_report_options, collects every number into one JSON document
+ * The report holds no mathematics and makes no judgement: it runs the
+ * library (sampler, spectrum, profile, fit, prove) with the sizes of
+ * aniso_report_options, takes every verdict from aniso_verify_sampler()
+ * (built-in and exec: samplers, and point files, which verify takes as a
+ * sampler of fixed sets, exactly as `aniso verify --input` does), collects
+ * every number into one JSON document
  * (report.json, schema doc/report-schema.json) and renders index.html from
  * that document, so every number on the page is in the JSON.
  *
@@ -63,9 +66,8 @@ typedef struct {
     double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
     aniso_verdict verdict;
     char reason[320];
-    char source[64];          /* who decided: "verify: spectrum", "verify: theory" (the
-                               * rate published for the sampler) or "report (provisional
-                               * rule)" for point files, which verify cannot take */
+    char source[64];          /* who decided: "verify: spectrum" or "verify: theory" (the
+                               * rate published for the sampler) */
 } aniso_report_verdict;
 
 /* ---- options ----------------------------------------------------------------- */
@@ -140,15 +142,6 @@ int aniso_report_many(const char *dir, const char *const *specs, size_t n,
 /* The folder name used for a sampler spec (exec: and file names are made
  * safe); static storage per thread. */
 const char *aniso_report_folder_name(const char *spec);
-
-/* ---- the verdict rule ----------------------------------------------------- */
-
-/* The provisional verdict for point files (verify needs a sampler): PASS
- * when [lo - tolerance, hi + tolerance] contains the expected slope, FAIL
- * when not, INCONCLUSIVE when the interval is missing or its half-width
- * exceeds threshold.  Fills v->verdict and v->reason from the other
- * fields. */
-void aniso_report_judge(aniso_report_verdict *v);
 
 #ifdef __cplusplus
 }
