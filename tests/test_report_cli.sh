@@ -96,6 +96,14 @@ fi
 check "one input file: exit 4" test $? -eq 4
 check "one input file: reason" grep -q "fewer than 2 valid N" "$tmp/err6"
 
+# an exec: sampler is judged by verify too: its report has verdicts
+"$ANISO" report --sampler "exec:$ANISO generate --sampler random -n {n} --seed {seed}" --tiny \
+    --no-prove -o "$tmp/e" >"$tmp/out7" 2>"$tmp/err7"
+rc=$?
+if [ $rc -eq 0 ]; then ok; else bad "report exec: exit $rc: $(cat "$tmp/err7")"; fi
+check "exec: verdicts" sh -c "! grep -q ': 0 PASS, 0 FAIL, 0 INCONCLUSIVE' '$tmp/out7'"
+check "exec: verify decided" grep -q '"source": "verify: ' "$tmp"/e/*/report.json
+
 # several samplers and their comparison page
 "$ANISO" report --sampler random --sampler stratified2d --tiny --no-prove -o "$tmp/m" >"$tmp/out3" 2>"$tmp/err3"
 rc=$?
