@@ -687,6 +687,25 @@ START_TEST(test_report_without_gnuplot)
         /* tiny sizes: the intervals are too wide for a PASS */
         ck_assert_uint_gt(nonpass, 0);
     }
+    {
+        /* A fitted b_k or c_k below 0 is outside its physical range: each
+         * one in the direction tables is flagged, none shown as a plain
+         * measurement (so the flags on the page match the JSON's count). */
+        static const char *const tables[2] = { "directions", "verify_directions" };
+        static const char *const keys[2] = { "b_k", "c_k" };
+        size_t t, i, k, negative = 0, flagged = 0;
+        const char *p;
+        for (t = 0; t < 2; t++)
+            for (i = 0; i < json_array_size(json_object_get(doc, tables[t])); i++)
+                for (k = 0; k < 2; k++) {
+                    json_t *x = json_object_get(json_array_get(json_object_get(doc, tables[t]),
+                                                               i), keys[k]);
+                    negative += json_is_number(x) && json_number_value(x) < 0;
+                }
+        for (p = html; (p = strstr(p, "outside its range")); p++)
+            flagged++;
+        ck_assert_uint_eq(flagged, negative);
+    }
     json_decref(doc);
     ck_assert_ptr_nonnull(strstr(html, "Figure not drawn"));
     ck_assert_ptr_nonnull(strstr(html, "gnuplot-nox"));
