@@ -1,46 +1,11 @@
-/* report/collect_spectra.c: what the report measures itself: the point-set pictures, the expected
- * spectra with their radial mean and anisotropy, the directional profiles
- * and their fits over an N sweep, and the angular scan. */
+/* report/collect_spectra.c: what the report measures itself: the point-set
+ * pictures, the expected spectra with their radial mean and anisotropy, the
+ * directional profiles and their fits over an N sweep, and the angular scan. */
 #include <config.h>
 
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE 1
 #endif
-
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <time.h>
-#include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <jansson.h>
-
-#include "../core/error.h"
-#include "../spectrum/fit.h"
-#include "../verify/integrand.h"
-#include "../core/outfile.h"
-#include "plot.h"
-#include "../core/pointset.h"
-#include "../spectrum/profile.h"
-#include "../theory/prove.h"
-#include "../theory/rate.h"
-#include "report.h"
-#include "../core/rng.h"
-#include "../samplers/sampler.h"
-#include "../spectrum/spectrum.h"
-#include "../verify/variance.h"
-#include "../verify/verify.h"
 
 #include "internal.h"
 

@@ -1,45 +1,11 @@
-/* report/collect_verify.c: the variance sweeps, predicted rates and verdicts, all taken from
- * aniso_verify_sampler() through verify.h (the report never judges). */
+/* report/collect_verify.c: the variance sweeps, predicted rates and
+ * verdicts, all taken from aniso_verify_sampler() through verify.h (the
+ * report never judges). */
 #include <config.h>
 
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE 1
 #endif
-
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <time.h>
-#include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <jansson.h>
-
-#include "../core/error.h"
-#include "../spectrum/fit.h"
-#include "../verify/integrand.h"
-#include "../core/outfile.h"
-#include "plot.h"
-#include "../core/pointset.h"
-#include "../spectrum/profile.h"
-#include "../theory/prove.h"
-#include "../theory/rate.h"
-#include "report.h"
-#include "../core/rng.h"
-#include "../samplers/sampler.h"
-#include "../spectrum/spectrum.h"
-#include "../verify/variance.h"
-#include "../verify/verify.h"
 
 #include "internal.h"
 
@@ -176,32 +142,28 @@ out:
     return fig;
 }
 
+/* The measured sweep r of verify's result as the report's variance entry
+ * (id: its file-name part, label: verify's name of the sweep, cls: the
+ * integrand class of its claims). */
 static json_t *
-variance_json(const sweep_spec *sw, const aniso_integrand *f, const aniso_variance_result *r)
+variance_json(const char *id, const char *label, const char *cls,
+              const aniso_variance_result *r)
 {
     json_t *o = json_object(), *pts = json_array();
     size_t i;
     char ref[64];
-    json_object_set_new(o, "id", json_string(sw->id));
-    json_object_set_new(o, "integrand", json_string(f ? aniso_integrand_name(f)
-                                                     : r ? r->integrand : sw->spec));
-    json_object_set_new(o, "label", json_string(f ? aniso_integrand_name(f)
-                                                 : r ? r->integrand : sw->spec));
-    json_object_set_new(o, "description", jstr(f ? aniso_integrand_description(f)
-                                                : r ? r->integrand_description : NULL));
-    json_object_set_new(o, "class", json_string(aniso_integrand_class_name(sw->cls)));
-    json_object_set_new(o, "sheared", json_boolean(sw->sheared != 0));
-    json_object_set_new(o, "shear", jnum(sw->shear));
-    json_object_set_new(o, "shear_note", sw->sheared && sw->shear_note[0]
-                                             ? json_string(sw->shear_note) : json_null());
-    if (!r)
-        return json_object_set_new(o, "points", pts), o;
+    json_object_set_new(o, "id", json_string(id));
+    json_object_set_new(o, "integrand", json_string(r->integrand));
+    json_object_set_new(o, "label", json_string(label));
+    json_object_set_new(o, "description", json_string(r->integrand_description));
+    json_object_set_new(o, "class", json_string(cls));
+    json_object_set_new(o, "sheared", json_boolean(r->sheared != 0));
+    json_object_set_new(o, "shear", jnum(r->sheared ? r->shear : NAN));
+    json_object_set_new(o, "shear_note", json_null());
     snprintf(ref, sizeof ref, "%.17g", r->reference);
     json_object_set_new(o, "reference", jnum(r->reference));
-    json_object_set_new(o, "reference_text", json_string(f ? aniso_integrand_integral_text(f)
-                                                          : ref));
-    json_object_set_new(o, "reference_method", jstr(f ? aniso_integrand_integral_method(f)
-                                                     : "the integrand's reference integral"));
+    json_object_set_new(o, "reference_text", json_string(ref));
+    json_object_set_new(o, "reference_method", json_string("the integrand's reference integral"));
     json_object_set_new(o, "realizations", json_integer((json_int_t) r->realizations));
     json_object_set_new(o, "confidence", jnum(r->confidence));
     json_object_set_new(o, "deterministic", json_boolean(r->deterministic));
@@ -444,20 +406,8 @@ sweep_json(rctx *c, const aniso_verify_result *r, size_t k)
         json_array_append_new(th, t);
     }
     safe_id(id, sizeof id, r->sweep_label[k]);
-    {
-        sweep_spec w;
-        memset(&w, 0, sizeof w);
-        snprintf(w.id, sizeof w.id, "%s", id);
-        snprintf(w.spec, sizeof w.spec, "%s", vr->integrand);
-        w.sheared = vr->sheared;
-        w.shear = vr->sheared ? vr->shear : NAN;
-        o = variance_json(&w, NULL, vr);
-    }
     snprintf(clsbuf, sizeof clsbuf, "%s", cls ? cls : "unknown");
-    json_object_set_new(o, "integrand", json_string(vr->integrand));
-    json_object_set_new(o, "label", json_string(r->sweep_label[k]));
-    json_object_set_new(o, "description", json_string(vr->integrand_description));
-    json_object_set_new(o, "class", json_string(clsbuf));
+    o = variance_json(id, r->sweep_label[k], clsbuf, vr);
     json_object_set_new(o, "theories", th);
     /* The spectrum's claim first: it is what the page calls "theory". */
     {

@@ -1,46 +1,12 @@
-/* report/figure.c: the report's figures: each is a plot (plot.h) whose script and data go
- * into the folder; aniso_rpt_figure_new and the series helpers hold the set-up every
- * figure shares, and all of them are drawn in one gnuplot run. */
+/* report/figure.c: the report's figures: each is a plot (plot.h) whose
+ * script and data go into the folder; aniso_rpt_figure_new and the series
+ * helpers hold the set-up every figure shares, and all of them are drawn in
+ * one gnuplot run. */
 #include <config.h>
 
 #ifndef _GNU_SOURCE
 #define _GNU_SOURCE 1
 #endif
-
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <time.h>
-#include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <jansson.h>
-
-#include "../core/error.h"
-#include "../spectrum/fit.h"
-#include "../verify/integrand.h"
-#include "../core/outfile.h"
-#include "plot.h"
-#include "../core/pointset.h"
-#include "../spectrum/profile.h"
-#include "../theory/prove.h"
-#include "../theory/rate.h"
-#include "report.h"
-#include "../core/rng.h"
-#include "../samplers/sampler.h"
-#include "../spectrum/spectrum.h"
-#include "../verify/variance.h"
-#include "../verify/verify.h"
 
 #include "internal.h"
 

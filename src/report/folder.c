@@ -1,6 +1,6 @@
-/* report/folder.c: the report folder: built under a hidden temporary name beside its
- * final place (locked while the run lives, so that a later run can remove
- * the stale ones), written atomically, and renamed into place. */
+/* report/folder.c: the report folder: built under a hidden temporary name
+ * beside its final place (locked while the run lives, so that a later run
+ * can remove the stale ones), written atomically, and renamed into place. */
 #include <config.h>
 
 #ifndef _GNU_SOURCE
@@ -8,39 +8,9 @@
 #endif
 
 #include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
-#include <sys/types.h>
-#include <time.h>
 #include <unistd.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <jansson.h>
-
-#include "../core/error.h"
-#include "../spectrum/fit.h"
-#include "../verify/integrand.h"
-#include "../core/outfile.h"
-#include "plot.h"
-#include "../core/pointset.h"
-#include "../spectrum/profile.h"
-#include "../theory/prove.h"
-#include "../theory/rate.h"
-#include "report.h"
-#include "../core/rng.h"
-#include "../samplers/sampler.h"
-#include "../spectrum/spectrum.h"
-#include "../verify/variance.h"
-#include "../verify/verify.h"
 
 #include "internal.h"
 

@@ -15,18 +15,15 @@
 
 #include "../core/error.h"
 #include "../spectrum/fit.h"
-#include "../verify/integrand.h"
 #include "../core/outfile.h"
 #include "plot.h"
 #include "../core/pointset.h"
 #include "../spectrum/profile.h"
 #include "../theory/prove.h"
-#include "../theory/rate.h"
 #include "report.h"
 #include "../core/rng.h"
 #include "../samplers/sampler.h"
 #include "../spectrum/spectrum.h"
-#include "../verify/variance.h"
 #include "../verify/verify.h"
 
 
@@ -49,16 +46,6 @@ typedef struct {
     aniso_growth growth;
     int have_growth;
 } direction;
-
-/* What the variance JSON of one sweep says about its integrand. */
-typedef struct {
-    char id[96];           /* file-name part, e.g. "disk", "lightfield-sheared" */
-    char spec[256];
-    aniso_integrand_class cls;
-    int sheared;
-    double shear;
-    char shear_note[64];
-} sweep_spec;
 
 typedef struct {
     aniso_report_options o;
