@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 ACLOCAL_AMFLAGS = -I m4
 SUBDIRS = src tests proofs doc bench
 
@@ -16,3 +18,11 @@ bench: all
 .PHONY: fuzz
 fuzz: all
 	$(MAKE) -C tests fuzz
+
+# The long statistical tests (ANISO_TEST_LEVEL=expensive) and the C API
+# reference regenerated from the headers (doc/api.md).
+.PHONY: check-expensive api-doc
+check-expensive: all
+	$(MAKE) -C tests check-expensive
+api-doc:
+	$(MAKE) -C doc api-doc

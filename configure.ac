@@ -1,3 +1,5 @@
+dnl SPDX-License-Identifier: GPL-3.0-or-later
+dnl Copyright (C) 2026 the aniso authors; see COPYING.
 AC_PREREQ([2.69])
 AC_INIT([aniso], [0.1.0], [], [aniso])
 AC_CONFIG_SRCDIR([src/core/pointset.c])

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # Benchmarks: `make bench` builds the programs, runs them and writes
 # doc/benchmarks.md (machine, date, numbers).  They are not part of
 # `make check`: timings belong here, not in unit tests.

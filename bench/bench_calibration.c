@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* bench_calibration.c: how often verify's decision rule FAILs a true claim
  * (the family-wise false-FAIL rate, which must be at most alpha) and how
  * often it FAILs a claim whose exponent is off by 0.25 (the power, which

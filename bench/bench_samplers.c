@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* bench_samplers.c: single-threaded speed of every built-in sampler.
  *
  * For each sampler: N = its valid N nearest 2^20 (or the N given as the

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* bench_spectrum.c: the spectrum's exact and fast paths against a naive
  * double-precision direct sum of the same points on the same lattice.
  *

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* bench_theory.c: how long `aniso prove` takes over proofs/ (goal: under
  * 30 s CPU in all, issue 12; int() confirmed at two precisions and the
  * asymptotic sweeps moved out cost about twice the old 7 s), and one 60-digit integral; prints a Markdown section for

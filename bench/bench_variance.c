@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* bench_variance.c: wall-clock time of a variance sweep.
  *
  * Prints a Markdown section: one sampler (jitter, or the first argument)

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # Run the benchmark programs given as arguments and write their Markdown
 # sections, with the machine and date, to the file given first.
 set -eu

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # gen-api-doc.sh: write doc/api.md, the reference of libaniso's C API, from
 # the doc comments of the installed headers (those src/aniso.h includes, in
 # its order).  POSIX sh and awk only, so a fresh machine needs nothing more.
@@ -121,6 +123,9 @@ function flush(    i, names, sep, text, owner) {
 }
 BEGIN { state = "top"; ndoc = 0; ndecl = 0; out = ""; overview = "" }
 # The header's own leading comment: the module overview.
+# The licence notice (an SPDX comment) comes first and is not the overview.
+state == "top" && /SPDX-License-Identifier/ { state = ($0 ~ /\*\//) ? "top" : "licence"; next }
+state == "licence" { if ($0 ~ /\*\//) state = "top"; next }
 state == "top" {
     if ($0 ~ /^\/\*/) { state = "overview" }
     else next

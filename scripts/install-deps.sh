@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # Install the Debian packages aniso needs to build, test and report.
 # Skips packages that are already present; needs root or sudo for the rest.
 set -eu

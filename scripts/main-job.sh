@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # The main job on built-in defaults: a convergence report of every built-in
 # sampler in reports/ (reports/index.html compares them; reports/NAME/ holds
 # each sampler's page, report.json and figures).  About 3 minutes on 2 cores.

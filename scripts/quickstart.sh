@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # The README's first command: install what aniso needs (skipping what is
 # present), bootstrap, configure, build, and run the main job on its
 # built-in defaults.

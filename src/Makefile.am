@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # libaniso and the aniso program.  src/ is split by layer; each layer lists
 # its own files in LAYER/LAYER.am (paths relative to src/), included below in
 # dependency order.  A layer may include headers of the layers above it in

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* aniso.h: the whole libaniso API in one include: every installed header,
  * layer by layer (core, samplers, spectrum, theory, verify, report). */
 #ifndef ANISO_H

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # Test suites: one Check program per module (test_<module>.c), plus the CLI
 # tests that run the built binary.  Module groups add their suites through
 # the *.am fragments included at the end.

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # The include graph of src/ has no upward edge: a file in a layer includes
 # headers of its own layer or of lower layers only.  Layers, lowest first:
 # core samplers spectrum theory verify report cli.

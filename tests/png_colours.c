@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* png_colours.c: print "WIDTH HEIGHT COLOURS" of a PNG (distinct RGB
  * colours, counted up to 65536), for the report's screenshot test: a
  * blank page has one or two colours, a page with figures thousands. */

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # square-sampler.sh N SEED REALIZATION: a user's 2-D jittered sampler that
 # can only make N = m^2 points (it exits 3 for any other N), for
 # test_verify_cli.sh.  Realisation r of seed s is the same for the same (s, r).

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_cli.sh: run the built `aniso` as a user would: help, version, the
 # sampler table, generate for every sampler, user programs, and every
 # bad-input path (one-line message naming file and line, non-zero exit,

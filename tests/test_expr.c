@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_expr.c: the claim expression language: precedence, functions,
  * integrals and sums, definitions and scoping, the power-law split, and
  * parse errors that name the column. */

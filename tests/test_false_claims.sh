@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_false_claims.sh: the false-claim suite (issue 12 item 7).  Every
 # single-change false variant in false-claims/variants.txt must be
 # rejected by `aniso prove` (exit 1, the changed step FAILED or UNDECIDED,

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_fit.c: log-log slopes, the monomial model on exact profiles, and
  * the fitted b_k, rho_k and c_k of the built-in samplers against theory.
  *

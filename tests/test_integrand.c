@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_integrand.c: the test integrands: reference integrals against
  * independent quadratures, autocorrelations against direct integration of
  * f(x) f(x + t), spectra against Fourier coefficients, the light field's

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_modelcheck.c: the monomial model as a tested hypothesis: gamma_k's
  * growth and the rate it implies, the asymptotic check far out in the
  * model, and the model-against-identity agreement. */

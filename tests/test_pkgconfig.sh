@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_pkgconfig.sh: what a packager checks.  Install libaniso, its headers
 # and aniso.pc into a scratch DESTDIR, then compile and link a program that
 # uses rng.h (which hands out a gsl_rng *) with nothing but

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_pointset.c: the container, reading every accepted format, every
  * bad-input error, and atomic writing. */
 #include <config.h>

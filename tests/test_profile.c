@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_profile.c: line spectra along lattice directions (against the 2-D
  * spectrum at j (p, q) and a naive sum in 4-D), the NUFFT line path, PSA's
  * radial statistics, cone profiles against the spectrum they average, and

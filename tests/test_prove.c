@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_prove.c: the claim checker: every step kind passes on a true claim
  * and fails on a false one, malformed files are rejected with
  * file:line:column before anything runs, runs are reproducible. */

@@ -1,8 +1,10 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_prove_cli.sh: `aniso prove` passes on every claim file in proofs/,
 # fails (exit 1, a FAILED line) on every deliberately false claim in
 # tests/data/false-*.claim, rejects a malformed file (exit 3, file:line:col);
-# `aniso predict` agrees with THEORY.md's rate table row by row.
+# `aniso predict` agrees with doc/theory.md's rate table row by row.
 set -u
 ANISO=${ANISO_BIN:-../src/aniso}
 PROOFS=${PROOFS_DIR:-../proofs}
@@ -106,7 +108,7 @@ expect 2 "bad --time-limit" "$ANISO" prove --time-limit -1 "$PROOFS/bigO-sum.cla
 expect 4 "missing file" "$ANISO" prove "$tmp/no-such.claim"
 expect 2 "prove bad option" "$ANISO" prove --frobnicate
 
-# --- predict: THEORY.md's table ----------------------------------------------------
+# --- predict: doc/theory.md's table ----------------------------------------------------
 # predict_row CLASS B D C RATE: the printed rate and a passing confirmation.
 predict_row() {
     expect 0 "predict $1 b=$2 d=$3 c=$4" "$ANISO" predict --class "$1" --b "$2" --d "$3" --c "$4"

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_quad.c: the MPFR double-exponential quadrature against integrals
  * with known values (60 digits at 256 bits), the error estimate against the
  * true error, precision raising, the oscillatory method, Bessel zeros and

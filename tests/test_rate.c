@@ -1,4 +1,6 @@
-/* test_rate.c: symbolic rates (THEORY.md's table, row by row), their
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* test_rate.c: symbolic rates (doc/theory.md's table, row by row), their
  * combination, the fits, the numeric confirmation, and the models the
  * confirmation integrates (profiles, spectra, radial integrals against
  * closed forms). */
@@ -28,7 +30,7 @@ check_rate(aniso_rate_class cls, long bn, long bd, unsigned d, long cn, long cd,
     ck_assert_str_eq(buf, text);
 }
 
-/* THEORY.md section 4, one direction: worst b > 1 -> 1/(N N_k), b = 1 ->
+/* doc/theory.md section 4, one direction: worst b > 1 -> 1/(N N_k), b = 1 ->
  * log N_k/(N N_k), 0 < b < 1 -> 1/(N N_k^b), b = 0 -> 1/N; best ->
  * 1/(N N_k^b).  With N_k = N^(1/2) (2-D isotropic) and N_k = N (an axis). */
 START_TEST(test_theory_table)

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_report.c: gnuplot figures (plot.h) and convergence reports
  * (report.h): files written, figures drawn or honestly not drawn,
  * report.json valid against doc/report-schema.json, every file the page

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_report_cli.sh: `aniso report` as a user runs it (tiny sizes so that it
 # takes seconds): the folder and its files, the message saying where the page
 # is, no progress bar when standard error is not a terminal, a user's point

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_robust.sh: the cases of doc/robustness.md (issue 13: nothing lost,
 # nothing crashes, bounded resources, sampler processes, reader messages),
 # each run against the built `aniso`.  Every row of the table there names

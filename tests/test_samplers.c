@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_samplers.c: the built-in samplers' defining properties, checked
  * exactly: strata, nets, radical inverses, N rules, reproducibility. */
 #include <config.h>

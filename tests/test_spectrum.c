@@ -1,7 +1,9 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_spectrum.c: periodograms against a naive direct sum, the NUFFT path
  * against the exact path, thread-count independence, and expected spectra
  * of the built-in samplers against their closed forms
- * (THEORY.md section 1, samplers-notes section 4).
+ * (doc/theory.md section 1, samplers-notes section 4).
  *
  * Statistical tolerances.  At a fixed nu != 0 the sum S = sum_k
  * exp(-2 pi i nu.x_k) of a stochastic sampler is close to a complex

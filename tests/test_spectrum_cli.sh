@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_spectrum_cli.sh: `aniso spectrum` and `aniso profile` as a user runs
 # them: every built-in 2-D sampler and a user's point file, the file names,
 # CSV headers and JSON keys of issue 3, provenance, and bad input.

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_transform.c: shears and rotations keep points on the torus and do
  * what they say. */
 #include <config.h>

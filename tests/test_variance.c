@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_variance.c: variance sweeps against integrands of known variance,
  * the dual-form identity, slope fits on synthetic data, the light-field
  * shear, thread-count independence and the CSV output. */
@@ -104,7 +106,7 @@ START_TEST(test_cosine_variance)
                 EP = 1.0;
             else if (k == 1)
                 EP = 1.0 - pow(sinc(M_PI / m) * sinc(2.0 * M_PI / m), 2.0);
-            else /* N-rooks off the axes (THEORY.md section 1) */
+            else /* N-rooks off the axes (doc/theory.md section 1) */
                 EP = 1.0 + pow(sinc(M_PI / N) * sinc(2.0 * M_PI / N), 2.0) / (N - 1.0);
             exact = EP / (2.0 * N);
             ck_assert_msg(fabs(pt->variance / exact - 1.0) < var_tol(pt),
@@ -770,7 +772,7 @@ START_TEST(test_csv)
         rows++;
     }
     ck_assert_uint_eq(rows, r->count);
-    /* Multi-jitter on an axis-aligned step: about N^-2 (THEORY.md); a loose
+    /* Multi-jitter on an axis-aligned step: about N^-2 (doc/theory.md); a loose
      * sanity bound on the sweep's slope. */
     ck_assert_msg(r->fit.slope < -1.6, "slope %.3f", r->fit.slope);
     fclose(fp);

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_verify.c: the verdict logic, Holm-Bonferroni, and verify on real
  * samplers: a right claim passes, a wrong claim fails, a starved sweep is
  * inconclusive. */

@@ -1,4 +1,6 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
 # test_verify_cli.sh: `aniso verify` end to end, at sizes that take seconds:
 # a wrong user claim must FAIL with exit 1, a starved sweep must be
 # INCONCLUSIVE for its stated reason, a user's sampler that only makes

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* testutil.h: the shared test library (tests/testutil.c): one Check runner
  * for every suite, the expensive tier, temporary files and point sets. */
 #ifndef ANISO_TESTUTIL_H

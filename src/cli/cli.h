@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cli.h: what every `aniso <command>` shares: exit codes, error
  * printing and option-value parsing.  Commands hold no mathematics: they
  * parse options, call libaniso and print. */

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_generate.c: `aniso generate`: write point sets of a sampler (or
  * of point files), optionally sheared, rotated or projected. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_predict.c: `aniso predict`: the symbolic variance rate for one
  * direction (b, d, c, class) and its numeric confirmation. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_profile.c: `aniso profile`: directional profiles of the expected
  * periodogram and the fitted b_k, gamma_k, rho_k, N_k per direction, with
  * c_k across an N sweep and the directions that stand out. */
@@ -199,7 +201,7 @@ write_header(FILE *fp, const aniso_cli_common *c, const job *j, int fits)
 {
     const aniso_profile *p0 = j->lv[0].prof[0];
     fprintf(fp, "# aniso %s: %s\n", PACKAGE_VERSION,
-            fits ? "monomial fits per direction (THEORY.md section 4)"
+            fits ? "monomial fits per direction (doc/theory.md section 4)"
                  : "directional profiles of the expected periodogram");
     fprintf(fp, "# command: %s\n", aniso_cli_command_line());
     fprintf(fp, "# %s: %s\n", c->sampler ? "sampler" : "input",
@@ -426,7 +428,7 @@ aniso_cmd_profile(int argc, char **argv)
         "profile", "profile (--sampler NAME [-n N | --n LIST | --n-range LO:HI] |\n"
         "                     --input FILE...) [options]",
         "Directional profiles P_S(rho n) of the expected periodogram and, per\n"
-        "direction, the monomial fit of THEORY.md section 4: gamma_k, b_k, the knee\n"
+        "direction, the monomial fit of doc/theory.md section 4: gamma_k, b_k, the knee\n"
         "rho_k = (gamma_k/A_k)^(1/b_k) and N_k = rho_k / alpha (alpha = sqrt(3)/pi),\n"
         "with bootstrap intervals over realisations; over an N sweep (--n-range,\n"
         "--n LIST, or --input files of several N) also c_k in rho_k ~ N^c_k.\n"

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_prove.c: `aniso prove [FILE...]`: check the derivations written
  * as claim files and print one row per step. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_report.c: `aniso report`: an HTML convergence report per sampler
  * (and a page comparing all built-in samplers). */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_samplers.c: `aniso samplers`: the sampler registry as a table or
  * JSON. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_spectrum.c: `aniso spectrum`: the expected periodogram of a
  * sampler or a point file on a frequency window, its radial mean, variance
  * and anisotropy, and a PNG picture. */

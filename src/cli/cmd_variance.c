@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_variance.c: `aniso variance`: measured Monte Carlo variance of a
  * sampler on an integrand over a sweep of N, the variance predicted from
  * the same point sets, and the fitted log-log slope. */

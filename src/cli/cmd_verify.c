@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/cmd_verify.c: `aniso verify`: a verdict for every claim about a
  * sampler, or about every built-in sampler. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* cli/commands.h: one entry point per `aniso <command>`, each in its own
  * file cli/cmd_<command>.c.  argv[0] is the command's name. */
 #ifndef ANISO_CLI_COMMANDS_H

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* error.h: status codes and the library's error reporting.
  *
  * Every libaniso function that can fail returns an int status: ANISO_SUCCESS

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* exec.c: user sampler programs (see exec.h). */
 /* fopencookie: the sampler's output is parsed as it arrives, through a
  * stream that enforces the time limit and the size cap. */

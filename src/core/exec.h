@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* exec.h: running a user's sampler program (internal to libaniso).
  *
  * The command is split into words (single and double quotes group, a

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* outfile.h: output files that appear whole or not at all.
  *
  * A regular file libaniso writes (new, or replacing a regular file) goes

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* pointset.c: the point-set container, validation, text I/O and atomic
  * output files (see pointset.h). */
 #include <config.h>

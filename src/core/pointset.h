@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* pointset.h: N points in [0,1)^d, R realisations, and their text I/O.
  *
  * Storage is one contiguous block: realisation r, point k, coordinate j is

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* rng.h: reproducible random streams.
  *
  * Every realisation r of every computation draws from its own GSL generator

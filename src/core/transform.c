@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* transform.c: toroidal shear and Cranley-Patterson rotation (see
  * transform.h). */
 #include <config.h>

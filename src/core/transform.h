@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* transform.h: measure-preserving maps of the unit torus applied to point
  * sets: toroidal shear, Cranley-Patterson rotation.
  *

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/collect_spectra.c: what the report measures itself: the point-set
  * pictures, the expected spectra with their radial mean and anisotropy, the
  * directional profiles and their fits over an N sweep, and the angular scan. */
@@ -598,7 +600,7 @@ profile_figure(rctx *c, const direction *dr, const aniso_profile *p, const aniso
 #undef G
     snprintf(cap, sizeof cap, "The expected periodogram along the lattice direction %s (exact 1-D "
              "spectrum of the projection t = frac(%s·x)), binned in ρ, with the monomial model "
-             "of THEORY.md §4 fitted to it: P ≈ γ<sub>k</sub>(ρ/ρ<sub>k</sub>)<sup>b<sub>k</sub>"
+             "of doc/theory.md §4 fitted to it: P ≈ γ<sub>k</sub>(ρ/ρ<sub>k</sub>)<sup>b<sub>k</sub>"
              "</sup> below the knee ρ<sub>k</sub>, γ<sub>k</sub> above. b<sub>k</sub> is fitted on "
              "the low band (grey dashed line); %s.", vt, vt,
              f->flat ? "this direction is flat (|b_k| below the threshold): no knee"

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/collect_verify.c: the variance sweeps, predicted rates and
  * verdicts, all taken from aniso_verify_sampler() through verify.h (the
  * report never judges). */
@@ -123,7 +125,7 @@ variance_figure(rctx *c, const char *id, const char *label, const char *cls_text
              aniso_rpt_esc(e2, sizeof e2, cls_text), cextra, r->realizations, 100 * r->confidence,
              anypred ? "Green: the variance predicted from the same point sets by the exact "
                        "identity Var = N<sup>−2</sup> Σ<sub>j,k</sub> A(x<sub>j</sub> − "
-                       "x<sub>k</sub>) − I² (THEORY.md §2); it must agree with the "
+                       "x<sub>k</sub>) − I² (doc/theory.md §2); it must agree with the "
                        "measurement within the interval."
                      : aniso_rpt_esc(e3, sizeof e3, r->prediction_note),
              thtext[0] ? "; dashed: the predicted rates, " : "", aniso_rpt_esc(e4, sizeof e4, thtext));

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/figure.c: the report's figures: each is a plot (plot.h) whose
  * script and data go into the folder; aniso_rpt_figure_new and the series
  * helpers hold the set-up every figure shares, and all of them are drawn in

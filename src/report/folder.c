@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/folder.c: the report folder: built under a hidden temporary name
  * beside its final place (locked while the run lives, so that a later run
  * can remove the stale ones), written atomically, and renamed into place. */

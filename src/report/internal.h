@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/internal.h: what the files of the report layer share (not
  * installed): the state of one report (rctx), its directions, and the
  * helpers the files call in each other.  Everything here is internal to

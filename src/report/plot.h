@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* plot.h: figures drawn by gnuplot, each with its data and script beside it.
  *
  * A figure is a set of named data columns, a title, two axes (linear or

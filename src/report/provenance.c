@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/provenance.c: where a report comes from: the header of report.json
  * (version, seed, sizes, the command that reproduces it) and the `aniso
  * prove` status. */

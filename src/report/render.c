@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/render.c: index.html of a report and of a collection, rendered from
  * report.json alone (one function per section), so every number on a page is
  * in the JSON. */
@@ -492,7 +494,7 @@ html_profiles(FILE *fp, const json_t *doc)
     fputs("<section id=\"profiles\"><h2>Directional profiles and fits</h2>\n<p class=\"lead\">"
           "Along each direction n<sub>k</sub> the expected periodogram is fitted by the "
           "monomial model P<sub>S</sub>(ρ n<sub>k</sub>) ≈ γ<sub>k</sub> (ρ/ρ<sub>k</sub>)"
-          "<sup>b<sub>k</sub></sup> below the knee ρ<sub>k</sub> (THEORY.md §4). N<sub>k</sub> = "
+          "<sup>b<sub>k</sub></sup> below the knee ρ<sub>k</sub> (doc/theory.md §4). N<sub>k</sub> = "
           "ρ<sub>k</sub>/α with α = √3/π counts the strata along the direction (N<sub>k</sub> = m "
           "for jitter with m strata per axis), and c<sub>k</sub> is the growth ρ<sub>k</sub> ∝ "
           "N<sup>c<sub>k</sub></sup> across the N sweep. These drive the predicted rates.</p>\n"
@@ -689,7 +691,7 @@ html_verdicts(FILE *fp, const json_t *doc)
     /* Verdicts. */
     fputs("<section id=\"verdicts\"><h2>Verdicts</h2>\n<p class=\"lead\">Each claim: the rate "
           "predicted from the measured b<sub>k</sub> and c<sub>k</sub> by the symbolic rules of "
-          "THEORY.md §4, against the fitted slope of the measured variance. PASS when the "
+          "doc/theory.md §4, against the fitted slope of the measured variance. PASS when the "
           "slope's interval widened by the model tolerance contains the prediction, FAIL when "
           "not, INCONCLUSIVE when the interval is wider than the threshold or there is no "
           "prediction.</p>\n<table><tr><th>claim</th><th>measured slope [95%]</th>"
@@ -1055,7 +1057,7 @@ aniso_rpt_html_index(FILE *fp, const json_t *sum)
     html_esc(fp, get_s(sum, "reproduce"));
     fputs("</code>. Slopes are of log variance against log N (a rate N<sup>−p</sup> has "
           "slope −p), with 95% intervals; the predicted slope comes from the sampler's "
-          "measured b<sub>k</sub>, c<sub>k</sub> through the rules of THEORY.md §4.</p>\n", fp);
+          "measured b<sub>k</sub>, c<sub>k</sub> through the rules of doc/theory.md §4.</p>\n", fp);
     fputs("<table><tr><th>sampler</th><th>point set</th><th>spectrum</th>"
           "<th>directional fits (b<sub>k</sub>, c<sub>k</sub>)</th>"
           "<th>variance slopes: measured [95%] vs predicted, and verdict (of the claim from "

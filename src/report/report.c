@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report/report.c: per-sampler convergence reports and the comparison page
  * (see report.h): the public entry points and the flow of one report. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* report.h: one sampler's convergence report (a folder with index.html,
  * report.json and the figures), and a page comparing all built-in samplers.
  *

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/common.c: helpers shared by the built-in samplers (see common.h). */
 #include <config.h>
 

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/common.h: helpers shared by the built-in samplers (internal).
  *
  * Random numbers: every randomised sampler draws from one GSL generator per

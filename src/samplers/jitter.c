@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/jitter.c: jittered (stratified) sampling in d dimensions, and its
  * 4-D instance stratified4d. */
 #include <config.h>

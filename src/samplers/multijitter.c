@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/multijitter.c: Chiu-Shirley-Wang multi-jittered sampling. */
 #include <config.h>
 

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* sampler.c: the registry, sampler instances and threaded generation
  * (see sampler.h). */
 #include <config.h>

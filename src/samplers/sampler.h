@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* sampler.h: the sampler registry and sampler instances.
  *
  * Like GSL's gsl_qrng_type, each sampler is a const table row
@@ -39,6 +41,7 @@ typedef enum {
 
 /* "any", "square", "pow2", "pow4", "list"; parse returns ANISO_EINVAL for
  * anything else. */
+/* A static string; do not free. */
 const char *aniso_n_rule_name(aniso_n_rule r);
 int aniso_n_rule_parse(const char *s, aniso_n_rule *r);
 
@@ -140,6 +143,8 @@ aniso_n_rule aniso_sampler_sweep_rule(const aniso_sampler *s);
 
 /* The published rates of the sampler's type (NULL for exec: and point
  * sets, and types with none). */
+/* A static table owned by the library (ended by a row whose claim is NULL);
+ * do not free. */
 const aniso_sampler_rate *aniso_sampler_rates(const aniso_sampler *s);
 
 /* For exec: samplers, the time each run of the command may take

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/samplers.h: the built-in sampler types (internal).
  * Each is defined in its own file in this folder and listed, in this
  * order, in the registry in ../sampler.c. */

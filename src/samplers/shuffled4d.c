@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/shuffled4d.c: 4-D samplers made of two independent 2-D patterns,
  * (x, y) and (u, v), joined by a uniformly random permutation of the (u, v)
  * points (the "padding" of pbrt's stratified and multi-jittered samplers):

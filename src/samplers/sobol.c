@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/sobol.c: the Sobol sequence (Joe-Kuo direction numbers, natural
  * order from index 0) and its Owen (nested uniform) scrambling. */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* samplers/sobol_table.c: Sobol direction numbers.
  *
  * Dimensions 2..64 of Joe & Kuo's set new-joe-kuo-6.21201 (S. Joe and

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* fit.c: monomial profile fits, bootstrap intervals, growth exponents,
  * log-log slopes.  See fit.h. */
 #include <config.h>

@@ -1,4 +1,6 @@
-/* fit.h: the monomial profile model per direction (THEORY.md section 4)
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* fit.h: the monomial profile model per direction (doc/theory.md section 4)
  * and log-log slope fits.
  *
  * Along direction n_k the profile is modelled as

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* image.h: PNG pictures of spectra (libpng).
  *
  * The window [-K, K]^2 is drawn with u to the right and v upwards, each

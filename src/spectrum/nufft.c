@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* nufft.c: type-1 NUFFT periodograms (see nufft.h for the method and the
  * error bound). */
 #include <config.h>

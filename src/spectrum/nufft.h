@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* nufft.h: type-1 non-uniform FFT of unit-weight point sets, returning the
  * periodogram on an integer frequency window.
  *

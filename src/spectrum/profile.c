@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* profile.c: line spectra, radial statistics, directional profiles.  See
  * profile.h. */
 #include <config.h>

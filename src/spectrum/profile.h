@@ -1,9 +1,11 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* profile.h: 1-D spectra along lattice directions, radial statistics and
  * directional profiles of expected periodograms.
  *
  * Line spectra.  Along an integer direction a (of R^d) the lattice points
  * j a carry exactly the 1-D periodogram of t_k = frac(a . x_k) at integer j
- * (THEORY.md section 1), so a profile along a can reach any frequency at
+ * (doc/theory.md section 1), so a profile along a can reach any frequency at
  * O(N J) cost (exact) or O(N + J log J) (1-D type-1 NUFFT).  |j a| = j |a|.
  *
  * Radial statistics (PSA's definitions).  Over the full window, shells

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* spectrum.c: expected periodograms, exact (phase tables + one BLAS
  * product per realisation) and fast (type-1 NUFFT).  See spectrum.h. */
 #include <config.h>

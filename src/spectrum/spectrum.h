@@ -1,6 +1,8 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* spectrum.h: expected periodograms of 2-D projections of point sets.
  *
- * Normalisation (THEORY.md section 1): the periodogram
+ * Normalisation (doc/theory.md section 1): the periodogram
  *     P_X(nu) = |sum_k exp(-2 pi i nu . x_k)|^2 / N
  * on the integer lattice nu = (u, v), |u|, |v| <= K, of the projection of a
  * d-dimensional set onto coordinates (dims[0], dims[1]).  Random points have

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* besselj.c: int_X^Y x^mu J_n(x)^2 dx from the Hankel expansion with
  * rigorous remainder bounds (see besselj.h).  The general quadrature that
  * uses it for the tail of an oscillatory integral is in quad.c.

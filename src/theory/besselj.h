@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* besselj.h: the Hankel-series integral of x^mu J_n(x)^2 over [X, Y],
  * X >= 30, with a rigorous error bound.  quad.h includes this header, so
  * code that found aniso_quad_besselj2_power there still does. */

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* expr.c: parser and MPFR evaluator of the claim expression language (see
  * expr.h).
  *

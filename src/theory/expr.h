@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* expr.h: the claim expression language, parsed to a tree and evaluated in
  * MPFR.
  *

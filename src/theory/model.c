@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* model.c: profile models, integrand spectra and the polar variance
  * integral (see model.h).
  *

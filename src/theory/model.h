@@ -1,5 +1,7 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* model.h: sampling-profile models, integrand spectra, and the variance
- * integral in polar form (THEORY.md sections 2-4).
+ * integral in polar form (doc/theory.md sections 2-4).
  *
  * A profile P_S(rho n_k) along one direction is a piecewise power law:
  * the monomial model gamma (rho/rho_k)^b below the knee rho_k and gamma
@@ -52,7 +54,7 @@ int aniso_model_profile_monomial_mpfr(double gamma, double b, const mpfr_t rho_k
                                       aniso_model_profile **out);
 
 /* The monomial profile at N = 2^log2_n for a sweep over N: the knee is
- * rho_k = alpha N_k with N_k = a N^c (THEORY.md section 4), computed in
+ * rho_k = alpha N_k with N_k = a N^c (doc/theory.md section 4), computed in
  * MPFR so that N = 2^400 is fine.  alpha, a > 0, c >= 0. */
 /* The caller frees *out with aniso_model_profile_free. */
 int aniso_model_profile_monomial_n(double gamma, double b, double alpha, double a, double c,

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* prove.c: running a parsed claim file (see prove.h for the format,
  * prove_parse.c for the reading).
  *

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* prove.h: check claim files (the *.claim files of proofs/) step by step.
  *
  * A claim file reads like the derivation it checks: prose in '#' comment
@@ -66,6 +68,7 @@ enum {
 };
 
 /* "PROVED", "FAILED" or "UNDECIDED". */
+/* A static string; do not free. */
 const char *aniso_prove_verdict_name(int verdict);
 
 /* One checked step. */

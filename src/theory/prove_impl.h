@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* prove_impl.h: what the claim-file parser (prove_parse.c) hands to the
  * runner (prove.c).  Internal to the library; not installed. */
 #ifndef ANISO_PROVE_IMPL_H

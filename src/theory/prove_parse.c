@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* prove_parse.c: reading a claim file (see prove.h for the format).
  *
  * The whole file is parsed (directives, steps, clauses, every expression,

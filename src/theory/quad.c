@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* quad.c: tanh-sinh and exp-sinh quadrature in MPFR with precision raising,
  * and the oscillatory (zero-to-zero plus Hankel tail) method (see quad.h).
  *

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* quad.h: high-precision double-exponential quadrature in MPFR.
  *
  * Finite intervals use the tanh-sinh rule, semi-infinite ones the exp-sinh

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* rate.c: symbolic rates, their combination, fits, and numeric
  * confirmation (see rate.h). */
 #include <config.h>

@@ -1,5 +1,7 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* rate.h: symbolic convergence rates Var ~ N^-p (log N)^q and their
- * numeric confirmation (THEORY.md section 4; supplementary Eq. 20-33).
+ * numeric confirmation (doc/theory.md section 4; supplementary Eq. 20-33).
  *
  * One direction n_k whose profile is monomial with exponent b_k and knee
  * rho_k ~ N^(c_k) (c_k the growth of the strata count N_k along n_k):

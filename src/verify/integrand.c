@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* integrand.c: the registry of 1-periodic test integrands (see integrand.h). */
 #include <config.h>
 

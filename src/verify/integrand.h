@@ -1,10 +1,12 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* integrand.h: 1-periodic test integrands on the unit torus, with their
  * exact integrals, torus autocorrelations and Fourier spectra.
  *
  * Every built-in integrand is 1-periodic in every coordinate (a Gaussian is
  * periodised, a step lies along an integer lattice direction, a texture
  * tiles), so that a Cranley-Patterson rotation keeps the spectrum the theory
- * assumes (THEORY.md sections 2-3).  The one exception is the light field
+ * assumes (doc/theory.md sections 2-3).  The one exception is the light field
  * with a non-integer shear, which is periodic in (x, y) but not in the lens
  * coordinates (u, v); aniso_integrand_is_periodic() says so.
  *
@@ -75,7 +77,7 @@
 extern "C" {
 #endif
 
-/* The integrand classes of THEORY.md section 3. */
+/* The integrand classes of doc/theory.md section 3. */
 typedef enum {
     ANISO_INTEGRAND_BEST = 0,  /* smooth: spectrum decays fast (gaussian, cosines, lightfield) */
     ANISO_INTEGRAND_WORST = 1, /* indicator of a smooth convex body (disk, ball) */

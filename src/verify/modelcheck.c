@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* modelcheck.c: the monomial model tested against the sampler (see
  * modelcheck.h). */
 #include <config.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* modelcheck.h: the paper's monomial model as a hypothesis to test, not
  * an assumption (doc/theory.md sections 2-4).
  *

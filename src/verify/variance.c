@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* variance.c: variance sweeps, the dual-form prediction and slope fits
  * (see variance.h). */
 #include <config.h>

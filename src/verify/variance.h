@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* variance.h: measured Monte Carlo variance over a sweep of N, the variance
  * predicted from the same point sets, and the log-log convergence slope.
  *
@@ -23,7 +25,7 @@
  * about I, capped at R.  A deterministic sampler has one set: R = 1 and no
  * interval (NaN).
  *
- * predicted: the exact dual form of THEORY.md section 2 for the sheared,
+ * predicted: the exact dual form of doc/theory.md section 2 for the sheared,
  * unshifted set X_r,
  *     V(X_r) = N^-2 sum_{j,k} A(x_j - x_k) - I^2,
  * A the torus autocorrelation, averaged over the first P realisations,

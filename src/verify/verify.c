@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* verify.c: claims, predictions and verdicts for a sampler (see verify.h). */
 #include <config.h>
 

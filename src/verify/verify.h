@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* verify.h: a verdict for every convergence claim about a sampler.
  *
  * For a sampler, verify

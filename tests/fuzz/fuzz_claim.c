@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* fuzz_claim.c: libFuzzer harness for the claim-file parser
  * (aniso_prove_text, public in theory/prove.h).
  *

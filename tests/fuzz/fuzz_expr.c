@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* fuzz_expr.c: libFuzzer harness for the expression parser
  * (aniso_expr_parse, public in theory/expr.h). */
 #include <stdint.h>

@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* fuzz_pointset.c: libFuzzer harness for the point-file reader.
  *
  * The input is a point file; every outcome but a crash, a leak or undefined

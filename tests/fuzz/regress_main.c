@@ -1,3 +1,5 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* regress_main.c: replay inputs through a fuzz harness (for make check).
  *
  * Linked with one harness, it feeds every file of the folders given on the
