@@ -202,6 +202,10 @@ one_claim(double expected, double slope, double lo, double hi)
     c->model_slope = c->model_slope_common = NAN;
     c->slope_common = c->slope_common_ci[0] = c->slope_common_ci[1] = NAN;
     c->p_value = aniso_verify_p_value(expected, slope, c->slope_ci, 0.1, 0.95, 0);
+    /* As verify leaves a claim the model checks could not test. */
+    c->model_applies = -1;
+    c->asymptotic_slope = c->asymptotic_local = NAN;
+    c->lof_p = c->chi2_red = NAN;
     return r;
 }
 
@@ -231,6 +235,198 @@ START_TEST(test_theory_demotion)
     c->model_disagrees = 0;
     aniso_verify_holm(&r, 1, 0.05, 0.1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    aniso_verify_result_free(r);
+}
+END_TEST
+
+/* issue 11 item 2: a spectrum claim whose fitted model is shown per N not
+ * to describe the sampler gets NOMODEL, whatever its slope says, and the
+ * slope's own decision stays in the reason. */
+START_TEST(test_nomodel)
+{
+    /* -1.0 against -1.55 [-1.66, -1.43]: rejected (7.6 se beyond the
+     * margin, p ~ 1e-14, far below alpha for one claim). */
+    aniso_verify_result *r = one_claim(-1.0, -1.55, -1.66, -1.43);
+    aniso_verify_claim *c = &r->claims[0];
+    snprintf(c->rate_text, sizeof c->rate_text, "N^-1");
+    c->model_applies = 0;
+    snprintf(c->model_applies_note, sizeof c->model_applies_note, "model does not apply: "
+             "variance / model from 0.2 (N = 16) to 9 (N = 4096) over 9 N");
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
+    ck_assert_str_eq(aniso_verdict_name(c->verdict), "NOMODEL");
+    ck_assert(strncmp(c->reason, "model does not apply: variance / model", 38) == 0);
+    ck_assert(strstr(c->reason, "REJECTS") != NULL);
+    ck_assert(strstr(c->reason, "FAIL rule") != NULL);   /* the rejection is visible */
+    /* A measurement that would PASS the invented rate: still NOMODEL. */
+    c->slope = -1.01;
+    c->slope_ci[0] = -1.05;
+    c->slope_ci[1] = -0.97;
+    c->p_value = aniso_verify_p_value(-1.0, c->slope, c->slope_ci, 0.1, 0.95, 0);
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
+    ck_assert(strstr(c->reason, "would PASS") != NULL);
+    /* A published rate does not come from the model: its FAIL stays. */
+    c->slope = -1.55;
+    c->slope_ci[0] = -1.66;
+    c->slope_ci[1] = -1.43;
+    c->p_value = aniso_verify_p_value(-1.0, c->slope, c->slope_ci, 0.1, 0.95, 0);
+    snprintf(c->source, sizeof c->source, "theory");
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    /* Not tested (-1) is not "does not apply". */
+    snprintf(c->source, sizeof c->source, "spectrum");
+    c->model_applies = -1;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    aniso_verify_result_free(r);
+}
+END_TEST
+
+/* issue 11 item 3: stratified4d's published O(N^-3/2) on the light field,
+ * measured -1.05 [-1.15, -0.95] (rejected: 0.35 beyond the margin is 6.9
+ * se, p ~ 3e-12), holding far out in a model that agrees with the
+ * measurement at the measured N: PREASYMPTOTIC; each missing test leaves
+ * the FAIL. */
+START_TEST(test_preasymptotic)
+{
+    aniso_verify_result *r = one_claim(-1.5, -1.05, -1.15, -0.95);
+    aniso_verify_claim *c = &r->claims[0];
+    snprintf(c->source, sizeof c->source, "theory");
+    c->upper_bound = 1;
+    c->n_hi = 4096;
+    c->p_value = aniso_verify_p_value(-1.5, c->slope, c->slope_ci, 0.1, 0.95, 1);
+    c->asymptotic_holds = c->asymptotic_pre = 1;
+    c->asymptotic_slope = -1.49;
+    c->asymptotic_local = -1.07;
+    c->model_applies = 1;
+    snprintf(c->model_applies_note, sizeof c->model_applies_note, "the monomial model applies");
+    c->model_slope_common = -1.08;
+    c->slope_common = -1.05;
+    c->slope_common_ci[0] = -1.15;
+    c->slope_common_ci[1] = -0.95;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_PREASYMPTOTIC);
+    ck_assert_str_eq(aniso_verdict_name(c->verdict), "PREASYMPTOTIC");
+    ck_assert(strstr(c->reason, "holds asymptotically in the model") != NULL);
+    ck_assert(strstr(c->reason, "the measured range is pre-asymptotic (local slope -1.070 at "
+                     "N = 4096)") != NULL);
+    ck_assert(strstr(c->reason, "FAIL rule") != NULL);
+    /* Without the model integral over the common N the per-N test suffices. */
+    c->model_slope_common = NAN;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_PREASYMPTOTIC);
+    /* The model integral disagrees with the measurement at the measured N. */
+    c->model_slope_common = -1.45;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    c->model_slope_common = -1.08;
+    /* The agreement was not tested. */
+    c->model_applies = -1;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    c->model_applies = 1;
+    /* The claim does not hold far out. */
+    c->asymptotic_holds = c->asymptotic_pre = 0;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    /* Holding far out never turns a non-rejected claim into a PASS: the
+     * measurement -1.45 [-1.60, -1.30] is neither rejected nor inside. */
+    c->asymptotic_holds = c->asymptotic_pre = 1;
+    c->slope = -1.45;
+    c->slope_ci[0] = -1.60;
+    c->slope_ci[1] = -1.30;
+    c->p_value = aniso_verify_p_value(-1.5, c->slope, c->slope_ci, 0.1, 0.95, 1);
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_INCONCLUSIVE);
+    aniso_verify_result_free(r);
+}
+END_TEST
+
+/* issue 11 item 4: lack of fit withholds a PASS, keeps a FAIL, and stops
+ * the slope-based demotions. */
+START_TEST(test_lack_of_fit)
+{
+    /* -1.50 [-1.55, -1.45] within 0.1 of -1.5: a PASS without lack of fit. */
+    aniso_verify_result *r = one_claim(-1.5, -1.50, -1.55, -1.45);
+    aniso_verify_claim *c = &r->claims[0];
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_PASS);
+    c->lack_of_fit = 1;
+    c->lof_p = 1e-6;
+    c->chi2_red = 52;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_INCONCLUSIVE);
+    ck_assert(strncmp(c->reason, "lack of fit", 11) == 0);
+    ck_assert(strstr(c->reason, "compare per N") != NULL);
+    /* Rejected (-1.03 [-1.10, -0.96] against -1.5: 5.3 se beyond the
+     * margin), with every pre-asymptotic condition met: still a FAIL. */
+    c->slope = -1.03;
+    c->slope_ci[0] = -1.10;
+    c->slope_ci[1] = -0.96;
+    c->p_value = aniso_verify_p_value(-1.5, c->slope, c->slope_ci, 0.1, 0.95, 0);
+    c->asymptotic_holds = c->asymptotic_pre = 1;
+    c->model_applies = 1;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_FAIL);
+    ck_assert(strstr(c->reason, "lack of fit") != NULL);
+    c->lack_of_fit = 0;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_PREASYMPTOTIC);
+    aniso_verify_result_free(r);
+}
+END_TEST
+
+/* issue 11 "What it must show": no claim whose prediction and measurement
+ * differ by more than twice the half-width and 0.25 reads PASS or
+ * INCONCLUSIVE. */
+START_TEST(test_hidden_discrepancies)
+{
+    aniso_verify_result *r = calloc(1, sizeof *r);
+    aniso_verify_claim *c = calloc(5, sizeof *c);
+    char text[400];
+    size_t i;
+    ck_assert(r && c);
+    r->claims = c;
+    r->nclaims = 5;
+    snprintf(r->sampler, sizeof r->sampler, "mine");
+    for (i = 0; i < 5; i++) {
+        c[i].expected_slope = -1.0;
+        c[i].verdict = ANISO_VERDICT_INCONCLUSIVE;
+        c[i].slope = c[i].slope_ci[0] = c[i].slope_ci[1] = NAN;   /* no measurement yet */
+        snprintf(c[i].rate_text, sizeof c[i].rate_text, "N^-1");
+        snprintf(c[i].label, sizeof c[i].label, "claim %zu", i);
+    }
+    /* 0: gap 0.3, half 0.2: within twice the half-width. */
+    c[0].slope = -1.3, c[0].slope_ci[0] = -1.5, c[0].slope_ci[1] = -1.1;
+    /* 1: gap 0.2, half 0.05: beyond 2 half-widths but not 0.25. */
+    c[1].slope = -1.2, c[1].slope_ci[0] = -1.25, c[1].slope_ci[1] = -1.15;
+    /* 2: gap 0.5, half 0.1, FAIL: said. */
+    c[2].slope = -1.5, c[2].slope_ci[0] = -1.6, c[2].slope_ci[1] = -1.4;
+    c[2].verdict = ANISO_VERDICT_FAIL;
+    /* 3: the same, NOMODEL: said. */
+    c[3] = c[2];
+    c[3].verdict = ANISO_VERDICT_NOMODEL;
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, text, sizeof text), 0);
+    /* 4: gap 0.5, half 0.1, INCONCLUSIVE: hidden; PASS: hidden. */
+    c[4].slope = -1.5, c[4].slope_ci[0] = -1.6, c[4].slope_ci[1] = -1.4;
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, text, sizeof text), 1);
+    ck_assert(strstr(text, "claim 4") != NULL);
+    c[4].verdict = ANISO_VERDICT_PASS;
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, NULL, 0), 1);
+    /* The verdict engine itself never produces one: decided by Holm, claim
+     * 4 (gap 0.5 = 4.9 se beyond the margin) is a FAIL. */
+    for (i = 0; i < 5; i++) {
+        c[i].model_applies = -1;
+        c[i].model_slope_common = c[i].slope_common = NAN;
+        c[i].slope_upper = NAN;
+        c[i].tolerance = 0.1;
+        snprintf(c[i].source, sizeof c[i].source, "spectrum");
+        c[i].p_value = aniso_verify_p_value(-1.0, c[i].slope, c[i].slope_ci, 0.1, 0.95, 0);
+    }
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c[4].verdict, ANISO_VERDICT_FAIL);
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, NULL, 0), 0);
     aniso_verify_result_free(r);
 }
 END_TEST
@@ -464,6 +660,10 @@ main(void)
     tcase_add_test(tc, test_snap);
     tcase_add_test(tc, test_claim_parse);
     tcase_add_test(tc, test_theory_demotion);
+    tcase_add_test(tc, test_nomodel);
+    tcase_add_test(tc, test_preasymptotic);
+    tcase_add_test(tc, test_lack_of_fit);
+    tcase_add_test(tc, test_hidden_discrepancies);
     tcase_set_timeout(tc, 120);
     tcase_set_timeout(tr, 600);
     tcase_add_test(tr, test_verify_user_claims);

@@ -39,7 +39,12 @@ help(void)
            "                the sweep is not yet asymptotic.  Never a significant FAIL.\n"
            "  THEORY        a spectrum claim rejected while the measured profiles\n"
            "                integrate to the measured slope at the same N: the monomial\n"
-           "                law is refuted, not the sampler\n\n"
+           "                law is refuted, not the sampler\n"
+           "  NOMODEL       model does not apply: the fitted monomial model does not\n"
+           "                describe the sampler's variance per N; no symbolic rate\n"
+           "  PREASYMPTOTIC rejected at the measured N, but the rate holds far out in a\n"
+           "                model that agrees with the measurement there\n"
+           "  A sweep whose ln variance is not a line (lack of fit) gets no PASS.\n\n"
            "  -s, --sampler NAME      sampler (see 'aniso samplers') or 'exec:CMD'\n"
            "  -i, --input FILE        your point sets, one file per N (repeat the option;\n"
            "                          each file may hold several realisations)\n"
@@ -68,7 +73,8 @@ help(void)
            "      --thorough          larger sweeps: N to 16384, R = 1024\n"
            "      --json              one JSON object on standard output\n"
            "  -h, --help              this help\n\n"
-           "Exit status 1 when any claim FAILs (THEORY findings do not fail the sampler).\n");
+           "Exit status 1 when any claim FAILs (THEORY, NOMODEL and PREASYMPTOTIC findings do\n"
+           "not fail the sampler).\n");
 }
 
 static json_t *
@@ -143,6 +149,8 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "p_holm", aniso_cli_json_number(c->p_holm));
         json_object_set_new(e, "verdict", json_string(aniso_verdict_name(c->verdict)));
         json_object_set_new(e, "reason", json_string(c->reason));
+        json_object_set_new(e, "lack_of_fit", json_boolean(c->lack_of_fit));
+        json_object_set_new(e, "lof_p", aniso_cli_json_number(c->lof_p));
         json_array_append_new(claims, e);
     }
     json_object_set_new(o, "directions", dirs);
@@ -283,6 +291,8 @@ aniso_cmd_verify(int argc, char **argv)
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
     size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
+    size_t nnomodel = 0, npre = 0, nhidden = 0;
+    char hidden[400] = "";
     size_t nlist[64], nn = 0;
     aniso_n_rule nrule = ANISO_N_ANY;
     int have_rule = 0;
@@ -433,7 +443,13 @@ aniso_cmd_verify(int argc, char **argv)
             npass += v == ANISO_VERDICT_PASS;
             ninc += v == ANISO_VERDICT_INCONCLUSIVE;
             ntheory += v == ANISO_VERDICT_THEORY;
+            nnomodel += v == ANISO_VERDICT_NOMODEL;
+            npre += v == ANISO_VERDICT_PREASYMPTOTIC;
         }
+        /* issue 11: a discrepancy beyond twice the half-width and 0.25
+         * must read FAIL or a finding, never PASS or INCONCLUSIVE. */
+        nhidden += aniso_verify_hidden_discrepancies(results[i], nhidden ? NULL : hidden,
+                                                     sizeof hidden);
     }
     if (json) {
         json_t *o = json_object(), *arr = json_array();
@@ -441,11 +457,13 @@ aniso_cmd_verify(int argc, char **argv)
         for (i = 0; i < nres; i++)
             json_array_append_new(arr, result_json(results[i]));
         json_object_set_new(o, "results", arr);
-        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I, s:I}", "claims",
-                            (json_int_t) m, "pass", (json_int_t) npass, "fail",
+        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I, s:I}",
+                            "claims", (json_int_t) m, "pass", (json_int_t) npass, "fail",
                             (json_int_t) nfail, "inconclusive", (json_int_t) ninc,
-                            "theory", (json_int_t) ntheory));
-        json_object_set_new(o, "rules", json_pack("{s:s, s:s, s:s, s:s, s:f, s:f}",
+                            "theory", (json_int_t) ntheory, "nomodel", (json_int_t) nnomodel,
+                            "preasymptotic", (json_int_t) npre,
+                            "hidden_discrepancies", (json_int_t) nhidden));
+        json_object_set_new(o, "rules", json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:f, s:f}",
                             "fail", "rejected by Holm-Bonferroni over every claim of the run",
                             "pass", "tight: the whole interval within margin of -p (TOST); "
                             "bound: the interval's upper end <= -p + margin",
@@ -453,6 +471,13 @@ aniso_cmd_verify(int argc, char **argv)
                             "half-width above max_halfwidth)",
                             "theory", "a rejected spectrum claim whose model integral agrees "
                             "with the measurement at the same N",
+                            "nomodel", "model does not apply: a spectrum claim whose fitted "
+                            "monomial model does not describe the sampler's variance per N "
+                            "(no symbolic rate; the measurement's decision is in the reason)",
+                            "preasymptotic", "rejected at the measured N, but holds far out "
+                            "(N = 2^40) in a model tested to agree with the measurement there",
+                            "lack_of_fit", "ln variance not a line over the sweep: no PASS "
+                            "(INCONCLUSIVE, compare per N); a FAIL stays a FAIL",
                             "margin", vo.tolerance, "confidence", vo.confidence));
         json_object_set_new(o, "multiple_testing", json_pack("{s:s, s:f, s:I}", "method",
                             "Holm-Bonferroni", "alpha", vo.alpha, "family", (json_int_t) m));
@@ -468,9 +493,14 @@ aniso_cmd_verify(int argc, char **argv)
     } else {
         for (i = 0; i < nres; i++)
             print_result(results[i]);
-        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE, %zu THEORY; family-wise "
-               "error controlled at %.3g by Holm-Bonferroni over all %zu claims; equivalence "
-               "margin %.2g.\n", m, npass, nfail, ninc, ntheory, vo.alpha, m, vo.tolerance);
+        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE, %zu THEORY, %zu NOMODEL, "
+               "%zu PREASYMPTOTIC; family-wise error controlled at %.3g by Holm-Bonferroni "
+               "over all %zu claims; equivalence margin %.2g.\n", m, npass, nfail, ninc,
+               ntheory, nnomodel, npre, vo.alpha, m, vo.tolerance);
+        if (nhidden)
+            printf("%zu claim%s differ from the prediction by more than twice the half-width "
+                   "and 0.25 without a FAIL or finding, first: %s\n", nhidden,
+                   nhidden == 1 ? "" : "s", hidden);
     }
     for (i = 0; i < nres; i++)
         aniso_verify_result_free(results[i]);

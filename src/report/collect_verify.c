@@ -359,6 +359,9 @@ count_verdict(rctx *c, aniso_verdict v)
     else if (v == ANISO_VERDICT_FAIL)
         c->res->fail++;
     else
+        /* INCONCLUSIVE and the explained findings (THEORY, NOMODEL,
+         * PREASYMPTOTIC): neither a PASS nor a FAIL of the sampler; each
+         * is shown under its own name with its reason. */
         c->res->inconclusive++;
 }
 

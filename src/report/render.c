@@ -251,7 +251,7 @@ html_head(FILE *fp, const json_t *doc)
     const char *name = get_s(json_object_get(doc, "sampler"), "name");
     const json_t *x;
     size_t i;
-    size_t npass = 0, nfail = 0, ninc = 0;
+    size_t npass = 0, nfail = 0, ninc = 0, nfind = 0;
 
     fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
           "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>",
@@ -270,12 +270,17 @@ html_head(FILE *fp, const json_t *doc)
             npass++;
         else if (v && strcmp(v, "FAIL") == 0)
             nfail++;
-        else
+        else if (!v || strcmp(v, "INCONCLUSIVE") == 0)
             ninc++;
+        else
+            nfind++; /* THEORY, NOMODEL, PREASYMPTOTIC: findings, not sampler verdicts */
     }
     fprintf(fp, "Verdicts: <span class=\"badge PASS\">%zu PASS</span> <span class=\"badge FAIL\">"
                 "%zu FAIL</span> <span class=\"badge INCONCLUSIVE\">%zu INCONCLUSIVE</span>",
             npass, nfail, ninc);
+    if (nfind)
+        fprintf(fp, " <span class=\"badge INCONCLUSIVE\">%zu finding%s (THEORY, NOMODEL, "
+                    "PREASYMPTOTIC)</span>", nfind, nfind == 1 ? "" : "s");
     if (json_array_size(pb))
         fprintf(fp, " &nbsp; <a href=\"#problems\">%zu problem%s while reporting</a>",
                 json_array_size(pb), json_array_size(pb) == 1 ? "" : "s");

@@ -27,6 +27,8 @@ aniso_verdict_name(aniso_verdict v)
     case ANISO_VERDICT_PASS: return "PASS";
     case ANISO_VERDICT_FAIL: return "FAIL";
     case ANISO_VERDICT_THEORY: return "THEORY";
+    case ANISO_VERDICT_NOMODEL: return "NOMODEL";
+    case ANISO_VERDICT_PREASYMPTOTIC: return "PREASYMPTOTIC";
     default: return "INCONCLUSIVE";
     }
 }
@@ -894,6 +896,9 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         cl->n_lo = vr->fit.n_min;
         cl->n_hi = vr->fit.n_max;
         cl->points = vr->fit.points_used;
+        cl->lack_of_fit = vr->fit.lack_of_fit;
+        cl->lof_p = vr->fit.lof_p;
+        cl->chi2_red = vr->fit.chi2_red;
         cl->tolerance = o->tolerance;
         for (k = 0; k < cs->ndir + cs->ndir2; k++) {
             const aniso_verify_direction *d =
@@ -1320,6 +1325,125 @@ fail:
     return aniso_error_prefix(st, "verify %s", aniso_sampler_name(s));
 }
 
+/* Put "head (old reason)" into c->reason; truncating a long one is fine:
+ * its start says the rule. */
+static void
+reason_prefix(aniso_verify_claim *c, const char *head)
+{
+    char big[1024];
+    snprintf(big, sizeof big, "%s (%s)", head, c->reason);
+    memcpy(c->reason, big, sizeof c->reason - 1);
+    c->reason[sizeof c->reason - 1] = '\0';
+}
+
+/* The model integral of the measured profiles and the measurement agree
+ * over the N both sweeps share: the model's slope lies in the measured
+ * interval widened by the margin. */
+static int
+model_matches_measurement(const aniso_verify_claim *c)
+{
+    return isfinite(c->model_slope_common) && isfinite(c->slope_common)
+           && isfinite(c->slope_common_ci[0]) && isfinite(c->slope_common_ci[1])
+           && c->model_slope_common >= c->slope_common_ci[0] - c->tolerance
+           && c->model_slope_common <= c->slope_common_ci[1] + c->tolerance;
+}
+
+aniso_verdict
+aniso_verify_decide_claim(aniso_verify_claim *c, int rejected, double max_halfwidth)
+{
+    char head[640];
+    aniso_verdict base = aniso_verify_decide(c->expected_slope, c->slope, c->slope_ci,
+                                             c->slope_upper, c->tolerance, max_halfwidth,
+                                             rejected, c->upper_bound, c->reason,
+                                             sizeof c->reason);
+    c->verdict = base;
+    /* A spectrum claim's rate is the fitted monomial model's; where that
+     * model is shown (per N, with numbers) not to describe the sampler,
+     * its rate is not the sampler's: neither a PASS nor a FAIL of it means
+     * anything about the sampler.  The measurement's own decision stays in
+     * the reason, so a rejection is visible.  Published and user rates do
+     * not come from the model: for them this finding explains nothing. */
+    if (!strcmp(c->source, "spectrum") && c->model_applies == 0 && isfinite(c->expected_slope)) {
+        const char *note = c->model_applies_note, *pre = "model does not apply: ";
+        if (!strncmp(note, pre, strlen(pre)))
+            note += strlen(pre);
+        snprintf(head, sizeof head, "model does not apply: %s; the symbolic rate %s is not "
+                 "this sampler's (measured %s)", note, c->rate_text,
+                 base == ANISO_VERDICT_FAIL ? "REJECTS it" : base == ANISO_VERDICT_PASS
+                 ? "would PASS" : "is inconclusive");
+        reason_prefix(c, head);
+        return c->verdict = ANISO_VERDICT_NOMODEL;
+    }
+    /* A slope that does not describe the sweep pins no rate: no PASS, and
+     * no demotion of a FAIL that rests on comparing slopes. */
+    if (c->lack_of_fit) {
+        if (base == ANISO_VERDICT_PASS) {
+            snprintf(head, sizeof head, "lack of fit: ln variance is not a line over the sweep "
+                     "(reduced chi^2 %.3g, p %.2g): compare per N with the predictions; the "
+                     "slope's PASS is withheld", c->chi2_red, c->lof_p);
+            reason_prefix(c, head);
+            return c->verdict = ANISO_VERDICT_INCONCLUSIVE;
+        }
+        if (base == ANISO_VERDICT_FAIL) {
+            snprintf(head, sizeof head, "FAIL; lack of fit too (reduced chi^2 %.3g, p %.2g): "
+                     "compare per N", c->chi2_red, c->lof_p);
+            reason_prefix(c, head);
+        }
+        return base;
+    }
+    if (base != ANISO_VERDICT_FAIL)
+        return base;
+    /* Rejected at the measured N, but the rate holds far out in a model
+     * whose agreement with the measurement at the measured N was itself
+     * tested (per N, and by slope where the model integral exists). */
+    if (c->asymptotic_holds && c->asymptotic_pre && c->model_applies == 1
+        && (!isfinite(c->model_slope_common) || model_matches_measurement(c))) {
+        snprintf(head, sizeof head, "PREASYMPTOTIC rule: holds asymptotically in the model "
+                 "(local slope %.3f at N = 2^40); the measured range is pre-asymptotic (local "
+                 "slope %.3f at N = %.0f); the model agrees with the measurement there (%s)",
+                 c->asymptotic_slope, c->asymptotic_local, c->n_hi, c->model_applies_note);
+        reason_prefix(c, head);
+        return c->verdict = ANISO_VERDICT_PREASYMPTOTIC;
+    }
+    /* The symbolic rate rests on the monomial law.  When, over the same
+     * N, the measured profiles integrate to the measured slope while the
+     * symbolic rate is elsewhere, the measurement refutes the symbolic
+     * step, not the sampler: a finding about the theory, shown as such.
+     * Anything else stays a FAIL. */
+    if (!strcmp(c->source, "spectrum") && c->model_disagrees && model_matches_measurement(c)) {
+        snprintf(head, sizeof head, "THEORY rule: the symbolic rate %.3f is rejected, but over "
+                 "N = %.0f..%.0f the measured profiles integrate to %.3f, within the measured "
+                 "%.3f [%.3f, %.3f] +- %.2g: the monomial law, not the sampler, is refuted",
+                 c->expected_slope, c->common_n[0], c->common_n[1], c->model_slope_common,
+                 c->slope_common, c->slope_common_ci[0], c->slope_common_ci[1], c->tolerance);
+        reason_prefix(c, head);
+        return c->verdict = ANISO_VERDICT_THEORY;
+    }
+    return base;
+}
+
+size_t
+aniso_verify_hidden_discrepancies(const aniso_verify_result *r, char *text, size_t text_size)
+{
+    size_t i, n = 0;
+    if (text && text_size)
+        text[0] = '\0';
+    for (i = 0; i < r->nclaims; i++) {
+        const aniso_verify_claim *c = &r->claims[i];
+        double half = (c->slope_ci[1] - c->slope_ci[0]) / 2.0;
+        double gap = fabs(c->expected_slope - c->slope);
+        if (!(isfinite(gap) && isfinite(half)) || gap <= 2.0 * half || gap <= 0.25)
+            continue;
+        if (c->verdict != ANISO_VERDICT_PASS && c->verdict != ANISO_VERDICT_INCONCLUSIVE)
+            continue;
+        if (n++ == 0 && text && text_size)
+            snprintf(text, text_size, "%s, %s claim %s on %s: predicted %.3f, measured %.3f "
+                     "+- %.3f, verdict %s", r->sampler, c->source, c->rate_text, c->label,
+                     c->expected_slope, c->slope, half, aniso_verdict_name(c->verdict));
+    }
+    return n;
+}
+
 size_t
 aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alpha,
                   double max_halfwidth)
@@ -1350,33 +1474,7 @@ aniso_verify_holm(aniso_verify_result *const *results, size_t count, double alph
         for (j = 0; j < results[i]->nclaims; j++, k++) {
             aniso_verify_claim *c = &results[i]->claims[j];
             c->p_holm = adj[k];
-            c->verdict = aniso_verify_decide(c->expected_slope, c->slope, c->slope_ci,
-                                             c->slope_upper, c->tolerance, max_halfwidth,
-                                             rej[k], c->upper_bound, c->reason,
-                                             sizeof c->reason);
-            /* The symbolic rate rests on the monomial law.  When, over the
-             * same N, the measured profiles integrate to the measured slope
-             * while the symbolic rate is elsewhere, the measurement refutes
-             * the symbolic step, not the sampler: a finding about the
-             * theory, shown as such.  Anything else stays a FAIL. */
-            if (c->verdict == ANISO_VERDICT_FAIL && !strcmp(c->source, "spectrum")
-                && c->model_disagrees && isfinite(c->slope_common)
-                && isfinite(c->slope_common_ci[0])
-                && c->model_slope_common >= c->slope_common_ci[0] - c->tolerance
-                && c->model_slope_common <= c->slope_common_ci[1] + c->tolerance) {
-                char big[1024];
-                c->verdict = ANISO_VERDICT_THEORY;
-                snprintf(big, sizeof big, "THEORY rule: the symbolic rate %.3f is "
-                         "rejected, but over N = %.0f..%.0f the measured profiles integrate to "
-                         "%.3f, within the measured %.3f [%.3f, %.3f] +- %.2g: the monomial "
-                         "law, not the sampler, is refuted (%s)", c->expected_slope,
-                         c->common_n[0], c->common_n[1], c->model_slope_common,
-                         c->slope_common, c->slope_common_ci[0], c->slope_common_ci[1],
-                         c->tolerance, c->reason);
-                /* Truncating a long reason is fine: its start says the rule. */
-                memcpy(c->reason, big, sizeof c->reason - 1);
-                c->reason[sizeof c->reason - 1] = '\0';
-            }
+            aniso_verify_decide_claim(c, rej[k], max_halfwidth);
         }
     free(p);
     free(adj);

@@ -33,6 +33,29 @@
  *                     symbolic step (the monomial law), not the sampler, is
  *                     what the measurement refutes.  A finding about the
  *                     theory, counted apart from FAIL.
+ *       NOMODEL       "model does not apply": a spectrum-derived claim whose
+ *                     fitted monomial model does not describe the sampler's
+ *                     variance over the sweep (model_applies = 0: the model
+ *                     against the exact identity, or the measurement, per N;
+ *                     aniso_modelcheck_verify_shape).  The symbolic rate is
+ *                     then not the sampler's, whatever the measurement says:
+ *                     no PASS and no FAIL of an invented rate.  The reason
+ *                     gives the per-N numbers and what the measurement alone
+ *                     would have decided (a Holm rejection stays visible).
+ *       PREASYMPTOTIC a claim rejected by Holm whose rate holds far out in the
+ *                     fitted model (asymptotic_holds, asymptotic_pre: N up to
+ *                     2^40) while the model is tested to agree with the
+ *                     measurement at the measured N (model_applies = 1, and
+ *                     the model integral's slope within the measured interval
+ *                     +- m over the common N where both exist): "holds
+ *                     asymptotically in the model; the measured range is
+ *                     pre-asymptotic (local slope X at N = Y)".  Never a PASS.
+ *     Lack of fit (the sweep's ln variance is not a line, lack_of_fit): a
+ *     PASS becomes INCONCLUSIVE ("lack of fit: compare per N"); a FAIL stays
+ *     a FAIL (the slope-based demotions THEORY and PREASYMPTOTIC are not
+ *     made on a slope that does not describe the sweep; NOMODEL, decided
+ *     per N, still is).  Order: NOMODEL, then PREASYMPTOTIC, then THEORY.
+ *     Only FAIL makes `aniso verify` exit 1.
  *
  * Exponents: b_k and c_k enter the symbolic rate snapped to the single
  * simple value (b: an integer; c: 0, 1/4, 1/3, 1/2, 2/3, 3/4, 1) that their
@@ -69,7 +92,11 @@ typedef enum {
     ANISO_VERDICT_PASS = 0,
     ANISO_VERDICT_FAIL = 1,
     ANISO_VERDICT_INCONCLUSIVE = 2,
-    ANISO_VERDICT_THEORY = 3     /* the symbolic step is refuted, not the sampler */
+    ANISO_VERDICT_THEORY = 3,    /* the symbolic step is refuted, not the sampler */
+    ANISO_VERDICT_NOMODEL = 4,   /* "model does not apply": no symbolic rate for this
+                                  * sampler (issue 11) */
+    ANISO_VERDICT_PREASYMPTOTIC = 5 /* rejected at the measured N, holds far out in a
+                                  * model that agrees with the measurement there */
 } aniso_verdict;
 
 /* A static string; do not free. */
@@ -179,6 +206,10 @@ typedef struct {
      * THEORY verdict; NaN when they share fewer than 2 N). */
     double model_slope_common, slope_common, slope_common_ci[2];
     double common_n[2];
+    /* The sweep's lack-of-fit test (aniso_variance_fit): 1 when ln variance
+     * is not a line over the sweep; its p-value and reduced chi^2. */
+    int lack_of_fit;
+    double lof_p, chi2_red;
 } aniso_verify_claim;
 
 typedef struct {
@@ -223,6 +254,23 @@ aniso_verdict aniso_verify_decide(double expected, double slope, const double ci
                                   double slope_upper, double tolerance,
                                   double max_halfwidth, int rejected, int upper_bound,
                                   char *reason, size_t reason_size);
+
+/* The whole verdict of one claim from its fields (what aniso_verify_holm
+ * does per claim; exposed for tests): aniso_verify_decide, then the
+ * NOMODEL, PREASYMPTOTIC, THEORY and lack-of-fit rules of the header
+ * comment.  rejected: the family-wise test rejects the claim.  Writes
+ * c->verdict and c->reason and returns the verdict. */
+aniso_verdict aniso_verify_decide_claim(aniso_verify_claim *c, int rejected,
+                                        double max_halfwidth);
+
+/* Issue 11's consistency rule over a result: a claim is "hidden" when its
+ * prediction and measurement differ by more than twice the half-width
+ * and more than 0.25 while its verdict is PASS or INCONCLUSIVE (FAIL and
+ * NOMODEL say so; THEORY and PREASYMPTOTIC are explained discrepancies,
+ * shown as such).  Returns the number of hidden claims; if text is not
+ * NULL it gets the first one's description. */
+size_t aniso_verify_hidden_discrepancies(const aniso_verify_result *r, char *text,
+                                         size_t text_size);
 
 /* The p-value of "the true slope lies within tolerance of expected"
  * (two-sided), or with upper_bound of "the true slope is at most expected +
