@@ -266,6 +266,12 @@ START_TEST(test_nomodel)
     aniso_verify_holm(&r, 1, 0.05, 0.1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
     ck_assert(strstr(c->reason, "would PASS") != NULL);
+    /* No symbolic rate at all (c undetermined): the finding is still shown. */
+    c->expected_slope = NAN;
+    aniso_verify_holm(&r, 1, 0.05, 0.1);
+    ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
+    ck_assert(strstr(c->reason, "no symbolic rate") != NULL);
+    c->expected_slope = -1.0;
     /* A published rate does not come from the model: its FAIL stays. */
     c->slope = -1.55;
     c->slope_ci[0] = -1.66;

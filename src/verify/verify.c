@@ -1363,14 +1363,17 @@ aniso_verify_decide_claim(aniso_verify_claim *c, int rejected, double max_halfwi
      * anything about the sampler.  The measurement's own decision stays in
      * the reason, so a rejection is visible.  Published and user rates do
      * not come from the model: for them this finding explains nothing. */
-    if (!strcmp(c->source, "spectrum") && c->model_applies == 0 && isfinite(c->expected_slope)) {
+    if (!strcmp(c->source, "spectrum") && c->model_applies == 0) {
         const char *note = c->model_applies_note, *pre = "model does not apply: ";
         if (!strncmp(note, pre, strlen(pre)))
             note += strlen(pre);
-        snprintf(head, sizeof head, "model does not apply: %s; the symbolic rate %s is not "
-                 "this sampler's (measured %s)", note, c->rate_text,
-                 base == ANISO_VERDICT_FAIL ? "REJECTS it" : base == ANISO_VERDICT_PASS
-                 ? "would PASS" : "is inconclusive");
+        if (isfinite(c->expected_slope))
+            snprintf(head, sizeof head, "model does not apply: %s; the symbolic rate %s is not "
+                     "this sampler's (measured %s)", note, c->rate_text,
+                     base == ANISO_VERDICT_FAIL ? "REJECTS it" : base == ANISO_VERDICT_PASS
+                     ? "would PASS" : "is inconclusive");
+        else
+            snprintf(head, sizeof head, "model does not apply: %s; no symbolic rate", note);
         reason_prefix(c, head);
         return c->verdict = ANISO_VERDICT_NOMODEL;
     }

@@ -42,6 +42,8 @@
  *                     no PASS and no FAIL of an invented rate.  The reason
  *                     gives the per-N numbers and what the measurement alone
  *                     would have decided (a Holm rejection stays visible).
+ *                     A spectrum claim without a symbolic rate whose model
+ *                     does not apply is NOMODEL too ("no symbolic rate").
  *       PREASYMPTOTIC a claim rejected by Holm whose rate holds far out in the
  *                     fitted model (asymptotic_holds, asymptotic_pre: N up to
  *                     2^40) while the model is tested to agree with the
