@@ -67,7 +67,7 @@ typedef struct {
     double tolerance;         /* model tolerance added to the interval */
     double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
     aniso_verdict verdict;
-    char reason[320];
+    char reason[640];
     char source[64];          /* who decided: "verify: spectrum" or "verify: theory" (the
                                * rate published for the sampler) */
 } aniso_report_verdict;

@@ -1330,7 +1330,7 @@ fail:
 static void
 reason_prefix(aniso_verify_claim *c, const char *head)
 {
-    char big[1024];
+    char big[2048];
     snprintf(big, sizeof big, "%s (%s)", head, c->reason);
     memcpy(c->reason, big, sizeof c->reason - 1);
     c->reason[sizeof c->reason - 1] = '\0';
@@ -1369,7 +1369,8 @@ aniso_verify_decide_claim(aniso_verify_claim *c, int rejected, double max_halfwi
             note += strlen(pre);
         if (isfinite(c->expected_slope))
             snprintf(head, sizeof head, "model does not apply: %s; the symbolic rate %s is not "
-                     "this sampler's (measured %s)", note, c->rate_text,
+                     "this sampler's (measured %.3f [%.3f, %.3f] %s)", note, c->rate_text,
+                     c->slope, c->slope_ci[0], c->slope_ci[1],
                      base == ANISO_VERDICT_FAIL ? "REJECTS it" : base == ANISO_VERDICT_PASS
                      ? "would PASS" : "is inconclusive");
         else
@@ -1401,10 +1402,13 @@ aniso_verify_decide_claim(aniso_verify_claim *c, int rejected, double max_halfwi
      * tested (per N, and by slope where the model integral exists). */
     if (c->asymptotic_holds && c->asymptotic_pre && c->model_applies == 1
         && (!isfinite(c->model_slope_common) || model_matches_measurement(c))) {
-        snprintf(head, sizeof head, "PREASYMPTOTIC rule: holds asymptotically in the model "
-                 "(local slope %.3f at N = 2^40); the measured range is pre-asymptotic (local "
-                 "slope %.3f at N = %.0f); the model agrees with the measurement there (%s)",
-                 c->asymptotic_slope, c->asymptotic_local, c->n_hi, c->model_applies_note);
+        snprintf(head, sizeof head, "PREASYMPTOTIC rule: rejected at the measured N (slope "
+                 "%.3f [%.3f, %.3f], Holm p %.2g), but holds asymptotically in the model (local "
+                 "slope %.3f at N = 2^40); the measured range is pre-asymptotic (local slope "
+                 "%.3f at N = %.0f); the model agrees with the measurement there (per N%s)",
+                 c->slope, c->slope_ci[0], c->slope_ci[1], c->p_holm, c->asymptotic_slope,
+                 c->asymptotic_local, c->n_hi,
+                 isfinite(c->model_slope_common) ? " and by slope over the common N" : "");
         reason_prefix(c, head);
         return c->verdict = ANISO_VERDICT_PREASYMPTOTIC;
     }

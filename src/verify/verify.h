@@ -203,7 +203,7 @@ typedef struct {
     /* verdict */
     double p_value, p_holm;
     aniso_verdict verdict;
-    char reason[320];
+    char reason[640];            /* the rule, its numbers, and any earlier rule's */
     /* The model and the measurement over the N both sweeps share (for the
      * THEORY verdict; NaN when they share fewer than 2 N). */
     double model_slope_common, slope_common, slope_common_ci[2];
