@@ -420,6 +420,13 @@ START_TEST(test_hidden_discrepancies)
     ck_assert(strstr(text, "claim 4") != NULL);
     c[4].verdict = ANISO_VERDICT_PASS;
     ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, NULL, 0), 1);
+    /* As a bound O(N^-1), a steeper -1.5 satisfies it (cmj's N^-3 on the
+     * Gaussian against O(N^-2)); a shallower -0.5 contradicts it. */
+    c[4].upper_bound = 1;
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, NULL, 0), 0);
+    c[4].slope = -0.5, c[4].slope_ci[0] = -0.6, c[4].slope_ci[1] = -0.4;
+    ck_assert_uint_eq(aniso_verify_hidden_discrepancies(r, NULL, 0), 1);
+    c[4].upper_bound = 0;
     /* The verdict engine itself never produces one: decided by Holm, claim
      * 4 (gap 0.5 = 4.9 se beyond the margin) is a FAIL. */
     for (i = 0; i < 5; i++) {

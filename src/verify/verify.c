@@ -1438,7 +1438,10 @@ aniso_verify_hidden_discrepancies(const aniso_verify_result *r, char *text, size
     for (i = 0; i < r->nclaims; i++) {
         const aniso_verify_claim *c = &r->claims[i];
         double half = (c->slope_ci[1] - c->slope_ci[0]) / 2.0;
-        double gap = fabs(c->expected_slope - c->slope);
+        /* A bound O(N^-p) is contradicted only by a shallower slope: cmj's
+         * N^-3 on the Gaussian is no discrepancy with O(N^-2). */
+        double gap = c->upper_bound ? c->slope - c->expected_slope
+                                    : fabs(c->expected_slope - c->slope);
         if (!(isfinite(gap) && isfinite(half)) || gap <= 2.0 * half || gap <= 0.25)
             continue;
         if (c->verdict != ANISO_VERDICT_PASS && c->verdict != ANISO_VERDICT_INCONCLUSIVE)

@@ -269,7 +269,9 @@ aniso_verdict aniso_verify_decide_claim(aniso_verify_claim *c, int rejected,
  * prediction and measurement differ by more than twice the half-width
  * and more than 0.25 while its verdict is PASS or INCONCLUSIVE (FAIL and
  * NOMODEL say so; THEORY and PREASYMPTOTIC are explained discrepancies,
- * shown as such).  Returns the number of hidden claims; if text is not
+ * shown as such).  For an upper bound O(N^-p) only a measured slope
+ * shallower than -p counts (a faster rate satisfies the bound).  Returns
+ * the number of hidden claims; if text is not
  * NULL it gets the first one's description. */
 size_t aniso_verify_hidden_discrepancies(const aniso_verify_result *r, char *text,
                                          size_t text_size);
