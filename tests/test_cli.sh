@@ -221,5 +221,22 @@ expect_msg 2 "does not apply to --input" "-n with --input" "$ANISO" generate --i
 expect_msg 0 "no effect with --input" "--seed with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" --seed 5
 expect_msg 2 "2 different N" "inputs of two N" "$ANISO" generate --input "$data/psa-jitter16.txt" --input "$tmp/v64.txt"
 
+# --columns picks the point out of a CSV with other fields (here an index
+# column first); the 3 rows hold 3 known points, so the read-back is exact.
+printf 'i,x,y\n1,0.25,0.5\n2,0.75,0.125\n3,0.5,0.875\n' >"$tmp/indexed.csv"
+expect 0 "--columns 2,3" "$ANISO" generate --input "$tmp/indexed.csv" --columns 2,3
+[ "$(grep -v '^#' "$tmp/out" | awk '{printf "%s,%s;", $1+0, $2+0}')" = "0.25,0.5;0.75,0.125;0.5,0.875;" ] \
+    && ok || bad "--columns 2,3 did not read columns 2 and 3"
+expect 3 "index column without --columns" "$ANISO" generate --input "$tmp/indexed.csv" --dim 2
+expect_msg 2 "columns" "bad --columns" "$ANISO" generate --input "$tmp/indexed.csv" --columns 0,2
+# --max-memory: 100000 2-D points need 1.6 MB, far above 1K, so the
+# generate must fail before allocating, naming the limit.
+"$ANISO" generate --sampler random -n 100000 --max-memory 1K >"$tmp/out" 2>"$tmp/err"
+got=$?
+if [ "$got" -eq 3 ] || [ "$got" -eq 4 ]; then ok; else bad "--max-memory 1K: exit $got, expected 3 or 4"; fi
+grep -q "memory limit" "$tmp/err" && ok || { bad "--max-memory 1K does not name the limit"; cat "$tmp/err"; }
+expect_msg 2 "max-memory" "bad --max-memory" "$ANISO" generate --sampler random -n 4 --max-memory 12Q
+expect 0 "--max-memory 1G" "$ANISO" generate --sampler random -n 4 --max-memory 1G
+
 echo "test_cli.sh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -328,6 +328,9 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
             "the sampler's dimension (default: its own)", .seen = &c->have_dim);
         OPT("wrap", 0, ANISO_CLI_FLAG, &c->wrap, 0, 0, 0, NULL,
             "with --input: fold coordinates onto [0,1)", .seen = NULL);
+        OPT("columns", 0, ANISO_CLI_STRING, &c->columns_text, 0, 0, 0, "LIST",
+            "with --input: the point is these fields of each\nrow, numbered from 1 as cut(1) "
+            "(e.g. 2,3)", .seen = NULL);
         OPT("timeout", 0, ANISO_CLI_DOUBLE, &c->timeout, 0, ANISO_CLI_MAX_TIMEOUT,
             ANISO_CLI_OPEN_MIN, "SEC", "time limit per run of an exec: sampler (default 60)", .seen = NULL);
     }
@@ -372,6 +375,9 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     if (g & ANISO_CLI_QUIET)
         OPT("quiet", 'q', ANISO_CLI_FLAG, &c->quiet, 0, 0, 0, NULL,
             "no progress or notes on standard error (errors\nare still printed)", .seen = NULL);
+    OPT("max-memory", 0, ANISO_CLI_STRING, &c->max_memory, 0, 0, 0, "SIZE",
+        "memory limit, e.g. 4G or 512M (default: half the\nmachine's memory, or "
+        "ANISO_MAX_MEMORY)", .seen = NULL);
 #undef OPT
     return k;
 }
@@ -488,7 +494,7 @@ all_opts(const aniso_cli_spec *spec, aniso_cli_common *c, size_t *count)
     aniso_cli_opt *all;
     while (spec->opts && (spec->opts[own].name || spec->opts[own].letter))
         own++;
-    all = malloc((own + 24) * sizeof *all);
+    all = malloc((own + 32) * sizeof *all);
     if (!all)
         return NULL;
     k = group_opts(c, spec->groups, all);
@@ -580,6 +586,19 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
         if (c->ninputs && c->have_seed && !(g & ANISO_CLI_INPUT_TAKES_SEED))
             aniso_cli_note(c, cmd, "warning: --seed has no effect with --input (the points "
                            "are read, not generated)");
+    }
+    if (c->columns_text) {
+        if (aniso_pointset_parse_columns(c->columns_text, c->columns, ANISO_MAX_DIM,
+                                         &c->ncolumns))
+            return aniso_cli_usage_error(cmd, "--columns: %s", aniso_error_message());
+        if (!c->ninputs)
+            return aniso_cli_usage_error(cmd, "--columns applies to --input files only");
+    }
+    if (c->max_memory) {
+        size_t bytes = 0;
+        if (aniso_memory_parse(c->max_memory, &bytes))
+            return aniso_cli_usage_error(cmd, "--max-memory: %s", aniso_error_message());
+        aniso_memory_set_limit(bytes);
     }
     if (c->have_range && c->n_count)
         return aniso_cli_usage_error(cmd, "give --n LIST or --n-range, not both");
@@ -815,6 +834,8 @@ aniso_cli_read_inputs(const char *cmd, const aniso_cli_common *c, aniso_pointset
     memset(&ro, 0, sizeof ro);
     ro.wrap = c->wrap;
     ro.expect_dim = c->dim;
+    ro.columns = c->ncolumns ? c->columns : NULL;
+    ro.ncolumns = c->ncolumns;
     for (i = 0; i < m; i++) {
         if ((st = aniso_pointset_read(c->inputs[i], &ro, &read[i]))) {
             st = aniso_cli_error(cmd, st);

@@ -80,7 +80,8 @@ int aniso_cli_stderr_is_tty(void);
 
 /* The shared groups. */
 enum {
-    ANISO_CLI_SOURCE = 1u << 0,       /* -s/--sampler, -i/--input..., -d/--dim, --wrap, --timeout */
+    ANISO_CLI_SOURCE = 1u << 0,       /* -s/--sampler, -i/--input..., -d/--dim, --wrap,
+                                         --columns, --timeout */
     ANISO_CLI_SEED = 1u << 1,         /* --seed */
     ANISO_CLI_N = 1u << 2,            /* -n N, --n N: one N */
     ANISO_CLI_SWEEP = 1u << 3,        /* --n LIST, --n-range LO:HI, --ratio (--n-ratio) */
@@ -149,6 +150,10 @@ typedef struct {
     const char *output;
     int json, quiet;
     int have_seed, have_range, have_r, have_ratio, have_output, have_dim;
+    const char *max_memory;  /* --max-memory SIZE (every command; applied by the parser) */
+    const char *columns_text; /* --columns LIST (with --input) */
+    size_t columns[ANISO_MAX_DIM]; /* the --columns list, numbered from 1 */
+    size_t ncolumns;
     char **args;             /* with ANISO_CLI_ARGS: the operands after the options */
     size_t nargs;
     /* Help lines the command may override (NULL: the generic text). */
@@ -167,6 +172,9 @@ typedef struct {
 
 /* Returned by aniso_cli_parse when the command should go on. */
 #define ANISO_CLI_RUN (-1)
+
+/* Every command that uses aniso_cli_parse also takes --max-memory SIZE
+ * (the library's memory limit, set by the parser when it is given). */
 
 /* Defaults: seed 1, R 1, timeout 60, ratio 2, output NULL. */
 void aniso_cli_common_init(aniso_cli_common *c);

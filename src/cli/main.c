@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "../core/error.h"
 #include "cli.h"
 #include "commands.h"
 
@@ -128,9 +129,17 @@ run(int argc, char **argv)
     return unknown_command(argv[1]);
 }
 
+/* Large allocations are announced so a long wait for memory is expected. */
+static void
+memory_notice(const char *line)
+{
+    fprintf(stderr, "aniso: note: %s\n", line);
+}
+
 int
 main(int argc, char **argv)
 {
     aniso_cli_set_command_line(argc, argv);
+    aniso_memory_set_notice(memory_notice);
     return finish_stdout(run(argc, argv));
 }
