@@ -238,5 +238,13 @@ grep -q "memory limit" "$tmp/err" && ok || { bad "--max-memory 1K does not name 
 expect_msg 2 "max-memory" "bad --max-memory" "$ANISO" generate --sampler random -n 4 --max-memory 12Q
 expect 0 "--max-memory 1G" "$ANISO" generate --sampler random -n 4 --max-memory 1G
 
+# variance on the shared parser: names checked before anything runs, values
+# out of range name the range, and the old spellings still work.
+expect_msg 2 "did you mean 'disk'" "variance unknown integrand" "$ANISO" variance -s jitter -f disc
+expect_msg 2 "(0, 0.25]" "variance --radius range" "$ANISO" variance -s jitter -f disk --radius 0.5
+expect_msg 2 "(0, 1)" "variance --confidence range" "$ANISO" variance -s jitter -f disk --confidence 1
+expect 0 "variance -n LIST --realisations" "$ANISO" variance -s jitter -f disk -n 16,64 --realisations 20 -o "$tmp/var"
+[ "$(grep -cv '^#' "$tmp/var.csv")" -eq 3 ] && ok || bad "variance -n 16,64 did not give a header and 2 rows"
+
 echo "test_cli.sh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -336,8 +336,10 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     }
     if (g & ANISO_CLI_SWEEP) {
         /* -n is one N, --n a list: both fill n_list */
-        OPT(NULL, 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "N",
-            c->help_n ? c->help_n : "one N", .cap = 1, .count = &c->n_count);
+        OPT(NULL, 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0,
+            (g & ANISO_CLI_SHORT_N_LIST) ? "LIST" : "N", c->help_n ? c->help_n : "one N",
+            .cap = (g & ANISO_CLI_SHORT_N_LIST) ? ANISO_CLI_MAX_NLIST : 1,
+            .count = &c->n_count);
         OPT("n", 0, ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "LIST",
             "N values, comma-separated (a sweep)", .cap = ANISO_CLI_MAX_NLIST,
             .count = &c->n_count);

@@ -94,7 +94,8 @@ enum {
     ANISO_CLI_SOURCE_OPTIONAL = 1u << 16, /* neither --sampler nor --input is allowed */
     ANISO_CLI_INPUT_TAKES_R = 1u << 17,   /* -r means something with --input */
     ANISO_CLI_INPUT_TAKES_SEED = 1u << 18, /* --seed means something with --input */
-    ANISO_CLI_ARGS = 1u << 19             /* operands (prove's FILE...): args, nargs */
+    ANISO_CLI_ARGS = 1u << 19,            /* operands (prove's FILE...): args, nargs */
+    ANISO_CLI_SHORT_N_LIST = 1u << 20     /* with SWEEP: -n takes a LIST too, as --n */
 };
 
 typedef enum {

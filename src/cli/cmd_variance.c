@@ -5,7 +5,7 @@
  * the same point sets, and the fitted log-log slope. */
 #include <config.h>
 
-#include <getopt.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,64 +24,6 @@
 #include "commands.h"
 
 int aniso_cmd_variance(int argc, char **argv);
-
-#define MAX_INPUTS 64
-
-static void
-help(void)
-{
-    size_t n, i;
-    const aniso_integrand_info *list = aniso_integrand_list(&n);
-    printf("Usage: aniso variance (--sampler NAME | --input FILE...) --integrand NAME [options]\n\n"
-           "Monte Carlo variance of the estimate (1/N) sum f(x_k) over a sweep of N: every\n"
-           "realisation is Cranley-Patterson rotated (a uniform toroidal shift), optionally\n"
-           "lens-sheared after it.  Writes PREFIX.csv with n,variance,lower,upper,predicted\n"
-           "(after '#' provenance lines): the sample variance over the realisations, its\n"
-           "chi-square confidence interval, and the variance predicted from the same point\n"
-           "sets by the exact dual form N^-2 sum_{j,k} A(x_j - x_k) - I^2 (nan where not\n"
-           "computed: N above --predict-max-n, or no closed-form autocorrelation A).  The\n"
-           "log-log slope is fitted by weighted least squares (a rate N^-p gives -p).\n\n"
-           "  -s, --sampler NAME        built-in sampler (see 'aniso samplers') or 'exec:CMD'\n"
-           "  -i, --input FILE          point sets from a file, one N per file (repeatable;\n"
-           "                            a file with one realisation is shifted R times)\n"
-           "  -f, --integrand NAME      integrand (below) or plugin:PATH.so\n"
-           "      --n-range LO:HI       N range (default 16:65536); the sampler's valid N\n"
-           "      --n-ratio X           spacing of the sweep (default 2)\n"
-           "  -n, --n LIST              explicit comma-separated N values instead\n"
-           "      --n-rule RULE         the N the sampler can make: any, square, pow2,\n"
-           "                            pow4, list (= the --n values); sweeps keep to it\n"
-           "  -r, --realizations R      realisations per N (default 1000)\n"
-           "      --seed S              seed (default 1); same seed, same bits\n"
-           "      --shear S             lens shear x'=frac(x+S u), y'=frac(y+S v) after the\n"
-           "                            shift (4-D; any real S); S may be 'plane' or\n"
-           "                            'occluder': the light field's own depths\n"
-           "      --no-shift            no rotation: mean squared error about the reference\n"
-           "                            and bias (for deterministic QMC)\n"
-           "      --predict-max-n N     largest N predicted (O(N^2) pairs; default 4096)\n"
-           "      --predict-realizations P  least number of sets averaged in the prediction\n"
-           "                            (default 16)\n"
-           "      --predict-pairs M     pair budget per N: more sets where N is small\n"
-           "                            (default 16777216)\n"
-           "      --confidence C        of every interval (default 0.95)\n"
-           "  -o, --output PREFIX       output prefix (default 'variance')\n"
-           "      --json                print a JSON object on standard output\n"
-           "      --timeout SEC         time limit per run of an exec: sampler (default 60)\n"
-           "Integrand parameters:\n"
-           "  -d, --dim D               dimension (gaussian, cosines; default 2)\n"
-           "      --radius R            disk, ball radius, 0 < R <= 1/4 (default 0.25)\n"
-           "      --sigma S             gaussian width (default 0.1)\n"
-           "      --center X,Y,..       gaussian, disk, ball centre (default 0.5,..)\n"
-           "      --direction P,Q       step direction, integers (default 1,0)\n"
-           "      --plane-shear S       lightfield s, lightfield-occluder s2 (2, 1)\n"
-           "      --occluder-shear S    lightfield-occluder s1 (default 3)\n"
-           "      --occluder-width W    lightfield-occluder stripe width (default 0.5)\n"
-           "      --texture-cells P     Perlin cells per period (default 4)\n"
-           "  -h, --help                this help\n\nIntegrands:\n");
-    for (i = 0; i < n; i++)
-        printf("  %-20s %s\n", list[i].name, list[i].description);
-    printf("  %-20s a C plugin exporting double aniso_integrand_eval(const double *x,\n"
-           "  %-20s size_t d) and const double aniso_integrand_reference\n", "plugin:PATH", "");
-}
 
 static void
 progress(void *ctx, size_t done, size_t total, size_t n)
@@ -231,241 +173,289 @@ write_csv(const char *prefix, const aniso_variance_result *r, const aniso_integr
     return st;
 }
 
-int
-aniso_cmd_variance(int argc, char **argv)
-{
-    enum { O_SEED = 256, O_NRANGE, O_NRATIO, O_NLIST, O_NRULE, O_SHEAR, O_NOSHIFT, O_PMAX, O_PREAL,
-           O_CONF, O_PPAIRS, O_JSON, O_TIMEOUT, O_RADIUS, O_SIGMA, O_CENTER, O_DIRECTION, O_PSHEAR,
-           O_OSHEAR, O_OWIDTH, O_CELLS };
-    static const struct option opts[] = {
-        { "sampler", required_argument, NULL, 's' },
-        { "input", required_argument, NULL, 'i' },
-        { "integrand", required_argument, NULL, 'f' },
-        { "n-range", required_argument, NULL, O_NRANGE },
-        { "n-ratio", required_argument, NULL, O_NRATIO },
-        { "n", required_argument, NULL, 'n' },
-        { "n-rule", required_argument, NULL, O_NRULE },
-        { "realizations", required_argument, NULL, 'r' },
-        { "seed", required_argument, NULL, O_SEED },
-        { "shear", required_argument, NULL, O_SHEAR },
-        { "no-shift", no_argument, NULL, O_NOSHIFT },
-        { "predict-max-n", required_argument, NULL, O_PMAX },
-        { "predict-realizations", required_argument, NULL, O_PREAL },
-        { "confidence", required_argument, NULL, O_CONF },
-        { "predict-pairs", required_argument, NULL, O_PPAIRS },
-        { "output", required_argument, NULL, 'o' },
-        { "json", no_argument, NULL, O_JSON },
-        { "timeout", required_argument, NULL, O_TIMEOUT },
-        { "dim", required_argument, NULL, 'd' },
-        { "radius", required_argument, NULL, O_RADIUS },
-        { "sigma", required_argument, NULL, O_SIGMA },
-        { "center", required_argument, NULL, O_CENTER },
-        { "direction", required_argument, NULL, O_DIRECTION },
-        { "plane-shear", required_argument, NULL, O_PSHEAR },
-        { "occluder-shear", required_argument, NULL, O_OSHEAR },
-        { "occluder-width", required_argument, NULL, O_OWIDTH },
-        { "texture-cells", required_argument, NULL, O_CELLS },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
-    };
-    const char *cmd = "variance", *sampler = NULL, *integrand = NULL, *prefix = "variance";
-    const char *inputs[MAX_INPUTS], *shear_arg = NULL;
-    size_t ninputs = 0, nlist[ANISO_VARIANCE_MAX_POINTS], nn = 0, ncenter = 0, ndir = 0, i;
-    size_t R = 1000;
-    double center[ANISO_MAX_DIM], dirs[ANISO_MAX_DIM], timeout = 60.0, v;
-    long dir[ANISO_MAX_DIM];
-    int json = 0, have_r = 0, c, st = 0, code = ANISO_EXIT_OK;
-    int have_rule = 0;
-    aniso_n_rule nrule = ANISO_N_ANY;
+/* Everything `aniso variance` parses. */
+typedef struct {
+    aniso_cli_common c;
+    const char *integrand, *nrule_text, *shear_arg;
     aniso_variance_options o;
     aniso_integrand_params p;
-    aniso_integrand *f = NULL;
-    aniso_sampler *s = NULL;
-    aniso_variance_result *res = NULL;
-    aniso_pointset *sets[MAX_INPUTS];
-    char inputs_text[4096] = "";
+    double center[ANISO_MAX_DIM], dirs[ANISO_MAX_DIM], plane_shear;
+    long dir[ANISO_MAX_DIM];
+    size_t ncenter, ndir;
+    int have_plane_shear;
+    aniso_n_rule nrule;
+} variance_args;
 
-    aniso_variance_options_default(&o);
-    aniso_integrand_params_default(&p);
-    while ((c = getopt_long(argc, argv, "s:i:f:r:o:d:n:h", opts, NULL)) != -1) {
-        st = 0;
-        switch (c) {
-        case 's': sampler = optarg; break;
-        case 'i':
-            if (ninputs == MAX_INPUTS)
-                return aniso_cli_usage_error(cmd, "at most %d --input files", MAX_INPUTS);
-            inputs[ninputs++] = optarg;
-            break;
-        case 'f': integrand = optarg; break;
-        case O_NRANGE: st = aniso_cli_parse_range(cmd, "--n-range", optarg, &o.n_min, &o.n_max); break;
-        case O_NRATIO:
-            st = aniso_cli_parse_double(cmd, "--n-ratio", optarg, &o.n_ratio);
-            if (!st && o.n_ratio < 1.1)
-                return aniso_cli_usage_error(cmd, "--n-ratio must be at least 1.1");
-            break;
-        case O_NRULE:
-            if (aniso_n_rule_parse(optarg, &nrule))
-                return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
-            have_rule = 1;
-            break;
-        case 'n':
-        case O_NLIST:
-            st = aniso_cli_parse_sizes(cmd, "--n", optarg, nlist, ANISO_VARIANCE_MAX_POINTS, &nn);
-            break;
-        case 'r': st = aniso_cli_parse_size(cmd, "--realizations", optarg, &R); have_r = 1; break;
-        case O_SEED: st = aniso_cli_parse_u64(cmd, "--seed", optarg, &o.seed); break;
-        case O_SHEAR: shear_arg = optarg; break;
-        case O_NOSHIFT: o.no_shift = 1; break;
-        case O_PMAX: st = aniso_cli_parse_size(cmd, "--predict-max-n", optarg, &o.predict_max_n); break;
-        case O_PREAL:
-            st = aniso_cli_parse_size(cmd, "--predict-realizations", optarg,
-                                      &o.predict_realizations);
-            break;
-        case O_CONF:
-            st = aniso_cli_parse_double(cmd, "--confidence", optarg, &o.confidence);
-            if (!st && !(o.confidence > 0.0 && o.confidence < 1.0))
-                return aniso_cli_usage_error(cmd, "--confidence must be in (0, 1)");
-            break;
-        case O_PPAIRS:
-            st = aniso_cli_parse_double(cmd, "--predict-pairs", optarg, &o.predict_pairs);
-            if (!st && o.predict_pairs < 0)
-                return aniso_cli_usage_error(cmd, "--predict-pairs must not be negative");
-            break;
-        case 'o': prefix = optarg; break;
-        case O_JSON: json = 1; break;
-        case O_TIMEOUT: st = aniso_cli_parse_double(cmd, "--timeout", optarg, &timeout); break;
-        case 'd': st = aniso_cli_parse_size(cmd, "--dim", optarg, &p.dim); break;
-        case O_RADIUS: st = aniso_cli_parse_double(cmd, "--radius", optarg, &p.radius); break;
-        case O_SIGMA: st = aniso_cli_parse_double(cmd, "--sigma", optarg, &p.sigma); break;
-        case O_CENTER:
-            st = aniso_cli_parse_doubles(cmd, "--center", optarg, center, ANISO_MAX_DIM, &ncenter);
-            break;
-        case O_DIRECTION:
-            st = aniso_cli_parse_doubles(cmd, "--direction", optarg, dirs, ANISO_MAX_DIM, &ndir);
-            for (i = 0; !st && i < ndir; i++) {
-                if (dirs[i] != floor(dirs[i]) || fabs(dirs[i]) > 1e6)
-                    return aniso_cli_usage_error(cmd, "--direction needs integers, not '%s'",
-                                                 optarg);
-                dir[i] = (long) dirs[i];
-            }
-            break;
-        case O_PSHEAR: st = aniso_cli_parse_double(cmd, "--plane-shear", optarg, &v); p.shear = p.shear_plane = v; break;
-        case O_OSHEAR: st = aniso_cli_parse_double(cmd, "--occluder-shear", optarg, &p.shear_occluder); break;
-        case O_OWIDTH: st = aniso_cli_parse_double(cmd, "--occluder-width", optarg, &p.occluder_width); break;
-        case O_CELLS: st = aniso_cli_parse_size(cmd, "--texture-cells", optarg, &p.texture_cells); break;
-        case 'h': help(); return ANISO_EXIT_OK;
-        default: return aniso_cli_usage_error(cmd, "unknown option");
-        }
-        if (st)
-            return st;
-    }
-    if (optind < argc)
-        return aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-    if (!!sampler == !!ninputs)
-        return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --input");
-    if (!integrand)
+static const char description[] =
+    "Monte Carlo variance of the estimate (1/N) sum f(x_k) over a sweep of N: every\n"
+    "realisation is Cranley-Patterson rotated (a uniform toroidal shift), optionally\n"
+    "lens-sheared after it.  Writes PREFIX.csv with n,variance,lower,upper,predicted\n"
+    "(after '#' provenance lines): the sample variance over the realisations, its\n"
+    "chi-square confidence interval, and the variance predicted from the same point\n"
+    "sets by the exact dual form N^-2 sum_{j,k} A(x_j - x_k) - I^2 (nan where not\n"
+    "computed: N above --predict-max-n, or no closed-form autocorrelation A).  The\n"
+    "log-log slope is fitted by weighted least squares (a rate N^-p gives -p).  The\n"
+    "default sweep is --n-range 16:65536.\n"
+    "-d/--dim is the sampler's dimension and the integrand's (gaussian, cosines,\n"
+    "ball; default 2).  With --input, files of one N are realisations of that N, and\n"
+    "a single realisation is shifted R times (-r, default 1000).";
+
+/* The integrand list after the options (built once: the list is the library's). */
+static const char *
+epilog(void)
+{
+    static char buf[4096];
+    size_t n, i, len;
+    const aniso_integrand_info *list = aniso_integrand_list(&n);
+    len = (size_t) snprintf(buf, sizeof buf, "Integrands:\n");
+    for (i = 0; i < n && len < sizeof buf; i++)
+        len += (size_t) snprintf(buf + len, sizeof buf - len, "  %-20s %s\n", list[i].name,
+                                 list[i].description);
+    if (len < sizeof buf)
+        snprintf(buf + len, sizeof buf - len,
+                 "  %-20s a C plugin exporting double aniso_integrand_eval(const double *x,\n"
+                 "  %-20s size_t d) and const double aniso_integrand_reference\n",
+                 "plugin:PATH", "");
+    return buf;
+}
+
+/* The command's own options (the ranges are the library's: integrand.c). */
+static void
+own_options(variance_args *a, aniso_cli_opt *t)
+{
+    aniso_variance_options *o = &a->o;
+    aniso_integrand_params *p = &a->p;
+    size_t k = 0;
+#define OPT(...) (t[k++] = (aniso_cli_opt) { __VA_ARGS__ })
+    OPT("integrand", 'f', ANISO_CLI_STRING, &a->integrand, 0, 0, 0, "NAME",
+        "integrand (below) or plugin:PATH.so", .seen = NULL);
+    OPT("n-rule", 0, ANISO_CLI_STRING, &a->nrule_text, 0, 0, 0, "RULE",
+        "the N the sampler can make: any, square, pow2,\npow4, list (= the --n values); "
+        "sweeps keep to it", .seen = NULL);
+    OPT("shear", 0, ANISO_CLI_STRING, &a->shear_arg, 0, 0, 0, "S",
+        "lens shear x'=frac(x+S u), y'=frac(y+S v) after the\nshift (4-D; any real S); S "
+        "may be 'plane' or\n'occluder': the light field's own depths", .seen = NULL);
+    OPT("no-shift", 0, ANISO_CLI_FLAG, &o->no_shift, 0, 0, 0, NULL,
+        "no rotation: mean squared error about the reference\nand bias (for deterministic "
+        "QMC)", .seen = NULL);
+    OPT("predict-max-n", 0, ANISO_CLI_SIZE, &o->predict_max_n, 0, (double) ANISO_CLI_MAX_N, 0,
+        "N", "largest N predicted (O(N^2) pairs; default 4096)", .seen = NULL);
+    OPT("predict-realizations", 0, ANISO_CLI_SIZE, &o->predict_realizations, 1,
+        (double) ANISO_CLI_MAX_R, 0, "P",
+        "least number of sets averaged in the prediction\n(default 16)", .seen = NULL);
+    OPT("predict-pairs", 0, ANISO_CLI_DOUBLE, &o->predict_pairs, 0, 1e18, 0, "M",
+        "pair budget per N: more sets where N is small\n(default 16777216)", .seen = NULL);
+    OPT("confidence", 0, ANISO_CLI_DOUBLE, &o->confidence, 0, 1,
+        ANISO_CLI_OPEN_MIN | ANISO_CLI_OPEN_MAX, "C", "of every interval (default 0.95)",
+        .seen = NULL);
+    OPT("radius", 0, ANISO_CLI_DOUBLE, &p->radius, 0, 0.25, ANISO_CLI_OPEN_MIN, "R",
+        "disk, ball radius, 0 < R <= 1/4 (default 0.25)", .seen = NULL);
+    OPT("sigma", 0, ANISO_CLI_DOUBLE, &p->sigma, 0, 1, ANISO_CLI_OPEN_MIN, "S",
+        "gaussian width, in (0, 1] (default 0.1)", .seen = NULL);
+    OPT("center", 0, ANISO_CLI_DOUBLES, a->center, -1e6, 1e6, 0, "X,Y,..",
+        "gaussian, disk, ball centre (default 0.5,..)", .cap = ANISO_MAX_DIM,
+        .count = &a->ncenter);
+    OPT("direction", 0, ANISO_CLI_DOUBLES, a->dirs, -1e6, 1e6, 0, "P,Q",
+        "step direction, integers (default 1,0)", .cap = ANISO_MAX_DIM, .count = &a->ndir);
+    OPT("plane-shear", 0, ANISO_CLI_DOUBLE, &a->plane_shear, -1000, 1000, 0, "S",
+        "lightfield s, lightfield-occluder s2 (2, 1)", .seen = &a->have_plane_shear);
+    OPT("occluder-shear", 0, ANISO_CLI_DOUBLE, &p->shear_occluder, -100, 100, 0, "S",
+        "lightfield-occluder s1 (default 3)", .seen = NULL);
+    OPT("occluder-width", 0, ANISO_CLI_DOUBLE, &p->occluder_width, 0, 1,
+        ANISO_CLI_OPEN_MIN | ANISO_CLI_OPEN_MAX, "W",
+        "lightfield-occluder stripe width (default 0.5)", .seen = NULL);
+    OPT("texture-cells", 0, ANISO_CLI_SIZE, &p->texture_cells, 1, 64, 0, "P",
+        "Perlin cells per period, 1..64 (default 4)", .seen = NULL);
+#undef OPT
+    t[k] = (aniso_cli_opt) { NULL, 0, ANISO_CLI_FLAG, NULL, 0, 0, 0, NULL, NULL, .seen = NULL };
+}
+
+/* The options into a, with the library's options and parameters filled in.
+ * ANISO_CLI_RUN or an exit status. */
+static int
+parse_args(variance_args *a, int argc, char **argv)
+{
+    const char *cmd = "variance";
+    aniso_cli_opt table[24];
+    aniso_cli_spec spec = { "variance",
+                            "variance (--sampler NAME | --input FILE...) --integrand NAME "
+                            "[options]",
+                            description,
+                            ANISO_CLI_SOURCE | ANISO_CLI_SWEEP | ANISO_CLI_SHORT_N_LIST
+                                | ANISO_CLI_REALIZATIONS | ANISO_CLI_SEED | ANISO_CLI_OUTPUT
+                                | ANISO_CLI_JSON | ANISO_CLI_QUIET | ANISO_CLI_INPUT_TAKES_R
+                                | ANISO_CLI_INPUT_TAKES_SEED,
+                            table, NULL };
+    aniso_cli_common *c = &a->c;
+    size_t i;
+    int st;
+
+    memset(a, 0, sizeof *a);
+    aniso_variance_options_default(&a->o);
+    aniso_integrand_params_default(&a->p);
+    aniso_cli_common_init(c);
+    c->R = a->o.realizations;
+    c->output = "variance";
+    c->help_n = "N values, comma-separated (as --n)";
+    c->help_r = "realisations per N (default 1000; also\n--realisations)";
+    c->help_output = "output prefix (default 'variance')";
+    a->nrule = ANISO_N_ANY;
+    spec.epilog = epilog();
+    own_options(a, table);
+    if ((st = aniso_cli_parse(&spec, c, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    if (!a->integrand)
         return aniso_cli_usage_error(cmd, "--integrand is required (see --help for the list)");
-    if (nn && ninputs)
-        return aniso_cli_usage_error(cmd, "--n does not apply to --input");
-    if (ncenter)
-        p.center = center;
-    if (ndir) {
-        p.direction = dir;
-        p.direction_len = ndir;
+    if ((st = aniso_cli_check_integrand(cmd, a->integrand)))
+        return st;
+    if (a->nrule_text && aniso_n_rule_parse(a->nrule_text, &a->nrule))
+        return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
+    for (i = 0; i < a->ndir; i++) {
+        if (a->dirs[i] != floor(a->dirs[i]))
+            return aniso_cli_usage_error(cmd, "--direction needs integers, not '%.17g'",
+                                         a->dirs[i]);
+        a->dir[i] = (long) a->dirs[i];
     }
-    o.realizations = R;
-    if (ninputs && !have_r)
-        o.realizations = 0; /* every realisation of a file; 1000 shifts of a single set */
-    if (nn) {
-        o.n_list = nlist;
-        o.n_count = nn;
+    if (c->have_dim)
+        a->p.dim = c->dim;
+    if (a->ncenter)
+        a->p.center = a->center;
+    if (a->ndir) {
+        a->p.direction = a->dir;
+        a->p.direction_len = a->ndir;
     }
+    if (a->have_plane_shear)
+        a->p.shear = a->p.shear_plane = a->plane_shear;
+    if (c->have_range) {
+        a->o.n_min = c->n_range[0];
+        a->o.n_max = c->n_range[1];
+    }
+    a->o.n_ratio = c->ratio;
+    a->o.seed = c->seed;
+    a->o.realizations = c->R;
+    if (c->ninputs && !c->have_r)
+        a->o.realizations = 0; /* every realisation of a file; 1000 shifts of a single set */
+    if (c->n_count) {
+        a->o.n_list = c->n_list;
+        a->o.n_count = c->n_count;
+    }
+    return ANISO_CLI_RUN;
+}
 
-    if ((st = aniso_integrand_alloc(integrand, &p, &f)))
+/* --shear S, 'plane' or 'occluder' (the integrand's own depths) into o. */
+static int
+resolve_shear(const char *cmd, variance_args *a, const aniso_integrand *f)
+{
+    const char *arg = a->shear_arg;
+    double plane, occ;
+    int st;
+    if (!arg)
+        return 0;
+    a->o.shear_set = 1;
+    if (strcmp(arg, "plane") != 0 && strcmp(arg, "occluder") != 0)
+        return aniso_cli_parse_double(cmd, "--shear", arg, &a->o.shear);
+    if ((st = aniso_integrand_lightfield_shears(f, &plane, &occ)))
         return aniso_cli_error(cmd, st);
-    if (shear_arg) {
-        double plane, occ;
-        o.shear_set = 1;
-        if (strcmp(shear_arg, "plane") == 0 || strcmp(shear_arg, "occluder") == 0) {
-            if ((st = aniso_integrand_lightfield_shears(f, &plane, &occ))) {
-                aniso_integrand_free(f);
-                return aniso_cli_error(cmd, st);
-            }
-            o.shear = strcmp(shear_arg, "plane") == 0 ? plane : occ;
-            if (isnan(o.shear)) {
-                aniso_integrand_free(f);
-                return aniso_cli_usage_error(cmd, "integrand '%s' has no occluder depth",
-                                             integrand);
-            }
-        } else if ((st = aniso_cli_parse_double(cmd, "--shear", shear_arg, &o.shear))) {
-            aniso_integrand_free(f);
-            return st;
-        }
-    }
-    if (!json && aniso_cli_stderr_is_tty())
-        o.progress = progress;
+    a->o.shear = strcmp(arg, "plane") == 0 ? plane : occ;
+    if (isnan(a->o.shear))
+        return aniso_cli_usage_error(cmd, "integrand '%s' has no occluder depth", a->integrand);
+    return 0;
+}
 
-    if (sampler) {
-        st = aniso_sampler_alloc(sampler, aniso_integrand_dim(f), &s);
+/* The sweep from the sampler or the --input files; a library status (the
+ * input-reading errors are printed and returned as an exit status in *code). */
+static int
+run_sweep(const char *cmd, variance_args *a, const aniso_integrand *f,
+          aniso_variance_result **res, int *code)
+{
+    aniso_cli_common *c = &a->c;
+    aniso_sampler *s = NULL;
+    aniso_pointset **sets = NULL;
+    size_t nsets = 0;
+    int st;
+    if (c->sampler) {
+        st = aniso_sampler_alloc(c->sampler, aniso_integrand_dim(f), &s);
         /* The N the sampler can make: a rule, or (--n-rule list) the --n list. */
-        if (!st && have_rule && nrule == ANISO_N_LIST)
-            st = nn ? aniso_sampler_set_n_list(s, nlist, nn)
-                    : aniso_error(ANISO_EINVAL, "--n-rule list needs --n LIST");
-        else if (!st && have_rule)
-            st = aniso_sampler_set_n_rule(s, nrule);
+        if (!st && a->nrule_text && a->nrule == ANISO_N_LIST)
+            st = c->n_count ? aniso_sampler_set_n_list(s, c->n_list, c->n_count)
+                            : aniso_error(ANISO_EINVAL, "--n-rule list needs --n LIST");
+        else if (!st && a->nrule_text)
+            st = aniso_sampler_set_n_rule(s, a->nrule);
         if (!st) {
-            aniso_sampler_set_timeout(s, timeout);
-            st = aniso_variance_sweep(s, f, &o, &res);
+            aniso_sampler_set_timeout(s, c->timeout);
+            st = aniso_variance_sweep(s, f, &a->o, res);
         }
-    } else {
-        aniso_read_options ro;
-        memset(&ro, 0, sizeof ro);
-        ro.expect_dim = aniso_integrand_dim(f);
-        for (i = 0; i < ninputs && !st; i++) {
-            st = aniso_pointset_read(inputs[i], &ro, &sets[i]);
-            if (st)
-                ninputs = i;
-            else {
-                size_t used = strlen(inputs_text);
-                snprintf(inputs_text + used, sizeof inputs_text - used, "%s%s", i ? "," : "",
-                         inputs[i]);
-            }
-        }
-        if (!st)
-            st = aniso_variance_sweep_pointsets((const aniso_pointset *const *) sets, ninputs,
-                                                f, &o, &res);
-        for (i = 0; i < ninputs; i++)
-            aniso_pointset_free(sets[i]);
+        aniso_sampler_free(s);
+        return st;
     }
-    if (!st)
-        st = write_csv(prefix, res, f, sampler ? NULL : inputs_text);
-    /* The measurement must agree with the identity from the same sets:
-     * otherwise aniso is wrong, not the sampler (exit 4). */
-    if (!st)
-        st = aniso_variance_identity_check(res, 0.0);
-    if (st) {
-        code = aniso_cli_error(cmd, st);
-    } else if (json) {
-        json_t *j = result_json(res, f, sampler ? NULL : inputs_text);
+    c->dim = aniso_integrand_dim(f);
+    if ((*code = aniso_cli_read_inputs(cmd, c, &sets, &nsets)))
+        return ANISO_SUCCESS;
+    st = aniso_variance_sweep_pointsets((const aniso_pointset *const *) sets, nsets, f, &a->o,
+                                        res);
+    aniso_cli_free_sets(sets, nsets);
+    return st;
+}
+
+static int
+print_result(const char *cmd, const variance_args *a, const aniso_variance_result *res,
+             const aniso_integrand *f, const char *input)
+{
+    if (a->c.json) {
+        json_t *j = result_json(res, f, input);
         char *text = json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+        int code = ANISO_EXIT_OK;
         if (text) {
             printf("%s\n", text);
             free(text);
         } else
             code = aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "cannot format JSON"));
         json_decref(j);
-    } else {
-        printf("%s on %s: slope %.4f [%.4f, %.4f] (%g interval, %zu N from %zu to %zu)\n",
-               res->sampler, aniso_integrand_name(f), res->fit.slope, res->fit.slope_lo,
-               res->fit.slope_hi, res->confidence, res->count, res->points[0].n,
-               res->points[res->count - 1].n);
-        printf("predicted: %s\n", res->prediction_note);
-        if (res->identity_points || res->fit.lack_of_fit)
-            aniso_variance_identity_print(res, "  ", stdout);
-        printf("wrote %s.csv\n", prefix);
+        return code;
     }
+    printf("%s on %s: slope %.4f [%.4f, %.4f] (%g interval, %zu N from %zu to %zu)\n",
+           res->sampler, aniso_integrand_name(f), res->fit.slope, res->fit.slope_lo,
+           res->fit.slope_hi, res->confidence, res->count, res->points[0].n,
+           res->points[res->count - 1].n);
+    printf("predicted: %s\n", res->prediction_note);
+    if (res->identity_points || res->fit.lack_of_fit)
+        aniso_variance_identity_print(res, "  ", stdout);
+    printf("wrote %s.csv\n", a->c.output);
+    return ANISO_EXIT_OK;
+}
+
+int
+aniso_cmd_variance(int argc, char **argv)
+{
+    const char *cmd = "variance", *input;
+    variance_args a;
+    aniso_integrand *f = NULL;
+    aniso_variance_result *res = NULL;
+    int st, code = ANISO_EXIT_OK;
+
+    if ((st = parse_args(&a, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    if ((st = aniso_integrand_alloc(a.integrand, &a.p, &f)))
+        return aniso_cli_error(cmd, st);
+    if ((code = resolve_shear(cmd, &a, f))) {
+        aniso_integrand_free(f);
+        return code;
+    }
+    if (!a.c.json && !a.c.quiet && aniso_cli_stderr_is_tty())
+        a.o.progress = progress;
+    input = a.c.sampler ? NULL : aniso_cli_inputs_text(&a.c);
+    st = run_sweep(cmd, &a, f, &res, &code);
+    if (!st && !code)
+        st = write_csv(a.c.output, res, f, input);
+    /* The measurement must agree with the identity from the same sets:
+     * otherwise aniso is wrong, not the sampler (exit 4). */
+    if (!st && !code)
+        st = aniso_variance_identity_check(res, 0.0);
+    if (st)
+        code = aniso_cli_error(cmd, st);
+    else if (!code)
+        code = print_result(cmd, &a, res, f, input);
     aniso_variance_result_free(res);
-    aniso_sampler_free(s);
     aniso_integrand_free(f);
     return code;
 }
