@@ -148,7 +148,9 @@ expect_msg 3 "is not a number" "exec bad points" "$ANISO" generate --sampler "ex
 for n in 16 64 256 1024; do
     "$ANISO" generate --sampler jitter -n $n --realizations 16 --seed 3 -o "$tmp/v$n.txt"
 done
-expect_msg 3 "two point sets have N = 64" "verify duplicate N" \
+# Two files of one N are realisations of that N (as in every command), so
+# this is one N: too few for a sweep.
+expect_msg 3 "fewer than 2 valid N" "verify duplicate N" \
     "$ANISO" verify --input "$tmp/v64.txt" --input "$tmp/v64.txt"
 expect 0 "verify --input" "$ANISO" verify --input "$tmp/v16.txt" --input "$tmp/v64.txt" \
     --input "$tmp/v256.txt" --input "$tmp/v1024.txt" --n-range 16:1024 --realizations 16 \

@@ -318,8 +318,13 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     const double maxn = (double) ANISO_CLI_MAX_N;
 #define OPT(...) (o[k++] = (aniso_cli_opt) { __VA_ARGS__ })
     if (g & ANISO_CLI_SOURCE) {
-        OPT("sampler", 's', ANISO_CLI_STRING, &c->sampler, 0, 0, 0, "NAME",
-            "built-in sampler (see 'aniso samplers') or 'exec:CMD'", .seen = NULL);
+        if (g & ANISO_CLI_SAMPLER_REPEAT)
+            OPT("sampler", 's', ANISO_CLI_STRINGS, c->samplers, 0, 0, 0, "NAME",
+                "built-in sampler (see 'aniso samplers') or 'exec:CMD';\nrepeat it for "
+                "several", .cap = ANISO_CLI_MAX_INPUTS, .count = &c->nsamplers);
+        else
+            OPT("sampler", 's', ANISO_CLI_STRING, &c->sampler, 0, 0, 0, "NAME",
+                "built-in sampler (see 'aniso samplers') or 'exec:CMD'", .seen = NULL);
         OPT("input", 'i', ANISO_CLI_STRINGS, c->inputs, 0, 0, 0, "FILE",
             "read points instead (aniso, UTK, PSA or CSV format);\nrepeat it: files "
             "with the same N are realisations\nof that N (a PSA file holds one set)",
@@ -569,6 +574,13 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
     const char *cmd = spec->name;
     unsigned g = spec->groups;
     int st;
+    size_t i;
+    if (g & ANISO_CLI_SAMPLER_REPEAT) {
+        c->sampler = c->nsamplers ? c->samplers[0] : NULL;
+        for (i = 1; i < c->nsamplers; i++)
+            if ((st = check_sampler_name(cmd, c->samplers[i])))
+                return st;
+    }
     if (g & ANISO_CLI_SOURCE) {
         if (c->sampler && c->ninputs)
             return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --input");
@@ -582,7 +594,7 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
         if (c->ninputs && c->n_count)
             return aniso_cli_usage_error(cmd, "-n does not apply to --input (the files' N "
                                          "is used)");
-        if (c->ninputs && c->have_range)
+        if (c->ninputs && c->have_range && !(g & ANISO_CLI_INPUT_TAKES_RANGE))
             return aniso_cli_usage_error(cmd, "--n-range needs --sampler (with --input, "
                                          "files of several N make the sweep)");
         if (c->ninputs && c->have_seed && !(g & ANISO_CLI_INPUT_TAKES_SEED))

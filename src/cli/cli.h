@@ -95,7 +95,10 @@ enum {
     ANISO_CLI_INPUT_TAKES_R = 1u << 17,   /* -r means something with --input */
     ANISO_CLI_INPUT_TAKES_SEED = 1u << 18, /* --seed means something with --input */
     ANISO_CLI_ARGS = 1u << 19,            /* operands (prove's FILE...): args, nargs */
-    ANISO_CLI_SHORT_N_LIST = 1u << 20     /* with SWEEP: -n takes a LIST too, as --n */
+    ANISO_CLI_SHORT_N_LIST = 1u << 20,    /* with SWEEP: -n takes a LIST too, as --n */
+    ANISO_CLI_SAMPLER_REPEAT = 1u << 21,  /* -s may be repeated: samplers, nsamplers
+                                             (sampler is the first) */
+    ANISO_CLI_INPUT_TAKES_RANGE = 1u << 22 /* --n-range selects among the files' N */
 };
 
 typedef enum {
@@ -151,6 +154,8 @@ typedef struct {
     const char *output;
     int json, quiet;
     int have_seed, have_range, have_r, have_ratio, have_output, have_dim;
+    const char *samplers[ANISO_CLI_MAX_INPUTS]; /* with SAMPLER_REPEAT: every -s */
+    size_t nsamplers;
     const char *max_memory;  /* --max-memory SIZE (every command; applied by the parser) */
     const char *columns_text; /* --columns LIST (with --input) */
     size_t columns[ANISO_MAX_DIM]; /* the --columns list, numbered from 1 */

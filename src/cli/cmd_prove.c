@@ -5,7 +5,6 @@
 #include <config.h>
 
 #include <dirent.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,32 +24,23 @@
 #define ANISO_PKGDATADIR "/usr/local/share/aniso"
 #endif
 
-static void
-help(void)
+/* The help text before the options (names the installed proofs folder). */
+static const char *
+description(void)
 {
-    printf("Usage: aniso prove [FILE...] [--json] [--verbose] [--allow-exec] "
-           "[--time-limit S]\n\n"
-           "Check the supplementary material's derivations step by step.  Each claim\n"
-           "file states its steps in a small expression language evaluated in MPFR:\n"
-           "identities at random points (to 1e-40), inequalities with their margin,\n"
-           "integrals against closed forms, limits, asymptotic rates fitted over a\n"
-           "sweep, and Monte Carlo checks.  Prints file, step, method, measured,\n"
-           "expected, margin (positive when the step holds) and the verdict: PROVED,\n"
-           "FAILED (shown false) or UNDECIDED (out of time or precision; see\n"
-           "proofs/README.md for what each verdict means per step kind).\n\n"
-           "With no FILE, checks every *.claim in $ANISO_PROOFS_DIR, else in the\n"
-           "installed %s/proofs, else in ./proofs.\n\n"
-           "  --json      one JSON object on standard output\n"
-           "  -v, --verbose  the details of every step (worst point, error estimates)\n"
-           "  --allow-exec   let point sets run programs (pointset X exec:CMD); without\n"
-           "                 it nothing is run and such steps are UNDECIDED\n"
-           "  --time-limit S CPU seconds per step (default 120, 0 = none); a step\n"
-           "                 that runs out is UNDECIDED\n"
-           "  -h, --help  this help\n\n"
-           "Exit status: 0 every step PROVED, 1 a step FAILED or UNDECIDED, 3 a malformed\n"
-           "claim file (file:line on standard error; the other files are still\n"
-           "checked), 4 a file that cannot be read.\n",
-           ANISO_PKGDATADIR);
+    static char buf[2048];
+    snprintf(buf, sizeof buf,
+             "Check the supplementary material's derivations step by step.  Each claim\n"
+             "file states its steps in a small expression language evaluated in MPFR:\n"
+             "identities at random points (to 1e-40), inequalities with their margin,\n"
+             "integrals against closed forms, limits, asymptotic rates fitted over a\n"
+             "sweep, and Monte Carlo checks.  Prints file, step, method, measured,\n"
+             "expected, margin (positive when the step holds) and the verdict: PROVED,\n"
+             "FAILED (shown false) or UNDECIDED (out of time or precision; see\n"
+             "proofs/README.md for what each verdict means per step kind).\n\n"
+             "With no FILE, checks every *.claim in $ANISO_PROOFS_DIR, else in the\n"
+             "installed %s/proofs, else in ./proofs.", ANISO_PKGDATADIR);
+    return buf;
 }
 
 static int
@@ -176,63 +166,72 @@ table_json(const aniso_prove_table *t, char **files, size_t nfiles, size_t malfo
     return o;
 }
 
+/* The claim files of the proofs folder (malloc'ed names), or an exit status. */
+static int
+default_files(char ***files, size_t *nfiles)
+{
+    const char *env = getenv("ANISO_PROOFS_DIR");
+    const char *dir;
+    static char installed[4096];
+    snprintf(installed, sizeof installed, "%s/proofs", ANISO_PKGDATADIR);
+    dir = env && *env ? env : is_dir(installed) ? installed : "proofs";
+    if (!is_dir(dir)) {
+        fprintf(stderr, "aniso prove: no proofs directory '%s' (set ANISO_PROOFS_DIR or "
+                "name claim files)\n", dir);
+        return ANISO_EXIT_RUNTIME;
+    }
+    *files = list_claims(dir, nfiles);
+    if (*nfiles == 0) {
+        fprintf(stderr, "aniso prove: no *.claim files in '%s'\n", dir);
+        free(*files);
+        *files = NULL;
+        return ANISO_EXIT_RUNTIME;
+    }
+    return 0;
+}
+
 int
 aniso_cmd_prove(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        { "json", no_argument, NULL, 'j' },
-        { "verbose", no_argument, NULL, 'v' },
-        { "allow-exec", no_argument, NULL, 'x' },
-        { "time-limit", required_argument, NULL, 't' },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
-    };
     aniso_prove_table *t = NULL;
     char **files = NULL;
     size_t nfiles = 0, i, malformed = 0;
     int allow_exec = 0;
     double time_limit = 120;
-    char *end;
-    int json = 0, verbose = 0, c, exit_code = ANISO_EXIT_OK, own_list = 0;
+    int verbose = 0, exit_code = ANISO_EXIT_OK, own_list = 0, st;
+    const aniso_cli_opt opts[] = {
+        { "verbose", 'v', ANISO_CLI_FLAG, &verbose, 0, 0, 0, NULL,
+          "the details of every step (worst point, error\nestimates)", .seen = NULL },
+        { "allow-exec", 0, ANISO_CLI_FLAG, &allow_exec, 0, 0, 0, NULL,
+          "let point sets run programs (pointset X exec:CMD);\nwithout it nothing is run "
+          "and such steps are\nUNDECIDED", .seen = NULL },
+        { "time-limit", 0, ANISO_CLI_DOUBLE, &time_limit, 0, 1e7, 0, "S",
+          "CPU seconds per step, 0..1e7 (default 120, 0 =\nnone); a step that runs out is "
+          "UNDECIDED", .seen = NULL },
+        { NULL, 0, ANISO_CLI_FLAG, NULL, 0, 0, 0, NULL, NULL, .seen = NULL }
+    };
+    aniso_cli_spec spec = { "prove",
+                            "prove [FILE...] [--json] [--verbose] [--allow-exec] "
+                            "[--time-limit S]",
+                            description(), ANISO_CLI_JSON | ANISO_CLI_ARGS, opts,
+                            "Exit status: 0 every step PROVED, 1 a step FAILED or UNDECIDED, "
+                            "3 a malformed\nclaim file (file:line on standard error; the "
+                            "other files are still\nchecked), 4 a file that cannot be "
+                            "read.\n" };
+    aniso_cli_common c;
     clock_t c0 = clock();
     double secs;
 
-    while ((c = getopt_long(argc, argv, "jvh", opts, NULL)) != -1) {
-        switch (c) {
-        case 'j': json = 1; break;
-        case 'v': verbose = 1; break;
-        case 'x': allow_exec = 1; break;
-        case 't':
-            time_limit = strtod(optarg, &end);
-            if (*end || end == optarg || !(time_limit >= 0) || time_limit > 1e7)
-                return aniso_cli_usage_error("prove", "--time-limit takes CPU seconds in "
-                                             "0..1e7 (0: no limit)");
-            break;
-        case 'h': help(); return ANISO_EXIT_OK;
-        default: return aniso_cli_usage_error("prove", "unknown option");
-        }
-    }
-    if (optind < argc) {
-        files = argv + optind;
-        nfiles = (size_t) (argc - optind);
+    aniso_cli_common_init(&c);
+    if ((st = aniso_cli_parse(&spec, &c, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    if (c.nargs) {
+        files = c.args;
+        nfiles = c.nargs;
     } else {
-        const char *env = getenv("ANISO_PROOFS_DIR");
-        const char *dir;
-        static char installed[4096];
-        snprintf(installed, sizeof installed, "%s/proofs", ANISO_PKGDATADIR);
-        dir = env && *env ? env : is_dir(installed) ? installed : "proofs";
-        if (!is_dir(dir)) {
-            fprintf(stderr, "aniso prove: no proofs directory '%s' (set ANISO_PROOFS_DIR or "
-                    "name claim files)\n", dir);
-            return ANISO_EXIT_RUNTIME;
-        }
-        files = list_claims(dir, &nfiles);
+        if ((st = default_files(&files, &nfiles)))
+            return st;
         own_list = 1;
-        if (nfiles == 0) {
-            fprintf(stderr, "aniso prove: no *.claim files in '%s'\n", dir);
-            free(files);
-            return ANISO_EXIT_RUNTIME;
-        }
     }
     if (!(t = aniso_prove_table_alloc())) {
         exit_code = aniso_cli_error("prove", ANISO_ENOMEM);
@@ -253,7 +252,7 @@ aniso_cmd_prove(int argc, char **argv)
     secs = (double) (clock() - c0) / CLOCKS_PER_SEC;
     if (aniso_prove_table_failures(t) && exit_code == ANISO_EXIT_OK)
         exit_code = ANISO_EXIT_FAIL;
-    if (json) {
+    if (c.json) {
         json_t *o = table_json(t, files, nfiles, malformed, secs);
         char *text = json_dumps(o, JSON_INDENT(2));
         json_decref(o);

@@ -4,7 +4,6 @@
  * sampler, or about every built-in sampler. */
 #include <config.h>
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,58 +17,6 @@
 #include "../verify/verify.h"
 #include "cli.h"
 #include "commands.h"
-
-static void
-help(void)
-{
-    printf("Usage: aniso verify (--sampler NAME | --sampler 'exec:CMD' | --input FILE... | --all)\n"
-           "                    [options]\n\n"
-           "For each claim about a sampler: the rate its measured spectrum implies\n"
-           "(per direction b_k and c_k; a flat direction gives N^-1, otherwise the\n"
-           "infimum over directions, with a log at b = 1), the rate published for\n"
-           "it where one is known, the slope of the variance that the measured\n"
-           "profiles integrate to, the measured variance slope with its interval,\n"
-           "and a verdict:\n"
-           "  FAIL          the claim is rejected by Holm-Bonferroni over every claim of\n"
-           "                the run (family-wise error <= alpha)\n"
-           "  PASS          tight claim N^-p: the slope's whole interval lies within the\n"
-           "                margin m of -p (equivalence, TOST); bound O(N^-p): the\n"
-           "                interval's upper end is <= -p + m\n"
-           "  INCONCLUSIVE  neither (the reason says why); also a PASS withheld because\n"
-           "                the sweep is not yet asymptotic.  Never a significant FAIL.\n"
-           "  THEORY        a spectrum claim rejected while the measured profiles\n"
-           "                integrate to the measured slope at the same N: the monomial\n"
-           "                law is refuted, not the sampler\n\n"
-           "  -s, --sampler NAME      sampler (see 'aniso samplers') or 'exec:CMD'\n"
-           "  -i, --input FILE        your point sets, one file per N (repeat the option;\n"
-           "                          each file may hold several realisations)\n"
-           "      --wrap              with --input: fold coordinates onto [0,1)\n"
-           "  -d, --dim D             its dimension (default: the sampler's own; 2, 3 or 4)\n"
-           "      --all               every built-in sampler, in each dimension its type\n"
-           "                          lists for verify (jitter: 2-D and 3-D)\n"
-           "      --n-range LO:HI     variance sweep (default 16:4096)\n"
-           "  -n, --n LIST            the variance sweep's N exactly (comma-separated)\n"
-           "      --n-rule RULE       the N the sampler can make: any, square, pow2, pow4,\n"
-           "                          list (= the --n values); every sweep keeps to it\n"
-           "      --claim 'KEY: RATE' your claim, e.g. 'disk: O(N^-1.5)' or\n"
-           "                          'gaussian: N^-2' (tight); repeatable.  KEY: disk,\n"
-           "                          gaussian, step (2-D), ball (3-D), lf, lf-sheared,\n"
-           "                          gaussian4, occ-near, occ-far (4-D)\n"
-           "      --claims FILE       claims, one per line ('#' starts a comment)\n"
-           "      --realizations R    variance realisations per N (default 256)\n"
-           "      --profile-range LO:HI  spectrum sweep for c_k (default 256:16384,\n"
-           "                          four times larger in 4-D)\n"
-           "      --seed S            seed (default 1)\n"
-           "      --tolerance T       equivalence margin m on slopes (default 0.1)\n"
-           "      --max-halfwidth H   INCONCLUSIVE above this half-width (default 0.1)\n"
-           "      --alpha A           family-wise error level (default 0.05)\n"
-           "      --shear S           light-field plane shear (default 2; non-integer: no\n"
-           "                          unsheared light-field claim, the field is not periodic)\n"
-           "      --thorough          larger sweeps: N to 16384, R = 1024\n"
-           "      --json              one JSON object on standard output\n"
-           "  -h, --help              this help\n\n"
-           "Exit status 1 when any claim FAILs (THEORY findings do not fail the sampler).\n");
-}
 
 static json_t *
 result_json(const aniso_verify_result *r)
@@ -250,108 +197,157 @@ read_claims(const char *cmd, const char *path, aniso_verify_user_claim *claims, 
     return 0;
 }
 
+static const char verify_description[] =
+    "For each claim about a sampler: the rate its measured spectrum implies\n"
+    "(per direction b_k and c_k; a flat direction gives N^-1, otherwise the\n"
+    "infimum over directions, with a log at b = 1), the rate published for\n"
+    "it where one is known, the slope of the variance that the measured\n"
+    "profiles integrate to, the measured variance slope with its interval,\n"
+    "and a verdict:\n"
+    "  FAIL          the claim is rejected by Holm-Bonferroni over every claim of\n"
+    "                the run (family-wise error <= alpha)\n"
+    "  PASS          tight claim N^-p: the slope's whole interval lies within the\n"
+    "                margin m of -p (equivalence, TOST); bound O(N^-p): the\n"
+    "                interval's upper end is <= -p + m\n"
+    "  INCONCLUSIVE  neither (the reason says why); also a PASS withheld because\n"
+    "                the sweep is not yet asymptotic.  Never a significant FAIL.\n"
+    "  THEORY        a spectrum claim rejected while the measured profiles\n"
+    "                integrate to the measured slope at the same N: the monomial\n"
+    "                law is refuted, not the sampler\n"
+    "-d/--dim is 2, 3 or 4 (default: the sampler's own).  --input files of one N\n"
+    "are realisations of that N (each file may hold several); --n-range selects\n"
+    "among the files' N.  Default sweep --n-range 16:4096, -r 256.";
+
+/* Everything `aniso verify` parses beyond the shared groups. */
+typedef struct {
+    aniso_cli_common c;
+    const char *nrule_text, *claims_file, *claim_text[64];
+    size_t nclaim_text;
+    size_t prange[2];
+    int all, thorough, have_prange;
+} verify_args;
+
+/* The options into a and vo, claims into claims[0..*nclaims-1];
+ * ANISO_CLI_RUN or an exit status. */
+static int
+verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
+             aniso_verify_user_claim *claims, size_t *nclaims, int argc, char **argv)
+{
+    const char *cmd = "verify";
+    const double maxn = (double) ANISO_CLI_MAX_N;
+    const aniso_cli_opt opts[] = {
+        { "all", 0, ANISO_CLI_FLAG, &a->all, 0, 0, 0, NULL,
+          "every built-in sampler, in each dimension its type\nlists for verify (jitter: "
+          "2-D and 3-D)", .seen = NULL },
+        { "n-rule", 0, ANISO_CLI_STRING, &a->nrule_text, 0, 0, 0, "RULE",
+          "the N the sampler can make: any, square, pow2,\npow4, list (= the --n values); "
+          "every sweep keeps to it", .seen = NULL },
+        { "claim", 0, ANISO_CLI_STRINGS, a->claim_text, 0, 0, 0, "'KEY: RATE'",
+          "your claim, e.g. 'disk: O(N^-1.5)' or\n'gaussian: N^-2' (tight); repeatable.  "
+          "KEY: disk,\ngaussian, step (2-D), ball (3-D), lf, lf-sheared,\ngaussian4, "
+          "occ-near, occ-far (4-D)", .cap = 64, .count = &a->nclaim_text },
+        { "claims", 0, ANISO_CLI_STRING, &a->claims_file, 0, 0, 0, "FILE",
+          "claims, one per line ('#' starts a comment)", .seen = NULL },
+        { "profile-range", 0, ANISO_CLI_RANGE, a->prange, 1, maxn, 0, "LO:HI",
+          "spectrum sweep for c_k (default 256:16384, four\ntimes larger in 4-D)",
+          .seen = &a->have_prange },
+        { "tolerance", 0, ANISO_CLI_DOUBLE, &vo->tolerance, 0, 10, 0, "T",
+          "equivalence margin m on slopes (default 0.1)", .seen = NULL },
+        { "max-halfwidth", 0, ANISO_CLI_DOUBLE, &vo->max_halfwidth, 0, 10, ANISO_CLI_OPEN_MIN,
+          "H", "INCONCLUSIVE above this half-width (default 0.1)", .seen = NULL },
+        { "alpha", 0, ANISO_CLI_DOUBLE, &vo->alpha, 0, 1,
+          ANISO_CLI_OPEN_MIN | ANISO_CLI_OPEN_MAX, "A",
+          "family-wise error level (default 0.05)", .seen = NULL },
+        { "shear", 0, ANISO_CLI_DOUBLE, &vo->shear, -1000, 1000, 0, "S",
+          "light-field plane shear (default 2; non-integer: no\nunsheared light-field "
+          "claim, the field is not periodic)", .seen = NULL },
+        { "thorough", 0, ANISO_CLI_FLAG, &a->thorough, 0, 0, 0, NULL,
+          "larger sweeps: N to 16384, R = 1024", .seen = NULL },
+        { NULL, 0, ANISO_CLI_FLAG, NULL, 0, 0, 0, NULL, NULL, .seen = NULL }
+    };
+    aniso_cli_spec spec = { "verify",
+                            "verify (--sampler NAME | --sampler 'exec:CMD' | --input FILE... | "
+                            "--all)\n                    [options]",
+                            verify_description,
+                            ANISO_CLI_SOURCE | ANISO_CLI_SOURCE_OPTIONAL | ANISO_CLI_SWEEP
+                                | ANISO_CLI_SHORT_N_LIST | ANISO_CLI_REALIZATIONS
+                                | ANISO_CLI_SEED | ANISO_CLI_JSON | ANISO_CLI_QUIET
+                                | ANISO_CLI_INPUT_TAKES_R | ANISO_CLI_INPUT_TAKES_SEED
+                                | ANISO_CLI_INPUT_TAKES_RANGE,
+                            opts,
+                            "Exit status 1 when any claim FAILs (THEORY findings do not fail "
+                            "the sampler).\n" };
+    aniso_cli_common *c = &a->c;
+    size_t i;
+    int st;
+
+    memset(a, 0, sizeof *a);
+    aniso_cli_common_init(c);
+    c->seed = vo->seed;
+    c->R = vo->realizations;
+    c->ratio = vo->n_ratio;
+    c->help_n = "the variance sweep's N exactly (as --n)";
+    c->help_r = "variance realisations per N, at least 8\n(default 256; also --realisations)";
+    if ((st = aniso_cli_parse(&spec, c, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    for (i = 0; i < a->nclaim_text; i++) {
+        if (aniso_verify_claim_parse(a->claim_text[i], &claims[*nclaims]))
+            return aniso_cli_usage_error(cmd, "--claim: %s", aniso_error_message());
+        (*nclaims)++;
+    }
+    if (a->claims_file && (st = read_claims(cmd, a->claims_file, claims, nclaims, 64)))
+        return st;
+    if (a->nrule_text && aniso_n_rule_parse(a->nrule_text, nrule))
+        return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
+    if ((c->sampler != NULL) + !!a->all + (c->ninputs > 0) != 1)
+        return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
+    if (c->R < 8)
+        return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
+    if (c->have_range) {
+        vo->n_min = c->n_range[0];
+        vo->n_max = c->n_range[1];
+    }
+    if (a->have_prange) {
+        vo->profile_n_min = a->prange[0];
+        vo->profile_n_max = a->prange[1];
+    }
+    vo->seed = c->seed;
+    vo->realizations = c->R;
+    vo->n_ratio = c->ratio;
+    return ANISO_CLI_RUN;
+}
+
 int
 aniso_cmd_verify(int argc, char **argv)
 {
-    enum { O_ALL = 256, O_NRANGE, O_NRULE, O_CLAIM, O_CLAIMS, O_PRANGE, O_SEED, O_TOL, O_HALF, O_ALPHA, O_SHEAR,
-           O_THOROUGH, O_JSON, O_QUIET, O_WRAP };
-    static const struct option opts[] = {
-        { "sampler", required_argument, NULL, 's' },
-        { "input", required_argument, NULL, 'i' },
-        { "wrap", no_argument, NULL, O_WRAP },
-        { "dim", required_argument, NULL, 'd' },
-        { "all", no_argument, NULL, O_ALL },
-        { "n-range", required_argument, NULL, O_NRANGE },
-        { "realizations", required_argument, NULL, 'r' },
-        { "n", required_argument, NULL, 'n' },
-        { "n-rule", required_argument, NULL, O_NRULE },
-        { "claim", required_argument, NULL, O_CLAIM },
-        { "claims", required_argument, NULL, O_CLAIMS },
-        { "profile-range", required_argument, NULL, O_PRANGE },
-        { "seed", required_argument, NULL, O_SEED },
-        { "tolerance", required_argument, NULL, O_TOL },
-        { "max-halfwidth", required_argument, NULL, O_HALF },
-        { "alpha", required_argument, NULL, O_ALPHA },
-        { "shear", required_argument, NULL, O_SHEAR },
-        { "thorough", no_argument, NULL, O_THOROUGH },
-        { "json", no_argument, NULL, O_JSON },
-        { "quiet", no_argument, NULL, O_QUIET },
-        { "help", no_argument, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
-    };
     const char *cmd = "verify", *sampler = NULL;
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
     size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
-    size_t nlist[64], nn = 0;
+    size_t *nlist, nn = 0;
     aniso_n_rule nrule = ANISO_N_ANY;
     int have_rule = 0;
     aniso_verify_user_claim claims[64];
     size_t nclaims = 0;
-    int all = 0, json = 0, quiet = 0, thorough = 0, wrap = 0, c, st = 0;
-    const char *inputs[64];
+    int all = 0, json = 0, quiet = 0, thorough = 0, st = 0;
     size_t ninputs = 0;
     const aniso_sampler_type *const *types = aniso_sampler_types();
+    verify_args a;
 
     aniso_verify_options_default(&vo);
-    while ((c = getopt_long(argc, argv, "s:i:d:r:n:h", opts, NULL)) != -1) {
-        st = 0;
-        switch (c) {
-        case 's': sampler = optarg; break;
-        case 'i':
-            if (ninputs == 64)
-                return aniso_cli_usage_error(cmd, "at most 64 --input files");
-            inputs[ninputs++] = optarg;
-            break;
-        case O_WRAP: wrap = 1; break;
-        case 'd': st = aniso_cli_parse_size(cmd, "-d", optarg, &d); break;
-        case O_ALL: all = 1; break;
-        case O_NRANGE: st = aniso_cli_parse_range(cmd, "--n-range", optarg, &vo.n_min, &vo.n_max); break;
-        case 'r': st = aniso_cli_parse_size(cmd, "--realizations", optarg, &vo.realizations); break;
-        case 'n': st = aniso_cli_parse_sizes(cmd, "--n", optarg, nlist, 64, &nn); break;
-        case O_NRULE:
-            if (aniso_n_rule_parse(optarg, &nrule))
-                return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
-            have_rule = 1;
-            break;
-        case O_CLAIM:
-            if (nclaims == 64)
-                return aniso_cli_usage_error(cmd, "at most 64 claims");
-            if (aniso_verify_claim_parse(optarg, &claims[nclaims]))
-                return aniso_cli_usage_error(cmd, "--claim: %s", aniso_error_message());
-            nclaims++;
-            break;
-        case O_CLAIMS: st = read_claims(cmd, optarg, claims, &nclaims, 64); break;
-        case O_PRANGE:
-            st = aniso_cli_parse_range(cmd, "--profile-range", optarg, &vo.profile_n_min,
-                                       &vo.profile_n_max);
-            break;
-        case O_SEED: st = aniso_cli_parse_u64(cmd, "--seed", optarg, &vo.seed); break;
-        case O_TOL: st = aniso_cli_parse_double(cmd, "--tolerance", optarg, &vo.tolerance); break;
-        case O_HALF: st = aniso_cli_parse_double(cmd, "--max-halfwidth", optarg, &vo.max_halfwidth); break;
-        case O_ALPHA: st = aniso_cli_parse_double(cmd, "--alpha", optarg, &vo.alpha); break;
-        case O_SHEAR: st = aniso_cli_parse_double(cmd, "--shear", optarg, &vo.shear); break;
-        case O_THOROUGH: thorough = 1; break;
-        case O_JSON: json = 1; break;
-        case O_QUIET: quiet = 1; break;
-        case 'h': help(); return ANISO_EXIT_OK;
-        default: return aniso_cli_usage_error(cmd, "unknown option");
-        }
-        if (st)
-            return st;
-    }
-    if (optind < argc)
-        return aniso_cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
-    if (!!sampler + !!all + !!ninputs != 1)
-        return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
-    if (vo.realizations < 8)
-        return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
-    /* issue 11 (model): any finite shear; the sets are shifted before the
-     * shear, so the sheared light field is exact 2-D integration. */
-    if (!isfinite(vo.shear) || fabs(vo.shear) > 1000.0)
-        return aniso_cli_usage_error(cmd, "--shear must be finite, at most 1000 in magnitude");
-    if (!(vo.alpha > 0 && vo.alpha < 1))
-        return aniso_cli_usage_error(cmd, "--alpha must be in (0, 1)");
+    if ((st = verify_parse(&a, &vo, &nrule, claims, &nclaims, argc, argv)) != ANISO_CLI_RUN)
+        return st;
+    st = 0;
+    sampler = a.c.sampler;
+    ninputs = a.c.ninputs;
+    d = a.c.dim;
+    nlist = a.c.n_list;
+    nn = a.c.n_count;
+    have_rule = a.nrule_text != NULL;
+    all = a.all;
+    json = a.c.json;
+    quiet = a.c.quiet;
+    thorough = a.thorough;
     if (thorough) {
         vo.n_max = vo.n_max < 16384 ? 16384 : vo.n_max;
         vo.realizations = vo.realizations < 1024 ? 1024 : vo.realizations;
@@ -387,22 +383,21 @@ aniso_cmd_verify(int argc, char **argv)
             aniso_sampler *s = NULL;
             size_t dim = all ? (vdims ? vdims[pass] : types[i]->dim_default) : d;
             if (ninputs) {
-                aniso_pointset *sets[64];
-                aniso_read_options ro;
-                size_t k, nread = 0;
-                memset(&ro, 0, sizeof ro);
-                ro.wrap = wrap;
-                ro.expect_dim = d;
-                for (k = 0; k < ninputs && !st; k++)
-                    if (!(st = aniso_pointset_read(inputs[k], &ro, &sets[k])))
-                        nread++;
-                if (!st)
-                    st = aniso_sampler_alloc_sets(inputs[0], sets, nread, &s);
-                if (st)
-                    for (k = 0; k < nread; k++)
-                        aniso_pointset_free(sets[k]);
+                aniso_pointset **sets = NULL;
+                size_t nsets = 0;
+                int code = aniso_cli_read_inputs(cmd, &a.c, &sets, &nsets);
+                if (code) {
+                    free(results);
+                    return code;
+                }
+                if ((st = aniso_sampler_alloc_sets(a.c.inputs[0], sets, nsets, &s)))
+                    aniso_cli_free_sets(sets, nsets);
+                else
+                    free(sets); /* s owns the sets */
             } else {
                 st = aniso_sampler_alloc(name, dim, &s);
+                if (!st)
+                    aniso_sampler_set_timeout(s, a.c.timeout);
             }
             if (!st && have_rule && nrule == ANISO_N_LIST)
                 st = aniso_sampler_set_n_list(s, nlist, nn);
