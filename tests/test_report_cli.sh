@@ -26,7 +26,7 @@ check "no source: exit 2" test $? -eq 2
 "$ANISO" report --sampler jitter --all >/dev/null 2>&1
 check "two sources: exit 2" test $? -eq 2
 "$ANISO" report --sampler no-such-sampler --tiny -o "$tmp/x" >/dev/null 2>"$tmp/err"
-check "unknown sampler: exit 3" test $? -eq 3
+check "unknown sampler: exit 2 (a usage error, as in every command)" test $? -eq 2
 check "unknown sampler: message" grep -q "no-such-sampler" "$tmp/err"
 check "unknown sampler: no folder" test ! -e "$tmp/x/no-such-sampler"
 
