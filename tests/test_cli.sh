@@ -148,7 +148,9 @@ expect_msg 3 "is not a number" "exec bad points" "$ANISO" generate --sampler "ex
 for n in 16 64 256 1024; do
     "$ANISO" generate --sampler jitter -n $n --realizations 16 --seed 3 -o "$tmp/v$n.txt"
 done
-expect_msg 3 "two point sets have N = 64" "verify duplicate N" \
+# Two files of one N are realisations of that N (as in every command), so
+# this is one N: too few for a sweep.
+expect_msg 3 "fewer than 2 valid N" "verify duplicate N" \
     "$ANISO" verify --input "$tmp/v64.txt" --input "$tmp/v64.txt"
 expect 0 "verify --input" "$ANISO" verify --input "$tmp/v16.txt" --input "$tmp/v64.txt" \
     --input "$tmp/v256.txt" --input "$tmp/v1024.txt" --n-range 16:1024 --realizations 16 \
@@ -220,6 +222,31 @@ expect_msg 2 "does not apply to --input" "-r with --input" "$ANISO" generate --i
 expect_msg 2 "does not apply to --input" "-n with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" -n 16
 expect_msg 0 "no effect with --input" "--seed with --input" "$ANISO" generate --input "$data/psa-jitter16.txt" --seed 5
 expect_msg 2 "2 different N" "inputs of two N" "$ANISO" generate --input "$data/psa-jitter16.txt" --input "$tmp/v64.txt"
+
+# --columns picks the point out of a CSV with other fields (here an index
+# column first); the 3 rows hold 3 known points, so the read-back is exact.
+printf 'i,x,y\n1,0.25,0.5\n2,0.75,0.125\n3,0.5,0.875\n' >"$tmp/indexed.csv"
+expect 0 "--columns 2,3" "$ANISO" generate --input "$tmp/indexed.csv" --columns 2,3
+[ "$(grep -v '^#' "$tmp/out" | awk '{printf "%s,%s;", $1+0, $2+0}')" = "0.25,0.5;0.75,0.125;0.5,0.875;" ] \
+    && ok || bad "--columns 2,3 did not read columns 2 and 3"
+expect 3 "index column without --columns" "$ANISO" generate --input "$tmp/indexed.csv" --dim 2
+expect_msg 2 "columns" "bad --columns" "$ANISO" generate --input "$tmp/indexed.csv" --columns 0,2
+# --max-memory: 100000 2-D points need 1.6 MB, far above 1K, so the
+# generate must fail before allocating, naming the limit.
+"$ANISO" generate --sampler random -n 100000 --max-memory 1K >"$tmp/out" 2>"$tmp/err"
+got=$?
+if [ "$got" -eq 3 ] || [ "$got" -eq 4 ]; then ok; else bad "--max-memory 1K: exit $got, expected 3 or 4"; fi
+grep -q "memory limit" "$tmp/err" && ok || { bad "--max-memory 1K does not name the limit"; cat "$tmp/err"; }
+expect_msg 2 "max-memory" "bad --max-memory" "$ANISO" generate --sampler random -n 4 --max-memory 12Q
+expect 0 "--max-memory 1G" "$ANISO" generate --sampler random -n 4 --max-memory 1G
+
+# variance on the shared parser: names checked before anything runs, values
+# out of range name the range, and the old spellings still work.
+expect_msg 2 "did you mean 'disk'" "variance unknown integrand" "$ANISO" variance -s jitter -f disc
+expect_msg 2 "(0, 0.25]" "variance --radius range" "$ANISO" variance -s jitter -f disk --radius 0.5
+expect_msg 2 "(0, 1)" "variance --confidence range" "$ANISO" variance -s jitter -f disk --confidence 1
+expect 0 "variance -n LIST --realisations" "$ANISO" variance -s jitter -f disk -n 16,64 --realisations 20 -o "$tmp/var"
+[ "$(grep -cv '^#' "$tmp/var.csv")" -eq 3 ] && ok || bad "variance -n 16,64 did not give a header and 2 rows"
 
 echo "test_cli.sh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -318,8 +318,13 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     const double maxn = (double) ANISO_CLI_MAX_N;
 #define OPT(...) (o[k++] = (aniso_cli_opt) { __VA_ARGS__ })
     if (g & ANISO_CLI_SOURCE) {
-        OPT("sampler", 's', ANISO_CLI_STRING, &c->sampler, 0, 0, 0, "NAME",
-            "built-in sampler (see 'aniso samplers') or 'exec:CMD'", .seen = NULL);
+        if (g & ANISO_CLI_SAMPLER_REPEAT)
+            OPT("sampler", 's', ANISO_CLI_STRINGS, c->samplers, 0, 0, 0, "NAME",
+                "built-in sampler (see 'aniso samplers') or 'exec:CMD';\nrepeat it for "
+                "several", .cap = ANISO_CLI_MAX_INPUTS, .count = &c->nsamplers);
+        else
+            OPT("sampler", 's', ANISO_CLI_STRING, &c->sampler, 0, 0, 0, "NAME",
+                "built-in sampler (see 'aniso samplers') or 'exec:CMD'", .seen = NULL);
         OPT("input", 'i', ANISO_CLI_STRINGS, c->inputs, 0, 0, 0, "FILE",
             "read points instead (aniso, UTK, PSA or CSV format);\nrepeat it: files "
             "with the same N are realisations\nof that N (a PSA file holds one set)",
@@ -328,13 +333,18 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
             "the sampler's dimension (default: its own)", .seen = &c->have_dim);
         OPT("wrap", 0, ANISO_CLI_FLAG, &c->wrap, 0, 0, 0, NULL,
             "with --input: fold coordinates onto [0,1)", .seen = NULL);
+        OPT("columns", 0, ANISO_CLI_STRING, &c->columns_text, 0, 0, 0, "LIST",
+            "with --input: the point is these fields of each\nrow, numbered from 1 as cut(1) "
+            "(e.g. 2,3)", .seen = NULL);
         OPT("timeout", 0, ANISO_CLI_DOUBLE, &c->timeout, 0, ANISO_CLI_MAX_TIMEOUT,
             ANISO_CLI_OPEN_MIN, "SEC", "time limit per run of an exec: sampler (default 60)", .seen = NULL);
     }
     if (g & ANISO_CLI_SWEEP) {
         /* -n is one N, --n a list: both fill n_list */
-        OPT(NULL, 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "N",
-            c->help_n ? c->help_n : "one N", .cap = 1, .count = &c->n_count);
+        OPT(NULL, 'n', ANISO_CLI_SIZES, c->n_list, 1, maxn, 0,
+            (g & ANISO_CLI_SHORT_N_LIST) ? "LIST" : "N", c->help_n ? c->help_n : "one N",
+            .cap = (g & ANISO_CLI_SHORT_N_LIST) ? ANISO_CLI_MAX_NLIST : 1,
+            .count = &c->n_count);
         OPT("n", 0, ANISO_CLI_SIZES, c->n_list, 1, maxn, 0, "LIST",
             "N values, comma-separated (a sweep)", .cap = ANISO_CLI_MAX_NLIST,
             .count = &c->n_count);
@@ -372,6 +382,9 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     if (g & ANISO_CLI_QUIET)
         OPT("quiet", 'q', ANISO_CLI_FLAG, &c->quiet, 0, 0, 0, NULL,
             "no progress or notes on standard error (errors\nare still printed)", .seen = NULL);
+    OPT("max-memory", 0, ANISO_CLI_STRING, &c->max_memory, 0, 0, 0, "SIZE",
+        "memory limit, e.g. 4G or 512M (default: half the\nmachine's memory, or "
+        "ANISO_MAX_MEMORY)", .seen = NULL);
 #undef OPT
     return k;
 }
@@ -488,7 +501,7 @@ all_opts(const aniso_cli_spec *spec, aniso_cli_common *c, size_t *count)
     aniso_cli_opt *all;
     while (spec->opts && (spec->opts[own].name || spec->opts[own].letter))
         own++;
-    all = malloc((own + 24) * sizeof *all);
+    all = malloc((own + 32) * sizeof *all);
     if (!all)
         return NULL;
     k = group_opts(c, spec->groups, all);
@@ -561,6 +574,13 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
     const char *cmd = spec->name;
     unsigned g = spec->groups;
     int st;
+    size_t i;
+    if (g & ANISO_CLI_SAMPLER_REPEAT) {
+        c->sampler = c->nsamplers ? c->samplers[0] : NULL;
+        for (i = 1; i < c->nsamplers; i++)
+            if ((st = check_sampler_name(cmd, c->samplers[i])))
+                return st;
+    }
     if (g & ANISO_CLI_SOURCE) {
         if (c->sampler && c->ninputs)
             return aniso_cli_usage_error(cmd, "give exactly one of --sampler and --input");
@@ -574,12 +594,25 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
         if (c->ninputs && c->n_count)
             return aniso_cli_usage_error(cmd, "-n does not apply to --input (the files' N "
                                          "is used)");
-        if (c->ninputs && c->have_range)
+        if (c->ninputs && c->have_range && !(g & ANISO_CLI_INPUT_TAKES_RANGE))
             return aniso_cli_usage_error(cmd, "--n-range needs --sampler (with --input, "
                                          "files of several N make the sweep)");
         if (c->ninputs && c->have_seed && !(g & ANISO_CLI_INPUT_TAKES_SEED))
             aniso_cli_note(c, cmd, "warning: --seed has no effect with --input (the points "
                            "are read, not generated)");
+    }
+    if (c->columns_text) {
+        if (aniso_pointset_parse_columns(c->columns_text, c->columns, ANISO_MAX_DIM,
+                                         &c->ncolumns))
+            return aniso_cli_usage_error(cmd, "--columns: %s", aniso_error_message());
+        if (!c->ninputs)
+            return aniso_cli_usage_error(cmd, "--columns applies to --input files only");
+    }
+    if (c->max_memory) {
+        size_t bytes = 0;
+        if (aniso_memory_parse(c->max_memory, &bytes))
+            return aniso_cli_usage_error(cmd, "--max-memory: %s", aniso_error_message());
+        aniso_memory_set_limit(bytes);
     }
     if (c->have_range && c->n_count)
         return aniso_cli_usage_error(cmd, "give --n LIST or --n-range, not both");
@@ -815,6 +848,8 @@ aniso_cli_read_inputs(const char *cmd, const aniso_cli_common *c, aniso_pointset
     memset(&ro, 0, sizeof ro);
     ro.wrap = c->wrap;
     ro.expect_dim = c->dim;
+    ro.columns = c->ncolumns ? c->columns : NULL;
+    ro.ncolumns = c->ncolumns;
     for (i = 0; i < m; i++) {
         if ((st = aniso_pointset_read(c->inputs[i], &ro, &read[i]))) {
             st = aniso_cli_error(cmd, st);
