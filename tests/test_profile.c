@@ -36,7 +36,7 @@ START_TEST(test_line_equals_lattice_points)
     ck_assert_int_eq(aniso_spectrum_compute(ps, &o, &s), 0);
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
         long jmax = 30 / (labs(dirs[i][0]) > labs(dirs[i][1]) ? labs(dirs[i][0]) : labs(dirs[i][1]));
-        ck_assert_int_eq(aniso_line_spectrum(ps, dirs[i], (size_t) jmax, ANISO_SPECTRUM_EXACT, 0,
+        ck_assert_int_eq(aniso_profile_line_spectrum(ps, dirs[i], (size_t) jmax, ANISO_SPECTRUM_EXACT, 0,
                                              line, NULL, NULL), 0);
         for (j = 0; j <= jmax; j++) {
             double want = aniso_spectrum_at(s, j * dirs[i][0], j * dirs[i][1]);
@@ -59,7 +59,7 @@ START_TEST(test_line_4d_naive_and_nufft)
     double bound, worst = 0.0;
     aniso_spectrum_path used;
     size_t j, r, k;
-    ck_assert_int_eq(aniso_line_spectrum(ps, dir, J, ANISO_SPECTRUM_EXACT, 0, ex, &used, NULL), 0);
+    ck_assert_int_eq(aniso_profile_line_spectrum(ps, dir, J, ANISO_SPECTRUM_EXACT, 0, ex, &used, NULL), 0);
     ck_assert_int_eq(used, ANISO_SPECTRUM_EXACT);
     for (j = 0; j <= J; j += 37) {
         double P = 0.0;
@@ -77,7 +77,7 @@ START_TEST(test_line_4d_naive_and_nufft)
         /* the naive phase 2 pi j a.x is itself rounded to ~j |a.x| eps */
         ck_assert_msg(fabs(ex[j] - P / 2.0) < 1e-11 * 300, "j = %zu: %g vs %g", j, ex[j], P / 2);
     }
-    ck_assert_int_eq(aniso_line_spectrum(ps, dir, J, ANISO_SPECTRUM_NUFFT, 0, fa, &used, &bound), 0);
+    ck_assert_int_eq(aniso_profile_line_spectrum(ps, dir, J, ANISO_SPECTRUM_NUFFT, 0, fa, &used, &bound), 0);
     ck_assert_int_eq(used, ANISO_SPECTRUM_NUFFT);
     for (j = 0; j <= J; j++)
         worst = fmax(worst, fabs(ex[j] - fa[j]) / 300.0);
@@ -102,7 +102,7 @@ START_TEST(test_radial_definitions)
         for (v = -K; v <= K; v++)
             vals[(u + K) * 17 + (v + K)] = (u == 0 && v == 0) ? 100.0 : 2.0 + 0.1 * (double) u;
     ck_assert_int_eq(aniso_spectrum_from_values(100, 2, 1, 8, vals, &s), 0);
-    ck_assert_int_eq(aniso_radial_compute(s, 2.0, &r), 0);
+    ck_assert_int_eq(aniso_profile_radial_compute(s, 2.0, &r), 0);
     ck_assert_uint_eq(r->nshells, 4);
     for (i = 0; i < r->nshells; i++) {
         double sum = 0.0, sum2 = 0.0, m, var;
@@ -129,7 +129,7 @@ START_TEST(test_radial_definitions)
         ck_assert_double_eq_tol(r->variance[i], var, 1e-13);
         ck_assert_double_eq_tol(r->anisotropy_db[i], 10.0 * log10(var / (m * m)), 1e-10);
     }
-    aniso_radial_free(r);
+    aniso_profile_radial_free(r);
     aniso_spectrum_free(s);
     free(vals);
 }
@@ -153,13 +153,13 @@ START_TEST(test_radial_random_level)
     ck_assert_int_eq(aniso_sampler_generate(smp, 1024, 16, 5, &ps), 0);
     aniso_sampler_free(smp);
     ck_assert_int_eq(aniso_spectrum_compute(ps, &o, &s), 0);
-    ck_assert_int_eq(aniso_radial_compute(s, 1.0, &r), 0);
+    ck_assert_int_eq(aniso_profile_radial_compute(s, 1.0, &r), 0);
     for (i = 20; i < 60; i++) {
         sum += r->anisotropy_db[i];
         c++;
     }
     ck_assert_msg(fabs(sum / c + 10.0 * log10(16.0)) < 0.6, "mean anisotropy %g dB", sum / c);
-    aniso_radial_free(r);
+    aniso_profile_radial_free(r);
     aniso_spectrum_free(s);
     aniso_pointset_free(ps);
 }

@@ -919,9 +919,9 @@ START_TEST(test_n_rule_restrictions)
     aniso_n_rule r;
     const size_t list[3] = { 100, 10, 1000 };
 
-    ck_assert_int_eq(aniso_n_rule_parse("square", &r), 0);
+    ck_assert_int_eq(aniso_sampler_n_rule_parse("square", &r), 0);
     ck_assert_int_eq(r, ANISO_N_SQUARE);
-    ck_assert_int_eq(aniso_n_rule_parse("cubes", &r), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_sampler_n_rule_parse("cubes", &r), ANISO_EINVAL);
     /* random makes any N; restricted to squares it makes only those. */
     ck_assert_int_eq(aniso_sampler_alloc("random", 2, &s), 0);
     ck_assert_int_eq(aniso_sampler_check_n(s, 32), 0);

@@ -224,7 +224,7 @@ START_TEST(test_theory_demotion)
     ck_assert_uint_eq(aniso_verify_holm(&r, 1, 0.05, 0.1), 1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_THEORY);
     ck_assert(strstr(c->reason, "THEORY") != NULL);
-    ck_assert_str_eq(aniso_verdict_name(c->verdict), "THEORY");
+    ck_assert_str_eq(aniso_verify_verdict_name(c->verdict), "THEORY");
     /* The model at -1.02 disagrees with the measurement too: a FAIL stays
      * a FAIL (the old rule demoted it without looking). */
     c->model_slope_common = -1.02;
@@ -254,7 +254,7 @@ START_TEST(test_nomodel)
              "variance / model from 0.2 (N = 16) to 9 (N = 4096) over 9 N");
     aniso_verify_holm(&r, 1, 0.05, 0.1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
-    ck_assert_str_eq(aniso_verdict_name(c->verdict), "NOMODEL");
+    ck_assert_str_eq(aniso_verify_verdict_name(c->verdict), "NOMODEL");
     ck_assert(strncmp(c->reason, "model does not apply: variance / model", 38) == 0);
     ck_assert(strstr(c->reason, "REJECTS") != NULL);
     ck_assert(strstr(c->reason, "FAIL rule") != NULL);   /* the rejection is visible */
@@ -313,7 +313,7 @@ START_TEST(test_preasymptotic)
     c->slope_common_ci[1] = -0.95;
     aniso_verify_holm(&r, 1, 0.05, 0.1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_PREASYMPTOTIC);
-    ck_assert_str_eq(aniso_verdict_name(c->verdict), "PREASYMPTOTIC");
+    ck_assert_str_eq(aniso_verify_verdict_name(c->verdict), "PREASYMPTOTIC");
     ck_assert(strstr(c->reason, "holds asymptotically in the model") != NULL);
     ck_assert(strstr(c->reason, "the measured range is pre-asymptotic (local slope -1.070 at "
                      "N = 4096)") != NULL);

@@ -303,7 +303,7 @@ aniso_cmd_spectrum(int argc, char **argv)
     if (st)
         return aniso_cli_error(cmd, st);
     pv.s = s;
-    if ((st = aniso_radial_compute(s, shell, &rad)))
+    if ((st = aniso_profile_radial_compute(s, shell, &rad)))
         goto done;
     f_csv = malloc(strlen(c.output) + 16);
     f_rad = malloc(strlen(c.output) + 16);
@@ -336,7 +336,7 @@ done:
     free(f_csv);
     free(f_rad);
     free(f_png);
-    aniso_radial_free(rad);
+    aniso_profile_radial_free(rad);
     aniso_spectrum_free(s);
     return st ? aniso_cli_error(cmd, st) : ANISO_EXIT_OK;
 }

@@ -308,7 +308,7 @@ parse_args(variance_args *a, int argc, char **argv)
         return aniso_cli_usage_error(cmd, "--integrand is required (see --help for the list)");
     if ((st = aniso_cli_check_integrand(cmd, a->integrand)))
         return st;
-    if (a->nrule_text && aniso_n_rule_parse(a->nrule_text, &a->nrule))
+    if (a->nrule_text && aniso_sampler_n_rule_parse(a->nrule_text, &a->nrule))
         return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
     for (i = 0; i < a->ndir; i++) {
         if (a->dirs[i] != floor(a->dirs[i]))

@@ -88,7 +88,7 @@ result_json(const aniso_verify_result *r)
         json_object_set_new(e, "margin", aniso_cli_json_number(c->tolerance));
         json_object_set_new(e, "p_value", aniso_cli_json_number(c->p_value));
         json_object_set_new(e, "p_holm", aniso_cli_json_number(c->p_holm));
-        json_object_set_new(e, "verdict", json_string(aniso_verdict_name(c->verdict)));
+        json_object_set_new(e, "verdict", json_string(aniso_verify_verdict_name(c->verdict)));
         json_object_set_new(e, "reason", json_string(c->reason));
         json_object_set_new(e, "lack_of_fit", json_boolean(c->lack_of_fit));
         json_object_set_new(e, "lof_p", aniso_cli_json_number(c->lof_p));
@@ -134,7 +134,7 @@ print_result(const aniso_verify_result *r)
         printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", c->label, c->source,
                c->upper_bound ? (snprintf(bnd, sizeof bnd, "O(%s)", c->rate_text), bnd)
                               : c->rate_text,
-               c->expected_slope, model, m, aniso_verdict_name(c->verdict));
+               c->expected_slope, model, m, aniso_verify_verdict_name(c->verdict));
         printf("      %s; %s\n", c->rule, c->reason);
         if (isfinite(c->asymptotic_slope))   /* issue 11 (model) */
             printf("      model far out: %s\n", c->asymptotic_note);
@@ -304,7 +304,7 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
     }
     if (a->claims_file && (st = read_claims(cmd, a->claims_file, claims, nclaims, 64)))
         return st;
-    if (a->nrule_text && aniso_n_rule_parse(a->nrule_text, nrule))
+    if (a->nrule_text && aniso_sampler_n_rule_parse(a->nrule_text, nrule))
         return aniso_cli_usage_error(cmd, "--n-rule: %s", aniso_error_message());
     if ((c->sampler != NULL) + !!a->all + (c->ninputs > 0) != 1)
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");

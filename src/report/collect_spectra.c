@@ -386,11 +386,11 @@ spectrum_projection(rctx *c, const projection *pj, size_t i, size_t np,
     free(po);
 
     /* Radial mean and anisotropy. */
-    if ((st = aniso_radial_compute(s, 1.0, &rad))) {
+    if ((st = aniso_profile_radial_compute(s, 1.0, &rad))) {
         aniso_rpt_problem_lib(c, "spectrum", "radial mean", st);
     } else {
         radial_figures(c, e, pj, rad, n, R, nm);
-        aniso_radial_free(rad);
+        aniso_profile_radial_free(rad);
     }
     aniso_spectrum_free(s);
 }

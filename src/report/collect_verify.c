@@ -218,7 +218,7 @@ verdict_json_add(json_t *arr, const aniso_report_verdict *v)
     json_object_set_new(o, "n_range", jpair2(v->n_min, v->n_max));
     json_object_set_new(o, "tolerance", jnum(v->tolerance));
     json_object_set_new(o, "threshold", jnum(v->threshold));
-    json_object_set_new(o, "verdict", json_string(aniso_verdict_name(v->verdict)));
+    json_object_set_new(o, "verdict", json_string(aniso_verify_verdict_name(v->verdict)));
     json_object_set_new(o, "reason", json_string(v->reason));
     json_object_set_new(o, "source", json_string(v->source));
     json_array_append_new(arr, o);
@@ -384,7 +384,7 @@ sweep_json(rctx *c, const aniso_verify_result *r, size_t k)
             continue;
         cls = cl->integrand_class;
         if (!verdict || strcmp(cl->source, "spectrum") == 0)
-            verdict = aniso_verdict_name(cl->verdict);
+            verdict = aniso_verify_verdict_name(cl->verdict);
         if (nth < 3) {
             memset(&tl[nth], 0, sizeof tl[nth]);
             tl[nth].slope = cl->expected_slope;

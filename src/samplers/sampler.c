@@ -64,7 +64,7 @@ struct aniso_sampler {
 };
 
 const char *
-aniso_n_rule_name(aniso_n_rule r)
+aniso_sampler_n_rule_name(aniso_n_rule r)
 {
     switch (r) {
     case ANISO_N_SQUARE: return "square";
@@ -76,13 +76,13 @@ aniso_n_rule_name(aniso_n_rule r)
 }
 
 int
-aniso_n_rule_parse(const char *str, aniso_n_rule *r)
+aniso_sampler_n_rule_parse(const char *str, aniso_n_rule *r)
 {
     static const aniso_n_rule all[] = { ANISO_N_ANY, ANISO_N_SQUARE, ANISO_N_POW2,
                                         ANISO_N_POW4, ANISO_N_LIST };
     size_t i;
     for (i = 0; i < sizeof all / sizeof all[0]; i++)
-        if (!strcmp(str, aniso_n_rule_name(all[i]))) {
+        if (!strcmp(str, aniso_sampler_n_rule_name(all[i]))) {
             *r = all[i];
             return ANISO_SUCCESS;
         }
@@ -396,7 +396,7 @@ aniso_sampler_check_n(const aniso_sampler *s, size_t n)
     if (s->rule_set && !rule_ok(s, s->rule, n))
         return aniso_error(ANISO_EINVAL, "sampler '%s' is restricted to N rule '%s': N = %zu "
                            "is not allowed; the nearest allowed is %zu", s->spec,
-                           aniso_n_rule_name(s->rule), n, rule_round(s, s->rule, n));
+                           aniso_sampler_n_rule_name(s->rule), n, rule_round(s, s->rule, n));
     if (!s->type || s->type->n_ok(n, s->d))
         return ANISO_SUCCESS;
     return aniso_error(ANISO_EINVAL, "sampler '%s' cannot make N = %zu points in %zu-D: it "

@@ -42,8 +42,8 @@ typedef enum {
 /* "any", "square", "pow2", "pow4", "list"; parse returns ANISO_EINVAL for
  * anything else. */
 /* A static string; do not free. */
-const char *aniso_n_rule_name(aniso_n_rule r);
-int aniso_n_rule_parse(const char *s, aniso_n_rule *r);
+const char *aniso_sampler_n_rule_name(aniso_n_rule r);
+int aniso_sampler_n_rule_parse(const char *s, aniso_n_rule *r);
 
 /* A published convergence rate Var = O(N^-p (log N)^q) for one of
  * verify's claim keys ("disk", "gaussian", "step", "ball", "lf",

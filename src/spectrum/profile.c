@@ -21,7 +21,7 @@
 /* ---- radial statistics ------------------------------------------------ */
 
 void
-aniso_radial_free(aniso_radial *r)
+aniso_profile_radial_free(aniso_radial *r)
 {
     if (!r)
         return;
@@ -34,7 +34,7 @@ aniso_radial_free(aniso_radial *r)
 }
 
 int
-aniso_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out)
+aniso_profile_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out)
 {
     const long K = (long) aniso_spectrum_freq(s);
     aniso_radial *r;
@@ -65,7 +65,7 @@ aniso_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out)
     r->count = calloc(ns, sizeof(size_t));
     if (!r->rho || !r->mean || !r->variance || !r->anisotropy_db || !r->count) {
         free(sum2);
-        aniso_radial_free(r);
+        aniso_profile_radial_free(r);
         return aniso_error(ANISO_ENOMEM, "radial: out of memory");
     }
     for (u = -K; u <= K; u++)
@@ -339,7 +339,7 @@ line_run(const aniso_pointset *ps, const long *dir, size_t jmax, aniso_spectrum_
 }
 
 int
-aniso_line_spectrum(const aniso_pointset *ps, const long *dir, size_t jmax,
+aniso_profile_line_spectrum(const aniso_pointset *ps, const long *dir, size_t jmax,
                     aniso_spectrum_path path, double tol, double *out,
                     aniso_spectrum_path *path_used, double *bound)
 {

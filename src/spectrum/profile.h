@@ -44,9 +44,12 @@ typedef struct {
     size_t *count;
 } aniso_radial;
 
-/* The caller frees *out with aniso_radial_free. */
-int aniso_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out);
-void aniso_radial_free(aniso_radial *r);
+/* The caller frees *out with aniso_profile_radial_free. */
+int aniso_profile_radial_compute(const aniso_spectrum *s, double width, aniso_radial **out);
+void aniso_profile_radial_free(aniso_radial *r);
+/* The 0.1 names, kept as aliases for one release. */
+#define aniso_radial_compute aniso_profile_radial_compute
+#define aniso_radial_free aniso_profile_radial_free
 
 /* ---- profiles ---------------------------------------------------------- */
 
@@ -93,9 +96,11 @@ aniso_profile_options aniso_profile_options_default(void);
  * realisations of |sum_k exp(-2 pi i j t_k)|^2 / N for j = 0..jmax into
  * out (jmax + 1 values); exact (O(N J)) or 1-D NUFFT.  *path_used and
  * *bound may be NULL. */
-int aniso_line_spectrum(const aniso_pointset *ps, const long *dir, size_t jmax,
+int aniso_profile_line_spectrum(const aniso_pointset *ps, const long *dir, size_t jmax,
                         aniso_spectrum_path path, double tol, double *out,
                         aniso_spectrum_path *path_used, double *bound);
+/* The 0.1 name, kept as an alias for one release. */
+#define aniso_line_spectrum aniso_profile_line_spectrum
 
 /* A lattice-direction profile (line spectrum, binned, per realisation). */
 /* The caller frees *out with aniso_profile_free. */

@@ -21,7 +21,7 @@
 #include "modelcheck.h"   /* issue 11 (model) */
 
 const char *
-aniso_verdict_name(aniso_verdict v)
+aniso_verify_verdict_name(aniso_verdict v)
 {
     switch (v) {
     case ANISO_VERDICT_PASS: return "PASS";
@@ -1449,7 +1449,7 @@ aniso_verify_hidden_discrepancies(const aniso_verify_result *r, char *text, size
         if (n++ == 0 && text && text_size)
             snprintf(text, text_size, "%s, %s claim %s on %s: predicted %.3f, measured %.3f "
                      "+- %.3f, verdict %s", r->sampler, c->source, c->rate_text, c->label,
-                     c->expected_slope, c->slope, half, aniso_verdict_name(c->verdict));
+                     c->expected_slope, c->slope, half, aniso_verify_verdict_name(c->verdict));
     }
     return n;
 }

@@ -102,7 +102,9 @@ typedef enum {
 } aniso_verdict;
 
 /* A static string; do not free. */
-const char *aniso_verdict_name(aniso_verdict v);
+const char *aniso_verify_verdict_name(aniso_verdict v);
+/* The 0.1 name, kept as an alias for one release. */
+#define aniso_verdict_name aniso_verify_verdict_name
 
 typedef struct {
     size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
