@@ -532,7 +532,7 @@ same_results(const aniso_variance_result *a, const aniso_variance_result *b)
 
 START_TEST(test_thread_count_independence)
 {
-    /* Bit-identical results with 1 and 3 threads, and a small batch cap
+    /* Bit-identical results with 1, 2 and 3 threads, and a small batch cap
      * (several generation batches per N) changes nothing either. */
     aniso_integrand *f = make("disk", NULL);
     const char *names[2] = { "jitter", "cmj" };
@@ -560,11 +560,86 @@ START_TEST(test_thread_count_independence)
         c = sweep(s, f, &o);
         same_results(a, b);
         same_results(a, c);
+        aniso_variance_result_free(b);
+        aniso_variance_result_free(c);
+#ifdef _OPENMP
+        omp_set_num_threads(2);
+#endif
+        b = sweep(s, f, &o);
+        o.batch_values = 0;
+        c = sweep(s, f, &o);
+        same_results(a, b);
+        same_results(a, c);
         aniso_variance_result_free(a);
         aniso_variance_result_free(b);
         aniso_variance_result_free(c);
         aniso_sampler_free(s);
     }
+    aniso_integrand_free(f);
+}
+END_TEST
+
+/* The sweep's work items against the per-realisation definition: each
+ * point of a sweep at 1 and at 2 threads must be, bit for bit, the
+ * statistics of the estimates aniso_variance_estimates() gives for one set
+ * of all R realisations generated at once, and its prediction the mean of
+ * the dual forms of the first P of them.  A wrong slot, block bound or
+ * seed in the split (N x block of realisations) changes bits.  Exact
+ * comparison: both sides sum the same doubles in the same order. */
+START_TEST(test_work_items_match_definition)
+{
+    aniso_integrand *f = make("disk", NULL);
+    aniso_sampler *s = sampler("jitter", 2);
+    size_t ns[3] = { 16, 64, 400 }, Pexp[3] = { 203, 49, 16 }, R = 203, i, j, t;
+    aniso_variance_options o;
+    aniso_variance_options_default(&o);
+    o.n_list = ns;
+    o.n_count = 3;
+    o.realizations = R;
+    o.seed = 99;
+    /* P = max(16, floor(1e5 / (N(N-1)/2))) capped at R: 203 (all) at
+     * N = 16, 49 at 64, 16 at 400 (single-set items). */
+    o.predict_pairs = 1e5;
+    o.batch_values = 3000;  /* several measure blocks per N, odd sizes */
+    for (t = 1; t <= 2; t++) {
+        aniso_variance_result *r;
+#ifdef _OPENMP
+        omp_set_num_threads((int) t);
+#endif
+        r = sweep(s, f, &o);
+        for (i = 0; i < r->count; i++) {
+            const aniso_variance_point *p = &r->points[i];
+            aniso_variance_point q;
+            aniso_pointset *ps = NULL;
+            double *est = malloc(R * sizeof *est), mean = 0.0;
+            size_t P = p->predicted_realizations, n = ns[i];
+            ck_assert(est != NULL);
+            ck_assert_int_eq(aniso_sampler_generate_range(s, n, o.seed, 0, R, &ps), 0);
+            ck_assert_int_eq(aniso_variance_estimates(ps, 0, f, &o, est), 0);
+            ck_assert_int_eq(aniso_variance_statistics(est, R, aniso_integrand_integral(f), 0,
+                                                       o.confidence, &q), 0);
+            ck_assert_uint_eq(p->realizations, R);
+            ck_assert(memcmp(&p->variance, &q.variance, sizeof(double)) == 0);
+            ck_assert(memcmp(&p->mean, &q.mean, sizeof(double)) == 0);
+            ck_assert(memcmp(&p->dof, &q.dof, sizeof(double)) == 0);
+            ck_assert_uint_eq(P, Pexp[i]);
+            /* The prediction's mean: compensated in the library, plain
+             * here, so equal to rounding (P <= 203 terms of one sign). */
+            for (j = 0; j < P; j++) {
+                double v;
+                ck_assert_int_eq(aniso_variance_dual_form(aniso_pointset_const_data(ps, j), n,
+                                                          f, &v), 0);
+                mean += v;
+            }
+            mean /= (double) P;
+            ck_assert_msg(fabs(mean - p->predicted) <= 1e-12 * fabs(mean),
+                          "N = %zu: predicted %.17g, dual forms %.17g", n, p->predicted, mean);
+            aniso_pointset_free(ps);
+            free(est);
+        }
+        aniso_variance_result_free(r);
+    }
+    aniso_sampler_free(s);
     aniso_integrand_free(f);
 }
 END_TEST
@@ -807,6 +882,7 @@ main(void)
         { "chisq_interval_coverage", test_chisq_interval_coverage, 0 },
         { "no_shift_deterministic", test_no_shift_deterministic, 0 },
         { "thread_count_independence", test_thread_count_independence, 0 },
+        { "work_items_match_definition", test_work_items_match_definition, 0 },
         { "pointsets_match_sweep", test_pointsets_match_sweep, 0 },
         { "lightfield_shear_same_for_every_s", test_lightfield_shear_same_for_every_s, 0 },
         { "lightfield_shear_slopes", test_lightfield_shear_slopes, 0 },

@@ -258,8 +258,12 @@ aniso_variance_statistics(const double *est, size_t R, double reference, int no_
 
 /* ---- the dual form ----------------------------------------------------------------- */
 
-int
-aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, double *out)
+/* The dual form with its rows on threads (par) or on the calling thread
+ * alone (inside a work item: one item per thread is the better split).
+ * Each row is summed by one thread in point order and the rows in row
+ * order, so both give the same bits. */
+static int
+dual_form(const double *x, size_t n, const aniso_integrand *f, int par, double *out)
 {
     size_t d = aniso_integrand_dim(f), j;
     double *row, a0, I = aniso_integrand_integral(f), zero[ANISO_MAX_DIM] = { 0 };
@@ -276,7 +280,7 @@ aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, do
         return aniso_error(ANISO_ENOMEM, "out of memory");
     a0 = aniso_integrand_autocorrelation(f, zero);
     /* Rows j < k only (A(-t) = A(t)); the longest rows first. */
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (par)
     for (jj = 0; jj < (long) n; jj++) {
         const double *p = x + (size_t) jj * d;
         double t[ANISO_MAX_DIM];
@@ -302,6 +306,12 @@ aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, do
         return aniso_error(ANISO_EDOM, "the autocorrelation of '%s' gave a non-finite value",
                            aniso_integrand_name(f));
     return ANISO_SUCCESS;
+}
+
+int
+aniso_variance_dual_form(const double *x, size_t n, const aniso_integrand *f, double *out)
+{
+    return dual_form(x, n, f, 1, out);
 }
 
 /* ---- slope fits ------------------------------------------------------------------------ */
@@ -493,7 +503,7 @@ predict_count(const aniso_variance_options *o, size_t n, size_t R)
  * realisation i is sweep realisation first + i). */
 static int
 predict_sets(const aniso_pointset *ps, size_t P, const aniso_integrand *f,
-             const aniso_variance_options *o, double *vals)
+             const aniso_variance_options *o, int par, double *vals)
 {
     size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps), i;
     double *y = malloc(n * d * sizeof *y);
@@ -504,7 +514,7 @@ predict_sets(const aniso_pointset *ps, size_t P, const aniso_integrand *f,
         /* Shear only (integer s here): S(x + d) = S x + S d mod 1, so the
          * pair differences of S X are those of every shifted, sheared set. */
         transform_set(aniso_pointset_const_data(ps, i), n, d, 0, o, 0, y);
-        st = aniso_variance_dual_form(y, n, f, &vals[i]);
+        st = dual_form(y, n, f, par, &vals[i]);
     }
     free(y);
     return st;
@@ -677,12 +687,127 @@ finish_result(aniso_variance_result *r, double t0)
     r->seconds = wall_time() - t0;
 }
 
+/* Thread count the work items are sized for. */
+static size_t
+thread_count(void)
+{
+#ifdef _OPENMP
+    int t = omp_get_max_threads();
+    return t > 1 ? (size_t) t : 1;
+#else
+    return 1;
+#endif
+}
+
+/* Realisations 0..R-1 of one N of a random sampler as independent work
+ * items: item k makes realisations [first_k, first_k + count_k) (each set
+ * depends only on (seed, r)), measures each estimate and, for r < P, the
+ * dual form, into est[r] and pv[r].  Items run on threads, one item per
+ * thread at a time (its generation and dual forms single-threaded), and
+ * every value lands in its own slot, so the statistics, reduced later in
+ * realisation order, are the same bits for any thread count and any
+ * schedule.  The first P realisations are cut into small items (P / 16
+ * each) so that the O(N^2) predictions spread over the threads; the rest
+ * into blocks of at most R / 16 that together keep to the memory cap.
+ * pt gets seconds_measure and seconds_predict: the N's wall-clock time,
+ * apportioned by the thread time each part took. */
+static int
+sweep_items(aniso_sampler *s, size_t n, const aniso_integrand *f,
+            const aniso_variance_options *o, size_t R, size_t P, size_t cap, double *est,
+            double *pv, aniso_variance_point *pt)
+{
+    size_t d = aniso_integrand_dim(f), T = thread_count(), B, Bp, np, nitems, i;
+    size_t fail_item = (size_t) -1;
+    /* exec: samplers run one child at a time (users' programs may not be
+     * re-entrant); built-in types and point-set samplers are pure. */
+    int serial_gen = aniso_sampler_get_type(s) == NULL, failed = 0;
+    double t0 = wall_time(), tm = 0.0, tp = 0.0, wall;
+    char msg[1024] = "";
+    long k;
+
+    B = cap / (n * d * T);
+    if (B > (R + 15) / 16)
+        B = (R + 15) / 16;
+    if (B < 1)
+        B = 1;
+    Bp = (P + 15) / 16;
+    if (Bp > B)
+        Bp = B;
+    if (Bp < 1)
+        Bp = 1;
+    np = P ? (P + Bp - 1) / Bp : 0;
+    nitems = np + (R - P + B - 1) / B;
+
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : tm, tp)
+    for (k = 0; k < (long) nitems; k++) {
+        size_t first, count, take, j;
+        aniso_pointset *ps = NULL;
+        double ta = wall_time(), tb;
+        int st = ANISO_SUCCESS;
+
+        {
+            size_t fi;
+            /* Items after a failed one are skipped, those before it still
+             * run: the error reported is the lowest item's, as serially. */
+#pragma omp atomic read
+            fi = fail_item;
+            if ((size_t) k > fi)
+                continue;
+        }
+        if ((size_t) k < np) {
+            first = (size_t) k * Bp;
+            count = P - first < Bp ? P - first : Bp;
+        } else {
+            first = P + ((size_t) k - np) * B;
+            count = R - first < B ? R - first : B;
+        }
+        take = first < P ? count : 0;
+        if (serial_gen) {
+#pragma omp critical(aniso_variance_generate)
+            st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps);
+        } else
+            st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps);
+        for (j = 0; j < count && !st; j++)
+            est[first + j] = estimate_one(aniso_pointset_const_data(ps, j), n, d, first + j,
+                                          f, o);
+        tb = wall_time();
+        if (!st && take)
+            st = predict_sets(ps, take, f, o, 0, pv + first);
+        tm += tb - ta;
+        tp += wall_time() - tb;
+        aniso_pointset_free(ps);
+        if (st) {
+#pragma omp critical(aniso_variance_fail)
+            {
+                /* The lowest failing item's message: the same whatever
+                 * the schedule. */
+                if ((size_t) k < fail_item) {
+#pragma omp atomic write
+                    fail_item = (size_t) k;
+                    failed = st;
+                    snprintf(msg, sizeof msg, "%s", aniso_error_message());
+                }
+            }
+        }
+    }
+    if (failed)
+        return aniso_error(failed, "%s", msg);
+    for (i = 0; i < R; i++)
+        if (!isfinite(est[i]))
+            return aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate for "
+                               "realisation %zu, N = %zu", aniso_integrand_name(f), i, n);
+    wall = wall_time() - t0;
+    pt->seconds_measure = tm + tp > 0.0 ? wall * tm / (tm + tp) : wall;
+    pt->seconds_predict = tm + tp > 0.0 ? wall * tp / (tm + tp) : 0.0;
+    return ANISO_SUCCESS;
+}
+
 /* One N of a sampler sweep. */
 static int
 sweep_one(aniso_sampler *s, size_t n, const aniso_integrand *f, const aniso_variance_options *o,
           int deterministic, int predict, double *est, aniso_variance_point *pt)
 {
-    size_t d = aniso_integrand_dim(f), R = o->realizations, batch, first, P = 0;
+    size_t d = aniso_integrand_dim(f), R = o->realizations, P = 0;
     size_t cap = o->batch_values ? o->batch_values : ((size_t) 1 << 22);
     aniso_pointset *ps = NULL;
     double t0 = wall_time(), *pv = NULL;
@@ -717,35 +842,14 @@ sweep_one(aniso_sampler *s, size_t n, const aniso_integrand *f, const aniso_vari
         pt->seconds_measure = wall_time() - t0;
         if (P) {
             t0 = wall_time();
-            if ((st = predict_sets(ps, 1, f, o, pv)))
+            if ((st = predict_sets(ps, 1, f, o, 1, pv)))
                 goto out;
             finish_prediction(pt, pv, 1, 1);
             pt->seconds_predict = wall_time() - t0;
         }
     } else {
-        batch = cap / (n * d);
-        if (batch < 1)
-            batch = 1;
-        for (first = 0; first < R; first += batch) {
-            size_t count = R - first < batch ? R - first : batch;
-            double tp;
-            if ((st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps)))
-                goto out;
-            if ((st = aniso_variance_estimates(ps, first, f, o, est + first)))
-                goto out;
-            /* Predict from the first P realisations while they are here. */
-            if (P && first < P) {
-                size_t take = P - first < count ? P - first : count;
-                tp = wall_time();
-                if ((st = predict_sets(ps, take, f, o, pv + first)))
-                    goto out;
-                pt->seconds_predict += wall_time() - tp;
-                t0 += wall_time() - tp;
-            }
-            aniso_pointset_free(ps);
-            ps = NULL;
-        }
-        pt->seconds_measure = wall_time() - t0;
+        if ((st = sweep_items(s, n, f, o, R, P, cap, est, pv, pt)))
+            goto out;
         if (P)
             finish_prediction(pt, pv, P, 0);
     }
@@ -925,7 +1029,7 @@ aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
         if (!st && predict && n <= o->predict_max_n) {
             size_t P = single ? 1 : predict_count(o, n, R);
             tm = wall_time();
-            st = predict_sets(ps, P, f, o, pv);
+            st = predict_sets(ps, P, f, o, 1, pv);
             if (!st)
                 finish_prediction(pt, pv, P, single);
             pt->seconds_predict = wall_time() - tm;
