@@ -49,10 +49,13 @@
  * Self-check: at each predicted N, identity_z and identity_p compare the
  * measurement with the identity (aniso_variance_identity_check()).
  *
- * Determinism: every estimate depends only on (seed, r, N); realisations
- * run on OpenMP threads, each estimate summed by one thread in point order
- * and all reductions done serially in realisation order, so results are
- * bit-identical whatever the thread count.
+ * Determinism: every estimate depends only on (seed, r, N).  For a random
+ * sampler each N is split into independent work items, blocks of
+ * realisations that one OpenMP thread generates, measures and (for the
+ * first P) predicts on its own; each estimate is summed by one thread in
+ * point order, each value kept in its realisation's slot and all
+ * reductions done serially in realisation order, so results are
+ * bit-identical whatever the thread count or schedule.
  */
 #ifndef ANISO_VARIANCE_H
 #define ANISO_VARIANCE_H
@@ -122,8 +125,11 @@ typedef struct {
      * identity_p its two-sided p-value (Student t with Welch-Satterthwaite
      * degrees of freedom).  NaN where not predicted. */
     double identity_z, identity_p;
-    double seconds_measure;  /* wall-clock time of the measurement */
-    double seconds_predict;  /* and of the prediction */
+    /* Wall-clock time of the N, split between measurement and prediction
+     * in proportion to the thread time each took (they run interleaved on
+     * the threads for a random sampler). */
+    double seconds_measure;
+    double seconds_predict;
 } aniso_variance_point;
 
 typedef struct {
