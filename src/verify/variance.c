@@ -446,6 +446,18 @@ aniso_variance_refit(const aniso_variance_result *r, int which, double n_min, do
     return refit_points(r->points, r->count, which, n_min, n_max, r->confidence, fit);
 }
 
+/* Thread count the work items are sized for. */
+static size_t
+thread_count(void)
+{
+#ifdef _OPENMP
+    int t = omp_get_max_threads();
+    return t > 1 ? (size_t) t : 1;
+#else
+    return 1;
+#endif
+}
+
 /* ---- sweeps ----------------------------------------------------------------------------- */
 
 static int
@@ -500,24 +512,43 @@ predict_count(const aniso_variance_options *o, size_t n, size_t R)
 }
 
 /* Predicted variance of realisations 0..P-1 of the sets in ps (whose
- * realisation i is sweep realisation first + i). */
+ * realisation i is sweep realisation first + i).  par: use the threads,
+ * over the sets when there are enough of them (one dual form per thread),
+ * else over each set's rows; 0 inside a work item.  Each value depends on
+ * its set alone, so the split changes no bit. */
 static int
 predict_sets(const aniso_pointset *ps, size_t P, const aniso_integrand *f,
              const aniso_variance_options *o, int par, double *vals)
 {
-    size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps), i;
-    double *y = malloc(n * d * sizeof *y);
-    int st = ANISO_SUCCESS;
-    if (!y)
-        return aniso_error(ANISO_ENOMEM, "out of memory");
-    for (i = 0; i < P && !st; i++) {
-        /* Shear only (integer s here): S(x + d) = S x + S d mod 1, so the
-         * pair differences of S X are those of every shifted, sheared set. */
-        transform_set(aniso_pointset_const_data(ps, i), n, d, 0, o, 0, y);
-        st = dual_form(y, n, f, par, &vals[i]);
+    size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps);
+    int over_sets = par && P >= 2 * thread_count(), failed = 0;
+    char msg[1024] = "";
+    long i;
+
+#pragma omp parallel if (over_sets)
+    {
+        double *y = malloc(n * d * sizeof *y);
+        int st = y ? ANISO_SUCCESS : aniso_error(ANISO_ENOMEM, "out of memory");
+#pragma omp for schedule(dynamic, 1)
+        for (i = 0; i < (long) P; i++) {
+            if (st)
+                continue;
+            /* Shear only (integer s here): S(x + d) = S x + S d mod 1, so
+             * the pair differences of S X are those of every shifted,
+             * sheared set. */
+            transform_set(aniso_pointset_const_data(ps, (size_t) i), n, d, 0, o, 0, y);
+            st = dual_form(y, n, f, par && !over_sets, &vals[i]);
+        }
+        if (st) {
+#pragma omp critical(aniso_variance_predict_fail)
+            if (!failed) {
+                failed = st;
+                snprintf(msg, sizeof msg, "%s", aniso_error_message());
+            }
+        }
+        free(y);
     }
-    free(y);
-    return st;
+    return failed ? aniso_error(failed, "%s", msg) : ANISO_SUCCESS;
 }
 
 static void
@@ -685,18 +716,6 @@ finish_result(aniso_variance_result *r, double t0)
     if (refit_points(r->points, r->count, 1, 0.0, INFINITY, r->confidence, &r->predicted_fit))
         aniso_error_clear();
     r->seconds = wall_time() - t0;
-}
-
-/* Thread count the work items are sized for. */
-static size_t
-thread_count(void)
-{
-#ifdef _OPENMP
-    int t = omp_get_max_threads();
-    return t > 1 ? (size_t) t : 1;
-#else
-    return 1;
-#endif
 }
 
 /* Realisations 0..R-1 of one N of a random sampler as independent work
