@@ -53,6 +53,17 @@ PKG_CHECK_MODULES([MPFR], [mpfr >= 4.0], [PC_REQUIRES_PRIVATE_MPFR="mpfr"],
 AC_SUBST([PC_REQUIRES_PRIVATE_MPFR])
 AC_SUBST([PC_LIBS_PRIVATE_MPFR])
 
+dnl --- Arb: ball arithmetic for certified claim steps (required) ---------------
+dnl Debian's libflint-arb-dev has no .pc file: header and library by hand.
+AC_CHECK_HEADER([arb.h], [], [AC_MSG_ERROR([Arb not found: install libflint-arb-dev])])
+save_LIBS=$LIBS
+LIBS=""
+AC_SEARCH_LIBS([arb_hypgeom_bessel_j], [flint-arb arb], [ARB_LIBS="$LIBS -lflint"],
+  [AC_MSG_ERROR([Arb not found: install libflint-arb-dev])], [-lflint -lmpfr -lgmp])
+LIBS=$save_LIBS
+AC_SUBST([ARB_LIBS])
+dnl --- end of Arb ----------------------------------------------------------------
+
 PKG_CHECK_MODULES([FFTW], [fftw3 >= 3.3])
 PKG_CHECK_MODULES([JANSSON], [jansson >= 2.10])
 PKG_CHECK_MODULES([PNG], [libpng >= 1.6])

@@ -6,7 +6,7 @@
 set -eu
 
 PKGS="build-essential autoconf automake libtool autoconf-archive pkg-config
-libgsl-dev libmpfr-dev libgmp-dev check libfftw3-dev libopenblas-dev
+libgsl-dev libmpfr-dev libgmp-dev libflint-arb-dev check libfftw3-dev libopenblas-dev
 libjansson-dev libpng-dev gnuplot-nox chromium
 clang libclang-rt-dev"
 

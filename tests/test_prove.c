@@ -141,6 +141,62 @@ START_TEST(test_false_steps)
 }
 END_TEST
 
+/* One row's verdict, method and note fragment. */
+static void
+expect_row(const char *text, int verdict, const char *method, const char *frag)
+{
+    int st;
+    aniso_prove_table *t = run(text, &st);
+    const aniso_prove_row *r;
+    ck_assert_msg(st == 0, "status %d: %s", st, aniso_error_message());
+    ck_assert_uint_eq(aniso_prove_table_size(t), 1);
+    r = aniso_prove_table_row(t, 0);
+    ck_assert_msg(r->verdict == verdict && strcmp(r->method, method) == 0
+                  && strstr(r->note, frag) != NULL,
+                  "%s: verdict %s, method '%s', measured %s, note %s", r->step,
+                  aniso_prove_verdict_name(r->verdict), r->method, r->measured, r->note);
+    aniso_prove_table_free(t);
+}
+
+/* Certified steps (ball arithmetic, bisection): a true inequality over a
+ * box; a constant identity; a claim false on 0.1 % of its box (32 random
+ * points miss it with probability 0.97) refuted at a point within that
+ * part; a touching inequality (equality at t = 0, no enclosure of its
+ * boxes at 0 decides) UNDECIDED when a certificate is required; an
+ * identity false only where exp overflows MPFR's exponent range (x > 1e9,
+ * exp(x) > 2^(1.4e9), MPFR's default emax is 2^30 - 1) FAILED there. */
+START_TEST(test_certified)
+{
+    expect_row("inequality log-bound: log(x) < x - 0.5\n"
+               "    for x in [0.1, 100] log\n",
+               ANISO_PROVE_PROVED, "inequality, certified", "certified");
+    expect_row("inequality bessel: besselj(1, x)^2 <= 0.34\n"
+               "    for x in [-20, 20]\n",
+               ANISO_PROVE_PROVED, "inequality, certified", "certified");
+    expect_row("identity machin: 4*atan(1) = 16*atan(1/5) - 4*atan(1/239)\n"
+               "    tol 1e-70\n",
+               ANISO_PROVE_PROVED, "identity, certified", "certified");
+    expect_row("inequality notch: (x - 0.3141)^2 >= 1e-6\n"
+               "    for x in [-1, 1]\n",
+               ANISO_PROVE_FAILED, "inequality, certified", "counterexample at x=0.31");
+    expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
+               "    for t in [-3, 3]; certify require; boxes 64\n",
+               ANISO_PROVE_UNDECIDED, "inequality, certified", "neither certified nor refuted");
+    /* the same with the default (auto): certification undecided, so the
+     * sampled check decides, and says so */
+    expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
+               "    for t in [-3, 3]; boxes 64\n",
+               ANISO_PROVE_PROVED, "inequality", "sampled, not certified");
+    expect_row("identity overflow: log(exp(x)) = x + max(0, x - 1e9)\n"
+               "    for x in [0, 2e9]; tol 1e-30\n",
+               ANISO_PROVE_FAILED, "identity, certified", "inf");
+    /* int() has no enclosure: sampled, with the reason */
+    expect_row("identity gauss: int(exp(-u^2), u, -inf, inf) = sqrt(pi)\n"
+               "    tol 1e-30\n",
+               ANISO_PROVE_PROVED, "identity", "no ball enclosure");
+}
+END_TEST
+
 /* Malformed files: status, and the location in the message. */
 static void
 expect_malformed(const char *text, const char *where, const char *what)
@@ -240,6 +296,7 @@ main(void)
     tcase_add_test(tc, test_true_steps);
     tcase_add_test(tc, test_verdicts);
     tcase_add_test(tc, test_false_steps);
+    tcase_add_test(tc, test_certified);
     tcase_add_test(tc, test_malformed);
     tcase_add_test(tc, test_reproducible);
     tcase_add_test(tc, test_pointset);

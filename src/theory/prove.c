@@ -28,6 +28,7 @@
 #include "expr.h"
 #include "prove.h"
 #include "prove_impl.h"
+#include "certify.h"
 #include "rate.h"
 
 /* ---- The result table ------------------------------------------------------- */
@@ -597,10 +598,11 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         v->pass = strict ? worst > 0 : worst >= 0;
         v->margin_value = worst;
         v->measured = fmt("min slack %.3g", worst);
-        v->expected = fmt("LHS %s RHS at %zu point%s", cmps[S->cmp], npts, npts == 1 ? "" : "s");
+        v->expected = fmt("LHS %s RHS at %zu point%s (sampled)", cmps[S->cmp], npts,
+                          npts == 1 ? "" : "s");
         v->margin = fmt("%.3g", worst);
-        v->note = fmt("worst point %s; slack = (RHS - LHS) / max(|LHS|, |RHS|)",
-                      worst_pt && *worst_pt ? worst_pt : "(no parameters)");
+        v->note = fmt("sampled, not certified: worst point %s; slack = (RHS - LHS) / "
+                      "max(|LHS|, |RHS|)", worst_pt && *worst_pt ? worst_pt : "(no parameters)");
     } else {
         double dig = worst > 0 ? log10(S->tol / worst) : INFINITY;
         v->pass = worst <= S->tol && !isnan(worst);
@@ -612,11 +614,12 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         }
         v->margin_value = dig;
         v->measured = fmt("%.3g", worst);
-        v->expected = fmt("<= %.3g %s at %zu point%s", S->tol, S->rel ? "rel" : "abs", npts,
-                          npts == 1 ? "" : "s");
+        v->expected = fmt("<= %.3g %s at %zu point%s (sampled)", S->tol, S->rel ? "rel" : "abs",
+                          npts, npts == 1 ? "" : "s");
         v->margin = isinf(dig) && dig > 0 ? fmt("exact") : isinf(dig) ? fmt("-")
                   : fmt("%.1f digits", dig);
-        v->note = fmt("worst point %s; largest integral error estimate %.3g (relative)",
+        v->note = fmt("sampled, not certified: worst point %s; largest integral error "
+                      "estimate %.3g (relative)",
                       worst_pt && *worst_pt ? worst_pt : "(no parameters)", qerr);
     }
     for (i = 0; i < S->nparams; i++)
@@ -626,6 +629,82 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
     mpfr_clears(L, R, d, sc, (mpfr_ptr) 0);
     gsl_rng_free(r);
     return st;
+}
+
+/* identity, inequality: certify over the box with ball arithmetic and
+ * bisection (certify.c).  *done is 1 when the verdict is final (PROVED
+ * certified, FAILED with a certified counterexample, or UNDECIDED under
+ * `certify require`); 0 leaves the step to the sampled check. */
+static int
+run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
+{
+    aniso_certify_result cr;
+    static const char *const cmps[] = { "<=", "<", ">=", ">" };
+    int st;
+    *done = 0;
+    bind_globals(cf, S->lhs);
+    bind_globals(cf, S->rhs);
+    st = aniso_certify_step(cf, S, v->deadline, &cr);
+    if (st) {
+        free(cr.point);
+        free(cr.why);
+        return st;
+    }
+    if (cr.outcome == CERT_PROVED) {
+        *done = 1;
+        v->pass = 1;
+        if (S->kind == K_INEQUALITY) {
+            v->margin_value = cr.margin;
+            v->measured = fmt("min slack >= %.3g", cr.margin);
+            v->expected = fmt("LHS %s RHS on the whole box", cmps[S->cmp]);
+            v->margin = fmt("%.3g", cr.margin);
+        } else {
+            double dig = cr.margin > 0 ? log10(S->tol / cr.margin) : INFINITY;
+            v->margin_value = dig;
+            v->measured = fmt("<= %.3g", cr.margin);
+            v->expected = fmt("<= %.3g %s on the whole box", S->tol, S->rel ? "rel" : "abs");
+            v->margin = isinf(dig) ? fmt("exact") : fmt("%.1f digits", dig);
+        }
+        v->note = fmt("certified: ball enclosures (Arb, %ld bits) on %zu box%s",
+                      (long) S->prec, cr.boxes, cr.boxes == 1 ? "" : "es");
+    } else if (cr.outcome == CERT_FAILED) {
+        *done = 1;
+        vfail(v, "");
+        free(v->measured);
+        free(v->expected);
+        free(v->note);
+        v->measured = fmt("counterexample");
+        v->expected = S->kind == K_INEQUALITY ? fmt("LHS %s RHS on the whole box", cmps[S->cmp])
+                    : fmt("<= %.3g %s on the whole box", S->tol, S->rel ? "rel" : "abs");
+        v->note = fmt("certified counterexample at %s (ball enclosures exclude the claim "
+                      "there); %s", cr.point ? cr.point : "?", cr.why ? cr.why : "");
+    } else if (S->certify == CERT_REQUIRE) {
+        *done = 1;
+        vfail(v, "");
+        v->undecided = 1;
+        free(v->measured);
+        free(v->note);
+        if (cr.outcome == CERT_NOTSUP) {
+            v->measured = fmt("not certifiable");
+            v->note = fmt("certify require: %s", cr.why ? cr.why : "no ball enclosure");
+        } else {
+            v->measured = fmt("%zu box%s left", cr.left, cr.left == 1 ? "" : "es");
+            v->note = fmt("certify require: %zu box%s evaluated (budget %zu), %zu neither "
+                          "certified nor refuted", cr.boxes, cr.boxes == 1 ? "" : "es",
+                          S->boxes, cr.left);
+        }
+    }
+    if (*done)
+        v->method = fmt("%s, certified", method_name(S));
+    else {
+        v->method = fmt("%s", method_name(S));
+        *why_not = cr.outcome == CERT_NOTSUP
+                 ? fmt("%s", cr.why ? cr.why : "no ball enclosure")
+                 : fmt("%zu of %zu boxes undecided at the budget", cr.left, cr.boxes);
+    }
+    free(cr.point);
+    free(cr.why);
+    return ANISO_SUCCESS;
 }
 
 /* The sweep of a limit or asymptotic step: V_i geometric from the near
@@ -1266,7 +1345,7 @@ add_row(aniso_prove_table *t, const char *file, const step *S, verdict *v, doubl
     memset(r, 0, sizeof *r);
     r->file = strdup(file);
     r->step = strdup(S->name);
-    r->method = strdup(method_name(S));
+    r->method = strdup(v->method ? v->method : method_name(S));
     r->measured = v->measured ? v->measured : strdup("");
     r->expected = v->expected ? v->expected : strdup("");
     r->margin = v->margin ? v->margin : strdup("");
@@ -1337,7 +1416,27 @@ aniso_prove_text(aniso_prove_table *t, const char *name, const char *text)
             st = verror(&v, st, aniso_error_message());
         } else {
             switch (S->kind) {
-            case K_IDENTITY: case K_INTEGRAL: case K_INEQUALITY:
+            case K_IDENTITY: case K_INEQUALITY: {
+                int done = 0;
+                char *why_not = NULL;
+                if (S->certify != CERT_OFF)
+                    st = run_certified(&cf, S, &v, &done, &why_not);
+                if (!st && !done) {
+                    char *m = v.method;
+                    v.method = NULL;
+                    st = run_points(&cf, S, i, &v);
+                    free(v.method);
+                    v.method = m;
+                    if (!st && why_not && v.note) {
+                        char *n = fmt("%s (certification: %s)", v.note, why_not);
+                        free(v.note);
+                        v.note = n;
+                    }
+                }
+                free(why_not);
+                break;
+            }
+            case K_INTEGRAL:
                 st = run_points(&cf, S, i, &v);
                 break;
             case K_LIMIT:

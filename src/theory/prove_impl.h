@@ -16,6 +16,9 @@
 enum { K_IDENTITY, K_INTEGRAL, K_INEQUALITY, K_LIMIT, K_ASYMPTOTIC, K_MC };
 enum { CMP_LE, CMP_LT, CMP_GE, CMP_GT };
 enum { R_LIN, R_LOG, R_INT };
+/* identity / inequality: try a certificate and fall back to sampling
+ * (auto), require one (UNDECIDED without), or sample only (off) */
+enum { CERT_AUTO, CERT_REQUIRE, CERT_OFF };
 
 typedef struct {
     char *var;
@@ -50,6 +53,9 @@ typedef struct {
     int ctol_set;
     int bound_o;
     double ctol;
+    /* identity / inequality: certification mode and box budget */
+    int certify;
+    size_t boxes;
     /* mc */
     size_t samples;
     double z;

@@ -410,6 +410,30 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         }
         return ANISO_SUCCESS;
     }
+    if (KW("certify")) {
+        size_t e = skipws(s, we), w2 = word_end(s, e);
+        if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
+            return perr(P, kw, "certify applies to identity and inequality steps only");
+        if (w2 - e == 4 && strncmp(s + e, "auto", 4) == 0)
+            S->certify = CERT_AUTO;
+        else if (w2 - e == 7 && strncmp(s + e, "require", 7) == 0)
+            S->certify = CERT_REQUIRE;
+        else if (w2 - e == 3 && strncmp(s + e, "off", 3) == 0)
+            S->certify = CERT_OFF;
+        else
+            return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
+        if (skipws(s, w2) < b)
+            return perr(P, skipws(s, w2), "unexpected text after certify");
+        return ANISO_SUCCESS;
+    }
+    if (KW("boxes")) {
+        if ((st = parse_number_at(P, we, b, &v)))
+            return st;
+        if (v < 1 || v > 1e7 || v != floor(v))
+            return perr(P, we, "boxes must be a whole number in 1..1e7");
+        S->boxes = (size_t) v;
+        return ANISO_SUCCESS;
+    }
     if (KW("precision") || KW("points") || KW("seed") || KW("samples") || KW("z")
         || KW("ctol")) {
         if ((st = parse_number_at(P, we, b, &v)))
@@ -521,6 +545,8 @@ parse_step_header(const pctx *P, int kind, size_t i, size_t *lhs_out, size_t *rh
     S.z = 4;
     S.ctol = 1e-3;
     S.to_zero = -1;
+    S.certify = CERT_AUTO;
+    S.boxes = 20000;
     i = skipws(s, i);
     ne = i;
     while (isalnum((unsigned char) s[ne]) || s[ne] == '_' || s[ne] == '-' || s[ne] == '.')

@@ -1,0 +1,451 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* certify.c: branch-and-bound certification of identity and inequality
+ * steps (see certify.h and proofs/README.md).
+ *
+ * The box of the `for` ranges is enclosed in Arb balls, both sides are
+ * enclosed over it, and a box whose enclosures neither prove nor refute
+ * the step is bisected along its widest coordinate (in ln x for log
+ * ranges, over integers for int ranges).  Boxes are taken first in, first
+ * out, so the search refines the whole box evenly and the verdict does not
+ * depend on the order of the parameters.  Each undecided box's midpoint is
+ * also enclosed as a point: a point that certifiably violates the step is
+ * a counterexample, confirmed in MPFR.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../core/error.h"
+#include "certify.h"
+
+typedef struct {
+    claimfile *cf;
+    step *S;
+    arb_ptr balls;     /* the parameters' balls (NULL: lets only) */
+    int depth;
+} lookup_ctx;
+
+/* Free variables: the step's parameters, then the lets (enclosed from
+ * their own expressions, not from their rounded MPFR values). */
+static int
+lookup(arb_t out, const char *name, slong prec, void *data)
+{
+    lookup_ctx *L = data, inner;
+    size_t k;
+    if (L->balls)
+        for (k = 0; k < L->S->nparams; k++)
+            if (strcmp(L->S->params[k].var, name) == 0) {
+                arb_set(out, L->balls + k);
+                return ANISO_SUCCESS;
+            }
+    if (L->depth > 64)
+        return aniso_error(ANISO_ENOTSUP, "lets nested too deeply");
+    for (k = 0; k < L->cf->nlets; k++)
+        if (strcmp(L->cf->lets[k].name, name) == 0) {
+            inner = *L;
+            inner.balls = NULL;
+            inner.depth++;
+            return aniso_expr_enclose(L->cf->lets[k].expr, out, prec, lookup, &inner);
+        }
+    return aniso_error(ANISO_ENOTSUP, "'%s' has no ball enclosure", name);
+}
+
+/* +1: the step holds for every value in the balls; -1: it fails for every
+ * one; 0: neither is known.  worst gets the bound used (slack lower bound
+ * for inequalities, relative-or-absolute error upper bound for
+ * identities). */
+static int
+classify(const step *S, const arb_t L, const arb_t R, slong prec, double *worst)
+{
+    arb_t d, sc, t;
+    int res = 0;
+    if (!arb_is_finite(L) || !arb_is_finite(R))
+        return 0;
+    arb_init(d);
+    arb_init(sc);
+    arb_init(t);
+    arb_abs(sc, L);
+    arb_abs(t, R);
+    arb_max(sc, sc, t, prec);
+    if (S->kind == K_INEQUALITY) {
+        int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
+        if (S->cmp <= CMP_LT)
+            arb_sub(d, R, L, prec);
+        else
+            arb_sub(d, L, R, prec);
+        if (strict ? arb_is_positive(d) : arb_is_nonnegative(d))
+            res = 1;
+        else if (strict ? arb_is_nonpositive(d) : arb_is_negative(d))
+            res = -1;
+        if (res == 1) {
+            /* slack = d / scale >= lower(d) / upper(scale) */
+            arf_t lo, hi;
+            arf_init(lo);
+            arf_init(hi);
+            arb_get_lbound_arf(lo, d, 53);
+            arb_get_ubound_arf(hi, sc, 53);
+            *worst = arf_is_zero(hi) ? 0 : arf_get_d(lo, ARF_RND_DOWN) / arf_get_d(hi, ARF_RND_UP);
+            if (isnan(*worst))
+                *worst = 0;
+            arf_clear(lo);
+            arf_clear(hi);
+        }
+    } else {
+        arb_sub(d, L, R, prec);
+        arb_abs(d, d);
+        arb_set_d(t, S->tol);
+        if (S->rel)
+            arb_mul(t, t, sc, prec);
+        if (arb_le(d, t))
+            res = 1;
+        else if (arb_gt(d, t))
+            res = -1;
+        if (res == 1) {
+            arf_t hi, lo;
+            arf_init(hi);
+            arf_init(lo);
+            arb_get_ubound_arf(hi, d, 53);
+            arb_get_lbound_arf(lo, sc, 53);
+            *worst = arf_get_d(hi, ARF_RND_UP);
+            if (S->rel && !arf_is_zero(hi))
+                *worst /= arf_get_d(lo, ARF_RND_DOWN);
+            arf_clear(hi);
+            arf_clear(lo);
+        }
+    }
+    arb_clear(d);
+    arb_clear(sc);
+    arb_clear(t);
+    return res;
+}
+
+/* Enclose both sides with the parameters in balls: ANISO_SUCCESS and the
+ * class in *cls, ANISO_ENOCONV when the box must be split before the
+ * expression can be enclosed, ANISO_ENOTSUP when it never can. */
+static int
+enclose_sides(claimfile *cf, step *S, arb_ptr balls, int *cls, double *worst)
+{
+    lookup_ctx L = { cf, S, balls, 0 };
+    arb_t l, r;
+    int st;
+    slong prec = (slong) S->prec;
+    arb_init(l);
+    arb_init(r);
+    st = aniso_expr_enclose(S->lhs, l, prec, lookup, &L);
+    if (!st)
+        st = aniso_expr_enclose(S->rhs, r, prec, lookup, &L);
+    if (!st)
+        *cls = classify(S, l, r, prec, worst);
+    arb_clear(l);
+    arb_clear(r);
+    return st;
+}
+
+/* A box: 2 nparams endpoints, lo_k = b[2k], hi_k = b[2k + 1]. */
+typedef struct {
+    arf_struct *b;
+} box;
+
+static arf_struct *
+box_new(size_t np)
+{
+    arf_struct *b = malloc((2 * np + 1) * sizeof *b);
+    size_t i;
+    if (b)
+        for (i = 0; i < 2 * np; i++)
+            arf_init(b + i);
+    return b;
+}
+
+static void
+box_free(arf_struct *b, size_t np)
+{
+    size_t i;
+    if (!b)
+        return;
+    for (i = 0; i < 2 * np; i++)
+        arf_clear(b + i);
+    free(b);
+}
+
+/* The point p (an arf per parameter) as text. */
+static char *
+point_text(const step *S, arf_srcptr pt)
+{
+    char buf[512];
+    size_t k, len = 0;
+    buf[0] = '\0';
+    for (k = 0; k < S->nparams && len + 40 < sizeof buf; k++)
+        len += (size_t) snprintf(buf + len, sizeof buf - len, "%s%s=%.17g", k ? ", " : "",
+                                 S->params[k].var, arf_get_d(pt + k, ARF_RND_NEAR));
+    return strdup(buf[0] ? buf : "(no parameters)");
+}
+
+/* The midpoint of a box (the integer below it on int ranges, the
+ * geometric mean on log ranges when it lies strictly inside). */
+static void
+box_mid(const step *S, const arf_struct *b, arf_struct *mid, size_t k)
+{
+    const arf_struct *lo = b + 2 * k, *hi = b + 2 * k + 1;
+    arf_add(mid, lo, hi, ARF_PREC_EXACT, ARF_RND_DOWN);
+    arf_mul_2exp_si(mid, mid, -1);
+    if (S->params[k].mode == R_INT)
+        arf_floor(mid, mid);
+    else if (S->params[k].mode == R_LOG && arf_sgn(lo) > 0) {
+        double g = sqrt(arf_get_d(lo, ARF_RND_NEAR)) * sqrt(arf_get_d(hi, ARF_RND_NEAR));
+        arf_t t;
+        arf_init(t);
+        arf_set_d(t, g);
+        if (isfinite(g) && arf_cmp(t, lo) > 0 && arf_cmp(t, hi) < 0)
+            arf_set(mid, t);
+        arf_clear(t);
+    }
+}
+
+/* The coordinate to split: the widest relative to the original box (in
+ * ln x on log ranges); -1 when the box is a point. */
+static long
+split_dim(const step *S, const arf_struct *b, const double *w0)
+{
+    size_t k;
+    long best = -1;
+    double bw = 0;
+    for (k = 0; k < S->nparams; k++) {
+        double lo = arf_get_d(b + 2 * k, ARF_RND_NEAR), hi = arf_get_d(b + 2 * k + 1, ARF_RND_NEAR);
+        double w = S->params[k].mode == R_LOG ? log(hi / lo) : hi - lo;
+        if (arf_equal(b + 2 * k, b + 2 * k + 1))
+            continue;
+        w = w0[k] > 0 ? w / w0[k] : 0;
+        if (!(w > 0))
+            w = 1e-300;  /* still splittable (a width below double's resolution) */
+        if (w > bw) {
+            bw = w;
+            best = (long) k;
+        }
+    }
+    return best;
+}
+
+/* Confirm a counterexample in MPFR (the engine for values): the note says
+ * what MPFR finds there. */
+static char *
+confirm_mpfr(claimfile *cf, step *S, arf_srcptr pt)
+{
+    mpfr_t *v = calloc(S->nparams + 1, sizeof *v), L, R;
+    size_t k;
+    char buf[400];
+    int st;
+    (void) cf;
+    if (!v)
+        return NULL;
+    mpfr_inits2(S->prec, L, R, (mpfr_ptr) 0);
+    for (k = 0; k < S->nparams; k++) {
+        mpfr_init2(v[k], S->prec);
+        arf_get_mpfr(v[k], pt + k, MPFR_RNDN);
+        aniso_expr_set_var(S->lhs, S->params[k].var, v[k]);
+        aniso_expr_set_var(S->rhs, S->params[k].var, v[k]);
+    }
+    st = aniso_expr_eval(S->lhs, L);
+    if (!st)
+        st = aniso_expr_eval(S->rhs, R);
+    if (st)
+        snprintf(buf, sizeof buf, "MPFR cannot evaluate it there: %s", aniso_error_message());
+    else if (!mpfr_number_p(L) || !mpfr_number_p(R))
+        snprintf(buf, sizeof buf, "MPFR gives LHS = %s, RHS = %s there (a failed evaluation)",
+                 mpfr_nan_p(L) ? "NaN" : mpfr_inf_p(L) ? "inf" : "finite",
+                 mpfr_nan_p(R) ? "NaN" : mpfr_inf_p(R) ? "inf" : "finite");
+    else
+        snprintf(buf, sizeof buf, "MPFR: LHS = %.12g, RHS = %.12g", mpfr_get_d(L, MPFR_RNDN),
+                 mpfr_get_d(R, MPFR_RNDN));
+    for (k = 0; k < S->nparams; k++) {
+        aniso_expr_set_var(S->lhs, S->params[k].var, NULL);
+        aniso_expr_set_var(S->rhs, S->params[k].var, NULL);
+        mpfr_clear(v[k]);
+    }
+    free(v);
+    mpfr_clears(L, R, (mpfr_ptr) 0);
+    return strdup(buf);
+}
+
+/* The initial box from the ranges: the hull of their enclosures (a
+ * superset of the box the claim names); ANISO_ENOTSUP when a range has
+ * none, or cannot be sampled as written (the sampled path then reports
+ * that as a malformed step). */
+static int
+initial_box(claimfile *cf, step *S, arf_struct *b, double *w0)
+{
+    lookup_ctx L = { cf, S, NULL, 0 };
+    arb_t lo, hi;
+    size_t k;
+    int st = ANISO_SUCCESS;
+    arb_init(lo);
+    arb_init(hi);
+    for (k = 0; k < S->nparams && !st; k++) {
+        param *pa = &S->params[k];
+        if ((st = aniso_expr_enclose(pa->lo, lo, (slong) S->prec, lookup, &L))
+            || (st = aniso_expr_enclose(pa->hi, hi, (slong) S->prec, lookup, &L)))
+            break;
+        if (!arb_is_finite(lo) || !arb_is_finite(hi)) {
+            st = aniso_error(ANISO_ENOTSUP, "the range of %s is not finite", pa->var);
+            break;
+        }
+        arb_get_lbound_arf(b + 2 * k, lo, (slong) S->prec);
+        arb_get_ubound_arf(b + 2 * k + 1, hi, (slong) S->prec);
+        if (pa->mode == R_INT) {
+            arf_ceil(b + 2 * k, b + 2 * k);
+            arf_floor(b + 2 * k + 1, b + 2 * k + 1);
+        }
+        if (arf_cmp(b + 2 * k, b + 2 * k + 1) > 0
+            || (pa->mode == R_LOG && arf_sgn(b + 2 * k) <= 0)) {
+            st = aniso_error(ANISO_ENOTSUP, "the range of %s cannot be enclosed", pa->var);
+            break;
+        }
+        {
+            double a = arf_get_d(b + 2 * k, ARF_RND_NEAR), z = arf_get_d(b + 2 * k + 1, ARF_RND_NEAR);
+            w0[k] = pa->mode == R_LOG ? log(z / a) : z - a;
+        }
+    }
+    arb_clear(lo);
+    arb_clear(hi);
+    return st;
+}
+
+int
+aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
+{
+    size_t np = S->nparams, head = 0, tail = 0, cap = 64, k;
+    arf_struct **q = NULL, *mid = NULL;
+    double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0;
+    arb_ptr balls = NULL;
+    int st = ANISO_SUCCESS;
+
+    memset(r, 0, sizeof *r);
+    r->outcome = CERT_UNDECIDED;
+    q = malloc(cap * sizeof *q);
+    w0 = calloc(np + 1, sizeof *w0);
+    mid = box_new(np);
+    balls = _arb_vec_init((slong) np + 1);
+    if (!q || !w0 || !mid || !(q[0] = box_new(np))) {
+        st = ANISO_ENOMEM;
+        goto done;
+    }
+    tail = 1;
+    if ((st = initial_box(cf, S, q[0], w0))) {
+        r->outcome = CERT_NOTSUP;
+        r->why = strdup(aniso_error_message());
+        st = ANISO_SUCCESS;
+        goto done;
+    }
+    while (head < tail) {
+        arf_struct *b = q[head];
+        int cls = 0;
+        double bw = worst;
+        long sd;
+        if (r->boxes >= S->boxes
+            || (deadline > 0 && (double) clock() / CLOCKS_PER_SEC > deadline))
+            break;
+        head++;
+        r->boxes++;
+        for (k = 0; k < np; k++)
+            arb_set_interval_arf(balls + k, b + 2 * k, b + 2 * k + 1, (slong) S->prec);
+        st = enclose_sides(cf, S, balls, &cls, &bw);
+        if (st == ANISO_ENOTSUP) {
+            r->outcome = CERT_NOTSUP;
+            r->why = strdup(aniso_error_message());
+            st = ANISO_SUCCESS;
+            box_free(b, np);
+            goto done;
+        }
+        if (st && st != ANISO_ENOCONV)
+            goto done;
+        st = ANISO_SUCCESS;
+        if (cls == 1) {
+            if (S->kind == K_INEQUALITY ? bw < worst : bw > worst)
+                worst = bw;
+            box_free(b, np);
+            continue;
+        }
+        /* the midpoint, as a point: a certified violation there refutes
+         * the step (a whole box refuted has its midpoint refuted too) */
+        for (k = 0; k < np; k++) {
+            box_mid(S, b, mid + k, k);
+            arb_set_arf(balls + k, mid + k);
+        }
+        cls = 0;
+        st = enclose_sides(cf, S, balls, &cls, &bw);
+        if (st && st != ANISO_ENOCONV && st != ANISO_ENOTSUP)
+            goto done;
+        st = ANISO_SUCCESS;
+        if (cls == -1) {
+            r->outcome = CERT_FAILED;
+            r->point = point_text(S, mid);
+            r->why = confirm_mpfr(cf, S, mid);
+            box_free(b, np);
+            goto done;
+        }
+        sd = split_dim(S, b, w0);
+        if (sd < 0) {
+            /* a point box neither side of which is decided: left */
+            r->left++;
+            box_free(b, np);
+            continue;
+        }
+        if (tail + 2 > cap) {
+            /* compact the queue, then grow it */
+            arf_struct **nq;
+            memmove(q, q + head, (tail - head) * sizeof *q);
+            tail -= head;
+            head = 0;
+            if (tail + 2 > cap) {
+                nq = realloc(q, 2 * cap * sizeof *q);
+                if (!nq) {
+                    box_free(b, np);
+                    st = ANISO_ENOMEM;
+                    goto done;
+                }
+                q = nq;
+                cap *= 2;
+            }
+        }
+        {
+            arf_struct *c = box_new(np);
+            if (!c) {
+                box_free(b, np);
+                st = ANISO_ENOMEM;
+                goto done;
+            }
+            for (k = 0; k < 2 * np; k++)
+                arf_set(c + k, b + k);
+            box_mid(S, b, mid + sd, (size_t) sd);
+            /* b keeps [lo, mid], c gets [mid, hi] ([mid + 1, hi] on integers) */
+            arf_set(b + 2 * sd + 1, mid + sd);
+            arf_set(c + 2 * sd, mid + sd);
+            if (S->params[sd].mode == R_INT)
+                arf_add_ui(c + 2 * sd, c + 2 * sd, 1, ARF_PREC_EXACT, ARF_RND_DOWN);
+            q[tail++] = b;
+            q[tail++] = c;
+        }
+    }
+    if (r->outcome == CERT_UNDECIDED) {
+        r->left += tail - head;
+        if (r->left == 0)
+            r->outcome = CERT_PROVED;
+    }
+done:
+    r->margin = worst;
+    if (q) {
+        while (head < tail)
+            box_free(q[head++], np);
+        free(q);
+    }
+    free(w0);
+    box_free(mid, np);
+    if (balls)
+        _arb_vec_clear(balls, (slong) np + 1);
+    return st;
+}
