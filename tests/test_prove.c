@@ -190,6 +190,14 @@ START_TEST(test_certified)
     expect_row("identity overflow: log(exp(x)) = x + max(0, x - 1e9)\n"
                "    for x in [0, 2e9]; tol 1e-30\n",
                ANISO_PROVE_FAILED, "identity, certified", "inf");
+    /* bigO-sum.claim's bound with the constant 3/2 for 2: false only near
+     * C1 = C2, p = q (32 random points of the 4-D log box miss it about
+     * 98 % of the time); the geometric midpoint of the box, C1 = C2 =
+     * p = q = 1, refutes it (2 > 3/2) */
+    expect_row("inequality sum-bound-three-halves: C1*p + C2*q <= 1.5*max(C1, C2)*max(p, q)\n"
+               "    for C1 in [1e-6, 1e6] log, C2 in [1e-6, 1e6] log, p in [1e-12, 1e12] log, "
+               "q in [1e-12, 1e12] log\n",
+               ANISO_PROVE_FAILED, "inequality, certified", "counterexample at C1=1");
     /* int() has no enclosure: sampled, with the reason */
     expect_row("identity gauss: int(exp(-u^2), u, -inf, inf) = sqrt(pi)\n"
                "    tol 1e-30\n",

@@ -41,6 +41,13 @@
  *     tol T [rel|abs]     precision B     points K     seed S
  *     as V -> 0|inf       over [LO, HI]   bound O|Theta   ctol T
  *     samples M           z Z
+ *     certify auto|require|off    boxes N
+ * Identity and inequality steps are first certified over their box with
+ * ball arithmetic and bisection (up to `boxes` evaluations; certify.h);
+ * their method reads "identity, certified" then.  When that decides
+ * nothing they fall back to the random points above (auto), are UNDECIDED
+ * (require), or are only sampled (off); a sampled row's note says
+ * "sampled, not certified".
  * A line ending in '\' continues on the next one.
  *
  * Every step gives one row: file, step, method, measured, expected,
