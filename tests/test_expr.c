@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "theory/expr.h"
+#include "theory/certify.h"
 
 /* Evaluate text at 256 bits with x = 2.385, y = -0.75 and compare with
  * the expected value given as an MPFR-evaluated reference (relative 1e-70,
@@ -394,6 +395,85 @@ START_TEST(test_cfunc_stats)
 }
 END_TEST
 
+/* The ball of x for aniso_expr_enclose: data points to it. */
+static int
+ball_x(arb_t out, const char *name, slong prec, void *data)
+{
+    (void) prec;
+    if (strcmp(name, "x") != 0)
+        return aniso_error(ANISO_ENOTSUP, "no ball for %s", name);
+    arb_set(out, (arb_srcptr) data);
+    return ANISO_SUCCESS;
+}
+
+/* Enclosures contain the MPFR value at every point of the ball (checked
+ * at 41 points, ends included: an enclosure must hold at each, whatever
+ * the rounding), and J_1 over [10, 10.01] stays tight (the J_n(m) +- r
+ * bound from |J_n'| <= 1: radius <= 0.005 + rounding, where Arb alone
+ * gives about 10); int() has no enclosure. */
+START_TEST(test_enclose)
+{
+    static const char *const texts[] = {
+        "besselj(1, x)", "besselj(2, x)*sin(x) + exp(-x^2)/sqrt(1 + x^2)", "sinc(x)^2",
+        "abs(x + 1)^2.5 + log(1 + x^2)", "min(x, 3) - max(x^2, 0.5)", "sum(x^k/k, k, 1, 20)",
+        "sq(x + 1) - 0.1*cos(x)", "besselj(3, -x) + gamma(2 + x^2)"
+    };
+    static const double ranges[][2] = { { -0.5, 0.7 }, { 10, 10.01 }, { 0.25, 0.2501 } };
+    aniso_expr_defs *defs = aniso_expr_defs_alloc();
+    size_t i, j, col;
+    int k;
+    arb_t xb, y;
+    arf_t lo, hi, t;
+    mpfr_t x, v;
+    ck_assert_int_eq(aniso_expr_defs_define(defs, "sq(t) = t*t", &col), 0);
+    arb_init(xb);
+    arb_init(y);
+    arf_init(lo);
+    arf_init(hi);
+    arf_init(t);
+    mpfr_inits2(256, x, v, (mpfr_ptr) 0);
+    for (i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        aniso_expr *e;
+        ck_assert_int_eq(aniso_expr_parse(texts[i], defs, &e, &col), 0);
+        aniso_expr_set_var(e, "x", x);
+        for (j = 0; j < sizeof ranges / sizeof ranges[0]; j++) {
+            arf_set_d(lo, ranges[j][0]);
+            arf_set_d(hi, ranges[j][1]);
+            arb_set_interval_arf(xb, lo, hi, 256);
+            ck_assert_msg(aniso_expr_enclose(e, y, 256, ball_x, xb) == 0, "%s: %s", texts[i],
+                          aniso_error_message());
+            ck_assert_msg(arb_is_finite(y), "%s over [%g, %g] not finite", texts[i],
+                          ranges[j][0], ranges[j][1]);
+            for (k = 0; k <= 40; k++) {
+                mpfr_set_d(x, ranges[j][0] + (ranges[j][1] - ranges[j][0]) * k / 40.0,
+                           MPFR_RNDN);
+                ck_assert_int_eq(aniso_expr_eval(e, v), 0);
+                arf_set_mpfr(t, v);
+                ck_assert_msg(arb_contains_arf(y, t), "%s over [%g, %g] misses its value at "
+                              "%g", texts[i], ranges[j][0], ranges[j][1], mpfr_get_d(x, MPFR_RNDN));
+            }
+            if (i == 0 && j == 1)
+                ck_assert_msg(mag_cmp_2exp_si(arb_radref(y), -7) < 0, "J_1 over [10, 10.01] "
+                              "has radius %g", mag_get_d(arb_radref(y)));
+        }
+        aniso_expr_free(e);
+    }
+    {
+        aniso_expr *e;
+        ck_assert_int_eq(aniso_expr_parse("int(x*u, u, 0, 1)", NULL, &e, &col), 0);
+        ck_assert_int_eq(aniso_expr_enclose(e, y, 64, ball_x, xb), ANISO_ENOTSUP);
+        aniso_expr_free(e);
+    }
+    arb_clear(xb);
+    arb_clear(y);
+    arf_clear(lo);
+    arf_clear(hi);
+    arf_clear(t);
+    mpfr_clears(x, v, (mpfr_ptr) 0);
+    aniso_expr_defs_free(defs);
+}
+END_TEST
+
 #include "testutil.h"
 
 int
@@ -412,6 +492,7 @@ main(void)
     tcase_add_test(tc, test_limits);
     tcase_add_test(tc, test_power_law);
     tcase_add_test(tc, test_cfunc_stats);
+    tcase_add_test(tc, test_enclose);
     suite_add_tcase(s, tc);
     return aniso_test_run(s);
 }
