@@ -415,7 +415,7 @@ START_TEST(test_enclose)
 {
     static const char *const texts[] = {
         "besselj(1, x)", "besselj(2, x)*sin(x) + exp(-x^2)/sqrt(1 + x^2)", "sinc(x)^2",
-        "abs(x + 1)^2.5 + log(1 + x^2)", "min(x, 3) - max(x^2, 0.5)", "sum(x^k/k, k, 1, 20)",
+        "abs(x + 1)^2.5 + log(1 + x^2)", "abs(x)^2.5 + abs(x)^0.5", "min(x, 3) - max(x^2, 0.5)", "sum(x^k/k, k, 1, 20)",
         "sq(x + 1) - 0.1*cos(x)", "besselj(3, -x) + gamma(2 + x^2)"
     };
     static const double ranges[][2] = { { -0.5, 0.7 }, { 10, 10.01 }, { 0.25, 0.2501 } };

@@ -1859,7 +1859,12 @@ aev_func(actx *C, const node *n, arb_t y, const abind *b)
         case F_EXP: arb_exp(y, a, p); break;
         case F_LOG: arb_log(y, a, p); break;
         case F_SQRT: arb_sqrt(y, a, p); break;
-        case F_ABS: arb_abs(y, a); break;
+        case F_ABS:
+            /* Arb's abs keeps a ball that straddles 0 as it is: clip it
+             * to [0, upper] so that abs(x)^c sees a nonnegative base */
+            arb_abs(y, a);
+            arb_nonnegative_part(y, y);
+            break;
         case F_SINC: arb_sinc(y, a, p); break;
         case F_GAMMA: arb_gamma(y, a, p); break;
         case F_LNGAMMA:
@@ -1975,6 +1980,21 @@ aev(actx *C, const node *n, arb_t out, const abind *b)
                     arf_get_fmpz(z, arb_midref(c), ARF_RND_DOWN);
                     arb_pow_fmpz(out, a, z, p);
                     fmpz_clear(z);
+                } else if (arb_is_nonnegative(a) && arb_is_positive(c) && !arb_is_positive(a)) {
+                    /* a ball [0, u]: x^c rises with x for c > 0, so x^c lies
+                     * in [0, max over c of u^c] (0^c = 0, as in MPFR) */
+                    arb_t u;
+                    arf_t hi;
+                    arb_init(u);
+                    arf_init(hi);
+                    arb_get_ubound_arf(hi, a, p);
+                    arb_set_arf(u, hi);
+                    arb_pow(u, u, c, p);
+                    arb_get_ubound_arf(hi, u, p);
+                    arb_zero(out);
+                    arb_set_interval_arf(out, arb_midref(out), hi, p);
+                    arb_clear(u);
+                    arf_clear(hi);
                 } else
                     /* exp(c log a): indeterminate unless a > 0, where MPFR
                      * would give NaN for a < 0 */
