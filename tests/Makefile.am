@@ -22,7 +22,9 @@ AM_LDFLAGS = $(OPENMP_CFLAGS) -static
 AM_TESTS_ENVIRONMENT = CK_DEFAULT_TIMEOUT=600; export CK_DEFAULT_TIMEOUT; \
 	ANISO_BIN='$(abs_top_builddir)/src/aniso'; export ANISO_BIN; \
 	PROOFS_DIR='$(abs_top_srcdir)/proofs'; export PROOFS_DIR; \
-	TEST_SRCDIR='$(abs_srcdir)'; export TEST_SRCDIR;
+	TEST_SRCDIR='$(abs_srcdir)'; export TEST_SRCDIR; \
+	ANISO_BUILD_CFLAGS='$(CFLAGS)'; export ANISO_BUILD_CFLAGS; \
+	ANISO_BUILD_LDFLAGS='$(LDFLAGS)'; export ANISO_BUILD_LDFLAGS;
 
 check_PROGRAMS =
 TESTS =

@@ -46,9 +46,16 @@ int main(void)
 }
 C
 CC=${CC:-cc}
+# A sanitizer build's library needs the sanitizer's runtime: the user's
+# program is then compiled with the build's flags, and the static link is
+# skipped (a sanitizer runtime cannot be linked with -static).
+san_flags=
+case "${ANISO_BUILD_CFLAGS:-} ${ANISO_BUILD_LDFLAGS:-}" in
+    *-fsanitize=*) san_flags="${ANISO_BUILD_CFLAGS:-} ${ANISO_BUILD_LDFLAGS:-}" ;;
+esac
 libdir=$(dirname "$(find "$dest" -name 'libaniso.so*' | head -n 1)")
 # shellcheck disable=SC2046
-if $CC "$tmp/x.c" -o "$tmp/x" $(pkg-config --cflags --libs aniso) 2>"$tmp/cc.err"; then
+if $CC $san_flags "$tmp/x.c" -o "$tmp/x" $(pkg-config --cflags --libs aniso) 2>"$tmp/cc.err"; then
     ok
     out=$(LD_LIBRARY_PATH="$libdir" "$tmp/x")
     [ "$out" = "1 1" ] && ok || bad "shared: program printed '$out'"
@@ -56,7 +63,9 @@ else
     bad "cc x.c \$(pkg-config --cflags --libs aniso) does not link:"; head -n 5 "$tmp/cc.err"
 fi
 # shellcheck disable=SC2046
-if $CC "$tmp/x.c" -o "$tmp/xs" -static $(pkg-config --static --cflags --libs aniso) \
+if [ -n "$san_flags" ]; then
+    echo "note: sanitizer build: the -static link is not checked"
+elif $CC "$tmp/x.c" -o "$tmp/xs" -static $(pkg-config --static --cflags --libs aniso) \
        2>"$tmp/ccs.err"; then
     ok
     out=$("$tmp/xs")
