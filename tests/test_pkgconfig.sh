@@ -45,7 +45,7 @@ int main(void)
     return 0;
 }
 C
-CC=${CC:-cc}
+CC=${CC:-${ANISO_BUILD_CC:-cc}}
 # A sanitizer build's library needs the sanitizer's runtime: the user's
 # program is then compiled with the build's flags, and the static link is
 # skipped (a sanitizer runtime cannot be linked with -static).
