@@ -858,15 +858,19 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             aniso_integrand_free(f);
             break;
         }
-        if (r->nsweeps < 16) {
+        {
+            /* Every sweep is kept (the claims index them by position). */
             aniso_variance_result **ns = realloc(r->sweeps, (r->nsweeps + 1) * sizeof *ns);
-            if (!ns) {
+            char (*nl)[96] = ns ? realloc(r->sweep_label, (r->nsweeps + 1) * sizeof *nl) : NULL;
+            if (ns)
+                r->sweeps = ns;
+            if (!nl) {
                 aniso_variance_result_free(vr);
                 aniso_integrand_free(f);
                 st = aniso_error(ANISO_ENOMEM, "out of memory");
                 break;
             }
-            r->sweeps = ns;
+            r->sweep_label = nl;
             snprintf(r->sweep_label[r->nsweeps], sizeof r->sweep_label[0], "%s", cs->label);
             r->sweeps[r->nsweeps++] = vr;
         }
@@ -1504,6 +1508,7 @@ aniso_verify_result_free(aniso_verify_result *r)
     for (i = 0; i < r->nsweeps; i++)
         aniso_variance_result_free(r->sweeps[i]);
     free(r->sweeps);
+    free(r->sweep_label);
     free(r->claims);
     free(r);
 }

@@ -227,7 +227,7 @@ typedef struct {
     aniso_verify_claim *claims;
     size_t nsweeps;
     aniso_variance_result **sweeps;  /* the measured sweeps the claims use */
-    char sweep_label[16][96];
+    char (*sweep_label)[96];         /* sweep i's label (nsweeps of them) */
     double seconds;
 } aniso_verify_result;
 
