@@ -10,6 +10,7 @@
 #include "core/outfile.h"
 #include "core/pointset.h"
 #include "core/transform.h"
+#include "core/sched.h"
 #include "samplers/sampler.h"
 #include "spectrum/spectrum.h"
 #include "spectrum/nufft.h"

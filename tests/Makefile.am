@@ -49,8 +49,8 @@ if HAVE_CHECK
 check_LTLIBRARIES = libtestutil.la
 libtestutil_la_SOURCES = testutil.c
 
-check_PROGRAMS += test_error test_rng test_pointset test_transform
-TESTS += test_error test_rng test_pointset test_transform
+check_PROGRAMS += test_error test_rng test_pointset test_transform test_sched
+TESTS += test_error test_rng test_pointset test_transform test_sched
 
 include samplers.am
 include theory.am

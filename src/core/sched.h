@@ -1,0 +1,67 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Copyright (C) 2026 the aniso authors; see COPYING. */
+/* core/sched.h: independent work items, run on every OpenMP thread and,
+ * in a build configured --with-mpi and started under mpirun, on every rank.
+ *
+ * A caller cuts its work into items 0..count-1 whose results depend only
+ * on (the caller's inputs, the item index): an item seeds its random
+ * streams from (seed, item), never from the thread or rank that runs it.
+ * Each item writes a fixed-size block of plain data (no pointers: under
+ * MPI the blocks travel between processes).  aniso_sched_run returns only
+ * when every block is filled, on every rank, so the code after it runs
+ * identically on all ranks and the bits do not depend on the schedule.
+ * Only the root rank writes files (aniso_sched_is_root). */
+#ifndef ANISO_SCHED_H
+#define ANISO_SCHED_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One work item: fill result (result_size bytes, zeroed beforehand) for
+ * item number `item`.  Returns 0 or an aniso error status with the message
+ * set through aniso_error(). */
+typedef int (*aniso_sched_item_fn)(void *ctx, size_t item, void *result);
+
+/* Run items 0..count-1 and store item k's block at
+ * (char *) results + k * result_size.  Items run on the OpenMP threads
+ * (dynamic schedule) and, under MPI, are dealt out over the ranks and
+ * gathered so that every rank holds every block.  A call made from inside
+ * an item runs its items serially on the calling thread and rank (no
+ * nested distribution).  Every rank must make the same calls in the same
+ * order with the same count and result_size.  On failure the status and
+ * message are those of the lowest-numbered failing item, whichever thread
+ * or rank ran it; blocks of items that did not fail are still filled. */
+int aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
+                    void *results);
+
+/* Start the process group: MPI_Init when aniso was built with MPI (a
+ * no-op otherwise, and a no-op when called twice).  Returns 0 or an error
+ * status.  Call it first thing in main(). */
+int aniso_sched_init(int *argc, char ***argv);
+
+/* End the process group (MPI_Finalize); a no-op without MPI.  status is
+ * the process's exit status: a non-zero status on any rank aborts the
+ * others, so that one failing rank fails the whole run. */
+void aniso_sched_finalize(int status);
+
+/* This process's rank (0 without MPI) and the number of ranks (1). */
+int aniso_sched_rank(void);
+int aniso_sched_size(void);
+
+/* 1 on the rank that writes output (rank 0), 0 elsewhere. */
+int aniso_sched_is_root(void);
+
+/* 1 when aniso was built with MPI support. */
+int aniso_sched_have_mpi(void);
+
+/* 1 while the calling thread is running a work item. */
+int aniso_sched_in_item(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ANISO_SCHED_H */
