@@ -39,7 +39,8 @@ int aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, vo
 
 /* Start the process group: MPI_Init when aniso was built with MPI (a
  * no-op otherwise, and a no-op when called twice).  Returns 0 or an error
- * status.  Call it first thing in main(). */
+ * status.  Call it first thing in main(); argc and argv stay owned by
+ * the caller (MPI may remove its own arguments from them). */
 int aniso_sched_init(int *argc, char ***argv);
 
 /* End the process group (MPI_Finalize); a no-op without MPI.  status is
