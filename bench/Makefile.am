@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Copyright (C) 2026 the aniso authors; see COPYING.
 # Benchmarks: `make bench` builds the programs, runs them and writes
-# doc/benchmarks.md (machine, date, numbers).  They are not part of
+# their sections of doc/benchmarks.md (machine, date, numbers).  They are not part of
 # `make check`: timings belong here, not in unit tests.
 
 AM_CPPFLAGS = -I$(top_builddir) -I$(top_srcdir)/src -DPROOFS_DIR='"$(abs_top_srcdir)/proofs"' \
@@ -18,5 +18,8 @@ include benches.am
 EXTRA_DIST = run-bench.sh
 CLEANFILES = $(EXTRA_PROGRAMS)
 
-bench: $(EXTRA_PROGRAMS)
-	$(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(EXTRA_PROGRAMS)
+# BENCH names the benchmarks to run (default all); each one's section of
+# doc/benchmarks.md is replaced, the rest of the file is kept.
+BENCH = $(EXTRA_PROGRAMS)
+bench: $(BENCH)
+	SHELL="$(SHELL)" $(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(BENCH)
