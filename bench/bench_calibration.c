@@ -30,6 +30,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "benchutil.h"
 #include "core/error.h"
 #include "samplers/sampler.h"
 #include "verify/integrand.h"
@@ -65,20 +66,8 @@ static const claim claims[] = {
 };
 #define NCLAIM (sizeof claims / sizeof claims[0])
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
-static int
-fail(const char *what)
-{
-    fprintf(stderr, "bench_calibration: %s: %s\n", what, aniso_error_message());
-    return EXIT_FAILURE;
-}
+#define now bench_now
+#define fail(what) bench_fail("bench_calibration", what)
 
 int
 main(int argc, char **argv)
@@ -113,14 +102,13 @@ main(int argc, char **argv)
             aniso_variance_options vo;
             aniso_variance_result *vr = NULL;
             aniso_variance_fit up;
-            aniso_variance_options_default(&vo);
+            /* The prediction is not part of the verdict. */
+            bench_sweep_options(&vo, R);
+            vo.seed = seed;
             vo.n_min = vdef.n_min;
             vo.n_max = nmax;
             vo.n_ratio = vdef.n_ratio;
-            vo.realizations = R;
-            vo.seed = seed;
             vo.confidence = conf;
-            vo.predict_max_n = 0; /* the prediction is not part of the verdict */
             if (aniso_variance_sweep(smp[i], fn[i], &vo, &vr))
                 return fail("variance sweep");
             slope[i] = vr->fit.slope;

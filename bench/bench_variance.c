@@ -21,25 +21,14 @@
 #include <omp.h>
 #endif
 
+#include "benchutil.h"
 #include "core/error.h"
 #include "verify/integrand.h"
 #include "samplers/sampler.h"
 #include "verify/variance.h"
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
-static int
-fail(const char *what)
-{
-    fprintf(stderr, "bench_variance: %s: %s\n", what, aniso_error_message());
-    return EXIT_FAILURE;
-}
+#define now bench_now
+#define fail(what) bench_fail("bench_variance", what)
 
 int
 main(int argc, char **argv)
@@ -68,9 +57,7 @@ main(int argc, char **argv)
     printf("%s on the disk (R = 1/4), 2-D, N = 16 .. 65536 (ratio 2), %zu realisations\n"
            "per N, Cranley-Patterson shifted, %g OpenMP threads; measurement only (no\n"
            "O(N^2) prediction).  Goal: under 30 s wall-clock.\n\n", sname, R, threads);
-    aniso_variance_options_default(&o);
-    o.realizations = R;
-    o.predict_max_n = 0;
+    bench_sweep_options(&o, R);
     t0 = now();
     if (aniso_variance_sweep(s, f, &o, &r))
         return fail("sweep");

@@ -16,6 +16,7 @@
 #include "spectrum/nufft.h"
 #include "spectrum/profile.h"
 #include "spectrum/fit.h"
+#include "spectrum/sweep.h"
 #include "spectrum/image.h"
 #include "theory/quad.h"
 #include "theory/expr.h"

@@ -39,7 +39,7 @@ check-expensive:
 	$(MAKE) $(AM_MAKEFLAGS) check
 
 TESTS += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh
-EXTRA_DIST += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
+EXTRA_DIST += lib.sh test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
 
 # Without Check (configure says so) the suites that need it are replaced
 # by one that fails saying what to install.

@@ -6,33 +6,7 @@
 # bad-input path (one-line message naming file and line, non-zero exit,
 # no partial output).
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-# expect STATUS DESCRIPTION CMD...: the command exits with STATUS.
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok; else
-        bad "$what: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
-    fi
-}
-
-# expect_msg STATUS PATTERN DESCRIPTION CMD...: also one stderr line matching PATTERN.
-expect_msg() {
-    want=$1; pat=$2; what=$3; shift 3
-    expect "$want" "$what" "$@"
-    if grep -q -- "$pat" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ]; then ok; else
-        bad "$what: stderr lacks '$pat' or is not one line:"; sed 's/^/  /' "$tmp/err" | head -5
-    fi
-}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 
 expect 0 "--help" "$ANISO" --help
 grep -q "generate" "$tmp/out" && ok || bad "--help lists no commands"
@@ -160,7 +134,6 @@ if command -v python3 >/dev/null 2>&1; then
         && ok || bad "verify --input JSON lacks its three claims"
 fi
 expect_msg 2 "exactly one of" "verify two sources" "$ANISO" verify --sampler jitter --all
-
 
 # Bad option values exit 2 and state the valid range (issue 13).
 expect_msg 2 "must be in 1..64" "-d 65" "$ANISO" generate --sampler jitter -n 16 -d 65

@@ -7,16 +7,10 @@
 # never PROVED), and the true near-boundary claims in
 # false-claims/true-*.claim (b = 0.99, 1.01, 1.001) must be PROVED.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 SRC=${TEST_SRCDIR:-.}
 PROOFS=${PROOFS_DIR:-$SRC/../proofs}
 DIR=$SRC/false-claims
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 n=0
 while IFS='|' read -r file step rest; do

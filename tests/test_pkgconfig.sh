@@ -8,15 +8,9 @@
 # and again with --static, and run both.  Also: the shared library exports
 # no internal symbols (aniso_smp_*, aniso_exec_*).
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 top=$(cd "$(dirname "$ANISO")/.." && pwd)
 command -v pkg-config >/dev/null 2>&1 || { echo "skip: no pkg-config"; exit 77; }
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 dest=$tmp/root
 MAKE=${MAKE:-make}

@@ -6,16 +6,9 @@
 # tests/data/false-*.claim, rejects a malformed file (exit 3, file:line:col);
 # `aniso predict` agrees with doc/theory.md's rate table row by row.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 PROOFS=${PROOFS_DIR:-../proofs}
 DATA=${TEST_SRCDIR:-.}/data
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 # expect STATUS DESCRIPTION CMD...
 expect() {

@@ -9,15 +9,8 @@
 # every image loaded.  The Chromium part is skipped (exit 77) when Chromium
 # is not installed.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 PNG_COLOURS=${PNG_COLOURS:-./png_colours}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { what=$1; shift; if "$@" >/dev/null 2>&1; then ok; else bad "$what"; fi; }
 
 # usage
 check "--help" "$ANISO" report --help

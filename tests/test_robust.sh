@@ -7,34 +7,8 @@
 # the case below that keeps it true.  Cases that need root (writing to
 # device nodes) are skipped, with a note, when not root.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 skip=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-# expect STATUS DESCRIPTION CMD...: the command exits with STATUS.
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok; else
-        bad "$what: exit $got, expected $want"; sed 's/^/  stderr: /' "$tmp/err" | head -5
-    fi
-}
-
-# expect_msg STATUS PATTERN DESCRIPTION CMD...: also one stderr line matching PATTERN.
-expect_msg() {
-    want=$1; pat=$2; what=$3; shift 3
-    expect "$want" "$what" "$@"
-    if grep -q -- "$pat" "$tmp/err" && [ "$(wc -l <"$tmp/err")" -eq 1 ]; then ok; else
-        bad "$what: stderr lacks '$pat' or is not one line:"; sed 's/^/  /' "$tmp/err" | head -5
-    fi
-}
 
 # no_process PATTERN DESCRIPTION: no process's command line matches PATTERN.
 no_process() {

@@ -5,14 +5,7 @@
 # them: every built-in 2-D sampler and a user's point file, the file names,
 # CSV headers and JSON keys of issue 3, provenance, and bad input.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { what=$1; shift; if "$@" >/dev/null 2>&1; then ok; else bad "$what"; fi; }
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 
 # spectrum on every built-in sampler (2-D projection of the 4-D ones)
 for s in random regular jitter nrooks multijitter cmj sobol sobol-owen halton halton-scrambled \
@@ -60,7 +53,6 @@ check "bad dims exit 3" test $? -eq 3
 check "directions and scan exit 2" test $? -eq 2
 check "spectrum --help" "$ANISO" spectrum --help
 check "profile --help" "$ANISO" profile --help
-
 
 # Option values out of range exit 2 and name the range (issue 13).
 usage2() { what=$1; pat=$2; shift 2

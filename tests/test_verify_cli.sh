@@ -7,14 +7,8 @@
 # square N is verified with --n-rule square (and without it verify stops
 # at the first non-square N), and bad claims are usage errors.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 SRC=${TEST_SRCDIR:-.}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 # A wrong claim: random points converge as N^-1 on the disk, not N^-2.
 # R = 128 at 6 N gives a slope s.e. of about 0.04; the excess 1 - 0.1
 # (margin) is ~20 s.e.: rejected after Holm among the 8 claims.

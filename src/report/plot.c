@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "../core/outfile.h"
 #include "plot.h"
 
@@ -380,14 +381,8 @@ put_qstring(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
-static void
-put_num(FILE *fp, double v)
-{
-    if (isfinite(v))
-        fprintf(fp, "%.17g", v);
-    else
-        fputs("nan", fp);
-}
+/* Every CSV number the one way (core/numeric.h). */
+#define put_num aniso_numeric_fput
 
 static int
 write_csv(const aniso_plot *p, FILE *fp)
@@ -489,24 +484,23 @@ key_below(const aniso_plot *p)
     return p->key && strstr(p->key, "below") != NULL;
 }
 
-static int
-write_script(const aniso_plot *p, const char *name, FILE *fp)
+/* The script's opening comment: what it draws from which columns. */
+static void
+put_header(const aniso_plot *p, const char *name, FILE *fp)
 {
-    size_t i, j, nplot = 0;
-    int has_image = 0, has_titles = 0;
-
+    size_t j;
     fprintf(fp, "# %s.gp: written by aniso %s.  Run `gnuplot %s.gp` in this folder to\n"
                 "# redraw %s.png and %s.svg from the data in %s.csv (columns:",
             name, PACKAGE_VERSION, name, name, name, name);
     for (j = 0; j < p->ncols; j++)
         fprintf(fp, "%s %s", j ? "," : "", p->cols[j].name);
     fputs(").\n# Edit the settings below to restyle the figure.\n\nreset\n", fp);
-    for (i = 0; i < p->nser; i++) {
-        if (p->ser[i].style == ANISO_PLOT_IMAGE)
-            has_image = 1;
-        if (p->ser[i].title)
-            has_titles = 1;
-    }
+}
+
+/* Axes, labels, ranges and the colour map or grid. */
+static void
+put_axes(const aniso_plot *p, int has_image, FILE *fp)
+{
     /* "nan" is a missing value (skipped; it breaks lines) except in images,
      * whose grid must stay whole: there NaN leaves a pixel blank. */
     fputs("set datafile separator \",\"\n", fp);
@@ -554,6 +548,14 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
         fputs("set grid xtics ytics mxtics mytics lc rgb \"#dddddd\" lw 1, lc rgb \"#f0f0f0\" "
               "lw 1\n", fp);
     }
+}
+
+/* The key, the note, and the reference lines (arrows; their legend entries
+ * come with the plot command). */
+static void
+put_decorations(const aniso_plot *p, int has_titles, FILE *fp)
+{
+    size_t i;
     if (has_titles)
         fprintf(fp, "set key %s %s samplen 3 spacing 1.1 font \",9\"\n",
                 p->key ? p->key : "top right", key_below(p) ? "nobox" : "box opaque");
@@ -585,7 +587,55 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
                         "nohead lc rgb \"%s\" lw 1.5 dt %d front\n",
                     i + 1, s->value, s->value, s->color, s->dashed ? 2 : 1);
     }
+}
 
+/* One series' data clause of the plot command (without its title). */
+static void
+put_series(FILE *fp, const series *s, const char *name)
+{
+    switch (s->style) {
+    case ANISO_PLOT_POINTS:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with points pt 7 ps %.3g lc rgb \"%s\"",
+                name, s->x, s->y, 0.8 * s->size, s->color);
+        break;
+    case ANISO_PLOT_DOTS:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with points pt 7 ps %.3g lc rgb \"%s\"",
+                name, s->x, s->y, 0.35 * s->size, s->color);
+        break;
+    case ANISO_PLOT_ERRORBARS:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\":\"%s\":\"%s\" with yerrorbars pt 7 "
+                    "ps %.3g lw 1.2 lc rgb \"%s\"",
+                name, s->x, s->y, s->ylow, s->yhigh, 0.8 * s->size, s->color);
+        break;
+    case ANISO_PLOT_LINES: case ANISO_PLOT_POWER:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with lines lw %.3g dt %d lc rgb \"%s\"",
+                name, s->x, s->y, 2.0 * s->size,
+                s->dashed || s->style == ANISO_PLOT_POWER ? (s->dashed ? 2 : 4) : 1,
+                s->color);
+        break;
+    case ANISO_PLOT_LINESPOINTS:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with linespoints pt 7 ps %.3g "
+                    "lw %.3g dt %d lc rgb \"%s\"",
+                name, s->x, s->y, 0.7 * s->size, 1.5 * s->size, s->dashed ? 2 : 1,
+                s->color);
+        break;
+    case ANISO_PLOT_IMAGE:
+        fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\":\"%s\" with image", name, s->x, s->y,
+                s->z);
+        break;
+    case ANISO_PLOT_VLINE: case ANISO_PLOT_HLINE:
+        /* The line is an arrow (above); this is its legend entry. */
+        fprintf(fp, "NaN with lines lw 1.5 dt %d lc rgb \"%s\"", s->dashed ? 2 : 1,
+                s->color);
+        break;
+    }
+}
+
+/* The plot command (PNG), then the same for SVG. */
+static void
+put_plots(const aniso_plot *p, const char *name, FILE *fp)
+{
+    size_t i, nplot = 0;
     fputs("\n# PNG (pngcairo when this gnuplot has it), then SVG.\n", fp);
     fprintf(fp, "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
                 "    set terminal pngcairo size %d,%d enhanced font \"sans,10\" "
@@ -604,42 +654,7 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
             continue;
         fputs(nplot ? ", \\\n    " : "    ", fp);
         nplot++;
-        switch (s->style) {
-        case ANISO_PLOT_POINTS:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with points pt 7 ps %.3g lc rgb \"%s\"",
-                    name, s->x, s->y, 0.8 * s->size, s->color);
-            break;
-        case ANISO_PLOT_DOTS:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with points pt 7 ps %.3g lc rgb \"%s\"",
-                    name, s->x, s->y, 0.35 * s->size, s->color);
-            break;
-        case ANISO_PLOT_ERRORBARS:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\":\"%s\":\"%s\" with yerrorbars pt 7 "
-                        "ps %.3g lw 1.2 lc rgb \"%s\"",
-                    name, s->x, s->y, s->ylow, s->yhigh, 0.8 * s->size, s->color);
-            break;
-        case ANISO_PLOT_LINES: case ANISO_PLOT_POWER:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with lines lw %.3g dt %d lc rgb \"%s\"",
-                    name, s->x, s->y, 2.0 * s->size,
-                    s->dashed || s->style == ANISO_PLOT_POWER ? (s->dashed ? 2 : 4) : 1,
-                    s->color);
-            break;
-        case ANISO_PLOT_LINESPOINTS:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\" with linespoints pt 7 ps %.3g "
-                        "lw %.3g dt %d lc rgb \"%s\"",
-                    name, s->x, s->y, 0.7 * s->size, 1.5 * s->size, s->dashed ? 2 : 1,
-                    s->color);
-            break;
-        case ANISO_PLOT_IMAGE:
-            fprintf(fp, "\"%s.csv\" using \"%s\":\"%s\":\"%s\" with image", name, s->x, s->y,
-                    s->z);
-            break;
-        case ANISO_PLOT_VLINE: case ANISO_PLOT_HLINE:
-            /* The line is an arrow (above); this is its legend entry. */
-            fprintf(fp, "NaN with lines lw 1.5 dt %d lc rgb \"%s\"", s->dashed ? 2 : 1,
-                    s->color);
-            break;
-        }
+        put_series(fp, s, name);
         put_title(fp, s);
     }
     if (p->note && key_below(p)) {
@@ -656,6 +671,23 @@ write_script(const aniso_plot *p, const char *name, FILE *fp)
                 "background \"#ffffff\"\n"
                 "set output \"%s.svg\"\nreplot\nset output\n",
             p->width, p->height, name);
+}
+
+static int
+write_script(const aniso_plot *p, const char *name, FILE *fp)
+{
+    size_t i;
+    int has_image = 0, has_titles = 0;
+    for (i = 0; i < p->nser; i++) {
+        if (p->ser[i].style == ANISO_PLOT_IMAGE)
+            has_image = 1;
+        if (p->ser[i].title)
+            has_titles = 1;
+    }
+    put_header(p, name, fp);
+    put_axes(p, has_image, fp);
+    put_decorations(p, has_titles, fp);
+    put_plots(p, name, fp);
     return ferror(fp) ? aniso_error(ANISO_EIO, "write error") : ANISO_SUCCESS;
 }
 

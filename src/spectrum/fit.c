@@ -12,6 +12,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "fit.h"
 #include "../core/rng.h"
 
@@ -34,8 +35,9 @@ static int
 loglog(const double *x, const double *y, const double *w, size_t n, double level,
        int known_sigma, aniso_slope *out)
 {
-    double S = 0, Sx = 0, Sy = 0, xm, ym, sxx = 0, sxy = 0, chi2 = 0, vs, vi, q;
-    size_t i, m = 0;
+    double *lx, *ly, chi2, xm, S, vs, vi, q;
+    aniso_numeric_line line;
+    size_t i, m;
 
     memset(out, 0, sizeof *out);
     out->slope = out->intercept = out->slope_se = out->intercept_se = NAN;
@@ -43,45 +45,33 @@ loglog(const double *x, const double *y, const double *w, size_t n, double level
     out->level = level;
     if (!(level > 0.0 && level < 1.0))
         return aniso_error(ANISO_EINVAL, "fit: confidence level %g not in (0, 1)", level);
+    lx = malloc(2 * (n ? n : 1) * sizeof *lx);
+    if (!lx)
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory");
+    ly = lx + (n ? n : 1);
+    /* The logs of the usable points; NAN marks the others, which the line
+     * fit skips. */
     for (i = 0; i < n; i++) {
-        double wi = w ? w[i] : 1.0;
-        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
-            || !(wi > 0.0) || !isfinite(wi))
-            continue;
-        S += wi;
-        Sx += wi * log(x[i]);
-        Sy += wi * log(y[i]);
-        m++;
+        int ok = x[i] > 0.0 && y[i] > 0.0 && isfinite(x[i]) && isfinite(y[i]);
+        lx[i] = ok ? log(x[i]) : NAN;
+        ly[i] = ok ? log(y[i]) : NAN;
     }
+    aniso_numeric_line_fit(lx, ly, w, n, &line);
+    free(lx);
+    m = line.n;
     out->n = m;
     if (m < 2)
         return aniso_error(ANISO_EINVAL, "fit: a slope needs 2 positive points, %zu given", m);
-    xm = Sx / S;
-    ym = Sy / S;
-    for (i = 0; i < n; i++) {
-        double wi = w ? w[i] : 1.0, dx;
-        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
-            || !(wi > 0.0) || !isfinite(wi))
-            continue;
-        dx = log(x[i]) - xm;
-        sxx += wi * dx * dx;
-        sxy += wi * dx * (log(y[i]) - ym);
-    }
-    if (!(sxx > 0.0))
+    if (!(line.sxx > 0.0))
         return aniso_error(ANISO_EINVAL, "fit: all x values are equal");
-    out->slope = sxy / sxx;
-    out->intercept = ym - out->slope * xm;
-    for (i = 0; i < n; i++) {
-        double wi = w ? w[i] : 1.0, r;
-        if (!(x[i] > 0.0) || !(y[i] > 0.0) || !isfinite(x[i]) || !isfinite(y[i])
-            || !(wi > 0.0) || !isfinite(wi))
-            continue;
-        r = log(y[i]) - out->intercept - out->slope * log(x[i]);
-        chi2 += wi * r * r;
-    }
+    out->slope = line.slope;
+    out->intercept = line.intercept;
+    chi2 = line.chi2;
+    xm = line.xmean;
+    S = line.wsum;
+    vs = 1.0 / line.sxx;
     out->chi2 = chi2;
-    vs = 1.0 / sxx;
-    vi = 1.0 / S + xm * xm / sxx;
+    vi = 1.0 / S + xm * xm / line.sxx;
     if (known_sigma) {
         q = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * level);
         out->residual_scaled = 0;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "nufft.h"
 #include "profile.h"
 
@@ -424,6 +425,58 @@ vec_norm(const long *a, size_t d)
     return sqrt(s);
 }
 
+/* The highest multiple j of a direction of length `step` a line profile
+ * at n points reaches. */
+static size_t
+line_jmax(const aniso_profile_options *o, size_t n, double step)
+{
+    size_t jmax = o->jmax ? o->jmax : (size_t) ceil(3.0 * (double) n / step);
+    return jmax < 64 ? 64 : jmax;
+}
+
+/* The bins of a line profile up to jmax: j = 1..lin singly, then growing
+ * geometrically.  Bin b holds j in [jlo[b], jlo[b+1]) (jlo: jmax + 2 values,
+ * or NULL to count only); returns the number of bins. */
+static size_t
+line_edges(const aniso_profile_options *o, size_t jmax, size_t *jlo)
+{
+    size_t lin = o->linear_bins ? o->linear_bins : 64, nb = 0, b;
+    double ratio = o->bin_ratio > 1.0 ? o->bin_ratio : 1.05;
+    for (b = 1; b <= jmax;) {
+        size_t next = b + 1;
+        if (b > lin) {
+            size_t g = (size_t) ceil((double) b * ratio);
+            next = g > next ? g : next;
+        }
+        if (next > jmax + 1)
+            next = jmax + 1;
+        if (jlo)
+            jlo[nb] = b;
+        nb++;
+        b = next;
+    }
+    if (jlo)
+        jlo[nb] = jmax + 1;
+    return nb;
+}
+
+size_t
+aniso_profile_line_size(size_t n, const long *dir, size_t d, const aniso_profile_options *opt,
+                        size_t *jmax)
+{
+    aniso_profile_options o = opt ? *opt : aniso_profile_options_default();
+    double step = dir ? vec_norm(dir, d) : 0.0;
+    size_t jm;
+    if (jmax)
+        *jmax = 0;
+    if (step == 0.0)
+        return 0;
+    jm = line_jmax(&o, n, step);
+    if (jmax)
+        *jmax = jm;
+    return line_edges(&o, jm, NULL);
+}
+
 int
 aniso_profile_line(const aniso_pointset *ps, const long *dir, const aniso_profile_options *opt,
                    aniso_profile **out)
@@ -431,8 +484,8 @@ aniso_profile_line(const aniso_pointset *ps, const long *dir, const aniso_profil
     aniso_profile_options o = opt ? *opt : aniso_profile_options_default();
     const size_t n = ps ? aniso_pointset_n(ps) : 0, d = ps ? aniso_pointset_dim(ps) : 0;
     const size_t R = ps ? aniso_pointset_realizations(ps) : 0;
-    size_t jmax, lin, nb, b, i, *jlo = NULL;
-    double step, ratio;
+    size_t jmax, nb, b, i, *jlo = NULL;
+    double step;
     aniso_profile *p;
     line_bins lb;
     int st;
@@ -443,28 +496,11 @@ aniso_profile_line(const aniso_pointset *ps, const long *dir, const aniso_profil
     step = vec_norm(dir, d);
     if (step == 0.0)
         return aniso_error(ANISO_EINVAL, "profile: the zero vector is not a direction");
-    jmax = o.jmax ? o.jmax : (size_t) ceil(3.0 * (double) n / step);
-    if (jmax < 64)
-        jmax = 64;
-    lin = o.linear_bins ? o.linear_bins : 64;
-    ratio = o.bin_ratio > 1.0 ? o.bin_ratio : 1.05;
-    /* bin edges: j = 1..lin singly, then geometric */
+    jmax = line_jmax(&o, n, step);
     jlo = malloc(sizeof(size_t) * (jmax + 2));
     if (!jlo)
         return aniso_error(ANISO_ENOMEM, "profile: out of memory");
-    nb = 0;
-    for (b = 1; b <= jmax;) {
-        size_t next = b + 1;
-        if (b > lin) {
-            size_t g = (size_t) ceil((double) b * ratio);
-            next = g > next ? g : next;
-        }
-        if (next > jmax + 1)
-            next = jmax + 1;
-        jlo[nb++] = b;
-        b = next;
-    }
-    jlo[nb] = jmax + 1;
+    nb = line_edges(&o, jmax, jlo);
     p = profile_alloc(nb, R);
     if (!p) {
         free(jlo);
@@ -558,6 +594,26 @@ cone_each(size_t r, const double *half, void *user)
     return 0;
 }
 
+/* The 2-D window K of cone profiles at n points. */
+static size_t
+cone_window(const aniso_profile_options *o, size_t n)
+{
+    size_t K = o->freq ? o->freq : (size_t) (2.0 * ceil(sqrt((double) n)));
+    if (!o->freq && K < 32)
+        K = 32;
+    if (!o->freq && K > 512)
+        K = 512;
+    return K;
+}
+
+size_t
+aniso_profile_cone_size(size_t n, const aniso_profile_options *opt)
+{
+    aniso_profile_options o = opt ? *opt : aniso_profile_options_default();
+    double shell = o.shell > 0.0 ? o.shell : 1.0;
+    return (size_t) floor((double) cone_window(&o, n) / shell);
+}
+
 int
 aniso_profile_cones(const aniso_pointset *ps, const double *angles, size_t count,
                     const aniso_profile_options *opt, aniso_profile **out)
@@ -581,11 +637,7 @@ aniso_profile_cones(const aniso_pointset *ps, const double *angles, size_t count
         return aniso_error(ANISO_EINVAL, "profile: missing argument");
     if (count == 0)
         return ANISO_SUCCESS;
-    K = o.freq ? o.freq : (size_t) (2.0 * ceil(sqrt((double) n)));
-    if (!o.freq && K < 32)
-        K = 32;
-    if (!o.freq && K > 512)
-        K = 512;
+    K = cone_window(&o, n);
     h = o.half_angle > 0.0 ? o.half_angle : 3.0;
     shell = o.shell > 0.0 ? o.shell : 1.0;
     if (h > 90.0)
@@ -735,18 +787,6 @@ done:
 
 /* ---- directions -------------------------------------------------------- */
 
-static long
-gcd(long a, long b)
-{
-    a = labs(a);
-    b = labs(b);
-    while (b) {
-        long t = a % b;
-        a = b;
-        b = t;
-    }
-    return a;
-}
 
 int
 aniso_profile_lattice_direction(double angle, long max_lattice, long *p, long *q)
@@ -759,7 +799,7 @@ aniso_profile_lattice_direction(double angle, long max_lattice, long *p, long *q
     for (b = 0; b <= max_lattice; b++)
         for (a = -max_lattice; a <= max_lattice; a++) {
             double ang, dist;
-            if ((a == 0 && b == 0) || gcd(a, b) != 1 || (b == 0 && a < 0))
+            if ((a == 0 && b == 0) || aniso_numeric_gcd(a, b) != 1 || (b == 0 && a < 0))
                 continue;
             ang = atan2((double) b, (double) a) * 180.0 / M_PI;
             dist = angle_distance(ang, angle);

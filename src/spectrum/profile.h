@@ -107,6 +107,16 @@ int aniso_profile_line_spectrum(const aniso_pointset *ps, const long *dir, size_
 int aniso_profile_line(const aniso_pointset *ps, const long *dir,
                        const aniso_profile_options *opt, aniso_profile **out);
 
+/* The size of a line profile before it is computed: its number of bins
+ * (0 for the zero vector), and its highest j in *jmax (may be NULL), for n
+ * points in d dimensions along dir. */
+size_t aniso_profile_line_size(size_t n, const long *dir, size_t d,
+                               const aniso_profile_options *opt, size_t *jmax);
+
+/* An upper bound on the bins of a cone profile at n points (the shells of
+ * its window; empty shells are dropped, so a profile may have fewer). */
+size_t aniso_profile_cone_size(size_t n, const aniso_profile_options *opt);
+
 /* Cone profiles around `count` angles (degrees) in the plane of opt->dims,
  * from one pass over the realisations' 2-D periodograms.  out[i] for
  * angle i; free each with aniso_profile_free. */

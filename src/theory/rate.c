@@ -13,24 +13,18 @@
 #include <strings.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "model.h"
 #include "rate.h"
 
 /* ---- Small rational helpers ------------------------------------------------ */
 
+/* gcd(a, b), and 1 for gcd(0, 0): a divisor that leaves 0/x alone. */
 static long
 gcdl(long a, long b)
 {
-    if (a < 0)
-        a = -a;
-    if (b < 0)
-        b = -b;
-    while (b) {
-        long t = a % b;
-        a = b;
-        b = t;
-    }
-    return a ? a : 1;
+    long g = aniso_numeric_gcd(a, b);
+    return g ? g : 1;
 }
 
 static void
@@ -331,29 +325,16 @@ aniso_rate_combine(aniso_rate_class cls, unsigned d, const aniso_rate_direction 
 
 /* ---- Fits ------------------------------------------------------------------------ */
 
-/* Linear least squares of z on t: z = a + s t; returns the RMS residual. */
+/* Linear least squares of z on t: z = a + s t (s = 0 when all t are
+ * equal); returns the RMS residual. */
 static double
 linfit(const double *t, const double *z, size_t n, double *a, double *s)
 {
-    double mt = 0, mz = 0, stt = 0, stz = 0, r = 0;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        mt += t[i];
-        mz += z[i];
-    }
-    mt /= (double) n;
-    mz /= (double) n;
-    for (i = 0; i < n; i++) {
-        stt += (t[i] - mt) * (t[i] - mt);
-        stz += (t[i] - mt) * (z[i] - mz);
-    }
-    *s = stt > 0 ? stz / stt : 0;
-    *a = mz - *s * mt;
-    for (i = 0; i < n; i++) {
-        double e = z[i] - *a - *s * t[i];
-        r += e * e;
-    }
-    return sqrt(r / (double) n);
+    aniso_numeric_line line;
+    aniso_numeric_line_fit(t, z, NULL, n, &line);
+    *s = line.slope;
+    *a = line.intercept;
+    return sqrt(line.chi2 / (double) n);
 }
 
 static double

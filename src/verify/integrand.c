@@ -16,6 +16,7 @@
 #include <mpfr.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "integrand.h"
 #include "../core/pointset.h"
 #include "../core/rng.h"
@@ -136,27 +137,10 @@ min_image(double t)
     return t - floor(t + 0.5);
 }
 
-/* Neumaier's compensated sum. */
-typedef struct {
-    double s, c;
-} ksum;
-
-static void
-ksum_add(ksum *k, double x)
-{
-    double t = k->s + x;
-    if (fabs(k->s) >= fabs(x))
-        k->c += (k->s - t) + x;
-    else
-        k->c += (x - t) + k->s;
-    k->s = t;
-}
-
-static double
-ksum_value(const ksum *k)
-{
-    return k->s + k->c;
-}
+/* Neumaier's compensated sum (core/numeric.h), under its short local name. */
+typedef aniso_numeric_sum ksum;
+#define ksum_add aniso_numeric_sum_add
+#define ksum_value aniso_numeric_sum_value
 
 static int
 is_integer(double x)

@@ -12,6 +12,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "../spectrum/fit.h"
 #include "modelcheck.h"
 
@@ -31,17 +32,12 @@ simple_fraction(double g, long *num, long *den)
     return 0;
 }
 
+/* gcd(a, b), and 1 for gcd(0, 0): a divisor that leaves 0/x alone. */
 static long
 gcd_l(long a, long b)
 {
-    if (a < 0) a = -a;
-    if (b < 0) b = -b;
-    while (b) {
-        long t = a % b;
-        a = b;
-        b = t;
-    }
-    return a ? a : 1;
+    long g = aniso_numeric_gcd(a, b);
+    return g ? g : 1;
 }
 
 int

@@ -17,6 +17,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "../core/transform.h"
 #include "variance.h"
 
@@ -44,27 +45,10 @@ wall_time(void)
     return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
 }
 
-/* Neumaier's compensated sum: deterministic and accurate to a few ulps. */
-typedef struct {
-    double s, c;
-} ksum;
-
-static inline void
-ksum_add(ksum *k, double x)
-{
-    double t = k->s + x;
-    if (fabs(k->s) >= fabs(x))
-        k->c += (k->s - t) + x;
-    else
-        k->c += (x - t) + k->s;
-    k->s = t;
-}
-
-static inline double
-ksum_value(const ksum *k)
-{
-    return k->s + k->c;
-}
+/* Neumaier's compensated sum (core/numeric.h), under its short local name. */
+typedef aniso_numeric_sum ksum;
+#define ksum_add aniso_numeric_sum_add
+#define ksum_value aniso_numeric_sum_value
 
 /* ---- estimates ------------------------------------------------------------- */
 
@@ -1071,14 +1055,8 @@ aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
 
 /* ---- output ---------------------------------------------------------------------- */
 
-static void
-put_num(FILE *fp, double v)
-{
-    if (isfinite(v))
-        fprintf(fp, "%.17g", v);
-    else
-        fputs("nan", fp);
-}
+/* Every CSV number the one way (core/numeric.h). */
+#define put_num aniso_numeric_fput
 
 int
 aniso_variance_write_csv(const aniso_variance_result *r, FILE *fp)

@@ -1,0 +1,25 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* benchutil.h: what the benchmarks share: the clock, the failure message,
+ * and the variance sweep they time or calibrate. */
+#ifndef ANISO_BENCHUTIL_H
+#define ANISO_BENCHUTIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "verify/variance.h"
+
+/* Monotonic wall-clock seconds. */
+double bench_now(void);
+
+/* Print "PROG: WHAT: <the library's error message>" on standard error and
+ * return EXIT_FAILURE (main's status). */
+int bench_fail(const char *prog, const char *what);
+
+/* A measurement-only variance sweep: the library's defaults with R
+ * realisations per N and no O(N^2) dual-form prediction (neither bench
+ * times or judges the prediction through this). */
+void bench_sweep_options(aniso_variance_options *o, size_t R);
+
+#endif

@@ -1,0 +1,606 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* sweep.c: the profile sweep.  See sweep.h.
+ *
+ * One work item per N.  Its block holds a header (the N, a generation
+ * failure) and one slot per direction: a cell header (status, message, the
+ * profile's and the fit's scalars with their pointers NULL) followed by the
+ * arrays (bins, realisations, line, bootstrap replicates).  A slot's size
+ * is fixed before the run from the bins the profile will have (line
+ * profiles: exactly; cones: the window's shells, an upper bound), so every
+ * block is plain data of one size, as core/sched.h asks.  After the run
+ * the cells' pointers are set to their arrays, in place. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/error.h"
+#include "../core/sched.h"
+#include "sweep.h"
+
+#define MSG_SIZE 1024
+#define ALIGN 16
+
+typedef struct {
+    int lattice;
+    long dir[ANISO_MAX_DIM];
+    double angle;        /* cones; lines given by an angle (angle_set) */
+    int angle_set;
+} direction;
+
+struct aniso_profile_sweep {
+    aniso_profile_sweep_options o;
+    size_t d;
+    direction *dirs;
+    size_t ndirs, cap;
+    /* after the run */
+    int ran;
+    size_t count, block, *slot_off;
+    char *blocks;
+};
+
+typedef struct {
+    int status;
+    char msg[MSG_SIZE];
+    size_t n;
+} item_head;
+
+typedef struct {
+    int status;
+    char msg[MSG_SIZE];
+    int have;            /* the profile and fit are stored */
+    aniso_profile prof;
+    aniso_profile_fit fit;
+    size_t jlen;         /* stored line values (0 for cones) */
+    int has_half, has_gamma;
+} cell_head;
+
+static size_t
+round_up(size_t x)
+{
+    return (x + ALIGN - 1) / ALIGN * ALIGN;
+}
+
+void
+aniso_profile_sweep_options_default(aniso_profile_sweep_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->profile = aniso_profile_options_default();
+    o->fit = aniso_fit_options_default();
+    o->seed = 1;
+}
+
+int
+aniso_profile_sweep_alloc(const aniso_profile_sweep_options *o, size_t d,
+                          aniso_profile_sweep **out)
+{
+    aniso_profile_sweep *s;
+    *out = NULL;
+    if (d < 1 || d > ANISO_MAX_DIM)
+        return aniso_error(ANISO_EINVAL, "profile sweep: dimension %zu not in 1..%d", d,
+                           ANISO_MAX_DIM);
+    s = calloc(1, sizeof *s);
+    if (!s)
+        return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory");
+    if (o)
+        s->o = *o;
+    else
+        aniso_profile_sweep_options_default(&s->o);
+    s->d = d;
+    *out = s;
+    return ANISO_SUCCESS;
+}
+
+void
+aniso_profile_sweep_free(aniso_profile_sweep *s)
+{
+    if (!s)
+        return;
+    free(s->dirs);
+    free(s->slot_off);
+    free(s->blocks);
+    free(s);
+}
+
+static int
+add(aniso_profile_sweep *s, const direction *dr, size_t *index)
+{
+    if (s->ran)
+        return aniso_error(ANISO_EINVAL, "profile sweep: directions added after the run");
+    if (s->ndirs == s->cap) {
+        size_t nc = s->cap ? 2 * s->cap : 16;
+        direction *nd = realloc(s->dirs, nc * sizeof *nd);
+        if (!nd)
+            return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory");
+        s->dirs = nd;
+        s->cap = nc;
+    }
+    s->dirs[s->ndirs] = *dr;
+    if (index)
+        *index = s->ndirs;
+    s->ndirs++;
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_profile_sweep_add_line(aniso_profile_sweep *s, const long *dir, size_t *index)
+{
+    direction dr;
+    size_t i, nonzero = 0;
+    memset(&dr, 0, sizeof dr);
+    dr.lattice = 1;
+    dr.angle = NAN;
+    for (i = 0; i < s->d; i++) {
+        dr.dir[i] = dir[i];
+        nonzero += dir[i] != 0;
+    }
+    if (!nonzero)
+        return aniso_error(ANISO_EINVAL, "profile: the zero vector is not a direction");
+    return add(s, &dr, index);
+}
+
+static int
+check_plane(const aniso_profile_sweep *s)
+{
+    const aniso_profile_options *o = &s->o.profile;
+    if (s->d < 2 || o->dims[0] >= s->d || o->dims[1] >= s->d || o->dims[0] == o->dims[1])
+        return aniso_error(ANISO_EINVAL, "profile: plane %zu,%zu invalid for d = %zu",
+                           o->dims[0], o->dims[1], s->d);
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_profile_sweep_add_angle(aniso_profile_sweep *s, double angle, size_t *index)
+{
+    const aniso_profile_options *o = &s->o.profile;
+    long maxl = o->max_lattice == 0 ? 8 : o->max_lattice, p, q;
+    direction dr;
+    int st;
+    if ((st = check_plane(s)))
+        return st;
+    if (!isfinite(angle))
+        return aniso_error(ANISO_EINVAL, "profile: angle %g is not finite", angle);
+    memset(&dr, 0, sizeof dr);
+    dr.angle = angle;
+    if (aniso_profile_lattice_direction(angle, maxl, &p, &q)) {
+        dr.lattice = 1;
+        dr.angle_set = 1;
+        dr.dir[o->dims[0]] = p;
+        dr.dir[o->dims[1]] = q;
+    }
+    return add(s, &dr, index);
+}
+
+int
+aniso_profile_sweep_add_cone(aniso_profile_sweep *s, double angle, size_t *index)
+{
+    direction dr;
+    int st;
+    if ((st = check_plane(s)))
+        return st;
+    if (!isfinite(angle))
+        return aniso_error(ANISO_EINVAL, "profile: angle %g is not finite", angle);
+    memset(&dr, 0, sizeof dr);
+    dr.angle = angle;
+    return add(s, &dr, index);
+}
+
+/* ---- the run ---------------------------------------------------------------- */
+
+typedef struct {
+    aniso_profile_sweep *s;
+    aniso_sampler *smp;
+    const size_t *n, *R;
+    const aniso_pointset *const *sets;
+    double *cone_angles;
+    size_t *cone_index, ncone;
+} run_ctx;
+
+static size_t
+boot_cap(const aniso_fit_options *fo)
+{
+    return fo->bootstrap ? fo->bootstrap : 200;
+}
+
+/* The doubles direction i's slot holds at most, at n points and R
+ * realisations. */
+static size_t
+slot_doubles(const aniso_profile_sweep *s, size_t i, size_t n, size_t R)
+{
+    const direction *dr = &s->dirs[i];
+    size_t nb, jlen = 0;
+    if (dr->lattice) {
+        size_t jmax;
+        nb = aniso_profile_line_size(n, dr->dir, s->d, &s->o.profile, &jmax);
+        jlen = jmax + 1;
+    } else {
+        nb = aniso_profile_cone_size(n, &s->o.profile);
+    }
+    return (3 + R) * nb + jlen + 4 * boot_cap(&s->o.fit);
+}
+
+static cell_head *
+cell(const aniso_profile_sweep *s, const char *blk, size_t i)
+{
+    return (cell_head *) (uintptr_t) (blk + s->slot_off[i]);
+}
+
+static void
+record_failure(int *status, char *msg, int st)
+{
+    *status = st;
+    snprintf(msg, MSG_SIZE, "%s", aniso_error_message());
+    aniso_error_clear();
+}
+
+/* Copy p and f into the slot (arrays after the header; pointers NULL). */
+static void
+store(cell_head *c, const aniso_profile *p, const aniso_profile_fit *f)
+{
+    double *x = (double *) (void *) ((char *) c + round_up(sizeof *c));
+    size_t nb = p->nbins, R = p->realizations;
+    c->have = 1;
+    c->prof = *p;
+    c->prof.rho = c->prof.count = c->prof.mean = c->prof.each = c->prof.line = NULL;
+    c->fit = *f;
+    c->fit.boot_rho = c->fit.boot_b = c->fit.boot_rho_half = c->fit.boot_gamma = NULL;
+    c->jlen = p->line ? p->jmax + 1 : 0;
+    c->has_half = f->boot_rho_half != NULL;
+    c->has_gamma = f->boot_gamma != NULL;
+    memcpy(x, p->rho, nb * sizeof *x), x += nb;
+    memcpy(x, p->count, nb * sizeof *x), x += nb;
+    memcpy(x, p->mean, nb * sizeof *x), x += nb;
+    memcpy(x, p->each, R * nb * sizeof *x), x += R * nb;
+    if (c->jlen)
+        memcpy(x, p->line, c->jlen * sizeof *x), x += c->jlen;
+    if (f->nboot) {
+        memcpy(x, f->boot_rho, f->nboot * sizeof *x), x += f->nboot;
+        memcpy(x, f->boot_b, f->nboot * sizeof *x), x += f->nboot;
+        if (c->has_half)
+            memcpy(x, f->boot_rho_half, f->nboot * sizeof *x), x += f->nboot;
+        if (c->has_gamma)
+            memcpy(x, f->boot_gamma, f->nboot * sizeof *x);
+    }
+}
+
+/* Fit p (when it was computed) and store both, or the failure. */
+static void
+fit_and_store(const aniso_profile_sweep *s, cell_head *c, aniso_profile *p, int st)
+{
+    aniso_profile_fit f;
+    memset(&f, 0, sizeof f);
+    if (!st)
+        st = aniso_fit_profile(p, &s->o.fit, &f);
+    if (st)
+        record_failure(&c->status, c->msg, st);
+    else
+        store(c, p, &f);
+    aniso_profile_fit_clear(&f);
+    aniso_profile_free(p);
+}
+
+static int
+cones_item(const run_ctx *rc, const aniso_pointset *ps, char *blk)
+{
+    const aniso_profile_sweep *s = rc->s;
+    aniso_profile **cp = calloc(rc->ncone, sizeof *cp);
+    size_t c;
+    int st;
+    if (!cp)
+        return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory");
+    st = aniso_profile_cones(ps, rc->cone_angles, rc->ncone, &s->o.profile, cp);
+    for (c = 0; c < rc->ncone; c++) {
+        cell_head *ch = cell(s, blk, rc->cone_index[c]);
+        if (st) {
+            ch->status = st;
+            snprintf(ch->msg, MSG_SIZE, "%s", aniso_error_message());
+        } else {
+            fit_and_store(s, ch, cp[c], 0);
+        }
+    }
+    if (st)
+        aniso_error_clear();
+    free(cp);
+    return ANISO_SUCCESS;
+}
+
+static int
+sweep_item(void *ctx, size_t k, void *result)
+{
+    const run_ctx *rc = ctx;
+    const aniso_profile_sweep *s = rc->s;
+    char *blk = result;
+    item_head *h = (item_head *) (void *) blk;
+    aniso_pointset *own = NULL;
+    const aniso_pointset *ps;
+    size_t i;
+    int st = ANISO_SUCCESS;
+
+    if (rc->sets) {
+        ps = rc->sets[k];
+    } else {
+        /* A user's program is one process at a time; built-in samplers are
+         * safe to call from every thread. */
+        if (aniso_sampler_get_type(rc->smp) == NULL) {
+#pragma omp critical(aniso_profile_sweep_generate)
+            st = aniso_sampler_generate(rc->smp, rc->n[k], rc->R[k], s->o.seed, &own);
+        } else {
+            st = aniso_sampler_generate(rc->smp, rc->n[k], rc->R[k], s->o.seed, &own);
+        }
+        if (st) {
+            h->n = rc->n[k];
+            record_failure(&h->status, h->msg, st);
+            return ANISO_SUCCESS;
+        }
+        ps = own;
+    }
+    h->n = aniso_pointset_n(ps);
+    if (rc->ncone)
+        st = cones_item(rc, ps, blk);
+    for (i = 0; i < s->ndirs && !st; i++) {
+        const direction *dr = &s->dirs[i];
+        aniso_profile *p = NULL;
+        int pst;
+        if (!dr->lattice)
+            continue;
+        pst = aniso_profile_line(ps, dr->dir, &s->o.profile, &p);
+        if (!pst && dr->angle_set)
+            p->angle = dr->angle;
+        fit_and_store(s, cell(s, blk, i), p, pst);
+    }
+    aniso_pointset_free(own);
+    return st;
+}
+
+/* Point every stored cell's arrays at its slot's data. */
+static void
+attach(aniso_profile_sweep *s)
+{
+    size_t k, i;
+    for (k = 0; k < s->count; k++)
+        for (i = 0; i < s->ndirs; i++) {
+            cell_head *c = cell(s, s->blocks + k * s->block, i);
+            double *x = (double *) (void *) ((char *) c + round_up(sizeof *c));
+            size_t nb = c->prof.nbins, R = c->prof.realizations, B = c->fit.nboot;
+            if (!c->have)
+                continue;
+            c->prof.rho = x, x += nb;
+            c->prof.count = x, x += nb;
+            c->prof.mean = x, x += nb;
+            c->prof.each = x, x += R * nb;
+            if (c->jlen)
+                c->prof.line = x, x += c->jlen;
+            if (B) {
+                c->fit.boot_rho = x, x += B;
+                c->fit.boot_b = x, x += B;
+                if (c->has_half)
+                    c->fit.boot_rho_half = x, x += B;
+                if (c->has_gamma)
+                    c->fit.boot_gamma = x;
+            }
+        }
+}
+
+static int
+run(aniso_profile_sweep *s, run_ctx *rc, size_t count)
+{
+    size_t i, k, at;
+    int st;
+
+    if (s->ran)
+        return aniso_error(ANISO_EINVAL, "profile sweep: a sweep runs once");
+    if (!count || !s->ndirs)
+        return aniso_error(ANISO_EINVAL, "profile sweep: %s", count ? "no directions"
+                                                                     : "no N to measure");
+    s->slot_off = calloc(s->ndirs, sizeof *s->slot_off);
+    rc->cone_angles = malloc(s->ndirs * sizeof *rc->cone_angles);
+    rc->cone_index = malloc(s->ndirs * sizeof *rc->cone_index);
+    if (!s->slot_off || !rc->cone_angles || !rc->cone_index)
+        return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory");
+    for (i = 0; i < s->ndirs; i++)
+        if (!s->dirs[i].lattice) {
+            rc->cone_angles[rc->ncone] = s->dirs[i].angle;
+            rc->cone_index[rc->ncone++] = i;
+        }
+    /* Slots sized for the largest N and R of the sweep. */
+    at = round_up(sizeof(item_head));
+    for (i = 0; i < s->ndirs; i++) {
+        size_t most = 0;
+        for (k = 0; k < count; k++) {
+            const aniso_pointset *ps = rc->sets ? rc->sets[k] : NULL;
+            size_t n = ps ? aniso_pointset_n(ps) : rc->n[k];
+            size_t R = ps ? aniso_pointset_realizations(ps) : rc->R[k];
+            size_t m = slot_doubles(s, i, n, R);
+            if (m > most)
+                most = m;
+        }
+        s->slot_off[i] = at;
+        at += round_up(sizeof(cell_head)) + round_up(most * sizeof(double));
+    }
+    s->block = at;
+    if (count > SIZE_MAX / s->block)
+        return aniso_error(ANISO_ENOMEM, "profile sweep: %zu x %zu bytes is too much", count,
+                           s->block);
+    s->blocks = calloc(count, s->block);
+    if (!s->blocks)
+        return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory for %zu x %zu bytes",
+                           count, s->block);
+    s->count = count;
+    s->ran = 1;
+    st = aniso_sched_run(count, s->block, sweep_item, rc, s->blocks);
+    if (st)
+        return st;
+    attach(s);
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_profile_sweep_run(aniso_profile_sweep *s, aniso_sampler *smp, const size_t *n,
+                        const size_t *realizations, size_t count)
+{
+    run_ctx rc;
+    int st;
+    if (!s || !smp || (count && (!n || !realizations)))
+        return aniso_error(ANISO_EINVAL, "profile sweep: missing argument");
+    if (aniso_sampler_dim(smp) != s->d)
+        return aniso_error(ANISO_EINVAL, "profile sweep: a %zu-D sampler for a %zu-D sweep",
+                           aniso_sampler_dim(smp), s->d);
+    memset(&rc, 0, sizeof rc);
+    rc.s = s;
+    rc.smp = smp;
+    rc.n = n;
+    rc.R = realizations;
+    st = run(s, &rc, count);
+    free(rc.cone_angles);
+    free(rc.cone_index);
+    return st;
+}
+
+int
+aniso_profile_sweep_run_sets(aniso_profile_sweep *s, const aniso_pointset *const *sets,
+                             size_t count)
+{
+    run_ctx rc;
+    size_t k;
+    int st;
+    if (!s || (count && !sets))
+        return aniso_error(ANISO_EINVAL, "profile sweep: missing argument");
+    for (k = 0; k < count; k++)
+        if (!sets[k] || aniso_pointset_dim(sets[k]) != s->d)
+            return aniso_error(ANISO_EINVAL, "profile sweep: point set %zu is not %zu-D", k,
+                               s->d);
+    memset(&rc, 0, sizeof rc);
+    rc.s = s;
+    rc.sets = sets;
+    st = run(s, &rc, count);
+    free(rc.cone_angles);
+    free(rc.cone_index);
+    return st;
+}
+
+/* ---- results ---------------------------------------------------------------- */
+
+static const item_head *
+head(const aniso_profile_sweep *s, size_t k)
+{
+    return (const item_head *) (const void *) (s->blocks + k * s->block);
+}
+
+static const cell_head *
+cell_at(const aniso_profile_sweep *s, size_t i, size_t k)
+{
+    if (!s || !s->ran || i >= s->ndirs || k >= s->count)
+        return NULL;
+    return cell(s, s->blocks + k * s->block, i);
+}
+
+int
+aniso_profile_sweep_check(const aniso_profile_sweep *s)
+{
+    size_t k, i, c;
+    if (!s || !s->ran)
+        return aniso_error(ANISO_EINVAL, "profile sweep: not run");
+    for (k = 0; k < s->count; k++) {
+        const item_head *h = head(s, k);
+        if (h->status)
+            return aniso_error(h->status, "%s", h->msg);
+        /* the order the cells were computed in: cones, then lines */
+        for (c = 0; c < 2; c++)
+            for (i = 0; i < s->ndirs; i++) {
+                const cell_head *ch = cell_at(s, i, k);
+                if (s->dirs[i].lattice == (int) c && ch->status)
+                    return aniso_error(ch->status, "%s", ch->msg);
+            }
+    }
+    return ANISO_SUCCESS;
+}
+
+size_t
+aniso_profile_sweep_count(const aniso_profile_sweep *s)
+{
+    return s && s->ran ? s->count : 0;
+}
+
+size_t
+aniso_profile_sweep_ndirections(const aniso_profile_sweep *s)
+{
+    return s ? s->ndirs : 0;
+}
+
+size_t
+aniso_profile_sweep_n(const aniso_profile_sweep *s, size_t k)
+{
+    return s && s->ran && k < s->count ? head(s, k)->n : 0;
+}
+
+int
+aniso_profile_sweep_status(const aniso_profile_sweep *s, size_t i, size_t k)
+{
+    const cell_head *c = cell_at(s, i, k);
+    if (!c)
+        return ANISO_EINVAL;
+    return head(s, k)->status ? head(s, k)->status : c->status;
+}
+
+const char *
+aniso_profile_sweep_message(const aniso_profile_sweep *s, size_t i, size_t k)
+{
+    const cell_head *c = cell_at(s, i, k);
+    if (!c)
+        return "";
+    return head(s, k)->status ? head(s, k)->msg : c->msg;
+}
+
+const aniso_profile *
+aniso_profile_sweep_profile(const aniso_profile_sweep *s, size_t i, size_t k)
+{
+    const cell_head *c = cell_at(s, i, k);
+    return c && c->have ? &c->prof : NULL;
+}
+
+const aniso_profile_fit *
+aniso_profile_sweep_fit(const aniso_profile_sweep *s, size_t i, size_t k)
+{
+    const cell_head *c = cell_at(s, i, k);
+    return c && c->have ? &c->fit : NULL;
+}
+
+int
+aniso_profile_sweep_growth(const aniso_profile_sweep *s, size_t i, double level,
+                           aniso_growth_scale scale, aniso_growth *out)
+{
+    double *nv;
+    aniso_profile_fit *col;
+    size_t k, m = 0;
+    int st;
+    if (!s || !s->ran || i >= s->ndirs || !out)
+        return aniso_error(ANISO_EINVAL, "profile sweep: growth of direction %zu: bad argument",
+                           i);
+    nv = malloc(s->count * sizeof *nv);
+    col = malloc(s->count * sizeof *col);
+    if (!nv || !col) {
+        free(nv);
+        free(col);
+        return aniso_error(ANISO_ENOMEM, "profile sweep: out of memory");
+    }
+    for (k = 0; k < s->count; k++) {
+        const aniso_profile_fit *f = aniso_profile_sweep_fit(s, i, k);
+        if (!f)
+            continue;
+        nv[m] = (double) aniso_profile_sweep_n(s, k);
+        col[m++] = *f;
+    }
+    if (m < 2)
+        st = aniso_error(ANISO_EINVAL, "profile sweep: direction %zu was fitted at %zu N; its "
+                         "growth needs 2", i, m);
+    else if (scale == ANISO_GROWTH_LEVEL)
+        st = aniso_fit_gamma_growth(nv, col, m, level, out);
+    else
+        st = aniso_fit_growth(nv, col, m, level, out);
+    free(nv);
+    free(col);
+    return st;
+}
