@@ -20,34 +20,13 @@
 #include "../core/rng.h"
 #include "../samplers/sampler.h"
 #include "../spectrum/spectrum.h"
+#include "../spectrum/sweep.h"
 #include "cli.h"
 #include "commands.h"
 
 int aniso_cmd_profile(int argc, char **argv);
 
 #define MAX_DIRS 3600
-
-typedef struct {
-    size_t n;
-    aniso_profile **prof;
-    aniso_profile_fit *fit;
-} level;
-
-static void
-level_clear(level *l, size_t ndir)
-{
-    size_t i;
-    if (l->prof)
-        for (i = 0; i < ndir; i++)
-            aniso_profile_free(l->prof[i]);
-    if (l->fit)
-        for (i = 0; i < ndir; i++)
-            aniso_profile_fit_clear(&l->fit[i]);
-    free(l->prof);
-    free(l->fit);
-    l->prof = NULL;
-    l->fit = NULL;
-}
 
 static void
 fmt_ci(char *buf, size_t len, double x, const double ci[2])
@@ -72,8 +51,8 @@ typedef struct {
     aniso_pointset **sets;           /* --input: one set per N */
     size_t nsweep, sweep[ANISO_CLI_MAX_NLIST], R, d;
     int deterministic;
-    /* results */
-    level *lv;
+    /* results: direction i at the k-th N */
+    aniso_profile_sweep *sw;
     aniso_growth *growth;
     int *flags;
     char *f_prof, *f_fit;
@@ -82,11 +61,7 @@ typedef struct {
 static void
 job_clear(job *j)
 {
-    size_t k;
-    if (j->lv)
-        for (k = 0; k < j->nsweep; k++)
-            level_clear(&j->lv[k], j->ndir);
-    free(j->lv);
+    aniso_profile_sweep_free(j->sw);
     free(j->growth);
     free(j->flags);
     free(j->f_prof);
@@ -142,56 +117,76 @@ plan_sweep(const char *cmd, const aniso_cli_common *c, job *j)
     return 0;
 }
 
+/* The profile (p) and fit (f) of direction i at the k-th N; its N. */
+#define PROF(j, i, k) aniso_profile_sweep_profile((j)->sw, (i), (k))
+#define FIT(j, i, k) aniso_profile_sweep_fit((j)->sw, (i), (k))
+#define LEVEL_N(j, k) aniso_profile_sweep_n((j)->sw, (k))
+
+/* The library sweep over the planned N and directions. */
+static int
+measure(const char *cmd, const aniso_cli_common *c, job *j)
+{
+    aniso_profile_sweep_options so;
+    size_t i, k, R[ANISO_CLI_MAX_NLIST];
+    int st;
+    aniso_profile_sweep_options_default(&so);
+    so.profile = j->po;
+    so.fit = j->fo;
+    so.seed = c->seed;
+    if ((st = aniso_profile_sweep_alloc(&so, j->d, &j->sw)))
+        return aniso_cli_error(cmd, st);
+    for (i = 0; i < j->ndir; i++)
+        if ((st = aniso_profile_sweep_add_angle(j->sw, j->angles[i], NULL)))
+            return aniso_cli_error(cmd, st);
+    if (j->smp) {
+        for (k = 0; k < j->nsweep; k++) {
+            if (j->sweep[k] > ANISO_POINTSET_MAX_VALUES / j->d / j->R)
+                return aniso_cli_usage_error(cmd, "N x d x R = %zu x %zu x %zu is above the "
+                                             "limit of %zu coordinates; lower -n or -r",
+                                             j->sweep[k], j->d, j->R,
+                                             ANISO_POINTSET_MAX_VALUES);
+            R[k] = j->R;
+        }
+        st = aniso_profile_sweep_run(j->sw, j->smp, j->sweep, R, j->nsweep);
+    } else {
+        st = aniso_profile_sweep_run_sets(j->sw, (const aniso_pointset *const *) j->sets,
+                                          j->nsweep);
+    }
+    if (st || (st = aniso_profile_sweep_check(j->sw)))
+        return aniso_cli_error(cmd, st);
+    return 0;
+}
+
 /* Profiles and fits at every N of the sweep, then c_k per direction and
  * the directions that stand out at the largest N.  An exit status. */
 static int
 run_sweep(const char *cmd, const aniso_cli_common *c, job *j)
 {
-    size_t i, k;
-    int st = 0;
-    j->lv = calloc(j->nsweep, sizeof *j->lv);
+    aniso_profile_fit *top;
+    size_t i;
+    int st;
     j->growth = calloc(j->ndir, sizeof *j->growth);
     j->flags = calloc(j->ndir, sizeof *j->flags);
-    if (!j->lv || !j->growth || !j->flags)
+    top = calloc(j->ndir, sizeof *top);
+    if (!j->growth || !j->flags || !top) {
+        free(top);
         return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
-    for (k = 0; k < j->nsweep && !st; k++) {
-        aniso_pointset *ps = NULL;
-        if (j->smp) {
-            int code = aniso_cli_generate(cmd, c, j->smp, j->sweep[k], j->R, &ps);
-            if (code)
-                return code;
-        } else {
-            ps = j->sets[k];
-        }
-        j->lv[k].n = aniso_pointset_n(ps);
-        j->lv[k].prof = calloc(j->ndir, sizeof(aniso_profile *));
-        j->lv[k].fit = calloc(j->ndir, sizeof(aniso_profile_fit));
-        if (!j->lv[k].prof || !j->lv[k].fit)
-            st = aniso_error(ANISO_ENOMEM, "out of memory");
-        if (!st)
-            st = aniso_profile_directions(ps, j->angles, j->ndir, &j->po, j->lv[k].prof);
-        if (j->smp)
-            aniso_pointset_free(ps);
-        for (i = 0; i < j->ndir && !st; i++)
-            st = aniso_fit_profile(j->lv[k].prof[i], &j->fo, &j->lv[k].fit[i]);
     }
+    if ((st = measure(cmd, c, j))) {
+        free(top);
+        return st;
+    }
+    for (i = 0; i < j->ndir; i++) {
+        if (j->nsweep > 1
+            && aniso_profile_sweep_growth(j->sw, i, 0.95, ANISO_GROWTH_KNEE, &j->growth[i])) {
+            aniso_error_clear(); /* undefined (flat direction): c_k stays NAN */
+            j->growth[i].c_k = j->growth[i].c_k_ci[0] = j->growth[i].c_k_ci[1] = NAN;
+        }
+        top[i] = *FIT(j, i, j->nsweep - 1);
+    }
+    st = aniso_fit_outliers(top, j->ndir, j->flags);
+    free(top);
     if (st)
-        return aniso_cli_error(cmd, st);
-    if (j->nsweep > 1) {
-        double nv[ANISO_CLI_MAX_NLIST];
-        aniso_profile_fit col[ANISO_CLI_MAX_NLIST];
-        for (k = 0; k < j->nsweep; k++)
-            nv[k] = (double) j->lv[k].n;
-        for (i = 0; i < j->ndir; i++) {
-            for (k = 0; k < j->nsweep; k++)
-                col[k] = j->lv[k].fit[i];
-            if (aniso_fit_growth(nv, col, j->nsweep, 0.95, &j->growth[i])) {
-                aniso_error_clear(); /* undefined (flat direction): c_k stays NAN */
-                j->growth[i].c_k = j->growth[i].c_k_ci[0] = j->growth[i].c_k_ci[1] = NAN;
-            }
-        }
-    }
-    if ((st = aniso_fit_outliers(j->lv[j->nsweep - 1].fit, j->ndir, j->flags)))
         return aniso_cli_error(cmd, st);
     return 0;
 }
@@ -199,7 +194,7 @@ run_sweep(const char *cmd, const aniso_cli_common *c, job *j)
 static void
 write_header(FILE *fp, const aniso_cli_common *c, const job *j, int fits)
 {
-    const aniso_profile *p0 = j->lv[0].prof[0];
+    const aniso_profile *p0 = PROF(j, 0, 0);
     fprintf(fp, "# aniso %s: %s\n", PACKAGE_VERSION,
             fits ? "monomial fits per direction (doc/theory.md section 4)"
                  : "directional profiles of the expected periodogram");
@@ -213,7 +208,7 @@ write_header(FILE *fp, const aniso_cli_common *c, const job *j, int fits)
             p0->error_bound);
     fprintf(fp, "# blas: %s\n# fft: %s\n", aniso_spectrum_blas_name(), aniso_spectrum_fft_name());
     fprintf(fp, "# alpha: sqrt(3)/pi (N_k = rho_k / alpha)\n");
-    fprintf(fp, "# intervals: 95%%, %s%s\n", aniso_fit_ci_name(j->lv[0].fit[0].intervals),
+    fprintf(fp, "# intervals: 95%%, %s%s\n", aniso_fit_ci_name(FIT(j, 0, 0)->intervals),
             j->deterministic ? " (deterministic sampler: one realisation per N; c_k's "
                                "interval from the residuals over the N sweep)" : "");
 }
@@ -225,9 +220,9 @@ write_profiles(FILE *fp, const job *j)
     fprintf(fp, "n,angle,lattice,rho,power,count\n");
     for (k = 0; k < j->nsweep; k++)
         for (i = 0; i < j->ndir; i++) {
-            const aniso_profile *p = j->lv[k].prof[i];
+            const aniso_profile *p = PROF(j, i, k);
             for (b = 0; b < p->nbins; b++)
-                fprintf(fp, "%zu,%.10g,%d,%.10g,%.17g,%.0f\n", j->lv[k].n, j->angles[i],
+                fprintf(fp, "%zu,%.10g,%d,%.10g,%.17g,%.0f\n", LEVEL_N(j, k), j->angles[i],
                         p->lattice, p->rho[b], p->mean[b], p->count[b]);
         }
 }
@@ -235,8 +230,8 @@ write_profiles(FILE *fp, const job *j)
 static void
 write_fit_row(FILE *fp, const job *j, size_t k, size_t i)
 {
-    const aniso_profile_fit *f = &j->lv[k].fit[i];
-    const aniso_profile *p = j->lv[k].prof[i];
+    const aniso_profile_fit *f = FIT(j, i, k);
+    const aniso_profile *p = PROF(j, i, k);
     int last = k == j->nsweep - 1;
     char bb[64], rb[64], nb[64], cb[64], kind[32];
     fmt_ci(bb, sizeof bb, f->b_k, f->b_k_ci);
@@ -262,7 +257,7 @@ write_fits(FILE *fp, const job *j)
 {
     size_t i, k;
     for (k = 0; k < j->nsweep; k++) {
-        fprintf(fp, "\nN = %zu\n", j->lv[k].n);
+        fprintf(fp, "\nN = %zu\n", LEVEL_N(j, k));
         fprintf(fp, "%8s %-9s %-26s %-10s %-28s %-28s%s %s\n", "angle", "kind", "b_k [95%]",
                 "gamma_k", "rho_k [95%]", "N_k [95%]",
                 (j->nsweep > 1 && k == j->nsweep - 1) ? " c_k [95%]                 " : "",
@@ -306,9 +301,9 @@ sweep_json(const job *j, size_t i)
     json_t *sw = json_array();
     size_t k;
     for (k = 0; k < j->nsweep; k++) {
-        const aniso_profile_fit *g = &j->lv[k].fit[i];
+        const aniso_profile_fit *g = FIT(j, i, k);
         json_t *s = json_object();
-        json_object_set_new(s, "n", json_integer((json_int_t) j->lv[k].n));
+        json_object_set_new(s, "n", json_integer((json_int_t) LEVEL_N(j, k)));
         json_object_set_new(s, "b_k", aniso_cli_json_number(g->b_k));
         json_object_set_new(s, "rho_k", aniso_cli_json_number(g->rho_k));
         json_object_set_new(s, "rho_k_ci", aniso_cli_json_pair(g->rho_k_ci));
@@ -321,9 +316,8 @@ sweep_json(const job *j, size_t i)
 static json_t *
 direction_json(const job *j, size_t i)
 {
-    const level *top = &j->lv[j->nsweep - 1];
-    const aniso_profile_fit *f = &top->fit[i];
-    const aniso_profile *p = top->prof[i];
+    const aniso_profile_fit *f = FIT(j, i, j->nsweep - 1);
+    const aniso_profile *p = PROF(j, i, j->nsweep - 1);
     json_t *e = json_object();
     size_t k;
     json_object_set_new(e, "angle", json_real(j->angles[i]));
@@ -362,12 +356,12 @@ direction_json(const job *j, size_t i)
 static void
 print_json(const aniso_cli_common *c, const job *j)
 {
-    const level *top = &j->lv[j->nsweep - 1];
+    const size_t top = j->nsweep - 1;
     json_t *o = json_object(), *prov = json_object(), *arr = json_array();
     size_t i;
     json_object_set_new(prov, "aniso_version", json_string(PACKAGE_VERSION));
     json_object_set_new(prov, "command", json_string(aniso_cli_command_line()));
-    json_object_set_new(prov, "path", json_string(aniso_spectrum_path_name(top->prof[0]->path)));
+    json_object_set_new(prov, "path", json_string(aniso_spectrum_path_name(PROF(j, 0, top)->path)));
     json_object_set_new(prov, "blas", json_string(aniso_spectrum_blas_name()));
     json_object_set_new(prov, "fft", json_string(aniso_spectrum_fft_name()));
     json_object_set_new(prov, "seed", json_integer((json_int_t) c->seed));
@@ -377,11 +371,11 @@ print_json(const aniso_cli_common *c, const job *j)
     json_object_set_new(o, "provenance", prov);
     json_object_set_new(o, c->sampler ? "sampler" : "input",
                         json_string(c->sampler ? c->sampler : aniso_cli_inputs_text(c)));
-    json_object_set_new(o, "n", json_integer((json_int_t) top->n));
+    json_object_set_new(o, "n", json_integer((json_int_t) LEVEL_N(j, top)));
     json_object_set_new(o, "d", json_integer((json_int_t) j->d));
     json_object_set_new(o, "realizations", json_integer((json_int_t) j->R));
     json_object_set_new(o, "deterministic", json_boolean(j->deterministic));
-    json_object_set_new(o, "intervals", json_string(aniso_fit_ci_name(top->fit[0].intervals)));
+    json_object_set_new(o, "intervals", json_string(aniso_fit_ci_name(FIT(j, 0, top)->intervals)));
     json_object_set_new(o, "files", json_pack("{s:s,s:s}", "profiles", j->f_prof, "fits",
                                               j->f_fit));
     for (i = 0; i < j->ndir; i++)
