@@ -10,6 +10,7 @@
 #endif
 
 #include "internal.h"
+#include "../spectrum/sweep.h"
 
 /* N values the report can use in [lo, hi], about `ratio` apart. */
 size_t
@@ -705,28 +706,23 @@ growth_figure(rctx *c)
     return fig;
 }
 
-void
-aniso_rpt_section_profiles(rctx *c)
+/* The profiles along every table direction at every profile N, through
+ * the library's sweep; each direction keeps its fits (dr->fit, dr->have)
+ * and its figure at the spectrum N (figs). */
+static void
+measure_profiles(rctx *c, const char **figs)
 {
-    aniso_profile_options po = aniso_profile_options_default();
-    aniso_fit_options fo = aniso_fit_options_default();
-    json_t *arr = json_array(), *pn = json_array();
-    const char *figs[MAX_DIRS];
-    size_t k, i;
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw = NULL;
+    aniso_pointset **sets = calloc(c->npn ? c->npn : 1, sizeof *sets);
+    size_t *at = calloc(c->npn ? c->npn : 1, sizeof *at), m = 0, k, kk, i;
     int st;
 
-    memset(figs, 0, sizeof figs);
-    fo.bootstrap = c->o.bootstrap;
-    fo.seed = c->o.seed;
-    fo.deterministic = c->deterministic;
-    fo.level = CONFIDENCE;
-    json_object_set_new(c->doc, "directions", arr);
-    for (k = 0; k < c->npn; k++)
-        json_array_append_new(pn, json_integer((json_int_t) c->pn[k]));
-    json_object_set_new(json_object_get(c->doc, "settings"), "profile_n", pn);
-
+    if (!sets || !at) {
+        aniso_rpt_problem(c, "profiles", "out of memory");
+        goto out;
+    }
     for (k = 0; k < c->npn; k++) {
-        aniso_pointset *ps = NULL;
         char what[64];
         snprintf(what, sizeof what, "profiles, N = %zu", c->pn[k]);
         aniso_rpt_progress(c, what, 0.13 + 0.25 * (double) k / (double) c->npn);
@@ -734,33 +730,73 @@ aniso_rpt_section_profiles(rctx *c)
          * only, half of them. */
         if ((st = get_set(c, c->pn[k], k == c->ispec ? c->o.spectrum_realizations
                           : (c->o.spectrum_realizations / 2 > 4 ? c->o.spectrum_realizations / 2 : 4),
-                          &ps))) {
+                          &sets[m]))) {
             aniso_rpt_problem_lib(c, "profiles", what, st);
             continue;
         }
+        at[m++] = k;
+    }
+    if (!m)
+        goto out;
+    aniso_profile_sweep_options_default(&so);
+    so.fit.bootstrap = c->o.bootstrap;
+    so.fit.seed = c->o.seed;
+    so.fit.deterministic = c->deterministic;
+    so.fit.level = CONFIDENCE;
+    st = aniso_profile_sweep_alloc(&so, c->d, &sw);
+    for (i = 0; i < c->ndirs && !st; i++)
+        st = aniso_profile_sweep_add_line(sw, c->dirs[i].vec, NULL);
+    if (!st)
+        st = aniso_profile_sweep_run_sets(sw, (const aniso_pointset *const *) sets, m);
+    if (st) {
+        aniso_rpt_problem_lib(c, "profiles", "the profile sweep", st);
+        goto out;
+    }
+    for (kk = 0; kk < m; kk++) {
+        k = at[kk];
         for (i = 0; i < c->ndirs; i++) {
             direction *dr = &c->dirs[i];
-            aniso_profile *p = NULL;
-            if ((st = aniso_profile_line(ps, dr->vec, &po, &p))) {
+            const aniso_profile *p = aniso_profile_sweep_profile(sw, i, kk);
+            const aniso_profile_fit *f = aniso_profile_sweep_fit(sw, i, kk);
+            if (!f) {
                 char w2[160];
-                snprintf(w2, sizeof w2, "profile along %s at N = %zu", dr->label, c->pn[k]);
+                snprintf(w2, sizeof w2, "%s along %s at N = %zu", p ? "fit" : "profile",
+                         dr->label, c->pn[k]);
+                st = aniso_error(aniso_profile_sweep_status(sw, i, kk), "%s",
+                                 aniso_profile_sweep_message(sw, i, kk));
                 aniso_rpt_problem_lib(c, "profiles", w2, st);
                 continue;
             }
-            if ((st = aniso_fit_profile(p, &fo, &dr->fit[k]))) {
-                char w2[160];
-                snprintf(w2, sizeof w2, "fit along %s at N = %zu", dr->label, c->pn[k]);
-                aniso_rpt_problem_lib(c, "profiles", w2, st);
-                aniso_profile_free(p);
+            if ((st = aniso_profile_fit_copy(&dr->fit[k], f))) {
+                aniso_rpt_problem_lib(c, "profiles", "fit copy", st);
                 continue;
             }
             dr->have[k] = 1;
             if (k == c->ispec)
                 figs[i] = profile_figure(c, dr, p, &dr->fit[k], c->pn[k]);
-            aniso_profile_free(p);
         }
-        aniso_pointset_free(ps);
     }
+out:
+    aniso_profile_sweep_free(sw);
+    for (kk = 0; sets && kk < m; kk++)
+        aniso_pointset_free(sets[kk]);
+    free(sets);
+    free(at);
+}
+
+void
+aniso_rpt_section_profiles(rctx *c)
+{
+    json_t *arr = json_array(), *pn = json_array();
+    const char *figs[MAX_DIRS];
+    size_t k, i;
+
+    memset(figs, 0, sizeof figs);
+    json_object_set_new(c->doc, "directions", arr);
+    for (k = 0; k < c->npn; k++)
+        json_array_append_new(pn, json_integer((json_int_t) c->pn[k]));
+    json_object_set_new(json_object_get(c->doc, "settings"), "profile_n", pn);
+    measure_profiles(c, figs);
 
     /* c_k across the sweep, and the JSON rows. */
     for (i = 0; i < c->ndirs; i++) {

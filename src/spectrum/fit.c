@@ -451,6 +451,36 @@ aniso_profile_fit_clear(aniso_profile_fit *f)
     f->nboot = 0;
 }
 
+static double *
+dup_replicates(const double *x, size_t n, int *failed)
+{
+    double *y;
+    if (!x)
+        return NULL;
+    y = malloc((n ? n : 1) * sizeof *y);
+    if (!y)
+        *failed = 1;
+    else if (n)
+        memcpy(y, x, n * sizeof *y);
+    return y;
+}
+
+int
+aniso_profile_fit_copy(aniso_profile_fit *dst, const aniso_profile_fit *src)
+{
+    int failed = 0;
+    *dst = *src;
+    dst->boot_rho = dup_replicates(src->boot_rho, src->nboot, &failed);
+    dst->boot_b = dup_replicates(src->boot_b, src->nboot, &failed);
+    dst->boot_rho_half = dup_replicates(src->boot_rho_half, src->nboot, &failed);
+    dst->boot_gamma = dup_replicates(src->boot_gamma, src->nboot, &failed);
+    if (failed) {
+        aniso_profile_fit_clear(dst);
+        return aniso_error(ANISO_ENOMEM, "fit: out of memory for %zu replicates", src->nboot);
+    }
+    return ANISO_SUCCESS;
+}
+
 int
 aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_profile_fit *out)
 {

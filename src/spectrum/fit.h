@@ -120,6 +120,11 @@ int aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt,
                       aniso_profile_fit *out);
 void aniso_profile_fit_clear(aniso_profile_fit *f);
 
+/* *dst = *src with copies of its replicates of its own; the caller frees
+ * them with aniso_profile_fit_clear(dst).  Returns 0 or ANISO_ENOMEM (dst
+ * then holds no replicates). */
+int aniso_profile_fit_copy(aniso_profile_fit *dst, const aniso_profile_fit *src);
+
 /* The point estimate only, on a mean profile (rho, y, count: nbins values). */
 int aniso_fit_monomial(const double *rho, const double *y, const double *count, size_t nbins,
                        const aniso_fit_options *opt, aniso_profile_fit *out);

@@ -51,7 +51,8 @@ typedef struct {
 typedef struct {
     int status;
     char msg[MSG_SIZE];
-    int have;            /* the profile and fit are stored */
+    int have;            /* the profile is stored */
+    int fitted;          /* and its fit */
     aniso_profile prof;
     aniso_profile_fit fit;
     size_t jlen;         /* stored line values (0 for cones) */
@@ -236,13 +237,18 @@ record_failure(int *status, char *msg, int st)
     aniso_error_clear();
 }
 
-/* Copy p and f into the slot (arrays after the header; pointers NULL). */
+/* Copy p and f (NULL: the fit failed) into the slot (arrays after the
+ * header; pointers NULL). */
 static void
 store(cell_head *c, const aniso_profile *p, const aniso_profile_fit *f)
 {
+    static const aniso_profile_fit none;
     double *x = (double *) (void *) ((char *) c + round_up(sizeof *c));
     size_t nb = p->nbins, R = p->realizations;
     c->have = 1;
+    c->fitted = f != NULL;
+    if (!f)
+        f = &none;
     c->prof = *p;
     c->prof.rho = c->prof.count = c->prof.mean = c->prof.each = c->prof.line = NULL;
     c->fit = *f;
@@ -272,12 +278,14 @@ fit_and_store(const aniso_profile_sweep *s, cell_head *c, aniso_profile *p, int 
 {
     aniso_profile_fit f;
     memset(&f, 0, sizeof f);
-    if (!st)
-        st = aniso_fit_profile(p, &s->o.fit, &f);
-    if (st)
+    if (st) {
         record_failure(&c->status, c->msg, st);
-    else
+    } else if ((st = aniso_fit_profile(p, &s->o.fit, &f))) {
+        record_failure(&c->status, c->msg, st);
+        store(c, p, NULL);
+    } else {
         store(c, p, &f);
+    }
     aniso_profile_fit_clear(&f);
     aniso_profile_free(p);
 }
@@ -565,7 +573,7 @@ const aniso_profile_fit *
 aniso_profile_sweep_fit(const aniso_profile_sweep *s, size_t i, size_t k)
 {
     const cell_head *c = cell_at(s, i, k);
-    return c && c->have ? &c->fit : NULL;
+    return c && c->fitted ? &c->fit : NULL;
 }
 
 int

@@ -85,9 +85,10 @@ size_t aniso_profile_sweep_n(const aniso_profile_sweep *s, size_t k);
 int aniso_profile_sweep_status(const aniso_profile_sweep *s, size_t i, size_t k);
 const char *aniso_profile_sweep_message(const aniso_profile_sweep *s, size_t i, size_t k);
 
-/* The profile and the fit of direction i at the k-th N (NULL when that cell
- * failed).  Both belong to the sweep: valid until aniso_profile_sweep_free,
- * never to be freed or cleared by the caller. */
+/* The profile and the fit of direction i at the k-th N: NULL when the
+ * profile (for both) or the fit (for the fit) failed.  Both belong to the
+ * sweep: valid until aniso_profile_sweep_free, never to be freed or cleared
+ * by the caller (aniso_profile_fit_copy makes a fit of one's own). */
 const aniso_profile *aniso_profile_sweep_profile(const aniso_profile_sweep *s, size_t i,
                                                  size_t k);
 const aniso_profile_fit *aniso_profile_sweep_fit(const aniso_profile_sweep *s, size_t i,

@@ -16,6 +16,7 @@
 #include "integrand.h"
 #include "../theory/model.h"
 #include "../spectrum/profile.h"
+#include "../spectrum/sweep.h"
 #include "../theory/rate.h"
 #include "verify.h"
 #include "modelcheck.h"   /* issue 11 (model) */
@@ -341,16 +342,15 @@ dup_array(const double *x, size_t n)
 }
 
 /* Measure every direction of ds: profiles at each N of the sweep, fits,
- * growth. */
+ * growth (the library's profile sweep, aniso_profile_sweep). */
 static int
 measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
                    const char *name)
 {
-    size_t nv[16], nsweep, k, i;
-    aniso_profile_fit *fits = NULL;
+    size_t nv[16], Rv[16], nsweep, k, i;
+    aniso_profile_sweep *sw = NULL;
+    aniso_profile_sweep_options so;
     int st = ANISO_SUCCESS;
-    aniso_fit_options fo = aniso_fit_options_default();
-    aniso_profile_options po = aniso_profile_options_default();
     int det = aniso_sampler_is_deterministic(s);
     size_t R = det ? 1 : o->profile_realizations;
     size_t Rmax = aniso_sampler_max_realizations(s);
@@ -368,76 +368,48 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     if (nsweep < 2)
         return aniso_error(ANISO_EINVAL, "sampler '%s' has fewer than 2 valid N in %zu..%zu "
                            "for the profile sweep", name, o->profile_n_min, o->profile_n_max);
-    fits = calloc(ds->ndirs * nsweep, sizeof *fits);
-    if (!fits)
-        return aniso_error(ANISO_ENOMEM, "out of memory");
-    fo.bootstrap = 100;
-    fo.seed = o->seed;
-    fo.deterministic = det;
-    fo.level = o->confidence;
-
-    for (k = 0; k < nsweep && !st; k++) {
-        aniso_pointset *ps = NULL;
-        double angles[16], half = 0.0;
-        size_t ncone = 0, cone_idx[16];
-
-        if (o->progress)
-            o->progress(o->progress_ctx, name, "spectrum profiles",
-                        0.3 * (double) k / (double) nsweep);
-        st = aniso_sampler_generate(s, nv[k], R, o->seed, &ps);
-        if (st)
-            break;
-        for (i = 0; i < ds->ndirs; i++)
-            if (!ds->specs[i].lattice && ncone < 16) {
-                angles[ncone] = ds->specs[i].angle;
-                half = ds->specs[i].half_angle;
-                cone_idx[ncone++] = i;
-            }
-        if (ncone) {
-            aniso_profile *cp[16];
-            aniso_profile_options co = po;
-            co.half_angle = half;
-            st = aniso_profile_cones(ps, angles, ncone, &co, cp);
-            for (i = 0; i < ncone && !st; i++) {
-                aniso_verify_direction *d = &ds->dirs[cone_idx[i]];
-                st = aniso_fit_profile(cp[i], &fo, &fits[cone_idx[i] * nsweep + k]);
-                d->nbins[k] = cp[i]->nbins;
-                d->rho[k] = dup_array(cp[i]->rho, cp[i]->nbins);
-                d->mean[k] = dup_array(cp[i]->mean, cp[i]->nbins);
-            }
-            if (!st)
-                for (i = 0; i < ncone; i++)
-                    aniso_profile_free(cp[i]);
-        }
-        for (i = 0; i < ds->ndirs && !st; i++) {
-            aniso_profile *lp = NULL;
+    aniso_profile_sweep_options_default(&so);
+    so.fit.bootstrap = 100;
+    so.fit.seed = o->seed;
+    so.fit.deterministic = det;
+    so.fit.level = o->confidence;
+    so.seed = o->seed;
+    /* The cones share one half-angle (the cone specs all carry the same). */
+    for (i = 0; i < ds->ndirs; i++)
+        if (!ds->specs[i].lattice)
+            so.profile.half_angle = ds->specs[i].half_angle;
+    for (k = 0; k < nsweep; k++)
+        Rv[k] = R;
+    if (o->progress)
+        o->progress(o->progress_ctx, name, "spectrum profiles", 0.0);
+    st = aniso_profile_sweep_alloc(&so, aniso_sampler_dim(s), &sw);
+    for (i = 0; i < ds->ndirs && !st; i++)
+        st = ds->specs[i].lattice ? aniso_profile_sweep_add_line(sw, ds->specs[i].dir, NULL)
+                                  : aniso_profile_sweep_add_cone(sw, ds->specs[i].angle, NULL);
+    if (!st)
+        st = aniso_profile_sweep_run(sw, s, nv, Rv, nsweep);
+    if (!st)
+        st = aniso_profile_sweep_check(sw);
+    for (k = 0; k < nsweep && !st; k++)
+        for (i = 0; i < ds->ndirs; i++) {
+            const aniso_profile *p = aniso_profile_sweep_profile(sw, i, k);
             aniso_verify_direction *d = &ds->dirs[i];
-            if (!ds->specs[i].lattice)
-                continue;
-            st = aniso_profile_line(ps, ds->specs[i].dir, &po, &lp);
-            if (st)
-                break;
-            st = aniso_fit_profile(lp, &fo, &fits[i * nsweep + k]);
-            d->nbins[k] = lp->nbins;
-            d->rho[k] = dup_array(lp->rho, lp->nbins);
-            d->mean[k] = dup_array(lp->mean, lp->nbins);
-            d->jmax[k] = lp->jmax;
-            d->line[k] = dup_array(lp->line, lp->jmax + 1);
-            aniso_profile_free(lp);
+            d->nbins[k] = p->nbins;
+            d->rho[k] = dup_array(p->rho, p->nbins);
+            d->mean[k] = dup_array(p->mean, p->nbins);
+            if (ds->specs[i].lattice) {
+                d->jmax[k] = p->jmax;
+                d->line[k] = dup_array(p->line, p->jmax + 1);
+            }
         }
-        aniso_pointset_free(ps);
-    }
 
     for (i = 0; i < ds->ndirs && !st; i++) {
         aniso_verify_direction *d = &ds->dirs[i];
-        const aniso_profile_fit *top = &fits[i * nsweep + nsweep - 1];
-        double nvd[16];
+        const aniso_profile_fit *top = aniso_profile_sweep_fit(sw, i, nsweep - 1);
         aniso_growth g;
         d->nsweep = nsweep;
-        for (k = 0; k < nsweep; k++) {
+        for (k = 0; k < nsweep; k++)
             d->n[k] = nv[k];
-            nvd[k] = (double) nv[k];
-        }
         d->b_k = top->b_k;
         d->b_k_ci[0] = top->b_k_ci[0];
         d->b_k_ci[1] = top->b_k_ci[1];
@@ -461,14 +433,15 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
         d->gamma_k = top->gamma_k;
         d->g_k = d->g_k_ci[0] = d->g_k_ci[1] = NAN;
         d->g_used = 0.0;
-        if (aniso_fit_gamma_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
+        if (aniso_profile_sweep_growth(sw, i, o->confidence, ANISO_GROWTH_LEVEL, &g) == 0) {
             d->g_k = g.c_k;
             d->g_k_ci[0] = g.c_k_ci[0];
             d->g_k_ci[1] = g.c_k_ci[1];
             d->g_used = aniso_modelcheck_snap_growth(d->g_k, d->g_k_ci);
         } else
             aniso_error_clear();
-        if (!d->flat && aniso_fit_growth(nvd, &fits[i * nsweep], nsweep, o->confidence, &g) == 0) {
+        if (!d->flat
+            && aniso_profile_sweep_growth(sw, i, o->confidence, ANISO_GROWTH_KNEE, &g) == 0) {
             d->c_k = g.c_k;
             d->c_k_ci[0] = g.c_k_ci[0];
             d->c_k_ci[1] = g.c_k_ci[1];
@@ -543,9 +516,7 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
             }
         }
     }
-    for (i = 0; i < ds->ndirs * nsweep; i++)
-        aniso_profile_fit_clear(&fits[i]);
-    free(fits);
+    aniso_profile_sweep_free(sw);
     return st;
 }
 
