@@ -22,7 +22,7 @@
 #ifdef HAVE_OPENBLAS
 /* OpenBLAS's thread control (declared here: its cblas.h clashes with GSL's). */
 void openblas_set_num_threads(int num_threads);
-int openblas_get_num_threads(void);
+int openblas_get_parallel(void);
 #endif
 
 /* Phase tables are re-anchored with a direct sin/cos every this many
@@ -37,6 +37,18 @@ int openblas_get_num_threads(void);
 #define RATE_GEMM 4e10
 #define RATE_OTHER 5e9
 
+typedef struct workspace workspace;
+
+/* What a plan's executions reuse: allocated on first need, kept until the
+ * plan is freed (the FFTW contract: plan once, execute many). */
+typedef struct {
+    double *buf;                /* cap realisations' half planes */
+    size_t cap;
+    double *sum;                /* the running sum over realisations */
+    workspace **ws;             /* one per OpenMP thread, made by that thread */
+    size_t nws;
+} plan_buffers;
+
 struct aniso_spectrum_plan {
     size_t n, d, K, dims[2];
     aniso_spectrum_path path;   /* resolved: exact or nufft */
@@ -45,6 +57,7 @@ struct aniso_spectrum_plan {
     size_t block;               /* realisations per reduction block */
     aniso_nufft *nufft;
     double bound;
+    plan_buffers *mem;          /* written by execute: one execution at a time */
 };
 
 struct aniso_spectrum {
@@ -114,6 +127,53 @@ exact_seconds(size_t n, size_t K)
     return 8.0 * m * m * n / RATE_GEMM + 20.0 * m * n / RATE_OTHER;
 }
 
+/* The buffers of a plan of window K: the sum now, the rest on first use. */
+static plan_buffers *
+plan_buffers_alloc(size_t K)
+{
+    plan_buffers *m = calloc(1, sizeof *m);
+    size_t threads = 1;
+#ifdef _OPENMP
+    threads = (size_t) omp_get_max_threads();
+#endif
+    if (!m)
+        return NULL;
+    m->sum = malloc(sizeof(double) * (2 * K + 1) * (K + 1));
+    m->ws = calloc(threads, sizeof *m->ws);
+    m->nws = threads;
+    if (!m->sum || !m->ws) {
+        free(m->sum);
+        free(m->ws);
+        free(m);
+        return NULL;
+    }
+    return m;
+}
+
+/* OpenBLAS must run single-threaded under aniso, which parallelises over
+ * realisations and work items itself (and whose sums must not depend on a
+ * thread count).  An OpenMP build of OpenBLAS does so by itself inside
+ * those parallel regions; the pthread build (Debian's default,
+ * libopenblas0-pthread) has no per-call control, so it is set to one
+ * thread once, the first time a plan is made, and left so: setting and
+ * restoring it around every execution races when executions run in
+ * parallel work items. */
+static void
+blas_single_threaded(void)
+{
+#ifdef HAVE_OPENBLAS
+    static int done;
+#pragma omp critical(aniso_spectrum_blas_threads)
+    {
+        if (!done) {
+            if (openblas_get_parallel() != 2)
+                openblas_set_num_threads(1);
+            done = 1;
+        }
+    }
+#endif
+}
+
 int
 aniso_spectrum_plan_alloc(const aniso_spectrum_options *opt, size_t n, size_t d,
                           aniso_spectrum_plan **out)
@@ -144,8 +204,11 @@ aniso_spectrum_plan_alloc(const aniso_spectrum_options *opt, size_t n, size_t d,
         return aniso_error(ANISO_EINVAL, "spectrum: tolerance %g not in [0, 1)", opt->tol);
 
     p = calloc(1, sizeof *p);
-    if (!p)
+    if (!p || !(p->mem = plan_buffers_alloc(K))) {
+        free(p);
         return aniso_error(ANISO_ENOMEM, "spectrum: out of memory");
+    }
+    blas_single_threaded();
     p->n = n;
     p->d = d;
     p->K = K;
@@ -172,7 +235,7 @@ aniso_spectrum_plan_alloc(const aniso_spectrum_options *opt, size_t n, size_t d,
     if (p->path != ANISO_SPECTRUM_EXACT) {
         st = aniso_nufft_alloc(2, K, opt->tol, &p->nufft);
         if (st && p->path == ANISO_SPECTRUM_NUFFT) {
-            free(p);
+            aniso_spectrum_plan_free(p);
             return aniso_error_prefix(st, "spectrum");
         }
         if (st) {
@@ -197,11 +260,22 @@ aniso_spectrum_plan_alloc(const aniso_spectrum_options *opt, size_t n, size_t d,
     return ANISO_SUCCESS;
 }
 
+static void work_free(workspace *w);
+
 void
 aniso_spectrum_plan_free(aniso_spectrum_plan *p)
 {
+    size_t i;
     if (!p)
         return;
+    if (p->mem) {
+        for (i = 0; i < p->mem->nws; i++)
+            work_free(p->mem->ws[i]);
+        free(p->mem->ws);
+        free(p->mem->buf);
+        free(p->mem->sum);
+        free(p->mem);
+    }
     aniso_nufft_free(p->nufft);
     free(p);
 }
@@ -220,10 +294,10 @@ aniso_spectrum_plan_error_bound(const aniso_spectrum_plan *p)
 
 /* ---- exact path ------------------------------------------------------ */
 
-typedef struct {
+struct workspace {
     double *ax, *by, *cmat, *tc, *xs;
     aniso_nufft_work *nw;
-} workspace;
+};
 
 static void
 work_free(workspace *w)
@@ -413,13 +487,11 @@ aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *
                             aniso_spectrum_each_fn fn, void *user, aniso_spectrum **out)
 {
     const size_t K = p->K, M = K + 1, hsize = (2 * K + 1) * M;
-    size_t R, first, i;
-    double *buf = NULL, *sum = NULL;
+    plan_buffers *mem = p->mem;
+    size_t R, first, i, need;
+    double *buf, *sum = mem->sum;
     aniso_spectrum *s = NULL;
-    int st = ANISO_SUCCESS;
-#ifdef HAVE_OPENBLAS
-    int blas_threads = openblas_get_num_threads();
-#endif
+    int st = ANISO_SUCCESS, threads = (int) mem->nws;
 
     if (out)
         *out = NULL;
@@ -431,22 +503,35 @@ aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *
                            "n = %zu, d = %zu", p->n, p->d, aniso_pointset_n(ps),
                            aniso_pointset_dim(ps));
     R = aniso_pointset_realizations(ps);
-    buf = malloc(sizeof(double) * hsize * (p->block < R ? p->block : R));
-    sum = calloc(hsize, sizeof(double));
-    if (!buf || !sum) {
-        st = aniso_error(ANISO_ENOMEM, "spectrum: out of memory for K = %zu", K);
-        goto done;
+    need = p->block < R ? p->block : R;
+    if (need > mem->cap) {
+        double *nb = realloc(mem->buf, sizeof(double) * hsize * need);
+        if (!nb)
+            return aniso_error(ANISO_ENOMEM, "spectrum: out of memory for K = %zu", K);
+        mem->buf = nb;
+        mem->cap = need;
     }
-#ifdef HAVE_OPENBLAS
-    openblas_set_num_threads(1);
+    buf = mem->buf;
+    memset(sum, 0, sizeof(double) * hsize);
+#ifdef _OPENMP
+    if (omp_get_max_threads() < threads)
+        threads = omp_get_max_threads();
 #endif
     for (first = 0; first < R && !st; first += p->block) {
         const size_t count = R - first < p->block ? R - first : p->block;
         int failed = 0;
-#pragma omp parallel reduction(| : failed)
+#pragma omp parallel num_threads(threads) reduction(| : failed)
         {
-            workspace *w = work_alloc(p);
+            /* This thread's workspace, made the first time it is needed. */
+            size_t t = 0;
+            workspace *w;
             long j;
+#ifdef _OPENMP
+            t = (size_t) omp_get_thread_num();
+#endif
+            if (!mem->ws[t])
+                mem->ws[t] = work_alloc(p);
+            w = mem->ws[t];
 #pragma omp for schedule(dynamic, 1)
             for (j = 0; j < (long) count; j++) {
                 if (!w) {
@@ -456,7 +541,6 @@ aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *
                 one_realisation(p, w, aniso_pointset_const_data(ps, first + (size_t) j),
                                 buf + (size_t) j * hsize);
             }
-            work_free(w);
         }
         if (failed) {
             st = aniso_error(ANISO_ENOMEM, "spectrum: out of memory for the workspace");
@@ -472,16 +556,11 @@ aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *
                 st = fn(first + i, b, user);
         }
     }
-#ifdef HAVE_OPENBLAS
-    openblas_set_num_threads(blas_threads);
-#endif
     if (st || !out)
-        goto done;
+        return st;
     s = result_alloc(p->n, p->d, R, K);
-    if (!s) {
-        st = aniso_error(ANISO_ENOMEM, "spectrum: out of memory for the result");
-        goto done;
-    }
+    if (!s)
+        return aniso_error(ANISO_ENOMEM, "spectrum: out of memory for the result");
     s->dims[0] = p->dims[0];
     s->dims[1] = p->dims[1];
     s->path = p->path;
@@ -503,9 +582,6 @@ aniso_spectrum_execute_each(const aniso_spectrum_plan *p, const aniso_pointset *
         s->values[K * W + K] = (double) p->n;
     }
     *out = s;
-done:
-    free(buf);
-    free(sum);
     return st;
 }
 

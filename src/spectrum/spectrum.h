@@ -29,6 +29,14 @@
  * inside), each into its own buffer, and are summed in realisation order,
  * so the result is bit-identical whatever the thread count.  FFT plans are
  * made once with FFTW_ESTIMATE.
+ *
+ * Plans (the FFTW contract): a plan owns everything its executions need
+ * (FFT plans, per-thread workspaces, the realisation buffers), made once
+ * and reused by every execution, so executing allocates only the result.
+ * Execute one plan from one thread at a time; different plans may run
+ * at once (in parallel work items, say).  OpenBLAS is made single-threaded
+ * the first time a plan is made (its pthread build has no per-call
+ * control; aniso parallelises itself) and left so.
  */
 #ifndef ANISO_SPECTRUM_H
 #define ANISO_SPECTRUM_H
