@@ -2,12 +2,18 @@
  * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_profile.c: line spectra along lattice directions (against the 2-D
  * spectrum at j (p, q) and a naive sum in 4-D), the NUFFT line path, PSA's
- * radial statistics, cone profiles against the spectrum they average, and
- * lattice-direction detection. */
+ * radial statistics, cone profiles against the spectrum they average,
+ * lattice-direction detection, and the profile sweep against its parts
+ * (same bits, any thread count, failures kept where they happen). */
 #include <config.h>
 
 #include <check.h>
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#else
+#define omp_set_num_threads(t) ((void) (t))
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,6 +23,7 @@
 #include "core/rng.h"
 #include "samplers/sampler.h"
 #include "spectrum/spectrum.h"
+#include "spectrum/sweep.h"
 
 #include "testutil.h"
 
@@ -274,6 +281,185 @@ START_TEST(test_lattice_detection_and_directions)
 }
 END_TEST
 
+
+/* ---- the profile sweep ---------------------------------------------------- */
+
+static int
+same_doubles(const double *a, const double *b, size_t n)
+{
+    return n == 0 || memcmp(a, b, n * sizeof *a) == 0;
+}
+
+/* The bits of two profiles and two fits agree (scalars and arrays). */
+static void
+assert_same(const aniso_profile *p, const aniso_profile *q, const aniso_profile_fit *f,
+            const aniso_profile_fit *g)
+{
+    ck_assert_uint_eq(p->nbins, q->nbins);
+    ck_assert_uint_eq(p->realizations, q->realizations);
+    ck_assert_int_eq(p->lattice, q->lattice);
+    ck_assert(same_doubles(p->rho, q->rho, p->nbins));
+    ck_assert(same_doubles(p->count, q->count, p->nbins));
+    ck_assert(same_doubles(p->mean, q->mean, p->nbins));
+    ck_assert(same_doubles(p->each, q->each, p->nbins * p->realizations));
+    ck_assert_uint_eq(p->line ? p->jmax : 0, q->line ? q->jmax : 0);
+    if (p->line)
+        ck_assert(same_doubles(p->line, q->line, p->jmax + 1));
+    ck_assert(memcmp(&p->angle, &q->angle, sizeof p->angle) == 0);
+    ck_assert(memcmp(&f->b_k, &g->b_k, sizeof f->b_k) == 0);
+    ck_assert(memcmp(&f->gamma_k, &g->gamma_k, sizeof f->gamma_k) == 0);
+    ck_assert(memcmp(f->b_k_ci, g->b_k_ci, sizeof f->b_k_ci) == 0);
+    ck_assert(memcmp(&f->rho_k, &g->rho_k, sizeof f->rho_k) == 0);
+    ck_assert_uint_eq(f->nboot, g->nboot);
+    ck_assert(same_doubles(f->boot_b, g->boot_b, f->nboot));
+    ck_assert(same_doubles(f->boot_rho, g->boot_rho, f->nboot));
+}
+
+static aniso_profile_sweep *
+small_sweep(aniso_sampler *smp, const size_t *n, const size_t *R, size_t count)
+{
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw;
+    const long axis[2] = { 1, 0 };
+    aniso_profile_sweep_options_default(&so);
+    so.seed = 7;
+    so.fit.seed = 7;
+    so.fit.bootstrap = 20;
+    so.profile.freq = 24;
+    ck_assert_int_eq(aniso_profile_sweep_alloc(&so, 2, &sw), 0);
+    ck_assert_int_eq(aniso_profile_sweep_add_line(sw, axis, NULL), 0);
+    ck_assert_int_eq(aniso_profile_sweep_add_angle(sw, 45.0, NULL), 0);   /* lattice (1,1) */
+    ck_assert_int_eq(aniso_profile_sweep_add_cone(sw, 30.0, NULL), 0);
+    ck_assert_int_eq(aniso_profile_sweep_add_angle(sw, 70.0, NULL), 0);   /* a cone */
+    ck_assert_int_eq(aniso_profile_sweep_run(sw, smp, n, R, count), 0);
+    ck_assert_int_eq(aniso_profile_sweep_check(sw), 0);
+    return sw;
+}
+
+/* The sweep is the building blocks run in order: the same point sets
+ * (seed 7), aniso_profile_line / aniso_profile_cones and aniso_fit_profile
+ * give the same bits, and the growth is aniso_fit_growth of those fits. */
+START_TEST(test_sweep_equals_its_parts)
+{
+    const size_t n[3] = { 64, 256, 1024 }, R[3] = { 4, 4, 6 };
+    aniso_sampler *smp;
+    aniso_profile_sweep *sw;
+    aniso_profile_fit direct[3][4];
+    aniso_profile_sweep_options so;
+    double nv[3];
+    size_t k, i;
+    ck_assert_int_eq(aniso_sampler_alloc("jitter", 2, &smp), 0);
+    sw = small_sweep(smp, n, R, 3);
+    aniso_profile_sweep_options_default(&so);
+    so.fit.seed = 7;
+    so.fit.bootstrap = 20;
+    so.profile.freq = 24;
+    ck_assert_uint_eq(aniso_profile_sweep_count(sw), 3);
+    ck_assert_uint_eq(aniso_profile_sweep_ndirections(sw), 4);
+    for (k = 0; k < 3; k++) {
+        aniso_pointset *ps;
+        aniso_profile *p[4], *cones[2];
+        const long axis[2] = { 1, 0 }, diag[2] = { 1, 1 };
+        const double ca[2] = { 30.0, 70.0 };
+        ck_assert_uint_eq(aniso_profile_sweep_n(sw, k), n[k]);
+        ck_assert_int_eq(aniso_sampler_generate(smp, n[k], R[k], 7, &ps), 0);
+        ck_assert_int_eq(aniso_profile_line(ps, axis, &so.profile, &p[0]), 0);
+        ck_assert_int_eq(aniso_profile_line(ps, diag, &so.profile, &p[1]), 0);
+        p[1]->angle = 45.0;
+        ck_assert_int_eq(aniso_profile_cones(ps, ca, 2, &so.profile, cones), 0);
+        p[2] = cones[0];
+        p[3] = cones[1];
+        for (i = 0; i < 4; i++) {
+            ck_assert_int_eq(aniso_fit_profile(p[i], &so.fit, &direct[k][i]), 0);
+            ck_assert_int_eq(aniso_profile_sweep_status(sw, i, k), 0);
+            assert_same(aniso_profile_sweep_profile(sw, i, k), p[i],
+                        aniso_profile_sweep_fit(sw, i, k), &direct[k][i]);
+            aniso_profile_free(p[i]);
+        }
+        aniso_pointset_free(ps);
+        nv[k] = (double) n[k];
+    }
+    for (i = 0; i < 4; i++) {
+        aniso_profile_fit col[3];
+        aniso_growth a, b;
+        int sa, sb;
+        for (k = 0; k < 3; k++)
+            col[k] = direct[k][i];
+        sa = aniso_fit_growth(nv, col, 3, 0.95, &a);
+        sb = aniso_profile_sweep_growth(sw, i, 0.95, ANISO_GROWTH_KNEE, &b);
+        ck_assert_int_eq(sa, sb);
+        if (!sa)
+            ck_assert(memcmp(&a.c_k, &b.c_k, sizeof a.c_k) == 0);
+        aniso_error_clear();
+    }
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < 4; i++)
+            aniso_profile_fit_clear(&direct[k][i]);
+    aniso_profile_sweep_free(sw);
+    aniso_sampler_free(smp);
+}
+END_TEST
+
+/* Same bits with one thread and with two (the work items are the N). */
+START_TEST(test_sweep_same_bits_any_threads)
+{
+    const size_t n[3] = { 64, 256, 1024 }, R[3] = { 4, 4, 4 };
+    aniso_sampler *smp;
+    aniso_profile_sweep *one, *two;
+    size_t k, i;
+    ck_assert_int_eq(aniso_sampler_alloc("multijitter", 2, &smp), 0);
+    omp_set_num_threads(1);
+    one = small_sweep(smp, n, R, 3);
+    omp_set_num_threads(2);
+    two = small_sweep(smp, n, R, 3);
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < 4; i++)
+            assert_same(aniso_profile_sweep_profile(one, i, k),
+                        aniso_profile_sweep_profile(two, i, k),
+                        aniso_profile_sweep_fit(one, i, k), aniso_profile_sweep_fit(two, i, k));
+    aniso_profile_sweep_free(one);
+    aniso_profile_sweep_free(two);
+    aniso_sampler_free(smp);
+}
+END_TEST
+
+/* A failure is kept where it happened and the rest is measured: jitter
+ * cannot make N = 50 (not a square), so that N's cells carry the
+ * sampler's error, the other N are complete, and check reports it. */
+START_TEST(test_sweep_keeps_failures)
+{
+    const size_t n[2] = { 64, 50 }, R[2] = { 2, 2 };
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw;
+    aniso_sampler *smp;
+    const long axis[2] = { 1, 0 };
+    ck_assert_int_eq(aniso_sampler_alloc("jitter", 2, &smp), 0);
+    aniso_profile_sweep_options_default(&so);
+    so.fit.bootstrap = 10;
+    ck_assert_int_eq(aniso_profile_sweep_alloc(&so, 2, &sw), 0);
+    ck_assert_int_ne(aniso_profile_sweep_add_angle(sw, NAN, NULL), 0);
+    ck_assert_int_eq(aniso_profile_sweep_add_line(sw, axis, NULL), 0);
+    ck_assert_int_eq(aniso_profile_sweep_run(sw, smp, n, R, 2), 0);
+    ck_assert_int_eq(aniso_profile_sweep_status(sw, 0, 0), 0);
+    ck_assert_ptr_nonnull(aniso_profile_sweep_fit(sw, 0, 0));
+    ck_assert_int_ne(aniso_profile_sweep_status(sw, 0, 1), 0);
+    ck_assert_ptr_null(aniso_profile_sweep_profile(sw, 0, 1));
+    ck_assert(strstr(aniso_profile_sweep_message(sw, 0, 1), "50") != NULL);
+    ck_assert_int_eq(aniso_profile_sweep_check(sw), aniso_profile_sweep_status(sw, 0, 1));
+    ck_assert(strstr(aniso_error_message(), "50") != NULL);
+    /* one fitted N: no growth */
+    {
+        aniso_growth g;
+        ck_assert_int_ne(aniso_profile_sweep_growth(sw, 0, 0.95, ANISO_GROWTH_KNEE, &g), 0);
+    }
+    /* a sweep runs once */
+    ck_assert_int_ne(aniso_profile_sweep_run(sw, smp, n, R, 2), 0);
+    aniso_error_clear();
+    aniso_profile_sweep_free(sw);
+    aniso_sampler_free(smp);
+}
+END_TEST
+
 static Suite *
 suite(void)
 {
@@ -287,6 +473,9 @@ suite(void)
     tcase_add_test(t, test_cones_average_the_spectrum);
     tcase_add_test(t, test_line_profile_bins);
     tcase_add_test(t, test_lattice_detection_and_directions);
+    tcase_add_test(t, test_sweep_equals_its_parts);
+    tcase_add_test(t, test_sweep_same_bits_any_threads);
+    tcase_add_test(t, test_sweep_keeps_failures);
     suite_add_tcase(s, t);
     return s;
 }

@@ -929,16 +929,58 @@ scan_figures(rctx *c, json_t *sec, size_t n, size_t na, double cone_half, const 
     free(nm);
 }
 
+/* The scan's profiles and fits at one N, through the library's sweep
+ * (the caller frees *out): an error status when a profile failed; a fit
+ * that failed is a problem of its own, its ok[i] left 0. */
+static int
+scan_measure(rctx *c, const aniso_pointset *ps, const double *ang, size_t na,
+             aniso_profile_sweep **out, const aniso_profile **pr, aniso_profile_fit *fits,
+             int *ok)
+{
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw = NULL;
+    size_t i;
+    int st;
+    aniso_profile_sweep_options_default(&so);
+    so.fit.bootstrap = c->o.bootstrap;
+    so.fit.seed = c->o.seed;
+    so.fit.deterministic = c->deterministic;
+    so.fit.level = CONFIDENCE;
+    st = aniso_profile_sweep_alloc(&so, aniso_pointset_dim(ps), &sw);
+    *out = sw;
+    for (i = 0; i < na && !st; i++)
+        st = aniso_profile_sweep_add_angle(sw, ang[i], NULL);
+    if (!st)
+        st = aniso_profile_sweep_run_sets(sw, &ps, 1);
+    for (i = 0; i < na && !st; i++)
+        if (!(pr[i] = aniso_profile_sweep_profile(sw, i, 0)))
+            st = aniso_error(aniso_profile_sweep_status(sw, i, 0), "%s",
+                             aniso_profile_sweep_message(sw, i, 0));
+    for (i = 0; i < na && !st; i++) {
+        const aniso_profile_fit *f = aniso_profile_sweep_fit(sw, i, 0);
+        if (f) {
+            fits[i] = *f;
+            ok[i] = 1;
+        } else {
+            char w[64];
+            snprintf(w, sizeof w, "fit at %.4g°", ang[i]);
+            aniso_error(aniso_profile_sweep_status(sw, i, 0), "%s",
+                        aniso_profile_sweep_message(sw, i, 0));
+            aniso_rpt_problem_lib(c, "angular scan", w, ANISO_ENOCONV);
+        }
+    }
+    return st;
+}
+
 void
 aniso_rpt_section_scan(rctx *c)
 {
-    aniso_profile_options po = aniso_profile_options_default();
-    aniso_fit_options fo = aniso_fit_options_default();
     size_t na = c->o.scan_angles, i, n;
     double *ang = NULL, *b = NULL, *blo = NULL, *bhi = NULL, *nk = NULL, *nlo = NULL, *nhi = NULL;
     double *bout = NULL, *nout = NULL;
-    aniso_profile **pr = NULL;
+    const aniso_profile **pr = NULL;
     aniso_profile_fit *fits = NULL;
+    aniso_profile_sweep *sw = NULL;
     int *flags = NULL, *ok = NULL, st;
     aniso_pointset *ps = NULL;
     json_t *sec, *arr;
@@ -974,22 +1016,9 @@ aniso_rpt_section_scan(rctx *c)
         aniso_rpt_problem_lib(c, "angular scan", "points", st);
         goto out;
     }
-    if ((st = aniso_profile_directions(ps, ang, na, &po, pr))) {
+    if ((st = scan_measure(c, ps, ang, na, &sw, pr, fits, ok))) {
         aniso_rpt_problem_lib(c, "angular scan", "profiles", st);
         goto out;
-    }
-    fo.bootstrap = c->o.bootstrap;
-    fo.seed = c->o.seed;
-    fo.deterministic = c->deterministic;
-    fo.level = CONFIDENCE;
-    for (i = 0; i < na; i++) {
-        if (aniso_fit_profile(pr[i], &fo, &fits[i]) == ANISO_SUCCESS)
-            ok[i] = 1;
-        else {
-            char w[64];
-            snprintf(w, sizeof w, "fit at %.4g°", ang[i]);
-            aniso_rpt_problem_lib(c, "angular scan", w, ANISO_ENOCONV);
-        }
     }
     scan_outliers(fits, ok, na, flags);
     for (i = 0; i < na; i++) {
@@ -1031,13 +1060,8 @@ aniso_rpt_section_scan(rctx *c)
         scan_figures(c, sec, n, na, cone_half, &sc);
     }
 out:
-    if (pr)
-        for (i = 0; i < na; i++)
-            aniso_profile_free(pr[i]);
-    if (fits)
-        for (i = 0; i < na; i++)
-            if (ok && ok[i])
-                aniso_profile_fit_clear(&fits[i]);
+    /* The profiles and fits belong to the sweep. */
+    aniso_profile_sweep_free(sw);
     aniso_pointset_free(ps);
     free(ang);
     free(pr);
