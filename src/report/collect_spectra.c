@@ -706,6 +706,18 @@ growth_figure(rctx *c)
     return fig;
 }
 
+/* The report's profile sweep: the library's profiles, fits at the report's
+ * bootstrap, seed and confidence. */
+static void
+sweep_options(const rctx *c, aniso_profile_sweep_options *so)
+{
+    aniso_profile_sweep_options_default(so);
+    so->fit.bootstrap = c->o.bootstrap;
+    so->fit.seed = c->o.seed;
+    so->fit.deterministic = c->deterministic;
+    so->fit.level = CONFIDENCE;
+}
+
 /* The profiles along every table direction at every profile N, through
  * the library's sweep; each direction keeps its fits (dr->fit, dr->have)
  * and its figure at the spectrum N (figs). */
@@ -738,11 +750,7 @@ measure_profiles(rctx *c, const char **figs)
     }
     if (!m)
         goto out;
-    aniso_profile_sweep_options_default(&so);
-    so.fit.bootstrap = c->o.bootstrap;
-    so.fit.seed = c->o.seed;
-    so.fit.deterministic = c->deterministic;
-    so.fit.level = CONFIDENCE;
+    sweep_options(c, &so);
     st = aniso_profile_sweep_alloc(&so, c->d, &sw);
     for (i = 0; i < c->ndirs && !st; i++)
         st = aniso_profile_sweep_add_line(sw, c->dirs[i].vec, NULL);
@@ -941,11 +949,7 @@ scan_measure(rctx *c, const aniso_pointset *ps, const double *ang, size_t na,
     aniso_profile_sweep *sw = NULL;
     size_t i;
     int st;
-    aniso_profile_sweep_options_default(&so);
-    so.fit.bootstrap = c->o.bootstrap;
-    so.fit.seed = c->o.seed;
-    so.fit.deterministic = c->deterministic;
-    so.fit.level = CONFIDENCE;
+    sweep_options(c, &so);
     st = aniso_profile_sweep_alloc(&so, aniso_pointset_dim(ps), &sw);
     *out = sw;
     for (i = 0; i < na && !st; i++)

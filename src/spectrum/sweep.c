@@ -143,30 +143,33 @@ aniso_profile_sweep_add_line(aniso_profile_sweep *s, const long *dir, size_t *in
     return add(s, &dr, index);
 }
 
+/* An angle needs the options' plane to exist and the angle to be finite. */
 static int
-check_plane(const aniso_profile_sweep *s)
+check_angle(const aniso_profile_sweep *s, double angle)
 {
     const aniso_profile_options *o = &s->o.profile;
     if (s->d < 2 || o->dims[0] >= s->d || o->dims[1] >= s->d || o->dims[0] == o->dims[1])
         return aniso_error(ANISO_EINVAL, "profile: plane %zu,%zu invalid for d = %zu",
                            o->dims[0], o->dims[1], s->d);
+    if (!isfinite(angle))
+        return aniso_error(ANISO_EINVAL, "profile: angle %g is not finite", angle);
     return ANISO_SUCCESS;
 }
 
-int
-aniso_profile_sweep_add_angle(aniso_profile_sweep *s, double angle, size_t *index)
+/* An angle in the options' plane: a lattice line when `lattice` allows it
+ * and the angle is a lattice direction, a cone otherwise. */
+static int
+add_planar(aniso_profile_sweep *s, double angle, int lattice, size_t *index)
 {
     const aniso_profile_options *o = &s->o.profile;
     long maxl = o->max_lattice == 0 ? 8 : o->max_lattice, p, q;
     direction dr;
     int st;
-    if ((st = check_plane(s)))
+    if ((st = check_angle(s, angle)))
         return st;
-    if (!isfinite(angle))
-        return aniso_error(ANISO_EINVAL, "profile: angle %g is not finite", angle);
     memset(&dr, 0, sizeof dr);
     dr.angle = angle;
-    if (aniso_profile_lattice_direction(angle, maxl, &p, &q)) {
+    if (lattice && aniso_profile_lattice_direction(angle, maxl, &p, &q)) {
         dr.lattice = 1;
         dr.angle_set = 1;
         dr.dir[o->dims[0]] = p;
@@ -176,17 +179,15 @@ aniso_profile_sweep_add_angle(aniso_profile_sweep *s, double angle, size_t *inde
 }
 
 int
+aniso_profile_sweep_add_angle(aniso_profile_sweep *s, double angle, size_t *index)
+{
+    return add_planar(s, angle, 1, index);
+}
+
+int
 aniso_profile_sweep_add_cone(aniso_profile_sweep *s, double angle, size_t *index)
 {
-    direction dr;
-    int st;
-    if ((st = check_plane(s)))
-        return st;
-    if (!isfinite(angle))
-        return aniso_error(ANISO_EINVAL, "profile: angle %g is not finite", angle);
-    memset(&dr, 0, sizeof dr);
-    dr.angle = angle;
-    return add(s, &dr, index);
+    return add_planar(s, angle, 0, index);
 }
 
 /* ---- the run ---------------------------------------------------------------- */
@@ -393,7 +394,7 @@ attach(aniso_profile_sweep *s)
 }
 
 static int
-run(aniso_profile_sweep *s, run_ctx *rc, size_t count)
+run_items(aniso_profile_sweep *s, run_ctx *rc, size_t count)
 {
     size_t i, k, at;
     int st;
@@ -445,12 +446,21 @@ run(aniso_profile_sweep *s, run_ctx *rc, size_t count)
     return ANISO_SUCCESS;
 }
 
+/* The run, and its scratch freed. */
+static int
+run(aniso_profile_sweep *s, run_ctx *rc, size_t count)
+{
+    int st = run_items(s, rc, count);
+    free(rc->cone_angles);
+    free(rc->cone_index);
+    return st;
+}
+
 int
 aniso_profile_sweep_run(aniso_profile_sweep *s, aniso_sampler *smp, const size_t *n,
                         const size_t *realizations, size_t count)
 {
     run_ctx rc;
-    int st;
     if (!s || !smp || (count && (!n || !realizations)))
         return aniso_error(ANISO_EINVAL, "profile sweep: missing argument");
     if (aniso_sampler_dim(smp) != s->d)
@@ -461,10 +471,7 @@ aniso_profile_sweep_run(aniso_profile_sweep *s, aniso_sampler *smp, const size_t
     rc.smp = smp;
     rc.n = n;
     rc.R = realizations;
-    st = run(s, &rc, count);
-    free(rc.cone_angles);
-    free(rc.cone_index);
-    return st;
+    return run(s, &rc, count);
 }
 
 int
@@ -473,7 +480,6 @@ aniso_profile_sweep_run_sets(aniso_profile_sweep *s, const aniso_pointset *const
 {
     run_ctx rc;
     size_t k;
-    int st;
     if (!s || (count && !sets))
         return aniso_error(ANISO_EINVAL, "profile sweep: missing argument");
     for (k = 0; k < count; k++)
@@ -483,10 +489,7 @@ aniso_profile_sweep_run_sets(aniso_profile_sweep *s, const aniso_pointset *const
     memset(&rc, 0, sizeof rc);
     rc.s = s;
     rc.sets = sets;
-    st = run(s, &rc, count);
-    free(rc.cone_angles);
-    free(rc.cone_index);
-    return st;
+    return run(s, &rc, count);
 }
 
 /* ---- results ---------------------------------------------------------------- */
