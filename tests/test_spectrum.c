@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* test_spectrum.c: periodograms against a naive direct sum, the NUFFT path
- * against the exact path, thread-count independence, and expected spectra
- * of the built-in samplers against their closed forms
+ * against the exact path, thread-count independence, a plan reused over many
+ * executions, and expected spectra of the built-in samplers against their
+ * closed forms
  * (doc/theory.md section 1, samplers-notes section 4).
  *
  * Statistical tolerances.  At a fixed nu != 0 the sum S = sum_k
@@ -209,6 +210,37 @@ START_TEST(test_thread_independence)
     omp_set_num_threads(saved);
     aniso_pointset_free(ps);
 #endif
+}
+END_TEST
+
+/* A plan executed many times (its buffers and workspaces reused, R above
+ * and below its block) gives each set the bits of a fresh one-call
+ * spectrum: nothing of one execution leaks into the next. */
+START_TEST(test_plan_reuse)
+{
+    aniso_spectrum_path paths[2] = { ANISO_SPECTRUM_EXACT, ANISO_SPECTRUM_NUFFT };
+    const size_t R[3] = { 3, 1, 70 };
+    int q;
+    for (q = 0; q < 2; q++) {
+        aniso_spectrum_options o = aniso_spectrum_options_default(20);
+        aniso_spectrum_plan *plan;
+        size_t i;
+        o.path = paths[q];
+        ck_assert_int_eq(aniso_spectrum_plan_alloc(&o, 150, 2, &plan), 0);
+        for (i = 0; i < 3; i++) {
+            aniso_pointset *ps = uniform_set(150, 2, R[i], 40 + (uint64_t) i);
+            aniso_spectrum *a, *b;
+            ck_assert_int_eq(aniso_spectrum_execute(plan, ps, &a), 0);
+            ck_assert_int_eq(aniso_spectrum_compute(ps, &o, &b), 0);
+            ck_assert_msg(memcmp(aniso_spectrum_values(a), aniso_spectrum_values(b),
+                                 sizeof(double) * 41 * 41) == 0, "path %d, set %zu differs",
+                          q, i);
+            aniso_spectrum_free(a);
+            aniso_spectrum_free(b);
+            aniso_pointset_free(ps);
+        }
+        aniso_spectrum_plan_free(plan);
+    }
 }
 END_TEST
 
@@ -503,6 +535,7 @@ suite(void)
     tcase_add_test(t, test_nufft_matches_exact);
     tcase_add_test(t, test_nufft_tolerance);
     tcase_add_test(t, test_thread_independence);
+    tcase_add_test(t, test_plan_reuse);
     tcase_add_test(t, test_symmetry_and_dc);
     tcase_add_test(t, test_each_and_errors);
     suite_add_tcase(s, t);
