@@ -32,7 +32,8 @@
  *
  * Plans (the FFTW contract): a plan owns everything its executions need
  * (FFT plans, per-thread workspaces, the realisation buffers), made once
- * and reused by every execution, so executing allocates only the result.
+ * and reused by every execution, so executing allocates only the result;
+ * it runs on at most the OpenMP threads there were when it was made.
  * Execute one plan from one thread at a time; different plans may run
  * at once (in parallel work items, say).  OpenBLAS is made single-threaded
  * the first time a plan is made (its pthread build has no per-call
