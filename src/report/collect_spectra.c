@@ -10,6 +10,7 @@
 #endif
 
 #include "internal.h"
+#include "../spectrum/sweep.h"
 
 /* N values the report can use in [lo, hi], about `ratio` apart. */
 size_t
@@ -705,28 +706,35 @@ growth_figure(rctx *c)
     return fig;
 }
 
-void
-aniso_rpt_section_profiles(rctx *c)
+/* The report's profile sweep: the library's profiles, fits at the report's
+ * bootstrap, seed and confidence. */
+static void
+sweep_options(const rctx *c, aniso_profile_sweep_options *so)
 {
-    aniso_profile_options po = aniso_profile_options_default();
-    aniso_fit_options fo = aniso_fit_options_default();
-    json_t *arr = json_array(), *pn = json_array();
-    const char *figs[MAX_DIRS];
-    size_t k, i;
+    aniso_profile_sweep_options_default(so);
+    so->fit.bootstrap = c->o.bootstrap;
+    so->fit.seed = c->o.seed;
+    so->fit.deterministic = c->deterministic;
+    so->fit.level = CONFIDENCE;
+}
+
+/* The profiles along every table direction at every profile N, through
+ * the library's sweep; each direction keeps its fits (dr->fit, dr->have)
+ * and its figure at the spectrum N (figs). */
+static void
+measure_profiles(rctx *c, const char **figs)
+{
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw = NULL;
+    aniso_pointset **sets = calloc(c->npn ? c->npn : 1, sizeof *sets);
+    size_t *at = calloc(c->npn ? c->npn : 1, sizeof *at), m = 0, k, kk, i;
     int st;
 
-    memset(figs, 0, sizeof figs);
-    fo.bootstrap = c->o.bootstrap;
-    fo.seed = c->o.seed;
-    fo.deterministic = c->deterministic;
-    fo.level = CONFIDENCE;
-    json_object_set_new(c->doc, "directions", arr);
-    for (k = 0; k < c->npn; k++)
-        json_array_append_new(pn, json_integer((json_int_t) c->pn[k]));
-    json_object_set_new(json_object_get(c->doc, "settings"), "profile_n", pn);
-
+    if (!sets || !at) {
+        aniso_rpt_problem(c, "profiles", "out of memory");
+        goto out;
+    }
     for (k = 0; k < c->npn; k++) {
-        aniso_pointset *ps = NULL;
         char what[64];
         snprintf(what, sizeof what, "profiles, N = %zu", c->pn[k]);
         aniso_rpt_progress(c, what, 0.13 + 0.25 * (double) k / (double) c->npn);
@@ -734,33 +742,69 @@ aniso_rpt_section_profiles(rctx *c)
          * only, half of them. */
         if ((st = get_set(c, c->pn[k], k == c->ispec ? c->o.spectrum_realizations
                           : (c->o.spectrum_realizations / 2 > 4 ? c->o.spectrum_realizations / 2 : 4),
-                          &ps))) {
+                          &sets[m]))) {
             aniso_rpt_problem_lib(c, "profiles", what, st);
             continue;
         }
+        at[m++] = k;
+    }
+    if (!m)
+        goto out;
+    sweep_options(c, &so);
+    st = aniso_profile_sweep_alloc(&so, c->d, &sw);
+    for (i = 0; i < c->ndirs && !st; i++)
+        st = aniso_profile_sweep_add_line(sw, c->dirs[i].vec, NULL);
+    if (!st)
+        st = aniso_profile_sweep_run_sets(sw, (const aniso_pointset *const *) sets, m);
+    if (st) {
+        aniso_rpt_problem_lib(c, "profiles", "the profile sweep", st);
+        goto out;
+    }
+    for (kk = 0; kk < m; kk++) {
+        k = at[kk];
         for (i = 0; i < c->ndirs; i++) {
             direction *dr = &c->dirs[i];
-            aniso_profile *p = NULL;
-            if ((st = aniso_profile_line(ps, dr->vec, &po, &p))) {
+            const aniso_profile *p = aniso_profile_sweep_profile(sw, i, kk);
+            const aniso_profile_fit *f = aniso_profile_sweep_fit(sw, i, kk);
+            if (!f) {
                 char w2[160];
-                snprintf(w2, sizeof w2, "profile along %s at N = %zu", dr->label, c->pn[k]);
+                snprintf(w2, sizeof w2, "%s along %s at N = %zu", p ? "fit" : "profile",
+                         dr->label, c->pn[k]);
+                st = aniso_error(aniso_profile_sweep_status(sw, i, kk), "%s",
+                                 aniso_profile_sweep_message(sw, i, kk));
                 aniso_rpt_problem_lib(c, "profiles", w2, st);
                 continue;
             }
-            if ((st = aniso_fit_profile(p, &fo, &dr->fit[k]))) {
-                char w2[160];
-                snprintf(w2, sizeof w2, "fit along %s at N = %zu", dr->label, c->pn[k]);
-                aniso_rpt_problem_lib(c, "profiles", w2, st);
-                aniso_profile_free(p);
+            if ((st = aniso_profile_fit_copy(&dr->fit[k], f))) {
+                aniso_rpt_problem_lib(c, "profiles", "fit copy", st);
                 continue;
             }
             dr->have[k] = 1;
             if (k == c->ispec)
                 figs[i] = profile_figure(c, dr, p, &dr->fit[k], c->pn[k]);
-            aniso_profile_free(p);
         }
-        aniso_pointset_free(ps);
     }
+out:
+    aniso_profile_sweep_free(sw);
+    for (kk = 0; sets && kk < m; kk++)
+        aniso_pointset_free(sets[kk]);
+    free(sets);
+    free(at);
+}
+
+void
+aniso_rpt_section_profiles(rctx *c)
+{
+    json_t *arr = json_array(), *pn = json_array();
+    const char *figs[MAX_DIRS];
+    size_t k, i;
+
+    memset(figs, 0, sizeof figs);
+    json_object_set_new(c->doc, "directions", arr);
+    for (k = 0; k < c->npn; k++)
+        json_array_append_new(pn, json_integer((json_int_t) c->pn[k]));
+    json_object_set_new(json_object_get(c->doc, "settings"), "profile_n", pn);
+    measure_profiles(c, figs);
 
     /* c_k across the sweep, and the JSON rows. */
     for (i = 0; i < c->ndirs; i++) {
@@ -893,16 +937,54 @@ scan_figures(rctx *c, json_t *sec, size_t n, size_t na, double cone_half, const 
     free(nm);
 }
 
+/* The scan's profiles and fits at one N, through the library's sweep
+ * (the caller frees *out): an error status when a profile failed; a fit
+ * that failed is a problem of its own, its ok[i] left 0. */
+static int
+scan_measure(rctx *c, const aniso_pointset *ps, const double *ang, size_t na,
+             aniso_profile_sweep **out, const aniso_profile **pr, aniso_profile_fit *fits,
+             int *ok)
+{
+    aniso_profile_sweep_options so;
+    aniso_profile_sweep *sw = NULL;
+    size_t i;
+    int st;
+    sweep_options(c, &so);
+    st = aniso_profile_sweep_alloc(&so, aniso_pointset_dim(ps), &sw);
+    *out = sw;
+    for (i = 0; i < na && !st; i++)
+        st = aniso_profile_sweep_add_angle(sw, ang[i], NULL);
+    if (!st)
+        st = aniso_profile_sweep_run_sets(sw, &ps, 1);
+    for (i = 0; i < na && !st; i++)
+        if (!(pr[i] = aniso_profile_sweep_profile(sw, i, 0)))
+            st = aniso_error(aniso_profile_sweep_status(sw, i, 0), "%s",
+                             aniso_profile_sweep_message(sw, i, 0));
+    for (i = 0; i < na && !st; i++) {
+        const aniso_profile_fit *f = aniso_profile_sweep_fit(sw, i, 0);
+        if (f) {
+            fits[i] = *f;
+            ok[i] = 1;
+        } else {
+            char w[64];
+            snprintf(w, sizeof w, "fit at %.4g°", ang[i]);
+            aniso_error(aniso_profile_sweep_status(sw, i, 0), "%s",
+                        aniso_profile_sweep_message(sw, i, 0));
+            aniso_rpt_problem_lib(c, "angular scan", w, ANISO_ENOCONV);
+        }
+    }
+    return st;
+}
+
 void
 aniso_rpt_section_scan(rctx *c)
 {
-    aniso_profile_options po = aniso_profile_options_default();
-    aniso_fit_options fo = aniso_fit_options_default();
     size_t na = c->o.scan_angles, i, n;
     double *ang = NULL, *b = NULL, *blo = NULL, *bhi = NULL, *nk = NULL, *nlo = NULL, *nhi = NULL;
     double *bout = NULL, *nout = NULL;
-    aniso_profile **pr = NULL;
+    const aniso_profile **pr = NULL;
     aniso_profile_fit *fits = NULL;
+    aniso_profile_sweep *sw = NULL;
     int *flags = NULL, *ok = NULL, st;
     aniso_pointset *ps = NULL;
     json_t *sec, *arr;
@@ -938,22 +1020,9 @@ aniso_rpt_section_scan(rctx *c)
         aniso_rpt_problem_lib(c, "angular scan", "points", st);
         goto out;
     }
-    if ((st = aniso_profile_directions(ps, ang, na, &po, pr))) {
+    if ((st = scan_measure(c, ps, ang, na, &sw, pr, fits, ok))) {
         aniso_rpt_problem_lib(c, "angular scan", "profiles", st);
         goto out;
-    }
-    fo.bootstrap = c->o.bootstrap;
-    fo.seed = c->o.seed;
-    fo.deterministic = c->deterministic;
-    fo.level = CONFIDENCE;
-    for (i = 0; i < na; i++) {
-        if (aniso_fit_profile(pr[i], &fo, &fits[i]) == ANISO_SUCCESS)
-            ok[i] = 1;
-        else {
-            char w[64];
-            snprintf(w, sizeof w, "fit at %.4g°", ang[i]);
-            aniso_rpt_problem_lib(c, "angular scan", w, ANISO_ENOCONV);
-        }
     }
     scan_outliers(fits, ok, na, flags);
     for (i = 0; i < na; i++) {
@@ -995,13 +1064,8 @@ aniso_rpt_section_scan(rctx *c)
         scan_figures(c, sec, n, na, cone_half, &sc);
     }
 out:
-    if (pr)
-        for (i = 0; i < na; i++)
-            aniso_profile_free(pr[i]);
-    if (fits)
-        for (i = 0; i < na; i++)
-            if (ok && ok[i])
-                aniso_profile_fit_clear(&fits[i]);
+    /* The profiles and fits belong to the sweep. */
+    aniso_profile_sweep_free(sw);
     aniso_pointset_free(ps);
     free(ang);
     free(pr);
