@@ -141,6 +141,28 @@ START_TEST(test_false_steps)
 }
 END_TEST
 
+/* An exact fit: far out, g = ln|f| - P ln N is 0 (or ln C) to the last
+ * bit, so the residual is 0.  The tolerances must still come from the fit's
+ * design (a zero residual once made them 0 and failed every true claim),
+ * and a wrong exponent, log or constant must still fail there. */
+START_TEST(test_exact_fit)
+{
+    static const char text[] =
+        "asymptotic exact: N^-1 ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic exact-c: N^-1 ~ 1*N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-exp: N^(-1 - 1/128) ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-log: N^-1*log(N) ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-c: N^-1 ~ 1.0001*N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n";
+    static const int pass[] = { 1, 1, 0, 0, 0 };
+    expect_rows(text, pass, 5);
+}
+END_TEST
+
 /* One row's verdict, method and note fragment. */
 static void
 expect_row(const char *text, int verdict, const char *method, const char *frag)
@@ -304,6 +326,7 @@ main(void)
     tcase_add_test(tc, test_true_steps);
     tcase_add_test(tc, test_verdicts);
     tcase_add_test(tc, test_false_steps);
+    tcase_add_test(tc, test_exact_fit);
     tcase_add_test(tc, test_certified);
     tcase_add_test(tc, test_malformed);
     tcase_add_test(tc, test_reproducible);

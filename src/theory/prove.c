@@ -942,13 +942,30 @@ lsq(const double *X, const double *g, size_t n, size_t m, double *c, double *cov
         }
         if (gsl_multifit_linear(A, y, cc, cov, &chisq, w))
             st = aniso_error(ANISO_ENOCONV, "the asymptotic fit failed");
-        /* GSL scales the covariance by chisq / (n - m): undo it */
-        s2 = n > m ? chisq / (double) (n - m) : 0;
-        for (k = 0; k < m; k++) {
+        for (k = 0; k < m; k++)
             c[k] = gsl_vector_get(cc, k);
-            covd[k] = s2 > 0 ? gsl_matrix_get(cov, k, k) / s2 : 0;
-        }
         *rms = sqrt(chisq / (double) n);
+        /* GSL scales the covariance by chisq / (n - m): undo it.  An exact
+         * fit (g = 0 to the last bit, as for N^-1 itself) has chisq = 0 and
+         * a zero covariance, which would make every tolerance 0 and fail a
+         * true claim: get (X^T X)^-1 from a fit of a data vector off the
+         * columns' span instead (the covariance does not depend on y). */
+        s2 = n > m ? chisq / (double) (n - m) : 0;
+        if (!st && n > m && !(s2 > 0)) {
+            gsl_vector *c2 = gsl_vector_alloc(m);
+            if (!c2)
+                st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+            else {
+                for (i = 0; i < n; i++)
+                    gsl_vector_set(y, i, (i & 1) ? 1.0 : -1.0);
+                if (gsl_multifit_linear(A, y, c2, cov, &chisq, w))
+                    st = aniso_error(ANISO_ENOCONV, "the asymptotic fit failed");
+                s2 = chisq / (double) (n - m);
+                gsl_vector_free(c2);
+            }
+        }
+        for (k = 0; k < m; k++)
+            covd[k] = s2 > 0 ? gsl_matrix_get(cov, k, k) / s2 : 0;
     }
     gsl_multifit_linear_free(w);
     gsl_vector_free(cc);
