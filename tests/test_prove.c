@@ -163,6 +163,34 @@ START_TEST(test_exact_fit)
 }
 END_TEST
 
+/* Monte Carlo power: the row states the relative error the step detects
+ * with probability 0.99, (z + 2.326) SE / |value|; with `detect D` a step
+ * too weak to see D is UNDECIDED, not PROVED.  u uniform: u has relative
+ * SD 1/sqrt(3), so 2000 samples detect (4 + 2.326) 0.577 / sqrt(2000) =
+ * 8.17 % and 200000 detect 0.817 % (the estimated SE is within about 2 %
+ * of the true one at 2000 samples, 0.2 % at 200000: the digits checked
+ * are safe). */
+START_TEST(test_mc_power)
+{
+    static const char text[] =
+        "mc weak: u = 1/2\n"
+        "    for u in [0, 1]; samples 2000; precision 64; detect 0.01\n"
+        "mc strong: u = 1/2\n"
+        "    for u in [0, 1]; samples 200000; precision 64; detect 0.01\n";
+    int st;
+    aniso_prove_table *t = run(text, &st);
+    const aniso_prove_row *r;
+    ck_assert_int_eq(st, 0);
+    r = aniso_prove_table_row(t, 0);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_UNDECIDED);
+    ck_assert_msg(strstr(r->expected, "detects 8.") != NULL, "%s", r->expected);
+    r = aniso_prove_table_row(t, 1);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_PROVED);
+    ck_assert_msg(strstr(r->expected, "detects 0.8") != NULL, "%s", r->expected);
+    aniso_prove_table_free(t);
+}
+END_TEST
+
 /* One row's verdict, method and note fragment. */
 static void
 expect_row(const char *text, int verdict, const char *method, const char *frag)
@@ -327,6 +355,7 @@ main(void)
     tcase_add_test(tc, test_verdicts);
     tcase_add_test(tc, test_false_steps);
     tcase_add_test(tc, test_exact_fit);
+    tcase_add_test(tc, test_mc_power);
     tcase_add_test(tc, test_certified);
     tcase_add_test(tc, test_malformed);
     tcase_add_test(tc, test_reproducible);

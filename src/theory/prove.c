@@ -501,6 +501,61 @@ method_name(const step *S)
     }
 }
 
+/* When every variable of S ranges over integers with at most `limit`
+ * combinations, set each range's elo/ecount, *yes = 1 and *total to the
+ * count (the caller then visits every combination once, set_grid_point);
+ * else *yes = 0. */
+static int
+int_grid(claimfile *cf, step *S, mpfr_prec_t p, size_t limit, int *yes, size_t *total)
+{
+    size_t k, tot = 1;
+    int all_int = S->nparams > 0, st = ANISO_SUCCESS;
+    mpfr_t lo, hi;
+    *yes = 0;
+    mpfr_inits2(p, lo, hi, (mpfr_ptr) 0);
+    for (k = 0; k < S->nparams && !st; k++) {
+        double a, b;
+        if (S->params[k].mode != R_INT) {
+            all_int = 0;
+            break;
+        }
+        bind_globals(cf, S->params[k].lo);
+        bind_globals(cf, S->params[k].hi);
+        if ((st = aniso_expr_eval(S->params[k].lo, lo))
+            || (st = aniso_expr_eval(S->params[k].hi, hi)))
+            break;
+        a = ceil(to_d(lo));
+        b = floor(to_d(hi));
+        S->params[k].elo = a;
+        /* beyond 2^53 the count is not exact (nor enumerable anyway):
+         * never convert such a double to size_t */
+        S->params[k].ecount = b >= a && b - a < 9007199254740992.0 ? (size_t) (b - a + 1) : 0;
+        if (S->params[k].ecount == 0 || tot > limit / S->params[k].ecount + 1)
+            all_int = 0;
+        else
+            tot *= S->params[k].ecount;
+    }
+    mpfr_clears(lo, hi, (mpfr_ptr) 0);
+    if (!st && all_int && tot <= limit) {
+        *yes = 1;
+        *total = tot;
+    }
+    return st;
+}
+
+/* The i-th combination of an enumerated integer grid (int_grid). */
+static void
+set_grid_point(step *S, mpfr_t *vals, mpfr_prec_t p, size_t i)
+{
+    size_t k, rest = i;
+    for (k = 0; k < S->nparams; k++) {
+        mpfr_set_prec(vals[k], p);
+        mpfr_set_d(vals[k], S->params[k].elo + (double) (rest % S->params[k].ecount),
+                   MPFR_RNDN);
+        rest /= S->params[k].ecount;
+    }
+}
+
 /* identity, integral, inequality: random points. */
 static int
 run_points(claimfile *cf, step *S, size_t index, verdict *v)
@@ -511,7 +566,7 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
     gsl_rng *r = aniso_rng_alloc(S->seed, index);
     double worst = S->kind == K_INEQUALITY ? INFINITY : 0, qerr = 0;
     char *worst_pt = NULL;
-    int st = ANISO_SUCCESS, nan = 0;
+    int st = ANISO_SUCCESS, nan = 0, all = 0;
     static const char *const cmps[] = { "<=", "<", ">=", ">" };
 
     vals = calloc(S->nparams + 1, sizeof *vals);
@@ -527,10 +582,16 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
     bind_globals(cf, S->rhs);
     bind_params(S, S->lhs, vals);
     bind_params(S, S->rhs, vals);
+    /* an integer box with no more points than `points` is visited whole,
+     * each point once (random draws would repeat some and miss others) */
+    if (S->nparams && (st = int_grid(cf, S, p, S->points, &all, &npts)) == ANISO_SUCCESS && !all)
+        npts = S->points;
     for (i = 0; i < npts && !st; i++) {
         double m;
         aniso_expr_stats es;
-        if ((st = draw_params(cf, S, r, vals, p)))
+        if (all)
+            set_grid_point(S, vals, p, i);
+        else if ((st = draw_params(cf, S, r, vals, p)))
             break;
         if ((st = aniso_expr_eval(S->lhs, L)))
             break;
@@ -598,8 +659,8 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         v->pass = strict ? worst > 0 : worst >= 0;
         v->margin_value = worst;
         v->measured = fmt("min slack %.3g", worst);
-        v->expected = fmt("LHS %s RHS at %zu point%s (sampled)", cmps[S->cmp], npts,
-                          npts == 1 ? "" : "s");
+        v->expected = fmt("LHS %s RHS at %s%zu point%s (sampled)", cmps[S->cmp],
+                          all ? "all " : "", npts, npts == 1 ? "" : "s");
         v->margin = fmt("%.3g", worst);
         v->note = fmt("sampled, not certified: worst point %s; slack = (RHS - LHS) / "
                       "max(|LHS|, |RHS|)", worst_pt && *worst_pt ? worst_pt : "(no parameters)");
@@ -614,8 +675,8 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         }
         v->margin_value = dig;
         v->measured = fmt("%.3g", worst);
-        v->expected = fmt("<= %.3g %s at %zu point%s (sampled)", S->tol, S->rel ? "rel" : "abs",
-                          npts, npts == 1 ? "" : "s");
+        v->expected = fmt("<= %.3g %s at %s%zu point%s (sampled)", S->tol,
+                          S->rel ? "rel" : "abs", all ? "all " : "", npts, npts == 1 ? "" : "s");
         v->margin = isinf(dig) && dig > 0 ? fmt("exact") : isinf(dig) ? fmt("-")
                   : fmt("%.1f digits", dig);
         v->note = fmt("sampled, not certified: worst point %s; largest integral error "
@@ -1245,7 +1306,7 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
     mpfr_prec_t p = S->prec;
     mpfr_t *vals, f, E;
     gsl_rng *r = aniso_rng_alloc(S->seed, index);
-    double mean = 0, m2 = 0, se, zs, e;
+    double mean = 0, m2 = 0, se, zs, e, det;
     size_t i, nsamp = S->samples;
     int st = ANISO_SUCCESS, enumerate = 0;
     vals = calloc(S->nparams + 1, sizeof *vals);
@@ -1265,51 +1326,14 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
      * `samples` combinations (realisation indices), enumerate them once
      * each instead of drawing with replacement: the standard error is then
      * that of independent realisations, not inflated by repeated draws. */
-    if (!st) {
-        size_t k, total = 1;
-        int all_int = 1;
-        mpfr_t lo, hi;
-        mpfr_inits2(p, lo, hi, (mpfr_ptr) 0);
-        for (k = 0; k < S->nparams && !st; k++) {
-            double a, b;
-            if (S->params[k].mode != R_INT) {
-                all_int = 0;
-                break;
-            }
-            bind_globals(cf, S->params[k].lo);
-            bind_globals(cf, S->params[k].hi);
-            if ((st = aniso_expr_eval(S->params[k].lo, lo))
-                || (st = aniso_expr_eval(S->params[k].hi, hi)))
-                break;
-            a = ceil(to_d(lo));
-            b = floor(to_d(hi));
-            S->params[k].elo = a;
-            /* beyond 2^53 the count is not exact (nor enumerable anyway):
-             * never convert such a double to size_t */
-            S->params[k].ecount = b >= a && b - a < 9007199254740992.0 ? (size_t) (b - a + 1)
-                                                                        : 0;
-            if (S->params[k].ecount == 0 || total > S->samples / S->params[k].ecount + 1)
-                all_int = 0;
-            else
-                total *= S->params[k].ecount;
-        }
-        mpfr_clears(lo, hi, (mpfr_ptr) 0);
-        if (!st && all_int && total <= S->samples) {
-            enumerate = 1;
-            nsamp = total;
-        }
-    }
+    if (!st && (st = int_grid(cf, S, p, S->samples, &enumerate, &nsamp)) == ANISO_SUCCESS
+        && !enumerate)
+        nsamp = S->samples;
     for (i = 0; i < nsamp && !st; i++) {
         double x, dlt;
-        if (enumerate) {
-            size_t k, rest = i;
-            for (k = 0; k < S->nparams; k++) {
-                mpfr_set_prec(vals[k], p);
-                mpfr_set_d(vals[k], S->params[k].elo + (double) (rest % S->params[k].ecount),
-                           MPFR_RNDN);
-                rest /= S->params[k].ecount;
-            }
-        } else if ((st = draw_params(cf, S, r, vals, p)))
+        if (enumerate)
+            set_grid_point(S, vals, p, i);
+        else if ((st = draw_params(cf, S, r, vals, p)))
             break;
         if ((st = aniso_expr_eval(S->lhs, f)))
             break;
@@ -1325,18 +1349,28 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
         zs = se > 0 ? fabs(mean - e) / se : (mean == e ? 0 : INFINITY);
         v->pass = zs <= S->z && isfinite(mean);
         v->margin_value = S->z - zs;
+        det = e != 0 ? (S->z + 2.326) * se / fabs(e) : INFINITY;
+        /* a mean within z SE of the value says little when the SE is wide:
+         * with `detect D` a step that cannot see a relative error D is not
+         * PROVED (nor FAILED when the mean is in range) */
+        if (v->pass && S->detect > 0 && !(det <= S->detect))
+            v->undecided = 1;
         v->measured = fmt("%.6g +- %.2g", mean, se);
-        v->expected = fmt("%.6g (within %g SE)", e, S->z);
-        v->margin = fmt("%.2f SE", v->margin_value);
         /* power: a true mean off by r |E| is rejected with probability
-         * 0.99 when r |E| >= (z + 2.326) SE (one-sided normal quantile) */
+         * 0.99 when r |E| >= (z + 2.326) SE (one-sided normal quantile);
+         * shown on the row, since a pass says nothing without it */
+        v->expected = fmt("%.6g (within %g SE; detects %.2g %%)", e, S->z, 100 * det);
+        v->margin = fmt("%.2f SE", v->margin_value);
         v->note = fmt("%zu %s at %ld bits, |mean - expected| = %.2f standard errors; "
                       "detects a relative error of %.2g with probability 0.99 (a 1 %% error "
                       "needs about %.3g samples)",
                       nsamp, enumerate ? "values enumerated" : "random samples", (long) p, zs,
-                      e != 0 ? (S->z + 2.326) * se / fabs(e) : INFINITY,
-                      e != 0 ? (double) nsamp * pow((S->z + 2.326) * se / fabs(e) / 0.01, 2)
-                             : INFINITY);
+                      det, e != 0 ? (double) nsamp * pow(det / 0.01, 2) : INFINITY);
+        if (v->undecided) {
+            char *nn = fmt("%s; UNDECIDED: the claim asks to detect %.2g", v->note, S->detect);
+            free(v->note);
+            v->note = nn;
+        }
     }
     for (i = 0; i < S->nparams; i++)
         mpfr_clear(vals[i]);

@@ -59,6 +59,8 @@ typedef struct {
     /* mc */
     size_t samples;
     double z;
+    double detect;   /* required power: UNDECIDED when the detectable relative
+                      * deviation exceeds it (0: not required) */
 } step;
 
 typedef struct {

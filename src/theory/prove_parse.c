@@ -435,7 +435,7 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         return ANISO_SUCCESS;
     }
     if (KW("precision") || KW("points") || KW("seed") || KW("samples") || KW("z")
-        || KW("ctol")) {
+        || KW("ctol") || KW("detect")) {
         if ((st = parse_number_at(P, we, b, &v)))
             return st;
         if (KW("precision")) {
@@ -460,6 +460,10 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
             if (!(v > 0))
                 return perr(P, we, "z must be > 0");
             S->z = v;
+        } else if (KW("detect")) {
+            if (!(v > 0 && v < 1))
+                return perr(P, we, "detect must be a relative deviation in (0, 1), e.g. 0.01");
+            S->detect = v;
         } else {
             if (!(v > 0))
                 return perr(P, we, "ctol must be > 0");
@@ -517,7 +521,7 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
     }
 #undef KW
     return perr(P, kw, "unknown clause (expected for, tol, precision, points, seed, as, "
-                "over, bound, ctol, samples or z)");
+                "over, bound, ctol, samples, z, detect, certify or boxes)");
 }
 
 /* ---- Directives ---------------------------------------------------------------------------- */
