@@ -761,7 +761,8 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
         v->method = fmt("%s", method_name(S));
         *why_not = cr.outcome == CERT_NOTSUP
                  ? fmt("%s", cr.why ? cr.why : "no ball enclosure")
-                 : fmt("%zu of %zu boxes undecided at the budget", cr.left, cr.boxes);
+                 : fmt("%zu box%s left undecided after %zu evaluation%s", cr.left,
+                       cr.left == 1 ? "" : "es", cr.boxes, cr.boxes == 1 ? "" : "s");
     }
     free(cr.point);
     free(cr.why);
