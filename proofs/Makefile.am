@@ -13,7 +13,9 @@ dist_proofs_DATA = \
 	best-case.claim \
 	pilleboue-isotropic.claim \
 	shift-variance.claim \
-	normalisation.claim
+	normalisation.claim \
+	regular-grid.claim \
+	knees.claim
 
 # The claim language and what each file proves, installed with the other
 # documentation (doc/theory.md section 7 points to it).

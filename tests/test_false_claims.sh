@@ -10,7 +10,7 @@ set -u
 ANISO=${ANISO_BIN:-../src/aniso}
 SRC=${TEST_SRCDIR:-.}
 PROOFS=${PROOFS_DIR:-$SRC/../proofs}
-DIR=$SRC/false-claims
+DIR=${FC_DIR:-$SRC/false-claims}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
