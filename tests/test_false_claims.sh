@@ -27,7 +27,9 @@ while IFS='|' read -r file step rest; do
         bad "variant $n ($file $step): the change did not apply"
         continue
     fi
-    "$ANISO" prove "$tmp/v$n.claim" >"$tmp/out" 2>"$tmp/err"
+    # only the changed step is checked (--step): the others are the true
+    # file's, which test_prove_cli.sh checks once
+    "$ANISO" prove --step "$step" "$tmp/v$n.claim" >"$tmp/out" 2>"$tmp/err"
     rc=$?
     row=$(grep "^v$n.claim  *$step " "$tmp/out")
     case "$row" in

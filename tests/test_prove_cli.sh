@@ -65,6 +65,16 @@ done
 expect 1 "prove true + false" "$ANISO" prove "$PROOFS/bigO-sum.claim" "$DATA/false-identity.claim"
 grep -q "PROVED$" "$tmp/out" && grep -q "FAILED$" "$tmp/out" && ok || bad "mixed run lacks PROVED or FAILED"
 
+# --step: only the named step is checked (one row), a name found nowhere is
+# a usage error (exit 2)
+printf 'identity a: 1 = 1\nidentity b: 1 = 2\nidentity c: 2 = 2\n' >"$tmp/steps.claim"
+expect 0 "prove --step a" "$ANISO" prove --step a "$tmp/steps.claim"
+grep -q "^steps.claim  *a  " "$tmp/out" && ! grep -q "^steps.claim  *[bc] " "$tmp/out" \
+    && ok || bad "--step a: $(cat "$tmp/out")"
+expect 1 "prove --step b" "$ANISO" prove --step b "$tmp/steps.claim"
+expect 2 "prove --step nosuch" "$ANISO" prove --step nosuch "$tmp/steps.claim"
+grep -q "no step named 'nosuch'" "$tmp/err" && ok || bad "--step nosuch: $(cat "$tmp/err")"
+
 # --- malformed files: exit 3 with file:line:column ----------------------------------
 printf '# a claim with a typo\nidentity a: sin(x = 1\n    for x in [0, 1]\n' >"$tmp/bad.claim"
 expect 3 "malformed claim" "$ANISO" prove "$tmp/bad.claim"

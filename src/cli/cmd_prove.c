@@ -198,6 +198,7 @@ aniso_cmd_prove(int argc, char **argv)
     size_t nfiles = 0, i, malformed = 0;
     int allow_exec = 0;
     double time_limit = 120;
+    const char *only = NULL;
     int verbose = 0, exit_code = ANISO_EXIT_OK, own_list = 0, st;
     const aniso_cli_opt opts[] = {
         { "verbose", 'v', ANISO_CLI_FLAG, &verbose, 0, 0, 0, NULL,
@@ -208,11 +209,14 @@ aniso_cmd_prove(int argc, char **argv)
         { "time-limit", 0, ANISO_CLI_DOUBLE, &time_limit, 0, 1e7, 0, "S",
           "CPU seconds per step, 0..1e7 (default 120, 0 =\nnone); a step that runs out is "
           "UNDECIDED", .seen = NULL },
+        { "step", 0, ANISO_CLI_STRING, &only, 0, 0, 0, "NAME",
+          "check only the steps called NAME (the others are\nskipped, unevaluated); "
+          "none found is a usage\nerror", .seen = NULL },
         { NULL, 0, ANISO_CLI_FLAG, NULL, 0, 0, 0, NULL, NULL, .seen = NULL }
     };
     aniso_cli_spec spec = { "prove",
                             "prove [FILE...] [--json] [--verbose] [--allow-exec] "
-                            "[--time-limit S]",
+                            "[--time-limit S] [--step NAME]",
                             description(), ANISO_CLI_JSON | ANISO_CLI_ARGS, opts,
                             "Exit status: 0 every step PROVED, 1 a step FAILED or UNDECIDED, "
                             "3 a malformed\nclaim file (file:line on standard error; the "
@@ -239,6 +243,10 @@ aniso_cmd_prove(int argc, char **argv)
     }
     aniso_prove_table_set_allow_exec(t, allow_exec);
     aniso_prove_table_set_time_limit(t, time_limit);
+    if (only && (st = aniso_prove_table_set_step(t, only))) {
+        exit_code = aniso_cli_error("prove", st);
+        goto out;
+    }
     for (i = 0; i < nfiles; i++) {
         int st = aniso_prove_file(t, files[i]);
         if (st) {
@@ -250,6 +258,11 @@ aniso_cmd_prove(int argc, char **argv)
         }
     }
     secs = (double) (clock() - c0) / CLOCKS_PER_SEC;
+    if (only && aniso_prove_table_size(t) == 0 && exit_code == ANISO_EXIT_OK) {
+        fprintf(stderr, "aniso prove: no step named '%s' in the files checked\n", only);
+        exit_code = ANISO_EXIT_USAGE;
+        goto out;
+    }
     if (aniso_prove_table_failures(t) && exit_code == ANISO_EXIT_OK)
         exit_code = ANISO_EXIT_FAIL;
     if (c.json) {

@@ -38,6 +38,7 @@ struct aniso_prove_table {
     size_t n, cap;
     int allow_exec;
     double time_limit;    /* CPU seconds per step; 0: none */
+    char *only;           /* check only the steps of this name; NULL: all */
 };
 
 const char *
@@ -57,6 +58,17 @@ void
 aniso_prove_table_set_time_limit(aniso_prove_table *t, double seconds)
 {
     t->time_limit = seconds > 0 ? seconds : 0;
+}
+
+int
+aniso_prove_table_set_step(aniso_prove_table *t, const char *name)
+{
+    char *c = name ? strdup(name) : NULL;
+    if (name && !c)
+        return aniso_error(ANISO_ENOMEM, "aniso_prove_table_set_step: out of memory");
+    free(t->only);
+    t->only = c;
+    return ANISO_SUCCESS;
 }
 
 size_t
@@ -100,6 +112,7 @@ aniso_prove_table_free(aniso_prove_table *t)
     for (i = 0; i < t->n; i++)
         row_clear(&t->rows[i]);
     free(t->rows);
+    free(t->only);
     free(t);
 }
 
@@ -1458,6 +1471,8 @@ aniso_prove_text(aniso_prove_table *t, const char *name, const char *text)
         step *S = &cf.steps[i];
         verdict v;
         clock_t c0 = clock();
+        if (t->only && strcmp(S->name, t->only) != 0)
+            continue;
         memset(&v, 0, sizeof v);
         if (t->time_limit > 0)
             v.deadline = (double) c0 / CLOCKS_PER_SEC + t->time_limit;

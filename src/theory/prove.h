@@ -121,6 +121,12 @@ void aniso_prove_table_set_allow_exec(aniso_prove_table *t, int allow);
  * that runs out is UNDECIDED. */
 void aniso_prove_table_set_time_limit(aniso_prove_table *t, double seconds);
 
+/* Check only the steps called name (a copy is kept; NULL: every step).
+ * The others are skipped unevaluated and add no row; the lets and point
+ * sets a checked step uses are still evaluated.  ANISO_ENOMEM when the
+ * copy fails. */
+int aniso_prove_table_set_step(aniso_prove_table *t, const char *name);
+
 /* Check the claim file at path, appending a row per step.  Returns
  * ANISO_SUCCESS when the file could be read and parsed (whatever the
  * verdicts: see the rows), ANISO_EIO when it cannot be read, ANISO_EFORMAT
