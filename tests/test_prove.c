@@ -165,7 +165,8 @@ END_TEST
 
 /* Monte Carlo power: the row states the relative error the step detects
  * with probability 0.99, (z + 2.326) SE / |value|; with `detect D` a step
- * too weak to see D is UNDECIDED, not PROVED.  u uniform: u has relative
+ * too weak to see D is UNDECIDED, not PROVED, and so is a step with a
+ * single value.  u uniform: u has relative
  * SD 1/sqrt(3), so 2000 samples detect (4 + 2.326) 0.577 / sqrt(2000) =
  * 8.17 % and 200000 detect 0.817 % (the estimated SE is within about 2 %
  * of the true one at 2000 samples, 0.2 % at 200000: the digits checked
@@ -176,7 +177,9 @@ START_TEST(test_mc_power)
         "mc weak: u = 1/2\n"
         "    for u in [0, 1]; samples 2000; precision 64; detect 0.01\n"
         "mc strong: u = 1/2\n"
-        "    for u in [0, 1]; samples 200000; precision 64; detect 0.01\n";
+        "    for u in [0, 1]; samples 200000; precision 64; detect 0.01\n"
+        "mc single: x = 1\n"
+        "    for x in [1, 1] int; samples 10; precision 64\n";
     int st;
     aniso_prove_table *t = run(text, &st);
     const aniso_prove_row *r;
@@ -187,6 +190,11 @@ START_TEST(test_mc_power)
     r = aniso_prove_table_row(t, 1);
     ck_assert_int_eq(r->verdict, ANISO_PROVE_PROVED);
     ck_assert_msg(strstr(r->expected, "detects 0.8") != NULL, "%s", r->expected);
+    /* one enumerated value has no standard error (it once printed "+- -nan"
+     * and PROVED) */
+    r = aniso_prove_table_row(t, 2);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_UNDECIDED);
+    ck_assert_msg(strstr(r->note, "no standard error") != NULL, "%s", r->note);
     aniso_prove_table_free(t);
 }
 END_TEST

@@ -1359,7 +1359,8 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
     if (st)
         st = verror(v, st, aniso_error_message()); else {
         e = to_d(E);
-        se = sqrt(m2 / (double) (nsamp - 1) / (double) nsamp);
+        /* one value has no standard error: NaN would pass every test below */
+        se = nsamp > 1 ? sqrt(m2 / (double) (nsamp - 1) / (double) nsamp) : INFINITY;
         zs = se > 0 ? fabs(mean - e) / se : (mean == e ? 0 : INFINITY);
         v->pass = zs <= S->z && isfinite(mean);
         v->margin_value = S->z - zs;
@@ -1369,19 +1370,26 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
          * PROVED (nor FAILED when the mean is in range) */
         if (v->pass && S->detect > 0 && !(det <= S->detect))
             v->undecided = 1;
+        if (nsamp < 2) {
+            v->pass = 0;
+            v->undecided = 1;
+            v->margin_value = -INFINITY;
+        }
         v->measured = fmt("%.6g +- %.2g", mean, se);
         /* power: a true mean off by r |E| is rejected with probability
          * 0.99 when r |E| >= (z + 2.326) SE (one-sided normal quantile);
          * shown on the row, since a pass says nothing without it */
         v->expected = fmt("%.6g (within %g SE; detects %.2g %%)", e, S->z, 100 * det);
-        v->margin = fmt("%.2f SE", v->margin_value);
+        v->margin = nsamp < 2 ? fmt("-") : fmt("%.2f SE", v->margin_value);
         v->note = fmt("%zu %s at %ld bits, |mean - expected| = %.2f standard errors; "
                       "detects a relative error of %.2g with probability 0.99 (a 1 %% error "
                       "needs about %.3g samples)",
                       nsamp, enumerate ? "values enumerated" : "random samples", (long) p, zs,
                       det, e != 0 ? (double) nsamp * pow(det / 0.01, 2) : INFINITY);
         if (v->undecided) {
-            char *nn = fmt("%s; UNDECIDED: the claim asks to detect %.2g", v->note, S->detect);
+            char *nn = nsamp < 2
+                ? fmt("%s; UNDECIDED: one value has no standard error", v->note)
+                : fmt("%s; UNDECIDED: the claim asks to detect %.2g", v->note, S->detect);
             free(v->note);
             v->note = nn;
         }
