@@ -240,6 +240,11 @@ START_TEST(test_certified)
     expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
                "    for t in [-3, 3]; certify require; boxes 64\n",
                ANISO_PROVE_UNDECIDED, "inequality, certified", "neither certified nor refuted");
+    /* the undecided boxes are located: 1/x is infinite at 0, so no
+     * enclosure of a box touching 0 decides, and every other box does */
+    expect_row("inequality pole: 1/x >= 0\n"
+               "    for x in [0, 1]; certify require; boxes 200\n",
+               ANISO_PROVE_UNDECIDED, "inequality, certified", "within x in [0, ");
     /* the same with the default (auto): certification undecided, so the
      * sampled check decides, and says so */
     expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"

@@ -186,6 +186,40 @@ point_text(const step *S, arf_srcptr pt)
     return strdup(buf[0] ? buf : "(no parameters)");
 }
 
+/* Widen the hull h (lo, hi per parameter; *have once set) by box b. */
+static void
+hull_add(const step *S, arf_struct *h, const arf_struct *b, int *have)
+{
+    size_t k;
+    for (k = 0; k < S->nparams; k++) {
+        if (!*have || arf_cmp(b + 2 * k, h + 2 * k) < 0)
+            arf_set(h + 2 * k, b + 2 * k);
+        if (!*have || arf_cmp(b + 2 * k + 1, h + 2 * k + 1) > 0)
+            arf_set(h + 2 * k + 1, b + 2 * k + 1);
+    }
+    *have = 1;
+}
+
+/* The hull h as text: where the undecided boxes lie. */
+static char *
+hull_text(const step *S, const arf_struct *h)
+{
+    char buf[512];
+    size_t k, len = 0;
+    mpfr_t a, b;
+    /* through MPFR: a box can end far below a double's range (2^-20000) */
+    mpfr_inits2(64, a, b, (mpfr_ptr) 0);
+    buf[0] = '\0';
+    for (k = 0; k < S->nparams && len + 100 < sizeof buf; k++) {
+        arf_get_mpfr(a, h + 2 * k, MPFR_RNDD);
+        arf_get_mpfr(b, h + 2 * k + 1, MPFR_RNDU);
+        len += (size_t) mpfr_snprintf(buf + len, sizeof buf - len, "%s%s in [%.6Rg, %.6Rg]",
+                                      k ? ", " : "", S->params[k].var, a, b);
+    }
+    mpfr_clears(a, b, (mpfr_ptr) 0);
+    return strdup(buf[0] ? buf : "(no parameters)");
+}
+
 /* The midpoint of a box (the integer below it on int ranges, the
  * geometric mean on log ranges when it lies strictly inside). */
 static void
@@ -319,18 +353,19 @@ int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
     size_t np = S->nparams, head = 0, tail = 0, cap = 64, k;
-    arf_struct **q = NULL, *mid = NULL;
+    arf_struct **q = NULL, *mid = NULL, *hull = NULL;
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0;
     arb_ptr balls = NULL;
-    int st = ANISO_SUCCESS;
+    int st = ANISO_SUCCESS, have_hull = 0;
 
     memset(r, 0, sizeof *r);
     r->outcome = CERT_UNDECIDED;
     q = malloc(cap * sizeof *q);
     w0 = calloc(np + 1, sizeof *w0);
     mid = box_new(np);
+    hull = box_new(np);
     balls = _arb_vec_init((slong) np + 1);
-    if (!q || !w0 || !mid || !(q[0] = box_new(np))) {
+    if (!q || !w0 || !mid || !hull || !(q[0] = box_new(np))) {
         st = ANISO_ENOMEM;
         goto done;
     }
@@ -392,6 +427,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         if (sd < 0) {
             /* a point box neither side of which is decided: left */
             r->left++;
+            hull_add(S, hull, b, &have_hull);
             box_free(b, np);
             continue;
         }
@@ -435,6 +471,13 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         r->left += tail - head;
         if (r->left == 0)
             r->outcome = CERT_PROVED;
+        else {
+            /* say where the undecided boxes lie (r->point: their hull) */
+            for (k = head; k < tail; k++)
+                hull_add(S, hull, q[k], &have_hull);
+            if (have_hull && np)
+                r->point = hull_text(S, hull);
+        }
     }
 done:
     r->margin = worst;
@@ -445,6 +488,7 @@ done:
     }
     free(w0);
     box_free(mid, np);
+    box_free(hull, np);
     if (balls)
         _arb_vec_clear(balls, (slong) np + 1);
     return st;

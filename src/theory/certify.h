@@ -34,7 +34,8 @@ typedef struct {
     size_t boxes;       /* boxes evaluated */
     size_t left;        /* boxes neither certified nor refuted (UNDECIDED) */
     double margin;      /* inequality: a lower bound of min slack; identity: digits */
-    char *point;        /* FAILED: the counterexample point */
+    char *point;        /* FAILED: the counterexample point; UNDECIDED: the hull
+                         * of the boxes left ("x in [a, b], ...") */
     char *why;          /* FAILED / NOTSUP: what was found */
 } aniso_certify_result;
 

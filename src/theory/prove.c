@@ -764,8 +764,9 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
         } else {
             v->measured = fmt("%zu box%s left", cr.left, cr.left == 1 ? "" : "es");
             v->note = fmt("certify require: %zu box%s evaluated (budget %zu), %zu neither "
-                          "certified nor refuted", cr.boxes, cr.boxes == 1 ? "" : "es",
-                          S->boxes, cr.left);
+                          "certified nor refuted%s%s", cr.boxes, cr.boxes == 1 ? "" : "es",
+                          S->boxes, cr.left, cr.point ? ", within " : "",
+                          cr.point ? cr.point : "");
         }
     }
     if (*done)
@@ -774,8 +775,9 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
         v->method = fmt("%s", method_name(S));
         *why_not = cr.outcome == CERT_NOTSUP
                  ? fmt("%s", cr.why ? cr.why : "no ball enclosure")
-                 : fmt("%zu box%s left undecided after %zu evaluation%s", cr.left,
-                       cr.left == 1 ? "" : "es", cr.boxes, cr.boxes == 1 ? "" : "s");
+                 : fmt("%zu box%s left undecided after %zu evaluation%s%s%s", cr.left,
+                       cr.left == 1 ? "" : "es", cr.boxes, cr.boxes == 1 ? "" : "s",
+                       cr.point ? ", within " : "", cr.point ? cr.point : "");
     }
     free(cr.point);
     free(cr.why);
