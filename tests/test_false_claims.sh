@@ -10,7 +10,7 @@ set -u
 . "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 SRC=${TEST_SRCDIR:-.}
 PROOFS=${PROOFS_DIR:-$SRC/../proofs}
-DIR=$SRC/false-claims
+DIR=${FC_DIR:-$SRC/false-claims}
 
 n=0
 while IFS='|' read -r file step rest; do
@@ -21,7 +21,9 @@ while IFS='|' read -r file step rest; do
         bad "variant $n ($file $step): the change did not apply"
         continue
     fi
-    "$ANISO" prove "$tmp/v$n.claim" >"$tmp/out" 2>"$tmp/err"
+    # only the changed step is checked (--step): the others are the true
+    # file's, which test_prove_cli.sh checks once
+    "$ANISO" prove --step "$step" "$tmp/v$n.claim" >"$tmp/out" 2>"$tmp/err"
     rc=$?
     row=$(grep "^v$n.claim  *$step " "$tmp/out")
     case "$row" in

@@ -141,6 +141,64 @@ START_TEST(test_false_steps)
 }
 END_TEST
 
+/* An exact fit: far out, g = ln|f| - P ln N is 0 (or ln C) to the last
+ * bit, so the residual is 0.  The tolerances must still come from the fit's
+ * design (a zero residual once made them 0 and failed every true claim),
+ * and a wrong exponent, log or constant must still fail there. */
+START_TEST(test_exact_fit)
+{
+    static const char text[] =
+        "asymptotic exact: N^-1 ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic exact-c: N^-1 ~ 1*N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-exp: N^(-1 - 1/128) ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-log: N^-1*log(N) ~ N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n"
+        "asymptotic off-c: N^-1 ~ 1.0001*N^-1\n"
+        "    as N -> inf; over [2^4000, 2^16000]\n";
+    static const int pass[] = { 1, 1, 0, 0, 0 };
+    expect_rows(text, pass, 5);
+}
+END_TEST
+
+/* Monte Carlo power: the row states the relative error the step detects
+ * with probability 0.99, (z + 2.326) SE / |value|; with `detect D` a step
+ * too weak to see D is UNDECIDED, not PROVED, and so is a step with a
+ * single value.  u uniform: u has relative
+ * SD 1/sqrt(3), so 2000 samples detect (4 + 2.326) 0.577 / sqrt(2000) =
+ * 8.17 % and 200000 detect 0.817 % (the estimated SE is within about 2 %
+ * of the true one at 2000 samples, 0.2 % at 200000: the digits checked
+ * are safe). */
+START_TEST(test_mc_power)
+{
+    static const char text[] =
+        "mc weak: u = 1/2\n"
+        "    for u in [0, 1]; samples 2000; precision 64; detect 0.01\n"
+        "mc strong: u = 1/2\n"
+        "    for u in [0, 1]; samples 200000; precision 64; detect 0.01\n"
+        "mc single: x = 1\n"
+        "    for x in [1, 1] int; samples 10; precision 64\n";
+    int st;
+    aniso_prove_table *t = run(text, &st);
+    const aniso_prove_row *r;
+    ck_assert_int_eq(st, 0);
+    r = aniso_prove_table_row(t, 0);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_UNDECIDED);
+    ck_assert_msg(strstr(r->expected, "detects 8.") != NULL, "%s", r->expected);
+    r = aniso_prove_table_row(t, 1);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_PROVED);
+    ck_assert_msg(strstr(r->expected, "detects 0.8") != NULL, "%s", r->expected);
+    /* one enumerated value has no standard error (it once printed "+- -nan"
+     * and PROVED) */
+    r = aniso_prove_table_row(t, 2);
+    ck_assert_int_eq(r->verdict, ANISO_PROVE_UNDECIDED);
+    ck_assert_msg(strstr(r->note, "no standard error") != NULL, "%s", r->note);
+    aniso_prove_table_free(t);
+}
+END_TEST
+
 /* One row's verdict, method and note fragment. */
 static void
 expect_row(const char *text, int verdict, const char *method, const char *frag)
@@ -182,6 +240,11 @@ START_TEST(test_certified)
     expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
                "    for t in [-3, 3]; certify require; boxes 64\n",
                ANISO_PROVE_UNDECIDED, "inequality, certified", "neither certified nor refuted");
+    /* the undecided boxes are located: 1/x is infinite at 0, so no
+     * enclosure of a box touching 0 decides, and every other box does */
+    expect_row("inequality pole: 1/x >= 0\n"
+               "    for x in [0, 1]; certify require; boxes 200\n",
+               ANISO_PROVE_UNDECIDED, "inequality, certified", "within x in [0, ");
     /* the same with the default (auto): certification undecided, so the
      * sampled check decides, and says so */
     expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
@@ -304,6 +367,8 @@ main(void)
     tcase_add_test(tc, test_true_steps);
     tcase_add_test(tc, test_verdicts);
     tcase_add_test(tc, test_false_steps);
+    tcase_add_test(tc, test_exact_fit);
+    tcase_add_test(tc, test_mc_power);
     tcase_add_test(tc, test_certified);
     tcase_add_test(tc, test_malformed);
     tcase_add_test(tc, test_reproducible);
