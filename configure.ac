@@ -105,9 +105,27 @@ AC_SEARCH_LIBS([dlopen], [dl], [DL_LIBS=$LIBS],
 LIBS=$save_LIBS
 AC_SUBST([DL_LIBS])
 
+dnl --- MPI: optional, off by default ---------------------------------------------
+dnl With --with-mpi the work-item scheduler (core/sched.c) deals items over
+dnl the ranks of `mpirun -np K aniso ...'.  The default build has no MPI
+dnl at all, so a machine without an MPI library builds aniso as before.
+AC_ARG_WITH([mpi],
+  [AS_HELP_STRING([--with-mpi],
+    [run work items on every rank under mpirun (needs an MPI library, e.g. Debian's libopenmpi-dev openmpi-bin; off by default)])],
+  [], [with_mpi=no])
+mpi_state=no
+AS_IF([test "x$with_mpi" != xno],
+  [ANISO_CHECK_MPI([mpi_state="yes ($aniso_mpi_how)"
+                    AC_DEFINE([ANISO_HAVE_MPI], [1], [Define if aniso is built with MPI])],
+     [AC_MSG_ERROR([--with-mpi: no MPI library found (install libopenmpi-dev openmpi-bin, or give MPI_CFLAGS and MPI_LIBS)])])
+   AC_PATH_PROGS([MPIRUN], [mpirun mpiexec], [])],
+  [MPI_CFLAGS=""; MPI_LIBS=""; AC_SUBST([MPI_CFLAGS]) AC_SUBST([MPI_LIBS])])
+AC_SUBST([MPIRUN])
+AM_CONDITIONAL([HAVE_MPI], [test "x$mpi_state" != xno])
+
 dnl --- aniso.pc: what a static link needs beyond Requires ------------------
 dnl (BLAS and OpenMP have no dependable .pc files.)
-PC_LIBS_PRIVATE="$BLAS_LIBS $OPENMP_CFLAGS $DL_LIBS $PC_LIBS_PRIVATE_MPFR -lm"
+PC_LIBS_PRIVATE="$BLAS_LIBS $MPI_LIBS $OPENMP_CFLAGS $DL_LIBS $PC_LIBS_PRIVATE_MPFR -lm"
 AC_SUBST([PC_LIBS_PRIVATE])
 
 dnl --- fuzzing (clang's libFuzzer) ---------------------------------------------
@@ -154,6 +172,7 @@ cat <<SUMMARY
 aniso $PACKAGE_VERSION configured
   C compiler .......... $CC $CFLAGS
   OpenMP .............. $omp_state
+  MPI ................. $mpi_state
   GSL ................. yes
   MPFR ................ yes
   FFTW ................ yes

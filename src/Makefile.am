@@ -7,12 +7,12 @@
 
 AM_CPPFLAGS = -I$(top_builddir) -I$(srcdir) -DANISO_PKGDATADIR='"$(pkgdatadir)"'
 AM_CFLAGS = $(WARN_CFLAGS) $(OPENMP_CFLAGS) $(GSL_CFLAGS) $(MPFR_CFLAGS) $(FFTW_CFLAGS) \
-	$(JANSSON_CFLAGS) $(PNG_CFLAGS) $(BLAS_CFLAGS)
+	$(JANSSON_CFLAGS) $(PNG_CFLAGS) $(BLAS_CFLAGS) $(MPI_CFLAGS)
 
 lib_LTLIBRARIES = libaniso.la
 libaniso_la_SOURCES =
 libaniso_la_LIBADD = $(GSL_LIBS) $(MPFR_LIBS) $(FFTW_LIBS) $(JANSSON_LIBS) $(PNG_LIBS) \
-	$(BLAS_LIBS) -lm
+	$(BLAS_LIBS) $(MPI_LIBS) -lm
 # Only the public interface is exported: the samplers' shared helpers
 # (aniso_smp_*) and the process runner (aniso_exec_*) are internal, so they
 # can change without a new library version.  (Tests that use them link the

@@ -6,8 +6,10 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../core/error.h"
+#include "../core/sched.h"
 #include "cli.h"
 #include "commands.h"
 
@@ -136,10 +138,91 @@ memory_notice(const char *line)
     fprintf(stderr, "aniso: note: %s\n", line);
 }
 
+/* Under MPI every rank runs the same command; only the root's output
+ * counts.  A non-root rank's stdout goes to /dev/null and its stderr to an
+ * unlinked temporary file, shown (each line prefixed with the rank) only
+ * when the rank fails on its own: its notes and progress would repeat the
+ * root's. */
+static FILE *rank_log;
+static int rank_stderr = -1;
+
+static void
+quiet_rank(void)
+{
+    if (aniso_sched_is_root())
+        return;
+    fflush(stdout);
+    if (!freopen("/dev/null", "w", stdout))
+        return;
+    fflush(stderr);
+    if (!(rank_log = tmpfile()))
+        return;
+    if ((rank_stderr = dup(STDERR_FILENO)) < 0 || dup2(fileno(rank_log), STDERR_FILENO) < 0) {
+        if (rank_stderr >= 0)
+            close(rank_stderr);
+        rank_stderr = -1;
+        fclose(rank_log);
+        rank_log = NULL;
+    }
+}
+
+/* Give stderr back; when show, copy what the rank wrote there (its last
+ * 16 KiB: the error is at the end) to it, each line marked with the rank. */
+static void
+unquiet_rank(int show)
+{
+    char line[1200];
+    long size;
+    int at_start = 1;
+
+    if (rank_stderr < 0)
+        return;
+    fflush(stderr);
+    dup2(rank_stderr, STDERR_FILENO);
+    close(rank_stderr);
+    rank_stderr = -1;
+    if (show && fseek(rank_log, 0, SEEK_END) == 0 && (size = ftell(rank_log)) > 0) {
+        int c;
+        fseek(rank_log, size > 16384 ? size - 16384 : 0, SEEK_SET);
+        if (size > 16384) /* skip the partial line the cut fell in */
+            while ((c = fgetc(rank_log)) != EOF && c != '\n')
+                ;
+        while (fgets(line, sizeof line, rank_log)) {
+            if (at_start)
+                fprintf(stderr, "aniso: rank %d: ", aniso_sched_rank());
+            fputs(line, stderr);
+            at_start = strchr(line, '\n') != NULL;
+        }
+        if (!at_start)
+            fputc('\n', stderr);
+    }
+    fclose(rank_log);
+    rank_log = NULL;
+}
+
 int
 main(int argc, char **argv)
 {
+    int code, alone;
+
+    if (aniso_sched_init(&argc, &argv)) {
+        fprintf(stderr, "aniso: %s\n", aniso_error_message());
+        return ANISO_EXIT_RUNTIME;
+    }
+    quiet_rank();
     aniso_cli_set_command_line(argc, argv);
     aniso_memory_set_notice(memory_notice);
-    return finish_stdout(run(argc, argv));
+    code = finish_stdout(run(argc, argv));
+    /* A claim's verdict and a usage error are reached alike by every rank
+     * (the same argv, the same gathered results): they end the run
+     * normally, with the root's report and mpirun exiting with the code.
+     * Any other failure may be this rank's alone (its input file, its
+     * disk, a sampler program it ran), with the others waiting in a
+     * collective it will never reach: aniso_sched_finalize aborts them all
+     * (MPI_Abort), after this rank has said why.  Every exit from a command
+     * comes back here, so no failure path skips this. */
+    alone = code != ANISO_EXIT_OK && code != ANISO_EXIT_FAIL && code != ANISO_EXIT_USAGE;
+    unquiet_rank(alone);
+    aniso_sched_finalize(alone ? code : 0);
+    return code;
 }

@@ -12,6 +12,7 @@
 
 #include "error.h"
 #include "outfile.h"
+#include "sched.h"
 
 struct aniso_outfile {
     FILE *fp;
@@ -148,6 +149,21 @@ aniso_outfile_open(const char *path, aniso_outfile **out)
     if (!f->path) {
         free(f);
         return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    /* Under MPI only the root writes (sched.h): the other ranks compute the
+     * same bytes and drop them, touching nothing on disk, so that a rank
+     * killed by another's failure leaves no temporary file behind and no
+     * rank races the root to rename. */
+    if (!aniso_sched_is_root()) {
+        f->fp = fopen("/dev/null", "w");
+        if (!f->fp) {
+            status = aniso_error(ANISO_EIO, "/dev/null: cannot open for writing: %s",
+                                 strerror(errno));
+            goto fail;
+        }
+        f->close = 1;
+        *out = f;
+        return ANISO_SUCCESS;
     }
     if (lstat(path, &lst) != 0) {
         if (errno != ENOENT) {

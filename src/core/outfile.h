@@ -8,7 +8,9 @@
  * behind.  A symlink is followed: its regular-file target is replaced, the
  * link stays.  Anything else (a device such as /dev/null, a FIFO, a path
  * under /dev or /proc such as /dev/stdout) is written directly, never
- * replaced; "-" is standard output.  A directory is an error.
+ * replaced; "-" is standard output.  A directory is an error.  Under MPI,
+ * ranks other than the root (core/sched.h) write every named file to
+ * /dev/null: only the root leaves files.
  */
 #ifndef ANISO_OUTFILE_H
 #define ANISO_OUTFILE_H

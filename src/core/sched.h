@@ -30,22 +30,40 @@ typedef int (*aniso_sched_item_fn)(void *ctx, size_t item, void *result);
  * (dynamic schedule) and, under MPI, are dealt out over the ranks and
  * gathered so that every rank holds every block.  A call made from inside
  * an item runs its items serially on the calling thread and rank (no
- * nested distribution).  Every rank must make the same calls in the same
- * order with the same count and result_size.  On failure the status and
+ * nested distribution); so does a call from inside an OpenMP parallel
+ * region, or from a thread other than the one that started MPI: those
+ * run every item on every rank (the same bits, no speed-up).  Every rank
+ * must make the same calls in the same order with the same count and
+ * result_size.  Items are dealt cyclically (item k to rank k mod size);
+ * only the main thread makes MPI calls.  On failure the status and
  * message are those of the lowest-numbered failing item, whichever thread
  * or rank ran it; blocks of items that did not fail are still filled. */
 int aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
                     void *results);
 
-/* Start the process group: MPI_Init when aniso was built with MPI (a
- * no-op otherwise, and a no-op when called twice).  Returns 0 or an error
- * status.  Call it first thing in main(); argc and argv stay owned by
- * the caller (MPI may remove its own arguments from them). */
+/* Start the process group: MPI_Init_thread (MPI_THREAD_FUNNELED) when
+ * aniso was built with MPI and the process was started by an MPI launcher
+ * (mpirun, mpiexec, srun: seen in its environment; ANISO_MPI=1 forces MPI,
+ * ANISO_MPI=0 keeps it off); a no-op otherwise, and a no-op when called
+ * twice.  A program that already started MPI keeps it: the scheduler uses
+ * a duplicate of MPI_COMM_WORLD.  Returns 0 or an error status.  Call it
+ * first thing in main(); argc and argv stay owned by the caller (MPI may
+ * remove its own arguments from them). */
 int aniso_sched_init(int *argc, char ***argv);
 
-/* End the process group (MPI_Finalize); a no-op without MPI.  status is
- * the process's exit status: a non-zero status on any rank aborts the
- * others, so that one failing rank fails the whole run. */
+/* End the process group (MPI_Finalize when init started MPI); a no-op
+ * without MPI.  status is non-zero when this process failed in a way the
+ * other ranks may not share (its own input, disk or sampler program):
+ * they may be waiting in a collective it will never reach, so with more
+ * than one rank it prints the rank and status on stderr and calls
+ * MPI_Abort(status), which ends every rank and makes mpirun exit with
+ * status (a non-root rank waits 2 s first, so that a root failing alike
+ * reports first).  Pass 0 for outcomes every rank reaches alike (a claim's
+ * verdict computed from gathered results, a usage error): the run then
+ * ends normally and the process returns its own exit code.  Every exit
+ * path of a program must come here, or a failing rank hangs the others.
+ * Errors inside aniso_sched_run items are never rank-local: every rank
+ * returns the same status. */
 void aniso_sched_finalize(int status);
 
 /* This process's rank (0 without MPI) and the number of ranks (1). */

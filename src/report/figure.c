@@ -10,6 +10,7 @@
 #define _GNU_SOURCE 1
 #endif
 
+#include "../core/sched.h"
 #include "internal.h"
 
 /* A rate as gnuplot enhanced text: "N^-3/2 log N" -> "N^{-3/2} log N". */
@@ -100,6 +101,13 @@ aniso_rpt_draw_figures(rctx *c)
     int *ok = calloc(c->nfig ? c->nfig : 1, sizeof *ok);
     char **msgs = calloc(c->nfig ? c->nfig : 1, sizeof *msgs);
     size_t i, failed = 0;
+    /* Under MPI only the root draws: another rank's files went nowhere
+     * (core/outfile.h), and its pages are dropped. */
+    if (!aniso_sched_is_root()) {
+        free(ok);
+        free(msgs);
+        return;
+    }
     if (!ok || !msgs) {
         aniso_rpt_problem(c, "figures", "out of memory");
         free(ok);

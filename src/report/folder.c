@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../core/sched.h"
 #include "internal.h"
 
 char *
@@ -170,8 +171,27 @@ aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock)
     char *parent = NULL, *base = NULL, *t;
     size_t n;
     mode_t um;
-    int st = aniso_rpt_split_dir(dir, &parent, &base);
-    if (st)
+    int st;
+
+    /* Under MPI only the root writes (core/sched.h): another rank builds
+     * in a private folder under $TMPDIR, never beside dir, and drops it. */
+    if (!aniso_sched_is_root()) {
+        const char *td = getenv("TMPDIR");
+        n = strlen(td && *td ? td : "/tmp") + 32;
+        if (!(t = malloc(n)))
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        snprintf(t, n, "%s/aniso-rank%d-XXXXXX", td && *td ? td : "/tmp", aniso_sched_rank());
+        if (!mkdtemp(t)) {
+            int e = errno;
+            free(t);
+            return aniso_error(ANISO_EIO, "cannot create a temporary folder in %s: %s",
+                               td && *td ? td : "/tmp", strerror(e));
+        }
+        *lock = -1;
+        *tmp = t;
+        return ANISO_SUCCESS;
+    }
+    if ((st = aniso_rpt_split_dir(dir, &parent, &base)))
         return st;
     if ((st = aniso_rpt_make_dirs(parent))) {
         free(parent);
@@ -214,6 +234,10 @@ int
 aniso_rpt_install_dir(const char *tmp, const char *dir)
 {
     struct stat sb;
+    if (!aniso_sched_is_root()) /* see aniso_rpt_make_temp_dir */
+        return aniso_rpt_remove_tree(tmp) == 0
+                   ? ANISO_SUCCESS
+                   : aniso_error(ANISO_EIO, "cannot remove '%s': %s", tmp, strerror(errno));
     if (lstat(dir, &sb) != 0) {
         if (rename(tmp, dir) != 0)
             return aniso_error(ANISO_EIO, "cannot rename '%s' to '%s': %s", tmp, dir,
