@@ -18,5 +18,18 @@ include benches.am
 EXTRA_DIST = run-bench.sh
 CLEANFILES = $(EXTRA_PROGRAMS)
 
-bench: $(EXTRA_PROGRAMS)
-	$(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(EXTRA_PROGRAMS)
+# MPI strong scaling (configure --with-mpi only): a script, copied beside
+# the programs so that run-bench.sh runs it like them.
+MPI_BENCHES =
+EXTRA_DIST += bench_mpi.sh
+CLEANFILES += bench_mpi
+if HAVE_MPI
+MPI_BENCHES += bench_mpi
+endif
+bench_mpi: $(srcdir)/bench_mpi.sh
+	cp $(srcdir)/bench_mpi.sh $@ && chmod +x $@
+
+bench: $(EXTRA_PROGRAMS) $(MPI_BENCHES)
+	MPIRUN='$(MPIRUN)'; export MPIRUN; \
+	$(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(EXTRA_PROGRAMS) \
+	  $(MPI_BENCHES)

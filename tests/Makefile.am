@@ -41,6 +41,18 @@ check-expensive:
 TESTS += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh
 EXTRA_DIST += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
 
+# MPI (configure --with-mpi): the scheduler and the program under mpirun.
+# test_sched_mpi is a plain program (Check forks, and a forked child cannot
+# use MPI); the scripts skip (77) when mpirun is missing.
+EXTRA_DIST += test_sched_mpi.sh test_mpi.sh test_sched_mpi.c
+if HAVE_MPI
+AM_TESTS_ENVIRONMENT += MPIRUN='$(MPIRUN)'; export MPIRUN;
+check_PROGRAMS += test_sched_mpi
+test_sched_mpi_SOURCES = test_sched_mpi.c
+test_sched_mpi_LDADD = $(top_builddir)/src/libaniso.la $(GSL_LIBS) $(MPFR_LIBS) -lm
+TESTS += test_sched_mpi.sh test_mpi.sh
+endif
+
 # Without Check (configure says so) the suites that need it are replaced
 # by one that fails saying what to install.
 if HAVE_CHECK

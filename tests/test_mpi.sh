@@ -1,0 +1,113 @@
+#!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the aniso authors; see COPYING.
+# test_mpi.sh: `aniso` under mpirun.  One process, `mpirun -np 1` and
+# `mpirun -np 2` give the same bytes for verify --json and variance --json
+# (apart from the run's time in seconds); stdout comes from the root only
+# (once); a usage error is reported once with its usual status; a rank
+# that fails alone fails the run with its message and leaves no output;
+# report writes its folder from the root only.  Registered only in a build
+# configured --with-mpi; skips (77) without mpirun.
+set -u
+ANISO=${ANISO_BIN:-../src/aniso}
+MPIRUN=${MPIRUN:-$(command -v mpirun || true)}
+SRC=${TEST_SRCDIR:-.}
+if [ -z "$MPIRUN" ]; then
+    echo "test_mpi.sh: no mpirun (configure --with-mpi): skipped"; exit 77
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# One thread per rank: 2 ranks on 2 cores, and the bits must not depend
+# on threads anyway.
+OMP_NUM_THREADS=1
+export OMP_NUM_THREADS
+mpi() { np=$1; shift; timeout 600 "$MPIRUN" -np "$np" --oversubscribe --allow-run-as-root "$@"; }
+
+# The JSON without its timing fields ("seconds" keys), keys sorted.
+strip() {
+    if command -v jq >/dev/null 2>&1; then
+        jq -S 'walk(if type == "object" then del(.seconds) else . end)' "$1"
+    else
+        grep -v '"seconds":' "$1"
+    fi
+}
+
+# same_json NAME ARGS...: one process, -np 1 and -np 2 print the same JSON.
+same_json() {
+    name=$1; shift
+    "$ANISO" "$@" >"$tmp/$name.0" 2>"$tmp/$name.0.err"; s0=$?
+    mpi 1 "$ANISO" "$@" >"$tmp/$name.1" 2>"$tmp/$name.1.err"; s1=$?
+    mpi 2 "$ANISO" "$@" >"$tmp/$name.2" 2>"$tmp/$name.2.err"; s2=$?
+    if [ "$s0" -le 1 ] && [ "$s1" -eq "$s0" ] && [ "$s2" -eq "$s0" ]; then ok; else
+        bad "$name: exit $s0 (one process), $s1 (-np 1), $s2 (-np 2)"
+        sed 's/^/  stderr: /' "$tmp/$name.2.err" | head -10
+    fi
+    strip "$tmp/$name.0" >"$tmp/$name.0.s"
+    strip "$tmp/$name.1" >"$tmp/$name.1.s"
+    strip "$tmp/$name.2" >"$tmp/$name.2.s"
+    if [ -s "$tmp/$name.0.s" ] && cmp -s "$tmp/$name.0.s" "$tmp/$name.1.s" \
+       && cmp -s "$tmp/$name.0.s" "$tmp/$name.2.s"; then ok; else
+        bad "$name: the JSON differs between one process, -np 1 and -np 2"
+        diff "$tmp/$name.0.s" "$tmp/$name.2.s" | head -10
+    fi
+}
+
+# Small sweeps: the point is the equality of the bits, not the verdicts.
+same_json verify verify --sampler jitter --json -n 16,64,256 -r 32 --profile-range 256:1024 -q
+same_json variance variance --sampler jitter -f disk -n 16,64,256 -r 64 --json -q
+
+# stdout from the root only: printed once, not once per rank.
+"$ANISO" samplers >"$tmp/s.0" 2>&1
+mpi 2 "$ANISO" samplers >"$tmp/s.2" 2>"$tmp/s.2.err"
+cmp -s "$tmp/s.0" "$tmp/s.2" && ok || bad "samplers under -np 2 differs from one process"
+
+# A usage error: every rank sees it; status 2, said once, by the root.
+mpi 2 "$ANISO" verify --no-such-option >"$tmp/u.out" 2>"$tmp/u.err"; st=$?
+[ "$st" -eq 2 ] && ok || bad "usage error under -np 2: exit $st, expected 2"
+n=$(grep -c "no-such-option" "$tmp/u.err")
+[ "$n" -eq 1 ] && ok || { bad "usage error said $n times, not once"; head -5 "$tmp/u.err"; }
+
+# A rank that fails alone: rank 1's sampler program fails at once while
+# rank 0's is still working (it sleeps), so rank 1 aborts the run before
+# the root could write anything.  (OMPI_COMM_WORLD_RANK is Open MPI's.)
+cat >"$tmp/rank-sampler.sh" <<'SH'
+#!/bin/sh
+if [ "${OMPI_COMM_WORLD_RANK:-0}" = 1 ]; then
+    echo "rank-sampler: refusing on purpose" >&2; exit 5
+fi
+sleep 20
+exec sh "$SAMPLER" "$@"
+SH
+SAMPLER="$SRC/square-sampler.sh"; export SAMPLER
+start=$(date +%s)
+mpi 2 "$ANISO" variance --sampler "exec:sh $tmp/rank-sampler.sh {n} {seed} {realization}" \
+    -f disk -n 16,64 -r 8 -o "$tmp/failrun" >"$tmp/f.out" 2>"$tmp/f.err"; st=$?
+end=$(date +%s)
+[ "$st" -ne 0 ] && ok || bad "a failing rank: the run exited 0"
+grep -q "rank 1" "$tmp/f.err" && grep -q "refusing on purpose" "$tmp/f.err" && ok \
+    || { bad "a failing rank: its message is not on stderr with its rank"; head -10 "$tmp/f.err"; }
+left=$(ls "$tmp" | grep -c '^failrun')
+[ "$left" -eq 0 ] && ok || bad "a failing rank: $left output files left"
+[ $((end - start)) -lt 20 ] && ok || bad "a failing rank: the run waited for rank 0 ($((end - start)) s)"
+
+# report: the folder comes from the root only; no rank leaves a temporary
+# folder beside it or in TMPDIR.
+mkdir -p "$tmp/tmpdir"
+TMPDIR="$tmp/tmpdir" mpi 2 "$ANISO" report --sampler jitter --tiny --no-prove -o "$tmp/rep" -q \
+    >"$tmp/r.out" 2>"$tmp/r.err"; st=$?
+if [ "$st" -le 1 ] && [ -f "$tmp/rep/jitter/index.html" ] && [ -f "$tmp/rep/jitter/report.json" ] \
+   && [ -f "$tmp/rep/jitter/points-XY.png" ]; then ok; else
+    bad "report under -np 2: exit $st, no index.html, report.json or figures"; head -10 "$tmp/r.err"
+fi
+[ "$(grep -c 'report complete' "$tmp/r.out")" -eq 1 ] && ok || bad "report's summary not printed once"
+stray=$(ls -A "$tmp/rep" | grep -c 'tmp')
+[ "$stray" -eq 0 ] && [ -z "$(ls -A "$tmp/tmpdir")" ] && ok \
+    || { bad "report under -np 2 left temporary folders"; ls -A "$tmp/rep" "$tmp/tmpdir"; }
+
+echo "test_mpi.sh: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

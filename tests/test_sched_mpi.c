@@ -1,0 +1,316 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * Copyright (C) 2026 the aniso authors; see COPYING. */
+/* test_sched_mpi.c: the scheduler under MPI, run by test_sched_mpi.sh as
+ * `mpirun -np K test_sched_mpi`.  Every rank checks that it holds every
+ * block with the same bits as the items computed one by one in this
+ * process, that the lowest failing item's status and message reach every
+ * rank whichever rank ran it, that nested and parallel-region calls run
+ * locally, and that only the root leaves a file.  Not a Check suite: Check
+ * forks each test, and a forked child cannot use its parent's MPI.
+ * Each rank exits 0 only if all its checks passed; the root prints
+ * "N passed, M failed". */
+#include <config.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <gsl/gsl_rng.h>
+
+#include "core/error.h"
+#include "core/outfile.h"
+#include "core/rng.h"
+#include "core/sched.h"
+
+static int pass, fail;
+
+#define CHECK(cond, ...)                                                                      \
+    do {                                                                                      \
+        if (cond) {                                                                           \
+            pass++;                                                                           \
+        } else {                                                                              \
+            fail++;                                                                           \
+            fprintf(stderr, "rank %d: FAIL line %d: ", aniso_sched_rank(), __LINE__);         \
+            fprintf(stderr, __VA_ARGS__);                                                     \
+            fputc('\n', stderr);                                                              \
+        }                                                                                     \
+    } while (0)
+
+typedef struct {
+    double sum;
+    unsigned long first;
+    int nested;
+    int pad;
+} block;
+
+/* A result that depends only on the item: 1000 draws from (seed 5, item). */
+static int
+draw_item(void *ctx, size_t item, void *result)
+{
+    block *b = result;
+    gsl_rng *r = aniso_rng_alloc(5, item);
+    int i;
+
+    (void) ctx;
+    b->first = gsl_rng_get(r);
+    for (i = 0; i < 1000; i++)
+        b->sum += gsl_rng_uniform(r);
+    b->nested = aniso_sched_in_item();
+    gsl_rng_free(r);
+    return 0;
+}
+
+/* Items 31 (rank 1 of 2, by the cyclic deal) and 70 (rank 0) fail. */
+static int
+fail_item(void *ctx, size_t item, void *result)
+{
+    (void) ctx;
+    *(size_t *) result = item + 1;
+    if (item == 70)
+        return aniso_error(ANISO_EDOM, "item %zu failed", item);
+    if (item == 31)
+        return aniso_error(ANISO_EINVAL, "item %zu failed on rank %d", item,
+                           aniso_sched_rank());
+    return 0;
+}
+
+/* An item that cuts its own work into items: they run inside it. */
+static int
+outer_item(void *ctx, size_t item, void *result)
+{
+    block inner[5];
+    double *sum = result;
+    size_t k;
+
+    (void) ctx;
+    (void) item;
+    if (aniso_sched_run(5, sizeof(block), draw_item, NULL, inner))
+        return ANISO_EINTERNAL;
+    for (k = 0; k < 5; k++)
+        *sum += inner[k].sum;
+    return 0;
+}
+
+/* Large blocks, to exercise the packing of non-contiguous shares. */
+enum { BIG = 3001 };
+static int
+big_item(void *ctx, size_t item, void *result)
+{
+    unsigned char *b = result;
+    size_t i;
+
+    (void) ctx;
+    for (i = 0; i < BIG; i++)
+        b[i] = (unsigned char) (item * 31 + i * 7);
+    return 0;
+}
+
+static int
+rank_item(void *ctx, size_t item, void *result)
+{
+    (void) ctx;
+    (void) item;
+    *(int *) result = aniso_sched_rank() + 1;
+    return 0;
+}
+
+static int
+noop_item(void *ctx, size_t item, void *result)
+{
+    (void) ctx;
+    (void) item;
+    (void) result;
+    return 0;
+}
+
+static void
+test_same_bits(void)
+{
+    enum { N = 97 };
+    static block got[N], want[N];
+    size_t k;
+    int t;
+
+    for (k = 0; k < N; k++)
+        draw_item(NULL, k, &want[k]);
+    for (t = 1; t <= 2; t++) {
+#ifdef _OPENMP
+        omp_set_num_threads(t);
+#endif
+        memset(got, 0xAB, sizeof got);
+        CHECK(aniso_sched_run(N, sizeof(block), draw_item, NULL, got) == 0, "run failed: %s",
+              aniso_error_message());
+        for (k = 0; k < N; k++) {
+            CHECK(got[k].sum == want[k].sum && got[k].first == want[k].first,
+                  "item %zu differs (threads %d)", k, t);
+            CHECK(got[k].nested == 1, "item %zu was not marked as in an item", k);
+        }
+    }
+    CHECK(aniso_sched_in_item() == 0, "in_item leaked out of the run");
+}
+
+static void
+test_deal(void)
+{
+    enum { N = 10 };
+    int who[N], ranks = aniso_sched_size();
+    size_t k;
+
+    CHECK(aniso_sched_run(N, sizeof(int), rank_item, NULL, who) == 0, "run failed");
+    /* the cyclic deal: item k on rank k mod size, every rank has all */
+    for (k = 0; k < N; k++)
+        CHECK(who[k] == (int) (k % (size_t) ranks) + 1, "item %zu ran on rank %d, not %d", k,
+              who[k] - 1, (int) (k % (size_t) ranks));
+    /* fewer items than ranks, and items with no result */
+    CHECK(aniso_sched_run(1, sizeof(int), rank_item, NULL, who) == 0 && who[0] == 1,
+          "one item: ran on rank %d", who[0] - 1);
+    CHECK(aniso_sched_run(5, 0, noop_item, NULL, NULL) == 0, "items without results failed");
+}
+
+static void
+test_big_blocks(void)
+{
+    enum { N = 7 };
+    unsigned char *got = malloc((size_t) N * BIG), *want = malloc((size_t) N * BIG);
+    size_t k;
+
+    if (!got || !want) {
+        CHECK(0, "out of memory");
+        free(got);
+        free(want);
+        return;
+    }
+    for (k = 0; k < N; k++)
+        big_item(NULL, k, want + k * BIG);
+    CHECK(aniso_sched_run(N, BIG, big_item, NULL, got) == 0, "run failed");
+    CHECK(memcmp(got, want, (size_t) N * BIG) == 0, "large blocks differ");
+    free(got);
+    free(want);
+}
+
+static void
+test_lowest_failure(void)
+{
+    size_t res[100];
+    int st, t;
+    char want[80];
+
+    /* item 31 ran on rank 31 mod size */
+    snprintf(want, sizeof want, "item 31 failed on rank %d", 31 % aniso_sched_size());
+    for (t = 1; t <= 2; t++) {
+#ifdef _OPENMP
+        omp_set_num_threads(t);
+#endif
+        st = aniso_sched_run(100, sizeof(size_t), fail_item, NULL, res);
+        CHECK(st == ANISO_EINVAL, "status %d, not EINVAL", st);
+        CHECK(strcmp(aniso_error_message(), want) == 0, "message '%s', not '%s'",
+              aniso_error_message(), want);
+        /* blocks of items that did not fail are still filled, every rank's */
+        CHECK(res[0] == 1 && res[99] == 100 && res[31] == 32 && res[33] == 34,
+              "blocks not gathered after a failure");
+    }
+}
+
+static void
+test_nested(void)
+{
+    double sums[8];
+    block top[5];
+    double want = 0;
+    size_t k;
+
+    CHECK(aniso_sched_run(8, sizeof(double), outer_item, NULL, sums) == 0, "nested run failed");
+    CHECK(aniso_sched_run(5, sizeof(block), draw_item, NULL, top) == 0, "run failed");
+    for (k = 0; k < 5; k++)
+        want += top[k].sum;
+    for (k = 0; k < 8; k++)
+        CHECK(sums[k] == want, "nested item %zu differs", k);
+}
+
+/* Called from inside a parallel region by every thread at once: the calls
+ * cannot all join one collective, so each runs locally. */
+static void
+test_parallel_region(void)
+{
+    int bad = 0;
+
+#ifdef _OPENMP
+    omp_set_num_threads(2);
+#endif
+#pragma omp parallel reduction(+ : bad)
+    {
+        block b[6], w;
+        size_t k;
+        if (aniso_sched_run(6, sizeof(block), draw_item, NULL, b))
+            bad++;
+        for (k = 0; k < 6; k++) {
+            memset(&w, 0, sizeof w);
+            draw_item(NULL, k, &w);
+            if (b[k].sum != w.sum)
+                bad++;
+        }
+    }
+    CHECK(bad == 0, "%d mismatches in calls from a parallel region", bad);
+}
+
+/* Every rank writes the same file; only the root's lands. */
+static void
+test_root_writes(const char *dir)
+{
+    char path[4096], line[64];
+    aniso_outfile *f;
+    int dummy[2];
+    FILE *fp;
+
+    snprintf(path, sizeof path, "%s/shared.txt", dir);
+    CHECK(aniso_outfile_open(path, &f) == 0, "open %s: %s", path, aniso_error_message());
+    fprintf(aniso_outfile_stream(f), "rank %d\n", aniso_sched_rank());
+    CHECK(aniso_outfile_commit(f) == 0, "commit: %s", aniso_error_message());
+    /* a run is a collective: past it, every rank has committed */
+    aniso_sched_run(2, sizeof(int), rank_item, NULL, dummy);
+    if (aniso_sched_is_root()) {
+        fp = fopen(path, "r");
+        CHECK(fp && fgets(line, sizeof line, fp) && strcmp(line, "rank 0\n") == 0
+                  && !fgets(line, sizeof line, fp),
+              "%s does not hold exactly the root's line", path);
+        if (fp)
+            fclose(fp);
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+    int expect;
+    const char *env = getenv("TEST_SCHED_MPI_RANKS");
+
+    if (aniso_sched_init(&argc, &argv)) {
+        fprintf(stderr, "aniso_sched_init: %s\n", aniso_error_message());
+        return 1;
+    }
+    CHECK(aniso_sched_have_mpi() == 1, "built without MPI");
+    expect = env ? atoi(env) : 0;
+    CHECK(!expect || aniso_sched_size() == expect, "%d ranks, expected %d", aniso_sched_size(),
+          expect);
+    CHECK(aniso_sched_is_root() == (aniso_sched_rank() == 0), "is_root disagrees with rank");
+    CHECK(aniso_sched_init(&argc, &argv) == 0, "a second init failed");
+    test_same_bits();
+    test_deal();
+    test_big_blocks();
+    test_lowest_failure();
+    test_nested();
+    test_parallel_region();
+    if (argc > 1)
+        test_root_writes(argv[1]);
+    if (aniso_sched_is_root())
+        printf("test_sched_mpi (%d ranks): %d passed, %d failed\n", aniso_sched_size(), pass,
+               fail);
+    fflush(stdout);
+    /* A failed check is this rank's own result: end normally and let the
+     * exit status tell mpirun. */
+    aniso_sched_finalize(0);
+    return fail ? 1 : 0;
+}
