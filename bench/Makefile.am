@@ -25,11 +25,15 @@ EXTRA_DIST += bench_mpi.sh
 CLEANFILES += bench_mpi
 if HAVE_MPI
 MPI_BENCHES += bench_mpi
+# the scheduler's own cost per call, run by bench_mpi under mpirun
+noinst_PROGRAMS = bench_sched_mpi
 endif
+EXTRA_DIST += bench_sched_mpi.c
+bench_sched_mpi_SOURCES = bench_sched_mpi.c
 bench_mpi: $(srcdir)/bench_mpi.sh
 	cp $(srcdir)/bench_mpi.sh $@ && chmod +x $@
 
-bench: $(EXTRA_PROGRAMS) $(MPI_BENCHES)
+bench: $(EXTRA_PROGRAMS) $(MPI_BENCHES) $(noinst_PROGRAMS)
 	MPIRUN='$(MPIRUN)'; export MPIRUN; \
 	$(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(EXTRA_PROGRAMS) \
 	  $(MPI_BENCHES)

@@ -76,4 +76,20 @@ row() {
 row "aniso verify $vargs --json" verify verify $vargs --json -q
 # shellcheck disable=SC2086
 [ -n "$rargs" ] && row "aniso report $rargs" report report $rargs -q
+if [ -x ./bench_sched_mpi ]; then
+    echo
+    echo "### The scheduler's cost per aniso_sched_run call"
+    echo
+    echo "Items that only fill their block: the time is the collectives'"
+    echo "(agreement, statuses, the gather of every block on every rank); the"
+    echo "gather term G of doc/scaling.md."
+    echo
+    echo "| ranks | items | block bytes | microseconds per call |"
+    echo "| ---: | ---: | ---: | ---: |"
+    for k in $ranks; do
+        "$MPIRUN" -np "$k" --oversubscribe --allow-run-as-root ./bench_sched_mpi 2>"$tmp/err" \
+            || echo "| $k | failed | | |"
+    done
+    echo
+fi
 exit 0
