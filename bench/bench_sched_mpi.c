@@ -37,7 +37,7 @@ main(int argc, char **argv)
 {
     static const size_t items[] = { 64, 1024, 16384 }, bytes[] = { 64, 4096 };
     size_t i, j;
-    int rep, reps = 40;
+    int rep, reps;
 
     if (aniso_sched_init(&argc, &argv)) {
         fprintf(stderr, "bench_sched_mpi: %s\n", aniso_error_message());
@@ -53,6 +53,9 @@ main(int argc, char **argv)
                 aniso_sched_finalize(4);
                 return 4;
             }
+            /* about 256 MiB of blocks per case, 3 to 40 calls */
+            reps = (int) ((256u << 20) / (n * b));
+            reps = reps < 3 ? 3 : reps > 40 ? 40 : reps;
             aniso_sched_run(n, b, fill_item, &b, buf); /* warm up */
             t0 = now();
             for (rep = 0; rep < reps; rep++)

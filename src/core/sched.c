@@ -131,9 +131,8 @@ aniso_sched_finalize(int status)
          * which all ranks return) the root's own report is not cut short
          * by this rank's abort. */
         fflush(stdout);
-        fprintf(stderr, "aniso: rank %d of %d failed (exit status %d)%s%s\n", world_rank,
-                world_size, status, aniso_error_message()[0] ? ": " : "",
-                aniso_error_message());
+        fprintf(stderr, "aniso: rank %d of %d failed (exit status %d): stopping every rank\n",
+                world_rank, world_size, status);
         fflush(stderr);
         if (world_rank != 0)
             sleep(2);
