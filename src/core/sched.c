@@ -191,11 +191,14 @@ run_local(size_t first, size_t stride, size_t count, size_t result_size,
 #pragma omp parallel for schedule(dynamic, 1) if (parallel && n > 1)
     for (k = 0; k < n; k++) {
         size_t item = first + (size_t) k * stride;
+        /* no offset from NULL when the items have no results */
+        char *block = result_size ? results + item * result_size : NULL;
         int outer = in_item, st;
 
         in_item = 1;
-        memset(results + item * result_size, 0, result_size);
-        st = fn(ctx, item, results + item * result_size);
+        if (block)
+            memset(block, 0, result_size);
+        st = fn(ctx, item, block);
         in_item = outer;
         if (st) {
             status[item] = st;
