@@ -95,6 +95,14 @@ left=$(ls "$tmp" | grep -c '^failrun')
 [ "$left" -eq 0 ] && ok || bad "a failing rank: $left output files left"
 [ $((end - start)) -lt 20 ] && ok || bad "a failing rank: the run waited for rank 0 ($((end - start)) s)"
 
+# The root failing alone (only it opens the output; its folder is missing)
+# while the other rank finishes: the run fails with the root's message.
+mpi 2 "$ANISO" variance --sampler jitter -f disk -n 16,64 -r 8 -o "$tmp/missing/x" \
+    >"$tmp/m.out" 2>"$tmp/m.err"; st=$?
+[ "$st" -eq 4 ] && ok || bad "the root failing alone: exit $st, expected 4"
+grep -q "missing/x.csv: cannot create" "$tmp/m.err" && ok \
+    || { bad "the root failing alone: no message"; head -5 "$tmp/m.err"; }
+
 # report: the folder comes from the root only; no rank leaves a temporary
 # folder beside it or in TMPDIR.
 mkdir -p "$tmp/tmpdir"
