@@ -24,7 +24,8 @@ dnl Find the C flags and libraries of an MPI implementation without
 dnl replacing $CC: aniso is built by the ordinary compiler and links the
 dnl MPI library like any other.  Tried in order, first one that compiles
 dnl and links MPI_Init_thread wins:
-dnl   1. MPI_CFLAGS / MPI_LIBS given by the user (./configure MPI_LIBS=...);
+dnl   1. MPI_CFLAGS / MPI_LIBS given by the user (./configure MPI_LIBS=...),
+dnl      and then only those;
 dnl   2. pkg-config: ompi-c (Open MPI), then mpi-c, mpich, mpi;
 dnl   3. the wrapper compiler's own report: mpicc --showme:compile and
 dnl      --showme:link (Open MPI), or mpicc -show (MPICH), MPICC naming it.
@@ -38,8 +39,11 @@ AC_ARG_VAR([MPICC], [the MPI wrapper compiler asked for flags when pkg-config ha
 aniso_mpi_found=no
 aniso_mpi_how=""
 
+dnl The user's flags are final: when they fail, nothing else is tried
+dnl (aniso_mpi_found=given stops the searches below).
 AS_IF([test "x${MPI_LIBS+set}" = xset],
-  [_ANISO_MPI_TRY([$MPI_CFLAGS], [$MPI_LIBS], [MPI_CFLAGS and MPI_LIBS])])
+  [_ANISO_MPI_TRY([$MPI_CFLAGS], [$MPI_LIBS], [MPI_CFLAGS and MPI_LIBS])
+   AS_IF([test "x$aniso_mpi_found" = xno], [aniso_mpi_found=given])])
 for aniso_mpi_pc in ompi-c mpi-c mpich mpi; do
   AS_IF([test "x$aniso_mpi_found" = xno && test -n "$PKG_CONFIG" \
          && $PKG_CONFIG --exists "$aniso_mpi_pc" 2>/dev/null],
