@@ -6,7 +6,8 @@
 # (apart from the run's time in seconds); stdout comes from the root only
 # (once); a usage error is reported once with its usual status; a rank
 # that fails alone fails the run with its message and leaves no output;
-# report writes its folder from the root only.  Registered only in a build
+# report writes its folder from the root only, with the numbers of one
+# process.  Registered only in a build
 # configured --with-mpi; skips (77) without mpirun.
 set -u
 ANISO=${ANISO_BIN:-../src/aniso}
@@ -113,6 +114,16 @@ if [ "$st" -le 1 ] && [ -f "$tmp/rep/jitter/index.html" ] && [ -f "$tmp/rep/jitt
     bad "report under -np 2: exit $st, no index.html, report.json or figures"; head -10 "$tmp/r.err"
 fi
 [ "$(grep -c 'report complete' "$tmp/r.out")" -eq 1 ] && ok || bad "report's summary not printed once"
+# the same numbers as one process (provenance: threads, times, paths)
+if command -v jq >/dev/null 2>&1; then
+    "$ANISO" report --sampler jitter --tiny --no-prove -o "$tmp/rep1" -q >/dev/null 2>&1
+    for d in rep rep1; do
+        jq -S 'del(.provenance) | walk(if type == "object" then del(.seconds) else . end)' \
+            "$tmp/$d/jitter/report.json" >"$tmp/$d.json" 2>/dev/null
+    done
+    [ -s "$tmp/rep.json" ] && cmp -s "$tmp/rep.json" "$tmp/rep1.json" && ok \
+        || { bad "report.json under -np 2 differs from one process"; diff "$tmp/rep.json" "$tmp/rep1.json" | head -10; }
+fi
 stray=$(ls -A "$tmp/rep" | grep -c 'tmp')
 [ "$stray" -eq 0 ] && [ -z "$(ls -A "$tmp/tmpdir")" ] && ok \
     || { bad "report under -np 2 left temporary folders"; ls -A "$tmp/rep" "$tmp/tmpdir"; }
