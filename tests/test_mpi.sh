@@ -7,8 +7,8 @@
 # (once); a usage error is reported once with its usual status; a rank
 # that fails alone fails the run with its message and leaves no output;
 # report writes its folder from the root only, with the numbers of one
-# process.  Registered only in a build
-# configured --with-mpi; skips (77) without mpirun.
+# process.  Registered only in a build configured --with-mpi; skips (77)
+# without mpirun.
 set -u
 ANISO=${ANISO_BIN:-../src/aniso}
 MPIRUN=${MPIRUN:-$(command -v mpirun || true)}
