@@ -18,8 +18,24 @@ include benches.am
 EXTRA_DIST = run-bench.sh
 CLEANFILES = $(EXTRA_PROGRAMS)
 
+# MPI strong scaling (configure --with-mpi only): a script, copied beside
+# the programs so that run-bench.sh runs it like them.
+MPI_BENCHES =
+EXTRA_DIST += bench_mpi.sh
+CLEANFILES += bench_mpi
+if HAVE_MPI
+MPI_BENCHES += bench_mpi
+# the scheduler's own cost per call, run by bench_mpi under mpirun
+noinst_PROGRAMS = bench_sched_mpi
+endif
+EXTRA_DIST += bench_sched_mpi.c
+bench_sched_mpi_SOURCES = bench_sched_mpi.c
+bench_mpi: $(srcdir)/bench_mpi.sh
+	cp $(srcdir)/bench_mpi.sh $@ && chmod +x $@
+
 # BENCH names the benchmarks to run (default all); each one's section of
 # doc/benchmarks.md is replaced, the rest of the file is kept.
-BENCH = $(EXTRA_PROGRAMS)
-bench: $(BENCH)
+BENCH = $(EXTRA_PROGRAMS) $(MPI_BENCHES)
+bench: $(BENCH) $(noinst_PROGRAMS)
+	MPIRUN='$(MPIRUN)'; export MPIRUN; \
 	SHELL="$(SHELL)" $(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(BENCH)
