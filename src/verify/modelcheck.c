@@ -12,6 +12,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "../core/error.h"
+#include "../core/sched.h"
 #include "../spectrum/fit.h"
 #include "modelcheck.h"
 
@@ -172,25 +173,146 @@ aniso_modelcheck_asymptotic_free(aniso_modelcheck_asymptotic_result *r)
     free(r);
 }
 
-int
-aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
-                            const aniso_model_spectrum *pf, unsigned d, double expected,
-                            double tolerance, double n_lo, double n_hi, double n_far,
-                            aniso_modelcheck_asymptotic_result **out)
-{
-    aniso_modelcheck_asymptotic_result *r;
-    long i, i0, i1;
-    int st = ANISO_SUCCESS;
+/* ---- the far-out ladder: model variances as work items ------------------- */
 
-    if (n_far <= 0.0)
-        n_far = ldexp(1.0, 40);
-    if (!(n_lo >= 2.0) || !(n_hi >= n_lo) || !(n_far >= n_hi) || !isfinite(n_far))
+/* One model (directions, spectrum, d) and the N its checks need. */
+typedef struct {
+    const aniso_modelcheck_direction *dirs;
+    size_t ndir;
+    const aniso_model_spectrum *pf;
+    unsigned d;
+    double *N;                /* distinct N, in the order first needed */
+    size_t count, cap;
+    size_t first;             /* its first item in the table */
+} ladder_model;
+
+/* A block: the model's variance at one N, or the status and message of
+ * its failure (plain data: blocks may travel between ranks). */
+typedef struct {
+    int status;
+    double var;
+    char msg[256];
+} ladder_point;
+
+typedef struct {
+    ladder_model *models;
+    size_t nmodels;
+    const size_t *item_model; /* item -> model */
+} ladder_ctx;
+
+static int
+ladder_item(void *ctx, size_t item, void *result)
+{
+    const ladder_ctx *c = ctx;
+    const ladder_model *m = &c->models[c->item_model[item]];
+    ladder_point *pt = result;
+    pt->status = aniso_modelcheck_variance(m->dirs, m->ndir, m->pf, m->d, m->N[item - m->first],
+                                           &pt->var);
+    if (pt->status) {
+        snprintf(pt->msg, sizeof pt->msg, "%s", aniso_error_message());
+        aniso_error_clear();
+    }
+    /* A failure is data here: the check that needs this N reports it. */
+    return ANISO_SUCCESS;
+}
+
+static int
+ladder_need(ladder_model *m, double N)
+{
+    size_t i;
+    for (i = 0; i < m->count; i++)
+        if (m->N[i] == N)
+            return ANISO_SUCCESS;
+    if (m->count == m->cap) {
+        size_t nc = m->cap ? 2 * m->cap : 64;
+        double *nn = realloc(m->N, nc * sizeof *nn);
+        if (!nn)
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        m->N = nn;
+        m->cap = nc;
+    }
+    m->N[m->count++] = N;
+    return ANISO_SUCCESS;
+}
+
+/* The far-out check's arguments, checked; n_far 0 becomes 2^40. */
+static int
+asymptotic_args(double expected, double tolerance, double n_lo, double n_hi, double *n_far)
+{
+    if (*n_far <= 0.0)
+        *n_far = ldexp(1.0, 40);
+    if (!(n_lo >= 2.0) || !(n_hi >= n_lo) || !(*n_far >= n_hi) || !isfinite(*n_far))
         return aniso_error(ANISO_EINVAL, "modelcheck: need 2 <= n_lo <= n_hi <= n_far");
     if (!isfinite(expected) || !(tolerance >= 0.0))
         return aniso_error(ANISO_EINVAL, "modelcheck: need a finite expected slope and a "
                            "tolerance >= 0");
-    i0 = (long) floor(log2(n_lo));
-    i1 = (long) ceil(log2(n_far));
+    return ANISO_SUCCESS;
+}
+
+/* Every N at which the check of (n_lo, n_hi, n_far) evaluates the model:
+ * N/2 and 2N for N = 2^i, i = floor(log2 n_lo) .. ceil(log2 n_far), for
+ * n_hi and for n_far. */
+static int
+asymptotic_need(ladder_model *m, double n_lo, double n_hi, double n_far)
+{
+    long i, i0 = (long) floor(log2(n_lo)), i1 = (long) ceil(log2(n_far));
+    int st = ANISO_SUCCESS;
+    for (i = i0; i <= i1 && !st; i++) {
+        double N = ldexp(1.0, (int) i);
+        if (!(st = ladder_need(m, 0.5 * N)))
+            st = ladder_need(m, 2.0 * N);
+    }
+    if (!st && !(st = ladder_need(m, 0.5 * n_hi)))
+        st = ladder_need(m, 2.0 * n_hi);
+    if (!st && !(st = ladder_need(m, 0.5 * n_far)))
+        st = ladder_need(m, 2.0 * n_far);
+    return st;
+}
+
+/* The model's variance at N from the table (as aniso_modelcheck_variance
+ * would return it). */
+static int
+ladder_var(const ladder_model *m, const ladder_point *table, double N, double *var)
+{
+    size_t i;
+    for (i = 0; i < m->count; i++)
+        if (m->N[i] == N) {
+            const ladder_point *pt = &table[m->first + i];
+            if (pt->status)
+                return aniso_error(pt->status, "%s", pt->msg);
+            *var = pt->var;
+            return ANISO_SUCCESS;
+        }
+    return aniso_error(ANISO_EINTERNAL, "modelcheck: N = %g missing from the ladder", N);
+}
+
+/* aniso_modelcheck_local_slope from the table. */
+static int
+ladder_local_slope(const ladder_model *m, const ladder_point *table, double N, double *slope)
+{
+    double lo, hi;
+    int st;
+    if ((st = ladder_var(m, table, 0.5 * N, &lo)))
+        return st;
+    if ((st = ladder_var(m, table, 2.0 * N, &hi)))
+        return st;
+    if (!(lo > 0.0) || !(hi > 0.0))
+        return aniso_error(ANISO_EDOM, "modelcheck: the model's variance is not positive at "
+                           "N = %g", N);
+    *slope = (log(hi) - log(lo)) / log(4.0);
+    return ANISO_SUCCESS;
+}
+
+/* The far-out check from the table (the arguments already checked). */
+static int
+asymptotic_judge(const ladder_model *m, const ladder_point *table, double expected,
+                 double tolerance, double n_lo, double n_hi, double n_far,
+                 aniso_modelcheck_asymptotic_result **out)
+{
+    aniso_modelcheck_asymptotic_result *r;
+    long i, i0 = (long) floor(log2(n_lo)), i1 = (long) ceil(log2(n_far));
+    int st = ANISO_SUCCESS;
+
     r = calloc(1, sizeof *r);
     if (!r)
         return aniso_error(ANISO_ENOMEM, "out of memory");
@@ -206,13 +328,13 @@ aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
     r->n_measured = n_hi;
     for (i = i0; i <= i1 && !st; i++) {
         r->n[r->count] = ldexp(1.0, (int) i);
-        st = aniso_modelcheck_local_slope(dirs, n, pf, d, r->n[r->count], &r->slope[r->count]);
+        st = ladder_local_slope(m, table, r->n[r->count], &r->slope[r->count]);
         r->count++;
     }
     if (!st)
-        st = aniso_modelcheck_local_slope(dirs, n, pf, d, n_hi, &r->slope_measured_end);
+        st = ladder_local_slope(m, table, n_hi, &r->slope_measured_end);
     if (!st)
-        st = aniso_modelcheck_local_slope(dirs, n, pf, d, n_far, &r->slope_far);
+        st = ladder_local_slope(m, table, n_far, &r->slope_far);
     if (st) {
         aniso_modelcheck_asymptotic_free(r);
         return st;
@@ -233,6 +355,64 @@ aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
                  log2(n_far), r->slope_far - expected, expected, tolerance);
     *out = r;
     return ANISO_SUCCESS;
+}
+
+/* Every model's variance at every N it needs, as one set of work items.
+ * *table is indexed by
+ * models[i].first + j. */
+static int
+ladder_run(ladder_model *models, size_t nmodels, ladder_point **table)
+{
+    size_t total = 0, i, j, *item_model;
+    ladder_ctx c;
+    int st;
+
+    for (i = 0; i < nmodels; i++) {
+        models[i].first = total;
+        total += models[i].count;
+    }
+    *table = calloc(total ? total : 1, sizeof **table);
+    item_model = malloc((total ? total : 1) * sizeof *item_model);
+    if (!*table || !item_model) {
+        free(*table);
+        *table = NULL;
+        free(item_model);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < nmodels; i++)
+        for (j = 0; j < models[i].count; j++)
+            item_model[models[i].first + j] = i;
+    c.models = models;
+    c.nmodels = nmodels;
+    c.item_model = item_model;
+    st = aniso_sched_run(total, sizeof **table, ladder_item, &c, *table);
+    free(item_model);
+    return st;
+}
+
+int
+aniso_modelcheck_asymptotic(const aniso_modelcheck_direction *dirs, size_t n,
+                            const aniso_model_spectrum *pf, unsigned d, double expected,
+                            double tolerance, double n_lo, double n_hi, double n_far,
+                            aniso_modelcheck_asymptotic_result **out)
+{
+    ladder_model m;
+    ladder_point *table = NULL;
+    int st;
+
+    if ((st = asymptotic_args(expected, tolerance, n_lo, n_hi, &n_far)))
+        return st;
+    memset(&m, 0, sizeof m);
+    m.dirs = dirs;
+    m.ndir = n;
+    m.pf = pf;
+    m.d = d;
+    /* Each N once: neighbouring local slopes share their ends. */
+    if (!(st = asymptotic_need(&m, n_lo, n_hi, n_far)) && !(st = ladder_run(&m, 1, &table)))
+        st = asymptotic_judge(&m, table, expected, tolerance, n_lo, n_hi, n_far, out);
+    free(table);
+    free(m.N);
+    return st;
 }
 
 int
@@ -413,40 +593,149 @@ aniso_modelcheck_verify_shape(const aniso_verify_direction *const *dirs, size_t 
     return ANISO_SUCCESS;
 }
 
+/* Whether two jobs have the same fitted model (then the same variances). */
+static int
+same_model(const aniso_modelcheck_job *a, const aniso_modelcheck_job *b)
+{
+    size_t k;
+    if (a->ndir != b->ndir || a->cls != b->cls || a->d != b->d)
+        return 0;
+    for (k = 0; k < a->ndir; k++)
+        if (a->dirs[k] != b->dirs[k])
+            return 0;
+    return 1;
+}
+
+static int
+claim_checkable(const aniso_modelcheck_job *j)
+{
+    const aniso_verify_claim *cl = j->claim;
+    return isfinite(cl->expected_slope) && j->ndir > 0 && j->ndir <= 16
+           && cl->n_hi >= cl->n_lo && cl->n_lo >= 2.0;
+}
+
+int
+aniso_modelcheck_verify_claims(const aniso_modelcheck_job *jobs, size_t count)
+{
+    ladder_model *models = NULL;
+    aniso_modelcheck_direction (*md)[16] = NULL;
+    aniso_model_spectrum **pf = NULL;
+    int *pf_status = NULL;
+    char (*pf_msg)[256] = NULL;
+    size_t *job_model = NULL, nmodels = 0, i, k;
+    ladder_point *table = NULL;
+    int st = ANISO_SUCCESS;
+
+    if (count == 0)
+        return ANISO_SUCCESS;
+    models = calloc(count, sizeof *models);
+    md = calloc(count, sizeof *md);
+    pf = calloc(count, sizeof *pf);
+    pf_status = calloc(count, sizeof *pf_status);
+    pf_msg = calloc(count, sizeof *pf_msg);
+    job_model = calloc(count, sizeof *job_model);
+    if (!models || !md || !pf || !pf_status || !pf_msg || !job_model) {
+        st = aniso_error(ANISO_ENOMEM, "out of memory");
+        goto out;
+    }
+    /* The distinct models and the N each needs. */
+    for (i = 0; i < count && !st; i++) {
+        aniso_verify_claim *cl = jobs[i].claim;
+        double n_far = 0.0;
+        cl->asymptotic_slope = cl->asymptotic_local = NAN;
+        cl->asymptotic_holds = cl->asymptotic_pre = 0;
+        snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "-");
+        job_model[i] = (size_t) -1;
+        if (!claim_checkable(&jobs[i])
+            || asymptotic_args(cl->expected_slope, cl->tolerance, cl->n_lo, cl->n_hi, &n_far)) {
+            aniso_error_clear();
+            continue;
+        }
+        for (k = 0; k < i; k++)
+            if (job_model[k] != (size_t) -1 && same_model(&jobs[k], &jobs[i]))
+                break;
+        if (k < i)
+            job_model[i] = job_model[k];
+        else {
+            ladder_model *m = &models[nmodels];
+            job_model[i] = nmodels;
+            fill_model(jobs[i].dirs, jobs[i].ndir, md[nmodels]);
+            pf_status[nmodels] = class_spectrum(jobs[i].cls, jobs[i].d, &pf[nmodels]);
+            if (pf_status[nmodels]) {
+                snprintf(pf_msg[nmodels], sizeof pf_msg[0], "%s", aniso_error_message());
+                aniso_error_clear();
+            }
+            m->dirs = md[nmodels];
+            m->ndir = jobs[i].ndir;
+            m->pf = pf[nmodels];
+            m->d = jobs[i].d;
+            nmodels++;
+        }
+        if (!pf_status[job_model[i]])
+            st = asymptotic_need(&models[job_model[i]], cl->n_lo, cl->n_hi, n_far);
+    }
+    if (!st)
+        st = ladder_run(models, nmodels, &table);
+    for (i = 0; i < count && !st; i++) {
+        aniso_verify_claim *cl = jobs[i].claim;
+        aniso_modelcheck_asymptotic_result *res = NULL;
+        size_t mi = job_model[i];
+        int cst;
+        if (mi == (size_t) -1) {
+            if (claim_checkable(&jobs[i])) {
+                /* Arguments the check refuses: say why, as for a failure. */
+                double n_far = 0.0;
+                asymptotic_args(cl->expected_slope, cl->tolerance, cl->n_lo, cl->n_hi, &n_far);
+                snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note,
+                         "no far-out model: %s", aniso_error_message());
+                aniso_error_clear();
+            }
+            continue;
+        }
+        if (pf_status[mi])
+            cst = aniso_error(pf_status[mi], "%s", pf_msg[mi]);
+        else
+            cst = asymptotic_judge(&models[mi], table, cl->expected_slope, cl->tolerance,
+                                   cl->n_lo, cl->n_hi, ldexp(1.0, 40), &res);
+        if (cst) {
+            /* No model far out (a spectrum that does not fall fast enough
+             * for this d, a knee at 0): say so, it is not a verdict. */
+            snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "no far-out model: %s",
+                     aniso_error_message());
+            aniso_error_clear();
+            continue;
+        }
+        cl->asymptotic_slope = res->slope_far;
+        cl->asymptotic_local = res->slope_measured_end;
+        cl->asymptotic_holds = res->holds;
+        cl->asymptotic_pre = res->pre_asymptotic;
+        snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "%s", res->text);
+        aniso_modelcheck_asymptotic_free(res);
+    }
+out:
+    for (i = 0; models && i < nmodels; i++) {
+        free(models[i].N);
+        aniso_model_spectrum_free(pf[i]);
+    }
+    free(models);
+    free(md);
+    free(pf);
+    free(pf_status);
+    free(pf_msg);
+    free(job_model);
+    free(table);
+    return st;
+}
+
 int
 aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
                               aniso_rate_class cls, unsigned d, aniso_verify_claim *cl)
 {
-    aniso_modelcheck_direction md[16];
-    aniso_model_spectrum *pf = NULL;
-    aniso_modelcheck_asymptotic_result *res = NULL;
-    int st;
-
-    cl->asymptotic_slope = cl->asymptotic_local = NAN;
-    cl->asymptotic_holds = cl->asymptotic_pre = 0;
-    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "-");
-    if (!isfinite(cl->expected_slope) || ndir == 0 || ndir > 16 || !(cl->n_hi >= cl->n_lo)
-        || !(cl->n_lo >= 2.0))
-        return ANISO_SUCCESS;
-    fill_model(dirs, ndir, md);
-    st = class_spectrum(cls, d, &pf);
-    if (!st)
-        st = aniso_modelcheck_asymptotic(md, ndir, pf, d, cl->expected_slope, cl->tolerance,
-                                         cl->n_lo, cl->n_hi, 0.0, &res);
-    aniso_model_spectrum_free(pf);
-    if (st) {
-        /* No model far out (a spectrum that does not fall fast enough for
-         * this d, a knee at 0): say so, it is not a verdict. */
-        snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "no far-out model: %s",
-                 aniso_error_message());
-        aniso_error_clear();
-        return ANISO_SUCCESS;
-    }
-    cl->asymptotic_slope = res->slope_far;
-    cl->asymptotic_local = res->slope_measured_end;
-    cl->asymptotic_holds = res->holds;
-    cl->asymptotic_pre = res->pre_asymptotic;
-    snprintf(cl->asymptotic_note, sizeof cl->asymptotic_note, "%s", res->text);
-    aniso_modelcheck_asymptotic_free(res);
-    return ANISO_SUCCESS;
+    aniso_modelcheck_job job;
+    job.dirs = dirs;
+    job.ndir = ndir;
+    job.cls = cls;
+    job.d = d;
+    job.claim = cl;
+    return aniso_modelcheck_verify_claims(&job, 1);
 }

@@ -132,6 +132,21 @@ int aniso_modelcheck_rate_growth(aniso_rate_class cls, unsigned d,
 int aniso_modelcheck_verify_claim(const aniso_verify_direction *const *dirs, size_t ndir,
                                   aniso_rate_class cls, unsigned d, aniso_verify_claim *cl);
 
+/* One claim's far-out check for aniso_modelcheck_verify_claims. */
+typedef struct {
+    const aniso_verify_direction *const *dirs;
+    size_t ndir;
+    aniso_rate_class cls;
+    unsigned d;
+    aniso_verify_claim *claim;
+} aniso_modelcheck_job;
+
+/* aniso_modelcheck_verify_claim for count claims, the same bits, with the
+ * model's variance at each N computed once for all claims on the same
+ * directions (the same pointers), class and d, and every such integral a
+ * work item (core/sched.h).  Returns 0 or an allocation failure. */
+int aniso_modelcheck_verify_claims(const aniso_modelcheck_job *jobs, size_t count);
+
 /* Whether the fitted model describes the sampler's variance over the
  * sweep: at every N of vr, the model's variance (the directions as in
  * aniso_modelcheck_verify_claim) against the exact identity's prediction

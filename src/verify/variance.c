@@ -17,6 +17,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "../core/error.h"
+#include "../core/sched.h"
 #include "../core/transform.h"
 #include "variance.h"
 
@@ -718,194 +719,278 @@ finish_result(aniso_variance_result *r, double t0)
     r->seconds = wall_time() - t0;
 }
 
-/* Realisations 0..R-1 of one N of a random sampler as independent work
- * items: item k makes realisations [first_k, first_k + count_k) (each set
- * depends only on (seed, r)), measures each estimate and, for r < P, the
- * dual form, into est[r] and pv[r].  Items run on threads, one item per
- * thread at a time (its generation and dual forms single-threaded), and
- * every value lands in its own slot, so the statistics, reduced later in
- * realisation order, are the same bits for any thread count and any
- * schedule.  The first P realisations are cut into small items (P / 16
- * each) so that the O(N^2) predictions spread over the threads; the rest
- * into blocks of at most R / 16 that together keep to the memory cap.
- * pt gets seconds_measure and seconds_predict: the N's wall-clock time,
- * apportioned by the thread time each part took. */
-static int
-sweep_items(aniso_sampler *s, size_t n, const aniso_integrand *f,
-            const aniso_variance_options *o, size_t R, size_t P, size_t cap, double *est,
-            double *pv, aniso_variance_point *pt)
+/* One N of a sweep over m integrands, cut into independent work items
+ * (core/sched.h).  Item k covers realisations [first_k, first_k + count_k)
+ * of every integrand: a random sampler's item makes those sets (each
+ * depends only on (seed, r)) once and measures each integrand's estimate on
+ * them and, for r < P, its dual form; a deterministic sampler's one set is
+ * made before, and its items are blocks of shifts.  Every value lands in
+ * its own slot of the item's block and the statistics are reduced later in
+ * realisation order, so the result is the same bits for any thread count,
+ * rank count and schedule.  The first P realisations are cut into small
+ * items (P / 16 each) so that the O(N^2) predictions spread over the
+ * threads; the rest into blocks of at most R / 16 that together keep to the
+ * memory cap. */
+typedef struct {
+    aniso_sampler *s;
+    const aniso_pointset *det_set;      /* the deterministic sampler's set, or NULL */
+    const aniso_integrand *const *f;
+    const aniso_variance_options *o;    /* m of them, agreeing on all but the shear */
+    const int *predict;                 /* m flags: predicted at this N */
+    size_t m, n, d, R, P, B, Bp, np;
+    int serial_gen;
+} sweep_ctx;
+
+/* An item's block: thread times, then est[B * m], then pv[Bp * m]
+ * (realisation j of the item, integrand c at j * m + c). */
+static size_t
+sweep_block_doubles(const sweep_ctx *c)
 {
-    size_t d = aniso_integrand_dim(f), T = thread_count(), B, Bp, np, nitems, i;
-    size_t fail_item = (size_t) -1;
-    /* exec: samplers run one child at a time (users' programs may not be
-     * re-entrant); built-in types and point-set samplers are pure. */
-    int serial_gen = aniso_sampler_get_type(s) == NULL, failed = 0;
-    double t0 = wall_time(), tm = 0.0, tp = 0.0, wall;
-    char msg[1024] = "";
-    long k;
-
-    B = cap / (n * d * T);
-    if (B > (R + 15) / 16)
-        B = (R + 15) / 16;
-    if (B < 1)
-        B = 1;
-    Bp = (P + 15) / 16;
-    if (Bp > B)
-        Bp = B;
-    if (Bp < 1)
-        Bp = 1;
-    np = P ? (P + Bp - 1) / Bp : 0;
-    nitems = np + (R - P + B - 1) / B;
-
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : tm, tp)
-    for (k = 0; k < (long) nitems; k++) {
-        size_t first, count, take, j;
-        aniso_pointset *ps = NULL;
-        double ta = wall_time(), tb;
-        int st = ANISO_SUCCESS;
-
-        {
-            size_t fi;
-            /* Items after a failed one are skipped, those before it still
-             * run: the error reported is the lowest item's, as serially. */
-#pragma omp atomic read
-            fi = fail_item;
-            if ((size_t) k > fi)
-                continue;
-        }
-        if ((size_t) k < np) {
-            first = (size_t) k * Bp;
-            count = P - first < Bp ? P - first : Bp;
-        } else {
-            first = P + ((size_t) k - np) * B;
-            count = R - first < B ? R - first : B;
-        }
-        take = first < P ? count : 0;
-        if (serial_gen) {
-#pragma omp critical(aniso_variance_generate)
-            st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps);
-        } else
-            st = aniso_sampler_generate_range(s, n, o->seed, first, count, &ps);
-        for (j = 0; j < count && !st; j++)
-            est[first + j] = estimate_one(aniso_pointset_const_data(ps, j), n, d, first + j,
-                                          f, o);
-        tb = wall_time();
-        if (!st && take)
-            st = predict_sets(ps, take, f, o, 0, pv + first);
-        tm += tb - ta;
-        tp += wall_time() - tb;
-        aniso_pointset_free(ps);
-        if (st) {
-#pragma omp critical(aniso_variance_fail)
-            {
-                /* The lowest failing item's message: the same whatever
-                 * the schedule. */
-                if ((size_t) k < fail_item) {
-#pragma omp atomic write
-                    fail_item = (size_t) k;
-                    failed = st;
-                    snprintf(msg, sizeof msg, "%s", aniso_error_message());
-                }
-            }
-        }
-    }
-    if (failed)
-        return aniso_error(failed, "%s", msg);
-    for (i = 0; i < R; i++)
-        if (!isfinite(est[i]))
-            return aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate for "
-                               "realisation %zu, N = %zu", aniso_integrand_name(f), i, n);
-    wall = wall_time() - t0;
-    pt->seconds_measure = tm + tp > 0.0 ? wall * tm / (tm + tp) : wall;
-    pt->seconds_predict = tm + tp > 0.0 ? wall * tp / (tm + tp) : 0.0;
-    return ANISO_SUCCESS;
+    return 2 + c->B * c->m + c->Bp * c->m;
 }
 
-/* One N of a sampler sweep. */
-static int
-sweep_one(aniso_sampler *s, size_t n, const aniso_integrand *f, const aniso_variance_options *o,
-          int deterministic, int predict, double *est, aniso_variance_point *pt)
+static void
+sweep_item_range(const sweep_ctx *c, size_t k, size_t *first, size_t *count)
 {
-    size_t d = aniso_integrand_dim(f), R = o->realizations, P = 0;
-    size_t cap = o->batch_values ? o->batch_values : ((size_t) 1 << 22);
+    if (k < c->np) {
+        *first = k * c->Bp;
+        *count = c->P - *first < c->Bp ? c->P - *first : c->Bp;
+    } else {
+        *first = c->P + (k - c->np) * c->B;
+        *count = c->R - *first < c->B ? c->R - *first : c->B;
+    }
+}
+
+static int
+sweep_item(void *ctx, size_t k, void *result)
+{
+    const sweep_ctx *c = ctx;
+    double *blk = result, *est = blk + 2, *pv = blk + 2 + c->B * c->m;
+    double ta = wall_time(), tb;
     aniso_pointset *ps = NULL;
-    double t0 = wall_time(), *pv = NULL;
+    size_t first, count, take, j, i;
     int st = ANISO_SUCCESS;
 
-    if (deterministic && o->no_shift)
-        R = 1;
-    if (predict && n <= o->predict_max_n) {
-        P = deterministic ? 1 : predict_count(o, n, R);
-        pv = malloc(P * sizeof *pv);
-        if (!pv)
-            return aniso_error(ANISO_ENOMEM, "out of memory");
+    sweep_item_range(c, k, &first, &count);
+    take = first < c->P ? count : 0;
+    if (!c->det_set) {
+        /* exec: samplers run one child at a time (users' programs may not
+         * be re-entrant); built-in types and point-set samplers are pure. */
+        if (c->serial_gen) {
+#pragma omp critical(aniso_variance_generate)
+            st = aniso_sampler_generate_range(c->s, c->n, c->o[0].seed, first, count, &ps);
+        } else
+            st = aniso_sampler_generate_range(c->s, c->n, c->o[0].seed, first, count, &ps);
     }
-    pt->n = n;
-    pt->predicted = pt->predicted_se = NAN;
-    pt->predicted_realizations = 0;
+    for (j = 0; j < count && !st; j++) {
+        const double *x = c->det_set ? aniso_pointset_const_data(c->det_set, 0)
+                                     : aniso_pointset_const_data(ps, j);
+        for (i = 0; i < c->m; i++)
+            est[j * c->m + i] = estimate_one(x, c->n, c->d, first + j, c->f[i], &c->o[i]);
+    }
+    tb = wall_time();
+    if (!st && take && !c->det_set) {
+        double *vals = malloc(take * sizeof *vals);
+        if (!vals)
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+        for (i = 0; i < c->m && !st; i++) {
+            if (!c->predict[i])
+                continue;
+            st = predict_sets(ps, take, c->f[i], &c->o[i], 0, vals);
+            for (j = 0; j < take && !st; j++)
+                pv[j * c->m + i] = vals[j];
+        }
+        free(vals);
+    }
+    blk[0] = tb - ta;
+    blk[1] = wall_time() - tb;
+    aniso_pointset_free(ps);
+    return st;
+}
 
+/* One N of a sweep over m integrands into pts[i] (integrand i's point). */
+static int
+sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
+                const aniso_variance_options *o, size_t m, int deterministic,
+                const int *predict_ok, aniso_variance_point *const *pts)
+{
+    const aniso_variance_options *o0 = &o[0];
+    size_t d = aniso_integrand_dim(f[0]), R = o0->realizations, P = 0, T = thread_count();
+    size_t cap = o0->batch_values ? o0->batch_values : ((size_t) 1 << 22);
+    size_t nitems, k, j, i, bd;
+    aniso_pointset *ps = NULL;
+    double t0 = wall_time(), *blocks = NULL, *est = NULL, *pv = NULL, tm = 0.0, tp = 0.0, wall;
+    int predict[64], any_predict = 0, st = ANISO_SUCCESS;
+    sweep_ctx c;
+
+    if (deterministic && o0->no_shift)
+        R = 1;
+    for (i = 0; i < m; i++) {
+        predict[i] = predict_ok[i] && n <= o0->predict_max_n;
+        any_predict |= predict[i];
+    }
+    if (any_predict)
+        P = deterministic ? 1 : predict_count(o0, n, R);
+    memset(&c, 0, sizeof c);
+    c.s = s;
+    c.f = f;
+    c.o = o;
+    c.predict = predict;
+    c.m = m;
+    c.n = n;
+    c.d = d;
+    c.R = R;
+    c.serial_gen = aniso_sampler_get_type(s) == NULL;
     if (deterministic) {
         /* One set; realisation r differs only by its shift. */
-        size_t r;
-        if ((st = aniso_sampler_generate_range(s, n, o->seed, 0, 1, &ps)))
+        if ((st = aniso_sampler_generate_range(s, n, o0->seed, 0, 1, &ps)))
+            return st;
+        c.det_set = ps;
+        c.P = 0;
+        c.B = (R + 15) / 16;
+        c.Bp = 0;
+        c.np = 0;
+    } else {
+        c.P = P;
+        c.B = cap / (n * d * T);
+        if (c.B > (R + 15) / 16)
+            c.B = (R + 15) / 16;
+        if (c.B < 1)
+            c.B = 1;
+        c.Bp = (P + 15) / 16;
+        if (c.Bp > c.B)
+            c.Bp = c.B;
+        if (c.Bp < 1)
+            c.Bp = 1;
+        c.np = P ? (P + c.Bp - 1) / c.Bp : 0;
+    }
+    nitems = c.np + (R - c.P + c.B - 1) / c.B;
+    bd = sweep_block_doubles(&c);
+    blocks = malloc(nitems * bd * sizeof *blocks);
+    est = malloc(R * sizeof *est);
+    pv = malloc((P ? P : 1) * sizeof *pv);
+    if (!blocks || !est || !pv) {
+        st = aniso_error(ANISO_ENOMEM, "out of memory");
+        goto out;
+    }
+    if ((st = aniso_sched_run(nitems, bd * sizeof *blocks, sweep_item, &c, blocks)))
+        goto out;
+    for (k = 0; k < nitems; k++) {
+        tm += blocks[k * bd];
+        tp += blocks[k * bd + 1];
+    }
+    if (deterministic && P) {
+        /* One dual form per integrand, on the unshifted set. */
+        double t1 = wall_time();
+        for (i = 0; i < m && !st; i++)
+            if (predict[i]) {
+                st = predict_sets(ps, 1, f[i], &o[i], !aniso_sched_in_item(), pv);
+                if (!st)
+                    finish_prediction(pts[i], pv, 1, 1);
+            }
+        tp += wall_time() - t1;
+        if (st)
             goto out;
-#pragma omp parallel for schedule(dynamic, 1)
-        for (r = 0; r < R; r++)
-            est[r] = estimate_one(aniso_pointset_const_data(ps, 0), n, d, r, f, o);
-        for (r = 0; r < R; r++)
-            if (!isfinite(est[r])) {
-                st = aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate",
-                                 aniso_integrand_name(f));
+    }
+    wall = wall_time() - t0;
+    for (i = 0; i < m && !st; i++) {
+        aniso_variance_point *pt = pts[i];
+        double pr, pse;
+        size_t pn;
+        for (k = 0; k < nitems; k++) {
+            size_t first, count;
+            const double *b = blocks + k * bd;
+            sweep_item_range(&c, k, &first, &count);
+            for (j = 0; j < count; j++) {
+                est[first + j] = b[2 + j * m + i];
+                if (first + j < c.P)
+                    pv[first + j] = b[2 + c.B * m + j * m + i];
+            }
+        }
+        for (j = 0; j < R; j++)
+            if (!isfinite(est[j])) {
+                st = aniso_error(ANISO_EDOM, "integrand '%s' gave a non-finite estimate for "
+                                 "realisation %zu, N = %zu", aniso_integrand_name(f[i]), j, n);
                 goto out;
             }
-        pt->seconds_measure = wall_time() - t0;
-        if (P) {
-            t0 = wall_time();
-            if ((st = predict_sets(ps, 1, f, o, 1, pv)))
-                goto out;
-            finish_prediction(pt, pv, 1, 1);
-            pt->seconds_predict = wall_time() - t0;
+        if (!deterministic) {
+            pt->predicted = pt->predicted_se = NAN;
+            pt->predicted_realizations = 0;
+            if (predict[i] && P)
+                finish_prediction(pt, pv, P, 0);
+        } else if (!predict[i]) {
+            pt->predicted = pt->predicted_se = NAN;
+            pt->predicted_realizations = 0;
         }
-    } else {
-        if ((st = sweep_items(s, n, f, o, R, P, cap, est, pv, pt)))
-            goto out;
-        if (P)
-            finish_prediction(pt, pv, P, 0);
-    }
-    {
-        double sm = pt->seconds_measure, sp = pt->seconds_predict;
-        double pr = pt->predicted, pse = pt->predicted_se;
-        size_t pn = pt->predicted_realizations;
-        st = aniso_variance_statistics(est, R, aniso_integrand_integral(f), o->no_shift,
-                                       o->confidence, pt);
+        pr = pt->predicted;
+        pse = pt->predicted_se;
+        pn = pt->predicted_realizations;
+        st = aniso_variance_statistics(est, R, aniso_integrand_integral(f[i]), o[i].no_shift,
+                                       o[i].confidence, pt);
         pt->n = n;
-        pt->seconds_measure = sm;
-        pt->seconds_predict = sp;
+        /* The N's wall-clock time, apportioned by the thread time each
+         * part took, shared evenly by the integrands measured together. */
+        pt->seconds_measure = (tm + tp > 0.0 ? wall * tm / (tm + tp) : wall) / (double) m;
+        pt->seconds_predict = (tm + tp > 0.0 ? wall * tp / (tm + tp) : 0.0) / (double) m;
         pt->predicted = pr;
         pt->predicted_se = pse;
         pt->predicted_realizations = pn;
     }
 out:
     aniso_pointset_free(ps);
+    free(blocks);
+    free(est);
     free(pv);
     return st;
 }
 
-int
-aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
-                     const aniso_variance_options *o, aniso_variance_result **out)
+/* Whether two integrands' options let them share one sweep's sets. */
+static int
+options_share_sets(const aniso_variance_options *a, const aniso_variance_options *b)
 {
-    size_t ns[ANISO_VARIANCE_MAX_POINTS], count, i, d = aniso_integrand_dim(f);
-    aniso_variance_result *r;
-    double t0 = wall_time(), *est;
-    int st, deterministic = aniso_sampler_is_deterministic(s), predict;
+    size_t i;
+    if (a->n_min != b->n_min || a->n_max != b->n_max || a->n_ratio != b->n_ratio
+        || a->n_count != b->n_count || !a->n_list != !b->n_list
+        || a->realizations != b->realizations || a->seed != b->seed
+        || a->no_shift != b->no_shift || a->predict_max_n != b->predict_max_n
+        || a->predict_realizations != b->predict_realizations
+        || a->predict_pairs != b->predict_pairs || a->batch_values != b->batch_values)
+        return 0;
+    for (i = 0; a->n_list && i < a->n_count; i++)
+        if (a->n_list[i] != b->n_list[i])
+            return 0;
+    return 1;
+}
 
-    if (aniso_sampler_dim(s) != d)
-        return aniso_error(ANISO_EINVAL, "sampler '%s' is %zu-D but integrand '%s' is %zu-D",
-                           aniso_sampler_name(s), aniso_sampler_dim(s),
-                           aniso_integrand_name(f), d);
-    if ((st = check_options(o, d)))
-        return st;
+int
+aniso_variance_sweep_multi(aniso_sampler *s, const aniso_integrand *const *f,
+                           const aniso_variance_options *o, size_t m,
+                           aniso_variance_result **out)
+{
+    size_t ns[ANISO_VARIANCE_MAX_POINTS], count, i, c, d;
+    aniso_variance_result *r[64];
+    aniso_variance_point *pts[64];
+    int predict_ok[64];
+    double t0 = wall_time();
+    int st = ANISO_SUCCESS, deterministic = aniso_sampler_is_deterministic(s);
+
+    if (m == 0 || m > 64)
+        return aniso_error(ANISO_EINVAL, "a shared sweep takes 1 to 64 integrands, not %zu", m);
+    d = aniso_integrand_dim(f[0]);
+    for (c = 0; c < m; c++) {
+        out[c] = NULL;
+        if (aniso_sampler_dim(s) != aniso_integrand_dim(f[c]))
+            return aniso_error(ANISO_EINVAL, "sampler '%s' is %zu-D but integrand '%s' is "
+                               "%zu-D", aniso_sampler_name(s), aniso_sampler_dim(s),
+                               aniso_integrand_name(f[c]), aniso_integrand_dim(f[c]));
+        if ((st = check_options(&o[c], d)))
+            return st;
+        if (c && !options_share_sets(&o[0], &o[c]))
+            return aniso_error(ANISO_EINVAL, "a shared sweep needs the same N, realisations, "
+                               "seed, shift and prediction options for every integrand "
+                               "(integrand %zu, '%s', differs)", c + 1,
+                               aniso_integrand_name(f[c]));
+    }
     if (o->realizations < 1 || (o->realizations < 2 && !o->no_shift))
         return aniso_error(ANISO_EINVAL, "a variance over shifts needs at least 2 "
                            "realisations, not %zu", o->realizations);
@@ -932,30 +1017,49 @@ aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
             return aniso_error(ANISO_EINVAL, "sampler '%s' can make no N in %zu:%zu",
                                aniso_sampler_name(s), o->n_min, o->n_max);
     }
-    r = result_alloc(count, f, o);
-    est = malloc(o->realizations * sizeof *est);
-    if (!r || !est) {
-        aniso_variance_result_free(r);
-        free(est);
-        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (c = 0; c < m; c++) {
+        r[c] = result_alloc(count, f[c], &o[c]);
+        if (!r[c]) {
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+            goto fail;
+        }
+        snprintf(r[c]->sampler, sizeof r[c]->sampler, "%s", aniso_sampler_name(s));
+        r[c]->deterministic = deterministic;
+        predict_ok[c] = prediction_possible(f[c], &o[c], r[c]->prediction_note,
+                                            sizeof r[c]->prediction_note);
     }
-    snprintf(r->sampler, sizeof r->sampler, "%s", aniso_sampler_name(s));
-    r->deterministic = deterministic;
-    predict = prediction_possible(f, o, r->prediction_note, sizeof r->prediction_note);
     for (i = 0; i < count; i++) {
-        st = sweep_one(s, ns[i], f, o, deterministic, predict, est, &r->points[i]);
+        for (c = 0; c < m; c++) {
+            pts[c] = &r[c]->points[i];
+            pts[c]->n = ns[i];
+            pts[c]->predicted = pts[c]->predicted_se = NAN;
+        }
+        st = sweep_one_multi(s, ns[i], f, o, m, deterministic, predict_ok, pts);
         if (st) {
-            free(est);
-            aniso_variance_result_free(r);
-            return aniso_error_prefix(st, "N = %zu", ns[i]);
+            st = aniso_error_prefix(st, "N = %zu", ns[i]);
+            goto fail;
         }
         if (o->progress)
             o->progress(o->progress_ctx, i + 1, count, ns[i]);
     }
-    free(est);
-    finish_result(r, t0);
-    *out = r;
+    for (c = 0; c < m; c++) {
+        finish_result(r[c], t0);
+        out[c] = r[c];
+    }
     return ANISO_SUCCESS;
+fail:
+    for (c = 0; c < m; c++)
+        aniso_variance_result_free(r[c]);
+    return st;
+}
+
+int
+aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
+                     const aniso_variance_options *o, aniso_variance_result **out)
+{
+    const aniso_integrand *fs[1];
+    fs[0] = f;
+    return aniso_variance_sweep_multi(s, fs, o, 1, out);
 }
 
 int

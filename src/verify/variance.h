@@ -180,6 +180,18 @@ typedef struct {
 int aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
                          const aniso_variance_options *o, aniso_variance_result **out);
 
+/* The sweeps of m integrands (1 <= m <= 64) on the same point sets: each
+ * (N, realisation) set is made once and measured for every integrand, in
+ * work items (core/sched.h), so a user's exec: program runs once per set
+ * however many integrands there are.  o is an array of m options that
+ * agree on everything but the shear (shear_set, shear) and progress (taken
+ * from o[0]); out[c] is integrand c's sweep, the same bits as
+ * aniso_variance_sweep(s, f[c], &o[c]) apart from the timing fields. */
+/* The caller frees each out[c] with aniso_variance_result_free. */
+int aniso_variance_sweep_multi(aniso_sampler *s, const aniso_integrand *const *f,
+                               const aniso_variance_options *o, size_t m,
+                               aniso_variance_result **out);
+
 /* The same for given point sets, one per N (e.g. read from files), each
  * with its realisations; sets[i] is not modified.  The N range options
  * are ignored.  A set with several realisations uses at most

@@ -12,6 +12,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "../core/error.h"
+#include "../core/sched.h"
 #include "../spectrum/fit.h"
 #include "integrand.h"
 #include "../theory/model.h"
@@ -621,18 +622,146 @@ step_line_variance(const double *line, size_t jmax, size_t n)
     return v / (double) n;
 }
 
+/* The model variance of one claim at one profile N (a work item's block:
+ * plain data).  ok = 0: no model there (no line spectrum, a profile too
+ * sparse to tabulate, an integral that failed). */
+typedef struct {
+    int ok;
+    double var;
+} model_point;
+
+typedef struct {
+    const claimspec *specs;
+    const size_t *item_claim;   /* item -> spec index */
+    const size_t *first_item;   /* spec index -> its first item */
+    const aniso_verify_result *r;
+} model_ctx;
+
+/* The model variance of claim cs at the profile sweep's N number k: the
+ * exact line sum for a step, else the polar integral of the measured cone
+ * profiles times the integrand's own spectrum (cs->params). */
+static int
+model_item(void *ctx, size_t item, void *result)
+{
+    const model_ctx *mc = ctx;
+    size_t c = mc->item_claim[item], k = item - mc->first_item[c], i;
+    const claimspec *cs = &mc->specs[c];
+    const aniso_verify_result *r = mc->r;
+    const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
+    model_point *mp = result;
+    aniso_model_spectrum *pf = NULL;
+    aniso_model_cone cones[8];
+    aniso_model_profile *prof[8];
+    size_t nc = 0;
+    double abserr;
+    int st = 0;
+
+    mp->ok = 0;
+    if (cs->model == MODEL_STEP_LINE && cs->step_len == 2) {
+        if (d0->line[k]) {
+            mp->var = step_line_variance(d0->line[k], d0->jmax[k], d0->n[k]);
+            mp->ok = 1;
+        }
+        return ANISO_SUCCESS;
+    }
+    if (cs->model != MODEL_DISK && cs->model != MODEL_GAUSS2)
+        return ANISO_SUCCESS;
+    if (cs->model == MODEL_DISK)
+        aniso_model_spectrum_disk(cs->params.radius, &pf);
+    else {
+        double sg = cs->params.sigma, c2 = 2.0 * M_PI * sg * sg;
+        aniso_model_spectrum_gaussian(c2 * c2, 4.0 * M_PI * M_PI * sg * sg, &pf);
+    }
+    if (!pf) {
+        aniso_error_clear();
+        return ANISO_SUCCESS;
+    }
+    for (i = 0; i < cs->ndir && nc < 8; i++) {
+        const aniso_verify_direction *d = &r->directions[cs->dir_index[i]];
+        /* The table needs positive values: drop empty bins. */
+        double rr[4096], yy[4096];
+        size_t b, m = 1;
+        /* Below the first bin the table would extrapolate the power
+         * law through the two lowest, noisiest bins (one or two
+         * lattice points each) into the region that holds most of a
+         * disk's energy; hold the first value instead. */
+        rr[0] = yy[0] = 0.0;
+        for (b = 0; b < d->nbins[k] && m < 4096; b++)
+            if (d->mean[k][b] > 0 && d->rho[k][b] > 0 && (m == 1 || d->rho[k][b] > rr[m - 1])) {
+                rr[m] = d->rho[k][b];
+                yy[m++] = d->mean[k][b];
+            }
+        if (m > 1) {
+            rr[0] = rr[1] / 64.0;
+            yy[0] = yy[1];
+        }
+        if (m < 3 || aniso_model_profile_tabulated(rr, yy, m, &prof[nc]))
+            st = 1;
+        else {
+            cones[nc].profile = prof[nc];
+            cones[nc].measure = d->measure;
+            nc++;
+        }
+    }
+    if (!st)
+        st = aniso_model_variance_d(cones, nc, pf, 2, (double) d0->n[k], &mp->var, &abserr);
+    for (i = 0; i < nc; i++)
+        aniso_model_profile_free(prof[i]);
+    aniso_model_spectrum_free(pf);
+    mp->ok = !st;
+    /* A failed integral is no model for this claim, not an error of the run. */
+    aniso_error_clear();
+    return ANISO_SUCCESS;
+}
+
+/* The model variance of every live claim at every N of the profile sweep,
+ * each one a work item (the integrals are most of verify's time).
+ * table[first[c] + k] is spec c at profile N number k. */
+static int
+model_table(const claimspec *specs, size_t nspec, const aniso_verify_result *r,
+            size_t *first, model_point **table)
+{
+    size_t c, total = 0, *item_claim, k;
+    model_ctx mc;
+    int st;
+
+    for (c = 0; c < nspec; c++) {
+        first[c] = total;
+        if (!specs[c].skip)
+            total += r->directions[specs[c].dir_index[0]].nsweep;
+    }
+    *table = calloc(total ? total : 1, sizeof **table);
+    item_claim = malloc((total ? total : 1) * sizeof *item_claim);
+    if (!*table || !item_claim) {
+        free(item_claim);
+        free(*table);
+        *table = NULL;
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (c = 0; c < nspec; c++)
+        if (!specs[c].skip)
+            for (k = 0; k < r->directions[specs[c].dir_index[0]].nsweep; k++)
+                item_claim[first[c] + k] = c;
+    mc.specs = specs;
+    mc.item_claim = item_claim;
+    mc.first_item = first;
+    mc.r = r;
+    st = aniso_sched_run(total, sizeof **table, model_item, &mc, *table);
+    free(item_claim);
+    return st;
+}
+
 /* Slope of the model variance over the profile sweep's N in [n_lo, n_hi]
- * (*used gets how many); NaN with a note when there is no model for this
- * claim.  The integrand's own parameters (cs->params) set its spectrum. */
+ * (*used gets how many) from the claim's row of the model table; NaN with
+ * a note when there is no model for this claim. */
 static double
-model_slope(const claimspec *cs, const aniso_verify_result *r, double n_lo, double n_hi,
-            size_t *used, char *note, size_t note_size)
+model_slope(const claimspec *cs, const aniso_verify_result *r, const model_point *row,
+            double n_lo, double n_hi, size_t *used, char *note, size_t note_size)
 {
     const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
-    size_t nsweep = d0->nsweep, k, i, k0 = 0, k1;
-    double nv[16], var[16];
+    size_t nsweep = d0->nsweep, k, k0 = 0, k1;
+    double *nv, *var, slope = NAN;
     aniso_slope sl;
-    aniso_model_spectrum *pf = NULL;
 
     *used = 0;
     while (k0 < nsweep && (double) d0->n[k0] < n_lo)
@@ -643,78 +772,34 @@ model_slope(const claimspec *cs, const aniso_verify_result *r, double n_lo, doub
         snprintf(note, note_size, "fewer than 2 profile N in %.0f..%.0f", n_lo, n_hi);
         return NAN;
     }
-
-    if (cs->model == MODEL_STEP_LINE && cs->step_len == 2) {
-        for (k = k0; k < k1; k++) {
-            if (!d0->line[k])
-                goto none;
-            nv[k - k0] = (double) d0->n[k];
-            var[k - k0] = step_line_variance(d0->line[k], d0->jmax[k], d0->n[k]);
-        }
-        snprintf(note, note_size, "exact lattice-line sum (1/N) sum_odd j P(j)/(pi j)^2 of the "
-                 "measured line spectrum, N = %zu..%zu", d0->n[k0], d0->n[k1 - 1]);
-    } else if (cs->model == MODEL_DISK || cs->model == MODEL_GAUSS2) {
-        if (cs->model == MODEL_DISK)
-            aniso_model_spectrum_disk(cs->params.radius, &pf);
-        else {
-            double sg = cs->params.sigma, c2 = 2.0 * M_PI * sg * sg;
-            aniso_model_spectrum_gaussian(c2 * c2, 4.0 * M_PI * M_PI * sg * sg, &pf);
-        }
-        if (!pf)
+    for (k = k0; k < k1; k++)
+        if (!row[k].ok)
             goto none;
-        for (k = k0; k < k1; k++) {
-            aniso_model_cone cones[8];
-            aniso_model_profile *prof[8];
-            size_t nc = 0;
-            double abserr;
-            int st = 0;
-            for (i = 0; i < cs->ndir && nc < 8; i++) {
-                const aniso_verify_direction *d = &r->directions[cs->dir_index[i]];
-                /* The table needs positive values: drop empty bins. */
-                double rr[4096], yy[4096];
-                size_t b, m = 1;
-                /* Below the first bin the table would extrapolate the power
-                 * law through the two lowest, noisiest bins (one or two
-                 * lattice points each) into the region that holds most of a
-                 * disk's energy; hold the first value instead. */
-                rr[0] = yy[0] = 0.0;
-                for (b = 0; b < d->nbins[k] && m < 4096; b++)
-                    if (d->mean[k][b] > 0 && d->rho[k][b] > 0 && (m == 1 || d->rho[k][b] > rr[m - 1])) {
-                        rr[m] = d->rho[k][b];
-                        yy[m++] = d->mean[k][b];
-                    }
-                if (m > 1) {
-                    rr[0] = rr[1] / 64.0;
-                    yy[0] = yy[1];
-                }
-                if (m < 3 || aniso_model_profile_tabulated(rr, yy, m, &prof[nc]))
-                    st = 1;
-                else {
-                    cones[nc].profile = prof[nc];
-                    cones[nc].measure = d->measure;
-                    nc++;
-                }
-            }
-            nv[k - k0] = (double) d0->n[k];
-            if (!st)
-                st = aniso_model_variance_d(cones, nc, pf, 2, nv[k - k0], &var[k - k0], &abserr);
-            for (i = 0; i < nc; i++)
-                aniso_model_profile_free(prof[i]);
-            if (st) {
-                aniso_model_spectrum_free(pf);
-                goto none;
-            }
-        }
-        aniso_model_spectrum_free(pf);
-        snprintf(note, note_size, "polar integral of the measured cone profiles times the %s "
-                 "spectrum (model.h), N = %zu..%zu", cs->integrand, d0->n[k0], d0->n[k1 - 1]);
-    } else {
+    nv = malloc((k1 - k0) * sizeof *nv);
+    var = malloc((k1 - k0) * sizeof *var);
+    if (!nv || !var) {
+        free(nv);
+        free(var);
         goto none;
     }
+    for (k = k0; k < k1; k++) {
+        nv[k - k0] = (double) d0->n[k];
+        var[k - k0] = row[k].var;
+    }
+    if (cs->model == MODEL_STEP_LINE)
+        snprintf(note, note_size, "exact lattice-line sum (1/N) sum_odd j P(j)/(pi j)^2 of the "
+                 "measured line spectrum, N = %zu..%zu", d0->n[k0], d0->n[k1 - 1]);
+    else
+        snprintf(note, note_size, "polar integral of the measured cone profiles times the %s "
+                 "spectrum (model.h), N = %zu..%zu", cs->integrand, d0->n[k0], d0->n[k1 - 1]);
     if (aniso_fit_loglog(nv, var, NULL, k1 - k0, 0.95, 1, &sl) == 0) {
         *used = k1 - k0;
-        return sl.slope;
+        slope = sl.slope;
     }
+    free(nv);
+    free(var);
+    if (isfinite(slope) || *used)
+        return slope;
 none:
     snprintf(note, note_size, "no spectrum model for %s in %u-D", cs->integrand, cs->d_rate);
     return NAN;
@@ -774,26 +859,46 @@ describe_exponent(char *buf, size_t size, const char *name, double x, const doub
         snprintf(buf, size, "%s %.3g [%.3g, %.3g] -> fitted %.3g", name, x, ci[0], ci[1], used);
 }
 
-/* issue 11 (model): a fixed-rate claim (published or the user's) checked far
- * out in the model fitted to the directions of its spec. */
-static void
-model_far_out(const aniso_verify_result *r, const claimspec *cs, aniso_verify_claim *tc)
+/* A claim to check far out in the model of spec `spec`'s directions. */
+typedef struct {
+    size_t spec, claim;
+} far_out;
+
+static int
+far_out_add(far_out **list, size_t *n, size_t *cap, size_t spec, size_t claim)
 {
-    const aniso_verify_direction *dp[8];
-    size_t k;
-    for (k = 0; k < cs->ndir; k++)
-        dp[k] = &r->directions[cs->dir_index[k]];
-    aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, tc);
+    if (*n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 16;
+        far_out *nl = realloc(*list, nc * sizeof *nl);
+        if (!nl)
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        *list = nl;
+        *cap = nc;
+    }
+    (*list)[*n].spec = spec;
+    (*list)[*n].claim = claim;
+    (*n)++;
+    return ANISO_SUCCESS;
 }
 
 static int
 run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
            size_t nspec, aniso_verify_result *r)
 {
-    size_t c, i, u;
+    size_t c, i, u, nlive = 0, live[12], sweep_of[12], model_first[12], nfar = 0, far_cap = 0;
     int st = ANISO_SUCCESS;
     const char *name = aniso_sampler_name(s);
     const aniso_sampler_rate *rates = aniso_sampler_rates(s);
+    aniso_integrand *fs[12] = { NULL };
+    const aniso_integrand *live_f[12];
+    aniso_variance_options vos[12], live_o[12];
+    aniso_variance_result *live_vr[12];
+    const aniso_verify_direction *dps[12][8];
+    model_point *mtab = NULL;
+    far_out *far = NULL;
+
+    if (nspec > 12)
+        return aniso_error(ANISO_EINTERNAL, "verify: %zu claim specs, at most 12", nspec);
 
     /* Every user claim must name a claim this dimension has. */
     for (u = 0; u < o->nuser_claims; u++) {
@@ -813,11 +918,78 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         }
     }
 
+    /* Every claim's sweep on the same sets: each (N, realisation) set is
+     * made once and measured for every integrand. */
+    for (c = 0; c < nspec && !st; c++) {
+        aniso_variance_options *vo = &vos[c];
+        if (specs[c].skip)   /* issue 11 (model) */
+            continue;
+        st = aniso_integrand_alloc(specs[c].integrand, &specs[c].params, &fs[c]);
+        if (st)
+            break;
+        aniso_variance_options_default(vo);
+        vo->n_min = o->n_min;
+        vo->n_max = o->n_max;
+        vo->n_ratio = o->n_ratio;
+        if (o->n_list && o->n_count) {
+            vo->n_list = o->n_list;
+            vo->n_count = o->n_count;
+        }
+        vo->realizations = o->realizations;
+        vo->seed = o->seed;
+        vo->predict_max_n = o->predict_max_n;
+        /* The prediction is shown beside the measurement, not used for the
+         * verdict: a smaller pair budget keeps --all quick. */
+        vo->predict_pairs = (double) (1 << 20);
+        vo->confidence = o->confidence;
+        vo->shear_set = specs[c].sheared;
+        vo->shear = specs[c].shear;
+        live_f[nlive] = fs[c];
+        live_o[nlive] = *vo;
+        live[nlive++] = c;
+    }
+    if (!st && nlive) {
+        if (o->progress)
+            o->progress(o->progress_ctx, name, "variance sweeps", 0.3);
+        st = aniso_variance_sweep_multi(s, live_f, live_o, nlive, live_vr);
+    }
+    for (i = 0; i < nlive && !st; i++) {
+        /* issue 11 (model): the measurement must agree with the exact
+         * identity from the same sets; if not, aniso is wrong (exit 4). */
+        st = aniso_variance_identity_check(live_vr[i], 0.0);
+    }
+    if (st) {
+        for (i = 0; i < nlive; i++)
+            aniso_variance_result_free(live_vr[i]);
+        goto done;
+    }
+    for (i = 0; i < nlive; i++) {
+        /* Every sweep is kept (the claims index them by position). */
+        aniso_variance_result **ns = realloc(r->sweeps, (r->nsweeps + 1) * sizeof *ns);
+        char (*nl)[96] = ns ? realloc(r->sweep_label, (r->nsweeps + 1) * sizeof *nl) : NULL;
+        if (ns)
+            r->sweeps = ns;
+        if (!nl) {
+            for (; i < nlive; i++)
+                aniso_variance_result_free(live_vr[i]);
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+            goto done;
+        }
+        r->sweep_label = nl;
+        snprintf(r->sweep_label[r->nsweeps], sizeof r->sweep_label[0], "%s",
+                 specs[live[i]].label);
+        sweep_of[live[i]] = r->nsweeps;
+        r->sweeps[r->nsweeps++] = live_vr[i];
+    }
+    if (o->progress)
+        o->progress(o->progress_ctx, name, "model integrals", 0.6);
+    if ((st = model_table(specs, nspec, r, model_first, &mtab)))
+        goto done;
+
     for (c = 0; c < nspec && !st; c++) {
         const claimspec *cs = &specs[c];
-        aniso_integrand *f = NULL;
-        aniso_variance_options vo;
-        aniso_variance_result *vr = NULL;
+        const aniso_integrand *f = fs[c];
+        aniso_variance_result *vr;
         aniso_verify_claim *cl;
         aniso_rate_direction rd[8];
         size_t dominant = 0, k, base, used = 0;
@@ -827,53 +999,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
 
         if (cs->skip)   /* issue 11 (model) */
             continue;
-        if (o->progress)
-            o->progress(o->progress_ctx, name, cs->label, 0.3 + 0.7 * (double) c / (double) nspec);
-        st = aniso_integrand_alloc(cs->integrand, &cs->params, &f);
-        if (st)
-            break;
-        aniso_variance_options_default(&vo);
-        vo.n_min = o->n_min;
-        vo.n_max = o->n_max;
-        vo.n_ratio = o->n_ratio;
-        if (o->n_list && o->n_count) {
-            vo.n_list = o->n_list;
-            vo.n_count = o->n_count;
-        }
-        vo.realizations = o->realizations;
-        vo.seed = o->seed;
-        vo.predict_max_n = o->predict_max_n;
-        /* The prediction is shown beside the measurement, not used for the
-         * verdict: a smaller pair budget keeps --all quick. */
-        vo.predict_pairs = (double) (1 << 20);
-        vo.confidence = o->confidence;
-        vo.shear_set = cs->sheared;
-        vo.shear = cs->shear;
-        st = aniso_variance_sweep(s, f, &vo, &vr);
-        /* issue 11 (model): the measurement must agree with the exact
-         * identity from the same sets; if not, aniso is wrong (exit 4). */
-        if (!st && (st = aniso_variance_identity_check(vr, 0.0)))
-            aniso_variance_result_free(vr);
-        if (st) {
-            aniso_integrand_free(f);
-            break;
-        }
-        {
-            /* Every sweep is kept (the claims index them by position). */
-            aniso_variance_result **ns = realloc(r->sweeps, (r->nsweeps + 1) * sizeof *ns);
-            char (*nl)[96] = ns ? realloc(r->sweep_label, (r->nsweeps + 1) * sizeof *nl) : NULL;
-            if (ns)
-                r->sweeps = ns;
-            if (!nl) {
-                aniso_variance_result_free(vr);
-                aniso_integrand_free(f);
-                st = aniso_error(ANISO_ENOMEM, "out of memory");
-                break;
-            }
-            r->sweep_label = nl;
-            snprintf(r->sweep_label[r->nsweeps], sizeof r->sweep_label[0], "%s", cs->label);
-            r->sweeps[r->nsweeps++] = vr;
-        }
+        vr = r->sweeps[sweep_of[c]];
         /* Slope over the upper half of the sweep (in log N), for the
          * asymptotic check. */
         upper_lo = sqrt(vr->fit.n_min * vr->fit.n_max);
@@ -892,7 +1018,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         snprintf(cl->source, sizeof cl->source, "spectrum");
         cl->sheared = cs->sheared;
         cl->shear = cs->shear;
-        cl->sweep = (int) r->nsweeps - 1;
+        cl->sweep = (int) sweep_of[c];
         cl->slope = vr->fit.slope;
         cl->slope_ci[0] = vr->fit.slope_lo;
         cl->slope_ci[1] = vr->fit.slope_hi;
@@ -940,10 +1066,8 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
                 dominant = cs->ndir + dom2;
             }
         }
-        if (st) {
-            aniso_integrand_free(f);
+        if (st)
             break;
-        }
         /* A fitted (unsnapped) input gives a measured number, not a
          * fraction: print it with three significant digits. */
         if (cl->rate.p_den > 24)
@@ -1007,15 +1131,15 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
                      cs->ndir + cs->ndir2 > 1 ? "infimum" : "one line", cs->ndir + cs->ndir2,
                      cs->ndir + cs->ndir2 > 1 ? "s" : "", d->label, bt, ct, cl->rate.regime);
         }
-        cl->model_slope = model_slope(cs, r, 0.0, INFINITY, &used, cl->model_note,
-                                      sizeof cl->model_note);
+        cl->model_slope = model_slope(cs, r, mtab + model_first[c], 0.0, INFINITY, &used,
+                                      cl->model_note, sizeof cl->model_note);
         /* The model and the measurement over the N both sweeps share: the
          * THEORY verdict compares them at the same N. */
         {
             char note2[160];
             aniso_variance_fit common;
-            cl->model_slope_common = model_slope(cs, r, vr->fit.n_min, vr->fit.n_max, &used,
-                                                 note2, sizeof note2);
+            cl->model_slope_common = model_slope(cs, r, mtab + model_first[c], vr->fit.n_min,
+                                                 vr->fit.n_max, &used, note2, sizeof note2);
             cl->slope_common = cl->slope_common_ci[0] = cl->slope_common_ci[1] = NAN;
             cl->common_n[0] = cl->common_n[1] = NAN;
             if (isfinite(cl->model_slope_common)) {
@@ -1036,14 +1160,14 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
         cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)
                               && fabs(cl->model_slope_common - cl->expected_slope)
                                  > cl->tolerance;
-        /* issue 11 (model): the claim checked far out in the fitted model. */
-        {
-            const aniso_verify_direction *dp[8];
-            for (k = 0; k < cs->ndir; k++)
-                dp[k] = &r->directions[cs->dir_index[k]];
-            aniso_modelcheck_verify_claim(dp, cs->ndir, cs->cls, cs->d_rate, cl);
-            aniso_modelcheck_verify_shape(dp, cs->ndir, cs->cls, cs->d_rate, vr, cl);
-        }
+        /* issue 11 (model): the claim checked far out in the fitted model
+         * (below, with every claim's), and whether that model describes the
+         * sweep. */
+        for (k = 0; k < cs->ndir; k++)
+            dps[c][k] = &r->directions[cs->dir_index[k]];
+        if ((st = far_out_add(&far, &nfar, &far_cap, c, base)))
+            break;
+        aniso_modelcheck_verify_shape(dps[c], cs->ndir, cs->cls, cs->d_rate, vr, cl);
 
         /* The published claims, from the sampler's type. */
         for (i = 0; o->theory_claims && rates && rates[i].claim && !st; i++) {
@@ -1055,7 +1179,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             st = add_fixed_claim(r, base, "theory", rates[i].p_num, rates[i].p_den, rates[i].q,
                                  1, rule);
             if (!st)
-                model_far_out(r, cs, &r->claims[r->nclaims - 1]);
+                st = far_out_add(&far, &nfar, &far_cap, c, r->nclaims - 1);
         }
         /* The user's claims. */
         for (u = 0; u < o->nuser_claims && !st; u++) {
@@ -1067,10 +1191,38 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             st = add_fixed_claim(r, base, "user", uc->rate.p_num, uc->rate.p_den, uc->rate.q,
                                  uc->upper_bound, rule);
             if (!st)
-                model_far_out(r, cs, &r->claims[r->nclaims - 1]);
+                st = far_out_add(&far, &nfar, &far_cap, c, r->nclaims - 1);
         }
-        aniso_integrand_free(f);
     }
+    if (!st && nfar) {
+        /* issue 11 (model): every claim checked far out in the model fitted
+         * to its spec's directions, all the integrals as one set of items
+         * (the published and user claims share their spectrum claim's). */
+        aniso_modelcheck_job *jobs = malloc(nfar * sizeof *jobs);
+        if (!jobs)
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+        for (i = 0; i < nfar && !st; i++) {
+            const claimspec *cs = &specs[far[i].spec];
+            jobs[i].dirs = dps[far[i].spec];
+            jobs[i].ndir = cs->ndir;
+            jobs[i].cls = cs->cls;
+            jobs[i].d = cs->d_rate;
+            jobs[i].claim = &r->claims[far[i].claim];
+        }
+        if (!st) {
+            if (o->progress)
+                o->progress(o->progress_ctx, name, "far-out model", 0.8);
+            st = aniso_modelcheck_verify_claims(jobs, nfar);
+        }
+        free(jobs);
+    }
+done:
+    for (c = 0; c < nspec; c++)
+        aniso_integrand_free(fs[c]);
+    free(mtab);
+    free(far);
+    if (st)
+        return st;
     for (i = 0; i < r->nclaims; i++)
         r->claims[i].p_value = aniso_verify_p_value(r->claims[i].expected_slope,
                                                     r->claims[i].slope, r->claims[i].slope_ci,
