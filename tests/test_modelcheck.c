@@ -244,9 +244,10 @@ START_TEST(test_verify_shape)
     aniso_verify_claim cl;
     size_t i;
     int pass;
+    size_t nsw[1] = { 4096 };
     memset(&d, 0, sizeof d);
     d.nsweep = 1;
-    d.n[0] = 4096;
+    d.n = nsw;
     d.gamma_k = 1.0;
     d.N_k = 64.0;
     d.b_used = 2.0;

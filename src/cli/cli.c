@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "../core/error.h"
+#include "../verify/variance.h"
 #include "../verify/integrand.h"
 #include "cli.h"
 
@@ -379,6 +380,10 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     if (g & ANISO_CLI_JSON)
         OPT("json", 0, ANISO_CLI_FLAG, &c->json, 0, 0, 0, NULL,
             "print JSON on standard output", .seen = NULL);
+    if (g & ANISO_CLI_SIZES_PRESET)
+        OPT("sizes", 0, ANISO_CLI_STRING, &c->sizes_text, 0, 0, 0, "NAME",
+            "sweep sizes: quick (seconds), default, paper (the\nsupplementary's N and R; "
+            "hours); -n, --n-range,\n-r and the like override it", .seen = &c->have_sizes);
     if (g & ANISO_CLI_QUIET)
         OPT("quiet", 'q', ANISO_CLI_FLAG, &c->quiet, 0, 0, 0, NULL,
             "no progress or notes on standard error (errors\nare still printed)", .seen = NULL);
@@ -616,6 +621,12 @@ check_groups(const aniso_cli_spec *spec, aniso_cli_common *c)
     }
     if (c->have_range && c->n_count)
         return aniso_cli_usage_error(cmd, "give --n LIST or --n-range, not both");
+    if (c->have_sizes) {
+        aniso_sizes z;
+        if (aniso_variance_sizes_parse(c->sizes_text, &z))
+            return aniso_cli_usage_error(cmd, "--sizes: %s", aniso_error_message());
+        c->sizes = (int) z;
+    }
     if (c->have_output && c->output && !*c->output)
         return aniso_cli_usage_error(cmd, "-o needs a non-empty name");
     return 0;

@@ -90,6 +90,7 @@ enum {
     ANISO_CLI_OUTPUT = 1u << 6,       /* -o/--output */
     ANISO_CLI_JSON = 1u << 7,         /* --json */
     ANISO_CLI_QUIET = 1u << 8,        /* -q/--quiet */
+    ANISO_CLI_SIZES_PRESET = 1u << 9, /* --sizes quick|default|paper (into sizes) */
     /* Policies rather than options: */
     ANISO_CLI_SOURCE_OPTIONAL = 1u << 16, /* neither --sampler nor --input is allowed */
     ANISO_CLI_INPUT_TAKES_R = 1u << 17,   /* -r means something with --input */
@@ -153,6 +154,9 @@ typedef struct {
     int round;
     const char *output;
     int json, quiet;
+    const char *sizes_text;  /* --sizes NAME as given */
+    int sizes;               /* its aniso_sizes value (ANISO_SIZES_DEFAULT unless given) */
+    int have_sizes;
     int have_seed, have_range, have_r, have_ratio, have_output, have_dim;
     const char *samplers[ANISO_CLI_MAX_INPUTS]; /* with SAMPLER_REPEAT: every -s */
     size_t nsamplers;

@@ -27,10 +27,10 @@ static const char description[] =
     "--sampler.  --input takes one point file per N (repeat the option) for a sweep.";
 
 static const char epilog[] =
-    "Default sizes (quick): variance over N 16..4096 (ratio 2) with R = 128\n"
-    "shifted realisations, spectra and fits with R = 16 at N near 1024 (window\n"
-    "K = 64) and over N 64..4096 (ratio 4); all 14 built-in samplers in about\n"
-    "3 minutes on 2 cores.  Figures need gnuplot (ANISO_GNUPLOT overrides its\n"
+    "Default sizes: the verdicts at `aniso verify`'s (--sizes default: variance\n"
+    "over N 16..4096, ratio 2, R = 256, predictions to N = 1024; --sizes quick or\n"
+    "paper as for verify), spectra and fits with R = 16 at N near 1024 (window\n"
+    "K = 64) and over N 64..4096 (ratio 4).  Figures need gnuplot (ANISO_GNUPLOT overrides its\n"
     "path); without it the page says so and keeps the data and scripts.\n\n"
     "Exit status: 0 every report complete; 4 some piece failed (said on the page\n"
     "and below) or a folder could not be written; 2 usage; 3 bad input.\n\n"
@@ -141,7 +141,8 @@ parse_args(aniso_cli_common *c, aniso_report_options *o, int *all, int argc, cha
                             description,
                             ANISO_CLI_SOURCE | ANISO_CLI_SOURCE_OPTIONAL
                                 | ANISO_CLI_SAMPLER_REPEAT | ANISO_CLI_INPUT_TAKES_SEED
-                                | ANISO_CLI_SEED | ANISO_CLI_OUTPUT | ANISO_CLI_QUIET,
+                                | ANISO_CLI_SEED | ANISO_CLI_OUTPUT | ANISO_CLI_QUIET
+                                | ANISO_CLI_SIZES_PRESET,
                             opts, epilog };
     int st;
     aniso_cli_common_init(c);
@@ -155,6 +156,10 @@ parse_args(aniso_cli_common *c, aniso_report_options *o, int *all, int argc, cha
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (o->thorough && o->tiny)
         return aniso_cli_usage_error(cmd, "give --thorough or --tiny, not both");
+    if (c->have_sizes && (o->thorough || o->tiny))
+        return aniso_cli_usage_error(cmd, "give --sizes or --%s, not both",
+                                     o->thorough ? "thorough" : "tiny");
+    o->sizes = c->sizes;
     if (c->have_dim && !c->sampler)
         return aniso_cli_usage_error(cmd, "--dim goes with --sampler");
     if (c->wrap || c->ncolumns)

@@ -182,7 +182,7 @@ typedef struct {
     double center[ANISO_MAX_DIM], dirs[ANISO_MAX_DIM], plane_shear;
     long dir[ANISO_MAX_DIM];
     size_t ncenter, ndir;
-    int have_plane_shear;
+    int have_plane_shear, have_predict_max;
     aniso_n_rule nrule;
 } variance_args;
 
@@ -239,7 +239,7 @@ own_options(variance_args *a, aniso_cli_opt *t)
         "no rotation: mean squared error about the reference\nand bias (for deterministic "
         "QMC)", .seen = NULL);
     OPT("predict-max-n", 0, ANISO_CLI_SIZE, &o->predict_max_n, 0, (double) ANISO_CLI_MAX_N, 0,
-        "N", "largest N predicted (O(N^2) pairs; default 4096)", .seen = NULL);
+        "N", "largest N predicted (O(N^2) pairs; default 4096)", .seen = &a->have_predict_max);
     OPT("predict-realizations", 0, ANISO_CLI_SIZE, &o->predict_realizations, 1,
         (double) ANISO_CLI_MAX_R, 0, "P",
         "least number of sets averaged in the prediction\n(default 16)", .seen = NULL);
@@ -284,7 +284,7 @@ parse_args(variance_args *a, int argc, char **argv)
                             ANISO_CLI_SOURCE | ANISO_CLI_SWEEP | ANISO_CLI_SHORT_N_LIST
                                 | ANISO_CLI_REALIZATIONS | ANISO_CLI_SEED | ANISO_CLI_OUTPUT
                                 | ANISO_CLI_JSON | ANISO_CLI_QUIET | ANISO_CLI_INPUT_TAKES_R
-                                | ANISO_CLI_INPUT_TAKES_SEED,
+                                | ANISO_CLI_INPUT_TAKES_SEED | ANISO_CLI_SIZES_PRESET,
                             table, NULL };
     aniso_cli_common *c = &a->c;
     size_t i;
@@ -362,6 +362,26 @@ resolve_shear(const char *cmd, variance_args *a, const aniso_integrand *f)
     return 0;
 }
 
+/* --sizes for a sampler of dimension dim: the preset, then every size the
+ * user gave explicitly over it. */
+static void
+apply_sizes(variance_args *a, size_t dim)
+{
+    aniso_cli_common *c = &a->c;
+    size_t pmax = a->o.predict_max_n;
+    if (!c->have_sizes)
+        return;
+    aniso_variance_options_sizes(&a->o, (aniso_sizes) c->sizes, dim);
+    if (c->have_range) {
+        a->o.n_min = c->n_range[0];
+        a->o.n_max = c->n_range[1];
+    }
+    if (c->have_r)
+        a->o.realizations = c->R;
+    if (a->have_predict_max)
+        a->o.predict_max_n = pmax;
+}
+
 /* The sweep from the sampler or the --input files; a library status (the
  * input-reading errors are printed and returned as an exit status in *code). */
 static int
@@ -383,6 +403,7 @@ run_sweep(const char *cmd, variance_args *a, const aniso_integrand *f,
             st = aniso_sampler_set_n_rule(s, a->nrule);
         if (!st) {
             aniso_sampler_set_timeout(s, c->timeout);
+            apply_sizes(a, aniso_integrand_dim(f));
             st = aniso_variance_sweep(s, f, &a->o, res);
         }
         aniso_sampler_free(s);

@@ -279,7 +279,7 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
                             ANISO_CLI_SOURCE | ANISO_CLI_SOURCE_OPTIONAL | ANISO_CLI_SWEEP
                                 | ANISO_CLI_SHORT_N_LIST | ANISO_CLI_REALIZATIONS
                                 | ANISO_CLI_SEED | ANISO_CLI_JSON | ANISO_CLI_QUIET
-                                | ANISO_CLI_INPUT_TAKES_R | ANISO_CLI_INPUT_TAKES_SEED
+                                | ANISO_CLI_SIZES_PRESET | ANISO_CLI_INPUT_TAKES_R | ANISO_CLI_INPUT_TAKES_SEED
                                 | ANISO_CLI_INPUT_TAKES_RANGE,
                             opts,
                             "Exit status 1 when any claim FAILs (THEORY, NOMODEL and "
@@ -310,17 +310,25 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (c->R < 8)
         return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
+    if (c->have_sizes && a->thorough)
+        return aniso_cli_usage_error(cmd, "give --sizes or --thorough, not both");
+    /* The preset first; every size given explicitly overrides it. */
+    if (c->have_sizes)
+        aniso_verify_options_sizes(vo, (aniso_sizes) c->sizes);
     if (c->have_range) {
         vo->n_min = c->n_range[0];
         vo->n_max = c->n_range[1];
+        vo->n_max_4d = 0;
     }
     if (a->have_prange) {
         vo->profile_n_min = a->prange[0];
         vo->profile_n_max = a->prange[1];
     }
     vo->seed = c->seed;
-    vo->realizations = c->R;
-    vo->n_ratio = c->ratio;
+    if (c->have_r || !c->have_sizes)
+        vo->realizations = c->R;
+    if (c->have_ratio || !c->have_sizes)
+        vo->n_ratio = c->ratio;
     return ANISO_CLI_RUN;
 }
 

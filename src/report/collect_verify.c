@@ -457,19 +457,26 @@ section_variance_verify(rctx *c)
         return ANISO_EINVAL;
     }
     aniso_verify_options_default(&vo);
+    if (!c->o.tiny && !c->o.thorough) {
+        /* verify's sizes (its preset, as `aniso verify --sizes`), so that
+         * the report's verdicts are verify's; its profile sweep too (the
+         * report's own fits have theirs).  The 4-D limit of the preset
+         * holds unless the user gave another variance range. */
+        aniso_verify_options_sizes(&vo, (aniso_sizes) c->o.sizes);
+        if (c->o.variance_n_max != vo.n_max)
+            vo.n_max_4d = 0;
+    } else {
+        vo.profile_n_min = c->o.profile_n_min;
+        vo.profile_n_max = c->o.profile_n_max;
+        vo.profile_ratio = c->o.profile_ratio;
+        vo.profile_realizations = c->o.spectrum_realizations;
+    }
     vo.n_min = c->o.variance_n_min;
     vo.n_max = c->o.variance_n_max;
     vo.n_ratio = c->o.variance_ratio;
     /* Every run of an exec: sampler is a process: it gets its own (smaller)
      * realisation count; point files are rotated, which is cheap. */
     vo.realizations = c->smp && !c->type ? c->o.exec_realizations : c->o.variance_realizations;
-    vo.profile_n_min = c->o.profile_n_min;
-    vo.profile_n_max = c->o.profile_n_max;
-    vo.profile_ratio = c->o.profile_ratio;
-    /* verify's own profile sweep keeps its default realisations (32) in quick
-     * mode: its snapped c_k need them; tiny and thorough use the report's. */
-    if (c->o.tiny || c->o.thorough)
-        vo.profile_realizations = c->o.spectrum_realizations;
     vo.predict_max_n = c->o.predict_max_n;
     vo.seed = c->o.seed;
     vo.confidence = CONFIDENCE;

@@ -82,6 +82,17 @@ resolve(aniso_report_options *o)
         DEF(predict_realizations, 2, 2);
         DEF(exec_realizations, 4, 4);
     }
+    if (!o->tiny && !t) {
+        /* The verdicts at verify's own sizes (no weaker sizes for the
+         * report): the preset fills what the user did not give. */
+        aniso_verify_options vs;
+        aniso_verify_options_default(&vs);
+        aniso_verify_options_sizes(&vs, (aniso_sizes) o->sizes);
+        DEF(variance_n_min, vs.n_min, vs.n_min);
+        DEF(variance_n_max, vs.n_max, vs.n_max);
+        DEF(variance_realizations, vs.realizations, vs.realizations);
+        DEF(predict_max_n, vs.predict_max_n, vs.predict_max_n);
+    }
     DEF(picture_n, 256, 1024);
     DEF(spectrum_n, 1024, 4096);
     DEF(spectrum_realizations, 16, 64);

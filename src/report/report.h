@@ -100,6 +100,11 @@ typedef struct {
     size_t variance_realizations;/* R (128 / 1000) */
     size_t predict_max_n;        /* largest N of the dual-form prediction (256 / 4096) */
     size_t predict_realizations; /* sets in the prediction (4 / 16) */
+    /* The verdicts' sizes (an aniso_sizes, verify's --sizes): outside tiny and
+     * thorough, the verify section runs at `aniso verify --sizes` of this
+     * preset (default: verify's defaults), the variance range and R above
+     * overriding it when given. */
+    int sizes;
     aniso_report_progress_fn progress;
     void *progress_ctx;
 } aniso_report_options;

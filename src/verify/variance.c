@@ -37,6 +37,45 @@ aniso_variance_options_default(aniso_variance_options *o)
     o->batch_values = (size_t) 1 << 22;
 }
 
+int
+aniso_variance_sizes_parse(const char *name, aniso_sizes *out)
+{
+    if (name && !strcmp(name, "quick"))
+        *out = ANISO_SIZES_QUICK;
+    else if (name && !strcmp(name, "default"))
+        *out = ANISO_SIZES_DEFAULT;
+    else if (name && !strcmp(name, "paper"))
+        *out = ANISO_SIZES_PAPER;
+    else
+        return aniso_error(ANISO_EINVAL, "unknown sizes '%s' (known: quick, default, paper)",
+                           name ? name : "");
+    return ANISO_SUCCESS;
+}
+
+const char *
+aniso_variance_sizes_name(aniso_sizes s)
+{
+    return s == ANISO_SIZES_QUICK ? "quick" : s == ANISO_SIZES_PAPER ? "paper" : "default";
+}
+
+void
+aniso_variance_options_sizes(aniso_variance_options *o, aniso_sizes s, size_t dim)
+{
+    if (s == ANISO_SIZES_QUICK) {
+        o->n_min = 16;
+        o->n_max = 1024;
+        o->realizations = 64;
+        o->predict_max_n = 256;
+    } else if (s == ANISO_SIZES_PAPER) {
+        /* The supplementary's plots reach N ~ 10^6 in 2-D; 4-D sets cost
+         * d times more per point and its 4-D plots stop near 2^16. */
+        o->n_min = 16;
+        o->n_max = dim >= 4 ? (size_t) 1 << 16 : (size_t) 1 << 20;
+        o->realizations = 1024;
+        o->predict_max_n = 4096;
+    }
+}
+
 static double
 wall_time(void)
 {

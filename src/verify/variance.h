@@ -107,6 +107,26 @@ typedef struct {
 
 void aniso_variance_options_default(aniso_variance_options *o);
 
+/* Named sweep sizes (`--sizes`): DEFAULT is each command's own defaults,
+ * QUICK a smoke test of seconds, PAPER the sizes of the supplementary's
+ * experiments (N to 2^20 in 2-D, 2^16 in 4-D, R >= 1000).  The numbers per
+ * command are in doc/guide.md ("Sizes"). */
+typedef enum {
+    ANISO_SIZES_DEFAULT = 0,
+    ANISO_SIZES_QUICK = 1,
+    ANISO_SIZES_PAPER = 2
+} aniso_sizes;
+
+/* "quick", "default", "paper" -> *out; ANISO_EINVAL naming the choices
+ * otherwise. */
+int aniso_variance_sizes_parse(const char *name, aniso_sizes *out);
+/* A static string; do not free. */
+const char *aniso_variance_sizes_name(aniso_sizes s);
+
+/* Set the sweep of o (N range, realisations, prediction range) to the
+ * preset for a sampler of dimension dim; DEFAULT leaves o as it is. */
+void aniso_variance_options_sizes(aniso_variance_options *o, aniso_sizes s, size_t dim);
+
 typedef struct {
     size_t n;
     size_t realizations;     /* estimates measured (1 for deterministic, no shift) */

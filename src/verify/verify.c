@@ -56,6 +56,37 @@ aniso_verify_options_default(aniso_verify_options *o)
     o->theory_claims = 1;
 }
 
+void
+aniso_verify_options_sizes(aniso_verify_options *o, aniso_sizes s)
+{
+    aniso_verify_options d;
+    aniso_verify_options_default(&d);
+    o->n_min = d.n_min;
+    o->n_max = d.n_max;
+    o->n_max_4d = 0;
+    o->n_ratio = d.n_ratio;
+    o->realizations = d.realizations;
+    o->profile_n_min = d.profile_n_min;
+    o->profile_n_max = d.profile_n_max;
+    o->profile_ratio = d.profile_ratio;
+    o->profile_realizations = d.profile_realizations;
+    o->predict_max_n = d.predict_max_n;
+    if (s == ANISO_SIZES_QUICK) {
+        o->n_max = 1024;
+        o->realizations = 64;
+        o->profile_n_max = 4096;
+        o->profile_realizations = 8;
+        o->predict_max_n = 256;
+    } else if (s == ANISO_SIZES_PAPER) {
+        o->n_max = (size_t) 1 << 20;
+        o->n_max_4d = (size_t) 1 << 16;
+        o->realizations = 1024;
+        o->profile_n_max = 65536;
+        o->profile_realizations = 64;
+        o->predict_max_n = 4096;
+    }
+}
+
 /* ---- verdict logic ------------------------------------------------------- */
 
 double
@@ -267,6 +298,54 @@ aniso_verify_snap_c(double x, const double ci[2], int *snapped)
     return x;
 }
 
+/* The most N in a profile sweep (measure_directions asks the sampler for
+ * at most this many). */
+#define PROFILE_SWEEP_MAX 16
+
+static void
+direction_clear(aniso_verify_direction *d)
+{
+    size_t k;
+    for (k = 0; k < d->nalloc; k++) {
+        if (d->rho)
+            free(d->rho[k]);
+        if (d->mean)
+            free(d->mean[k]);
+        if (d->line)
+            free(d->line[k]);
+    }
+    free(d->rho);
+    free(d->mean);
+    free(d->line);
+    free(d->n);
+    free(d->nbins);
+    free(d->jmax);
+    free(d->dir);
+    d->rho = d->mean = d->line = NULL;
+    d->n = d->nbins = d->jmax = NULL;
+    d->dir = NULL;
+    d->nalloc = d->nsweep = 0;
+}
+
+/* Room for a profile sweep of up to nsweep N (zeroed) and a line's
+ * direction of dir_len entries. */
+static int
+direction_alloc(aniso_verify_direction *d, size_t nsweep, size_t dir_len)
+{
+    d->nalloc = nsweep;
+    d->n = calloc(nsweep, sizeof *d->n);
+    d->nbins = calloc(nsweep, sizeof *d->nbins);
+    d->jmax = calloc(nsweep, sizeof *d->jmax);
+    d->rho = calloc(nsweep, sizeof *d->rho);
+    d->mean = calloc(nsweep, sizeof *d->mean);
+    d->line = calloc(nsweep, sizeof *d->line);
+    d->dir = dir_len ? calloc(dir_len, sizeof *d->dir) : NULL;
+    if (!d->n || !d->nbins || !d->jmax || !d->rho || !d->mean || !d->line
+        || (dir_len && !d->dir))
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    return ANISO_SUCCESS;
+}
+
 typedef struct {
     aniso_verify_direction *dirs;
     size_t ndirs, cap;
@@ -308,9 +387,14 @@ dirset_add(dirset *ds, const dirspec *spec)
     ds->specs[ds->ndirs] = *spec;
     {
         aniso_verify_direction *d = &ds->dirs[ds->ndirs];
+        if (direction_alloc(d, PROFILE_SWEEP_MAX, spec->dir_len)) {
+            direction_clear(d);
+            return -1;
+        }
         d->lattice = spec->lattice;
         d->dir_len = spec->dir_len;
-        memcpy(d->dir, spec->dir, sizeof d->dir);
+        if (spec->dir_len)
+            memcpy(d->dir, spec->dir, spec->dir_len * sizeof *d->dir);
         d->angle = spec->angle;
         d->half_angle = spec->half_angle;
         if (spec->lattice) {
@@ -550,16 +634,6 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     return st;
 }
 
-static void
-direction_clear(aniso_verify_direction *d)
-{
-    size_t k;
-    for (k = 0; k < 16; k++) {
-        free(d->rho[k]);
-        free(d->mean[k]);
-        free(d->line[k]);
-    }
-}
 
 /* ---- claims ---------------------------------------------------------------- */
 
@@ -929,7 +1003,7 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
             break;
         aniso_variance_options_default(vo);
         vo->n_min = o->n_min;
-        vo->n_max = o->n_max;
+        vo->n_max = aniso_sampler_dim(s) >= 4 && o->n_max_4d ? o->n_max_4d : o->n_max;
         vo->n_ratio = o->n_ratio;
         if (o->n_list && o->n_count) {
             vo->n_list = o->n_list;

@@ -108,6 +108,7 @@ const char *aniso_verify_verdict_name(aniso_verdict v);
 
 typedef struct {
     size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
+    size_t n_max_4d;             /* its upper end for 4-D samplers (0: n_max) */
     double n_ratio;              /* its spacing (default 2) */
     const size_t *n_list;        /* if set (n_count > 0), the variance sweep's N exactly */
     size_t n_count;
@@ -134,16 +135,26 @@ typedef struct {
 
 void aniso_verify_options_default(aniso_verify_options *o);
 
+/* Set o's sizes (both sweeps' N, realisations, prediction range) to a
+ * preset: QUICK (variance N 16..1024, R 64; profiles 256..4096, 8 sets;
+ * predictions to N 256), DEFAULT (aniso_verify_options_default's), PAPER
+ * (variance N 16..2^20, 2^16 in 4-D, R 1024; profiles 256..65536, 64 sets;
+ * predictions to N 4096).  Other fields are left alone. */
+void aniso_verify_options_sizes(aniso_verify_options *o, aniso_sizes s);
+
 /* One measured direction. */
 typedef struct {
     char label[48];             /* "0 deg cone", "(1,0) line", "(1,0,-2,0) line" */
     int lattice;                /* 1: a lattice line (measure zero); 0: a cone */
-    long dir[8];                /* integer direction of a line */
+    long *dir;                  /* integer direction of a line (dir_len entries;
+                                 * NULL for a cone) */
     size_t dir_len;
     double angle, half_angle;   /* cones, degrees */
     double measure;             /* solid angle of the cone (0 for a line) */
-    size_t nsweep;
-    size_t n[16];               /* profile N sweep */
+    size_t nsweep;              /* N of the profile sweep: the count of n, nbins, rho,
+                                 * mean, line and jmax below */
+    size_t nalloc;              /* entries allocated in those arrays (>= nsweep) */
+    size_t *n;                  /* profile N sweep */
     double b_k, b_k_ci[2];      /* at the largest N */
     double rho_k, N_k;          /* at the largest N (NaN when flat) */
     int flat;
@@ -158,11 +169,12 @@ typedef struct {
     /* issue 11 (model): the level gamma_k at the largest N and its growth
      * gamma_k ~ N^g_k over the sweep (modelcheck.h); g_used in the rate. */
     double gamma_k, g_k, g_k_ci[2], g_used;
-    /* Mean profile at each N of the sweep (for the model and the report). */
-    size_t nbins[16];
-    double *rho[16], *mean[16];
-    double *line[16];           /* line spectra j = 0..jmax (lines only) */
-    size_t jmax[16];
+    /* Mean profile at each N of the sweep (for the model and the report):
+     * rho[k] and mean[k] hold nbins[k] values. */
+    size_t *nbins;
+    double **rho, **mean;
+    double **line;              /* line spectra j = 0..jmax[k] (lines only; else NULL) */
+    size_t *jmax;
 } aniso_verify_direction;
 
 typedef struct {
@@ -242,6 +254,7 @@ typedef struct {
 int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
                          aniso_verify_result **out);
 
+/* Frees every claim, sweep and direction with its arrays. */
 void aniso_verify_result_free(aniso_verify_result *r);
 
 /* Redo the verdicts of all claims of results[0..count-1] as one family:
