@@ -110,7 +110,7 @@ void aniso_variance_options_default(aniso_variance_options *o);
 /* Named sweep sizes (`--sizes`): DEFAULT is each command's own defaults,
  * QUICK a smoke test of seconds, PAPER the sizes of the supplementary's
  * experiments (N to 2^20 in 2-D, 2^16 in 4-D, R >= 1000).  The numbers per
- * command are in doc/guide.md ("Sizes"). */
+ * command are in doc/guide.md ("Sizes and threads") and aniso(1). */
 typedef enum {
     ANISO_SIZES_DEFAULT = 0,
     ANISO_SIZES_QUICK = 1,
