@@ -338,6 +338,7 @@ aniso_cmd_verify(int argc, char **argv)
     const char *cmd = "verify", *sampler = NULL;
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
+    aniso_sampler **smps = NULL;
     size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
     size_t nnomodel = 0, npre = 0, nhidden = 0;
     char hidden[400] = "";
@@ -386,8 +387,12 @@ aniso_cmd_verify(int argc, char **argv)
                                      "with --all");
 
     results = calloc(32, sizeof *results);
-    if (!results)
+    smps = calloc(32, sizeof *smps);
+    if (!results || !smps) {
+        free(results);
+        free(smps);
         return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
+    }
     for (i = 0; (all ? types[i] != NULL : i == 0) && !st; i++) {
         const char *name = all ? types[i]->name : sampler;
         const size_t *vdims = all ? types[i]->verify_dims : NULL;
@@ -404,6 +409,9 @@ aniso_cmd_verify(int argc, char **argv)
                 size_t nsets = 0;
                 int code = aniso_cli_read_inputs(cmd, &a.c, &sets, &nsets);
                 if (code) {
+                    for (i = 0; i < nres; i++)
+                        aniso_sampler_free(smps[i]);
+                    free(smps);
                     free(results);
                     return code;
                 }
@@ -423,12 +431,20 @@ aniso_cmd_verify(int argc, char **argv)
             if (!st && nres == 32)
                 st = aniso_error(ANISO_EINVAL, "more than 32 verify runs");
             if (!st)
-                st = aniso_verify_sampler(s, &vo, &results[nres]);
-            if (!st)
-                nres++;
-            aniso_sampler_free(s);
+                smps[nres++] = s;
+            else
+                aniso_sampler_free(s);
         }
     }
+    /* Every sampler as a work item (one after another under MPI); the
+     * results in the samplers' order. */
+    if (!st)
+        st = aniso_verify_samplers(smps, nres, &vo, results);
+    for (i = 0; i < nres; i++)
+        aniso_sampler_free(smps[i]);
+    free(smps);
+    if (st)
+        nres = 0;
     if (st) {
         int code = aniso_cli_error(cmd, st);
         for (i = 0; i < nres; i++)

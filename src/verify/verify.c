@@ -1555,6 +1555,99 @@ fail:
     return aniso_error_prefix(st, "verify %s", aniso_sampler_name(s));
 }
 
+/* One sampler of aniso_verify_samplers: its status and message (the
+ * result itself stays in the process, see below). */
+typedef struct {
+    int status;
+    char msg[1024];
+} sampler_block;
+
+typedef struct {
+    aniso_sampler *const *s;
+    const size_t *order;          /* item -> sampler, the costliest first */
+    const aniso_verify_options *o;
+    aniso_verify_result **out;
+} samplers_ctx;
+
+static int
+sampler_item(void *ctx, size_t item, void *result)
+{
+    const samplers_ctx *c = ctx;
+    sampler_block *b = result;
+    size_t i = c->order[item];
+    b->status = aniso_verify_sampler(c->s[i], c->o, &c->out[i]);
+    if (b->status)
+        snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
+    /* The first failing sampler in the caller's order is reported, as when
+     * they run one after another: a failure is data here. */
+    return ANISO_SUCCESS;
+}
+
+int
+aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
+                      aniso_verify_result **out)
+{
+    sampler_block *blocks;
+    size_t *order, i, k = 0, d;
+    samplers_ctx c;
+    int st = ANISO_SUCCESS;
+
+    for (i = 0; i < count; i++)
+        out[i] = NULL;
+    if (count == 0)
+        return ANISO_SUCCESS;
+    /* Under MPI (or inside an item) the samplers run one after another and
+     * their own items are what is distributed: a sampler's result holds
+     * pointers and cannot travel as a block. */
+    if (count == 1 || aniso_sched_size() > 1 || aniso_sched_in_item()) {
+        for (i = 0; i < count && !st; i++)
+            st = aniso_verify_sampler(s[i], o, &out[i]);
+        if (st)
+            for (i = 0; i < count; i++) {
+                aniso_verify_result_free(out[i]);
+                out[i] = NULL;
+            }
+        return st;
+    }
+    blocks = calloc(count, sizeof *blocks);
+    order = malloc(count * sizeof *order);
+    if (!blocks || !order) {
+        free(blocks);
+        free(order);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    /* The threads take whole samplers (their own items then run serially
+     * on the thread), the 4-D ones first: they cost the most, and a long
+     * item last would leave the other threads idle. */
+    for (i = 0, d = 0; i < count; i++)
+        if (aniso_sampler_dim(s[i]) > d)
+            d = aniso_sampler_dim(s[i]);
+    for (d++; d-- > 0;)
+        for (i = 0; i < count; i++)
+            if (aniso_sampler_dim(s[i]) == d)
+                order[k++] = i;
+    c.s = s;
+    c.order = order;
+    c.o = o;
+    c.out = out;
+    st = aniso_sched_run(count, sizeof *blocks, sampler_item, &c, blocks);
+    for (i = 0; i < count && !st; i++) {
+        size_t item;
+        for (item = 0; order[item] != i; item++)
+            ;
+        if (blocks[item].status)
+            st = aniso_error(blocks[item].status, "%s", blocks[item].msg);
+    }
+    if (st)
+        for (i = 0; i < count; i++) {
+            aniso_verify_result_free(out[i]);
+            out[i] = NULL;
+        }
+    free(blocks);
+    free(order);
+    return st;
+}
+
 /* Put "head (old reason)" into c->reason; truncating a long one is fine:
  * its start says the rule. */
 static void

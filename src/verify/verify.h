@@ -254,6 +254,16 @@ typedef struct {
 int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
                          aniso_verify_result **out);
 
+/* aniso_verify_sampler for count samplers, out[i] the result of s[i]
+ * (the same bits as one call each).  Without MPI the samplers are work
+ * items on the threads (whole samplers, the 4-D ones first); under MPI
+ * they run in turn and their own items are distributed.  On failure, the
+ * first failing sampler's status and message (in the order of s), and
+ * every out[i] NULL.  Verdicts are per sampler: call aniso_verify_holm()
+ * over the results for one family. */
+int aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
+                          aniso_verify_result **out);
+
 /* Frees every claim, sweep and direction with its arrays. */
 void aniso_verify_result_free(aniso_verify_result *r);
 
