@@ -261,6 +261,7 @@ int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
  * first failing sampler's status and message (in the order of s), and
  * every out[i] NULL.  Verdicts are per sampler: call aniso_verify_holm()
  * over the results for one family. */
+/* The caller frees each out[i] with aniso_verify_result_free. */
 int aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
                           aniso_verify_result **out);
 
