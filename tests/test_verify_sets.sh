@@ -32,5 +32,11 @@ distinct=$(sort -u "$log" | wc -l | tr -d ' ')
 # Each claim still got its sweep from those sets.
 [ "$(grep -c 'identity:' "$tmp/out")" -eq 3 ] && ok || bad "not 3 variance sweeps in the output"
 
+# --sizes takes the three preset names only.
+"$ANISO" verify --sampler jitter --sizes huge >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "quick, default, paper" "$tmp/err" && ok \
+    || bad "--sizes huge: exit $rc, want 2 naming the presets ($(cat "$tmp/err"))"
+
 echo "test_verify_sets: $pass passed, $fail failed"
 [ $fail -eq 0 ]

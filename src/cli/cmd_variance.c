@@ -326,6 +326,9 @@ parse_args(variance_args *a, int argc, char **argv)
     }
     if (a->have_plane_shear)
         a->p.shear = a->p.shear_plane = a->plane_shear;
+    if (c->have_sizes && c->ninputs)
+        return aniso_cli_usage_error(cmd, "--sizes sets a sampler's sweep: not with --input "
+                                     "(the files are the sizes)");
     if (c->have_range) {
         a->o.n_min = c->n_range[0];
         a->o.n_max = c->n_range[1];

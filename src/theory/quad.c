@@ -1073,14 +1073,21 @@ aniso_quad_besselj_zero(mpfr_t z, long n, unsigned long k)
 
     if (n < 0 || k < 1)
         return aniso_error(ANISO_EINVAL, "aniso_quad_besselj_zero: need n >= 0, k >= 1");
-    old = gsl_set_error_handler_off();
-    if (n == 0)
-        status = gsl_sf_bessel_zero_J0_e((unsigned int) k, &gr);
-    else if (n == 1)
-        status = gsl_sf_bessel_zero_J1_e((unsigned int) k, &gr);
-    else
-        status = gsl_sf_bessel_zero_Jnu_e((double) n, (unsigned int) k, &gr);
-    gsl_set_error_handler(old);
+    /* GSL's error handler is one global: without the critical section two
+     * threads here (model integrals run as work items) could restore each
+     * other's handler, leaving GSL's abort in place during a call that may
+     * fail, or switched off for good. */
+#pragma omp critical(aniso_gsl_error_handler)
+    {
+        old = gsl_set_error_handler_off();
+        if (n == 0)
+            status = gsl_sf_bessel_zero_J0_e((unsigned int) k, &gr);
+        else if (n == 1)
+            status = gsl_sf_bessel_zero_J1_e((unsigned int) k, &gr);
+        else
+            status = gsl_sf_bessel_zero_Jnu_e((double) n, (unsigned int) k, &gr);
+        gsl_set_error_handler(old);
+    }
     if (status != GSL_SUCCESS || !isfinite(gr.val))
         return aniso_error(ANISO_EDOM, "aniso_quad_besselj_zero: no start for j_{%ld,%lu}",
                            n, k);
