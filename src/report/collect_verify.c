@@ -465,6 +465,10 @@ section_variance_verify(rctx *c)
         aniso_verify_options_sizes(&vo, (aniso_sizes) c->o.sizes);
         if (c->o.variance_n_max != vo.n_max)
             vo.n_max_4d = 0;
+        if (c->o.verify_profile_n_min && c->o.verify_profile_n_max) {
+            vo.profile_n_min = c->o.verify_profile_n_min;
+            vo.profile_n_max = c->o.verify_profile_n_max;
+        }
     } else {
         vo.profile_n_min = c->o.profile_n_min;
         vo.profile_n_max = c->o.profile_n_max;

@@ -88,6 +88,10 @@ resolve(aniso_report_options *o)
         aniso_verify_options vs;
         aniso_verify_options_default(&vs);
         aniso_verify_options_sizes(&vs, (aniso_sizes) o->sizes);
+        if (o->profile_n_min && o->profile_n_max && !o->verify_profile_n_min) {
+            o->verify_profile_n_min = o->profile_n_min;
+            o->verify_profile_n_max = o->profile_n_max;
+        }
         DEF(variance_n_min, vs.n_min, vs.n_min);
         DEF(variance_n_max, vs.n_max, vs.n_max);
         DEF(variance_realizations, vs.realizations, vs.realizations);

@@ -105,6 +105,11 @@ typedef struct {
      * preset (default: verify's defaults), the variance range and R above
      * overriding it when given. */
     int sizes;
+    /* The verdicts' profile sweep outside tiny and thorough: 0 takes
+     * verify's (from sizes); the library sets it to profile_n_min/max when
+     * those are given, so that report and verify at the same
+     * --profile-range agree. */
+    size_t verify_profile_n_min, verify_profile_n_max;
     aniso_report_progress_fn progress;
     void *progress_ctx;
 } aniso_report_options;
