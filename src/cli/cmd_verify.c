@@ -279,7 +279,7 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
                             ANISO_CLI_SOURCE | ANISO_CLI_SOURCE_OPTIONAL | ANISO_CLI_SWEEP
                                 | ANISO_CLI_SHORT_N_LIST | ANISO_CLI_REALIZATIONS
                                 | ANISO_CLI_SEED | ANISO_CLI_JSON | ANISO_CLI_QUIET
-                                | ANISO_CLI_INPUT_TAKES_R | ANISO_CLI_INPUT_TAKES_SEED
+                                | ANISO_CLI_SIZES_PRESET | ANISO_CLI_INPUT_TAKES_R | ANISO_CLI_INPUT_TAKES_SEED
                                 | ANISO_CLI_INPUT_TAKES_RANGE,
                             opts,
                             "Exit status 1 when any claim FAILs (THEORY, NOMODEL and "
@@ -310,17 +310,25 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
         return aniso_cli_usage_error(cmd, "give exactly one of --sampler, --input and --all");
     if (c->R < 8)
         return aniso_cli_usage_error(cmd, "--realizations must be at least 8");
+    if (c->have_sizes && a->thorough)
+        return aniso_cli_usage_error(cmd, "give --sizes or --thorough, not both");
+    /* The preset first; every size given explicitly overrides it. */
+    if (c->have_sizes)
+        aniso_verify_options_sizes(vo, (aniso_sizes) c->sizes);
     if (c->have_range) {
         vo->n_min = c->n_range[0];
         vo->n_max = c->n_range[1];
+        vo->n_max_4d = 0;
     }
     if (a->have_prange) {
         vo->profile_n_min = a->prange[0];
         vo->profile_n_max = a->prange[1];
     }
     vo->seed = c->seed;
-    vo->realizations = c->R;
-    vo->n_ratio = c->ratio;
+    if (c->have_r || !c->have_sizes)
+        vo->realizations = c->R;
+    if (c->have_ratio || !c->have_sizes)
+        vo->n_ratio = c->ratio;
     return ANISO_CLI_RUN;
 }
 
@@ -330,6 +338,7 @@ aniso_cmd_verify(int argc, char **argv)
     const char *cmd = "verify", *sampler = NULL;
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
+    aniso_sampler **smps = NULL;
     size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
     size_t nnomodel = 0, npre = 0, nhidden = 0;
     char hidden[400] = "";
@@ -378,8 +387,12 @@ aniso_cmd_verify(int argc, char **argv)
                                      "with --all");
 
     results = calloc(32, sizeof *results);
-    if (!results)
+    smps = calloc(32, sizeof *smps);
+    if (!results || !smps) {
+        free(results);
+        free(smps);
         return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
+    }
     for (i = 0; (all ? types[i] != NULL : i == 0) && !st; i++) {
         const char *name = all ? types[i]->name : sampler;
         const size_t *vdims = all ? types[i]->verify_dims : NULL;
@@ -396,6 +409,9 @@ aniso_cmd_verify(int argc, char **argv)
                 size_t nsets = 0;
                 int code = aniso_cli_read_inputs(cmd, &a.c, &sets, &nsets);
                 if (code) {
+                    for (i = 0; i < nres; i++)
+                        aniso_sampler_free(smps[i]);
+                    free(smps);
                     free(results);
                     return code;
                 }
@@ -415,12 +431,20 @@ aniso_cmd_verify(int argc, char **argv)
             if (!st && nres == 32)
                 st = aniso_error(ANISO_EINVAL, "more than 32 verify runs");
             if (!st)
-                st = aniso_verify_sampler(s, &vo, &results[nres]);
-            if (!st)
-                nres++;
-            aniso_sampler_free(s);
+                smps[nres++] = s;
+            else
+                aniso_sampler_free(s);
         }
     }
+    /* Every sampler as a work item (one after another under MPI); the
+     * results in the samplers' order. */
+    if (!st)
+        st = aniso_verify_samplers(smps, nres, &vo, results);
+    for (i = 0; i < nres; i++)
+        aniso_sampler_free(smps[i]);
+    free(smps);
+    if (st)
+        nres = 0;
     if (st) {
         int code = aniso_cli_error(cmd, st);
         for (i = 0; i < nres; i++)

@@ -107,6 +107,26 @@ typedef struct {
 
 void aniso_variance_options_default(aniso_variance_options *o);
 
+/* Named sweep sizes (`--sizes`): DEFAULT is each command's own defaults,
+ * QUICK a smoke test of seconds, PAPER the sizes of the supplementary's
+ * experiments (N to 2^20 in 2-D, 2^16 in 4-D, R >= 1000).  The numbers per
+ * command are in doc/guide.md ("Sizes and threads") and aniso(1). */
+typedef enum {
+    ANISO_SIZES_DEFAULT = 0,
+    ANISO_SIZES_QUICK = 1,
+    ANISO_SIZES_PAPER = 2
+} aniso_sizes;
+
+/* "quick", "default", "paper" -> *out; ANISO_EINVAL naming the choices
+ * otherwise. */
+int aniso_variance_sizes_parse(const char *name, aniso_sizes *out);
+/* A static string; do not free. */
+const char *aniso_variance_sizes_name(aniso_sizes s);
+
+/* Set the sweep of o (N range, realisations, prediction range) to the
+ * preset for a sampler of dimension dim; DEFAULT leaves o as it is. */
+void aniso_variance_options_sizes(aniso_variance_options *o, aniso_sizes s, size_t dim);
+
 typedef struct {
     size_t n;
     size_t realizations;     /* estimates measured (1 for deterministic, no shift) */
@@ -179,6 +199,18 @@ typedef struct {
 /* The caller frees *out with aniso_variance_result_free. */
 int aniso_variance_sweep(aniso_sampler *s, const aniso_integrand *f,
                          const aniso_variance_options *o, aniso_variance_result **out);
+
+/* The sweeps of m integrands (1 <= m <= 64) on the same point sets: each
+ * (N, realisation) set is made once and measured for every integrand, in
+ * work items (core/sched.h), so a user's exec: program runs once per set
+ * however many integrands there are.  o is an array of m options that
+ * agree on everything but the shear (shear_set, shear) and progress (taken
+ * from o[0]); out[c] is integrand c's sweep, the same bits as
+ * aniso_variance_sweep(s, f[c], &o[c]) apart from the timing fields. */
+/* The caller frees each out[c] with aniso_variance_result_free. */
+int aniso_variance_sweep_multi(aniso_sampler *s, const aniso_integrand *const *f,
+                               const aniso_variance_options *o, size_t m,
+                               aniso_variance_result **out);
 
 /* The same for given point sets, one per N (e.g. read from files), each
  * with its realisations; sets[i] is not modified.  The N range options
