@@ -34,7 +34,21 @@ struct aniso_nufft {
     double *dinv;   /* kmax + 1: 1 / phihat(k / n) */
     double bound;   /* bound on |P~ - P| / N */
     fftw_plan plan;
+    double tol;     /* the tolerance asked for (the cache key with dim, kmax) */
+    size_t refs;    /* holders of this plan (0: idle in the cache) */
+    size_t bytes;   /* its size, for the idle cache's bound */
+    aniso_nufft *next; /* the cache list, most recently used first */
 };
+
+/* Plans are immutable once built and cost far more to build (the kernel's
+ * polynomial fit, its transform, the sampled error bound) than one
+ * execution of a line spectrum, and a sweep asks for the same few
+ * (dim, kmax, tol) thousands of times.  So aniso_nufft_alloc hands out
+ * shared, reference-counted plans from one cache, and keeps released
+ * plans up to CACHE_IDLE_BYTES for the next caller.  A plan is built the
+ * same way whoever builds it (FFTW_ESTIMATE), so sharing changes no bits. */
+#define CACHE_IDLE_BYTES ((size_t) 64 << 20)
+static aniso_nufft *cache_head;
 
 struct aniso_nufft_work {
     double *grid;       /* n^dim reals */
@@ -259,8 +273,10 @@ make_fftw_plan(aniso_nufft *p)
     return st;
 }
 
-int
-aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
+static void plan_destroy(aniso_nufft *p);
+
+static int
+plan_build(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
 {
     aniso_nufft *p;
     unsigned w, w0;
@@ -320,9 +336,95 @@ aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
                            tol);
     }
     if ((st = make_fftw_plan(p))) {
-        aniso_nufft_free(p);
+        plan_destroy(p);
         return st;
     }
+    p->bytes = sizeof *p + sizeof(double) * ((size_t) (p->deg + 1) * LANES + kmax + 1);
+    *out = p;
+    return ANISO_SUCCESS;
+}
+
+/* The cached plan for (dim, kmax, tol) with one more holder, or NULL.
+ * Call inside the cache's critical section. */
+static aniso_nufft *
+cache_take(unsigned dim, size_t kmax, double tol)
+{
+    aniso_nufft **pp, *p;
+    for (pp = &cache_head; (p = *pp); pp = &p->next)
+        if (p->dim == dim && p->kmax == kmax && p->tol == tol) {
+            *pp = p->next;
+            p->next = cache_head;
+            cache_head = p;
+            p->refs++;
+            return p;
+        }
+    return NULL;
+}
+
+/* Unlink idle plans beyond the byte bound (least recently used last) and
+ * return them as a list to destroy outside the critical section. */
+static aniso_nufft *
+cache_trim(size_t keep_bytes)
+{
+    aniso_nufft **pp = &cache_head, *p, *evicted = NULL;
+    size_t idle = 0;
+    while ((p = *pp)) {
+        if (p->refs == 0 && idle + p->bytes > keep_bytes) {
+            *pp = p->next;
+            p->next = evicted;
+            evicted = p;
+            continue;
+        }
+        if (p->refs == 0)
+            idle += p->bytes;
+        pp = &p->next;
+    }
+    return evicted;
+}
+
+static void
+destroy_list(aniso_nufft *p)
+{
+    while (p) {
+        aniso_nufft *next = p->next;
+        plan_destroy(p);
+        p = next;
+    }
+}
+
+int
+aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
+{
+    aniso_nufft *p, *built = NULL;
+    int st;
+
+    *out = NULL;
+    if (tol == 0.0)
+        tol = 1e-12;
+#pragma omp critical(aniso_nufft_cache)
+    p = cache_take(dim, kmax, tol);
+    if (p) {
+        *out = p;
+        return ANISO_SUCCESS;
+    }
+    /* Built outside the lock: two threads may build the same plan at
+     * once; the second to finish uses the first's and drops its own. */
+    if ((st = plan_build(dim, kmax, tol, &built)))
+        return st;
+    built->tol = tol;
+    built->refs = 1;
+#pragma omp critical(aniso_nufft_cache)
+    {
+        p = cache_take(dim, kmax, tol);
+        if (!p) {
+            built->next = cache_head;
+            cache_head = built;
+            p = built;
+            built = NULL;
+        }
+    }
+    if (built)
+        plan_destroy(built);
     *out = p;
     return ANISO_SUCCESS;
 }
@@ -330,8 +432,31 @@ aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
 void
 aniso_nufft_free(aniso_nufft *p)
 {
+    aniso_nufft *evicted = NULL;
     if (!p)
         return;
+#pragma omp critical(aniso_nufft_cache)
+    {
+        if (p->refs > 0)
+            p->refs--;
+        if (p->refs == 0)
+            evicted = cache_trim(CACHE_IDLE_BYTES);
+    }
+    destroy_list(evicted);
+}
+
+void
+aniso_nufft_cache_clear(void)
+{
+    aniso_nufft *evicted;
+#pragma omp critical(aniso_nufft_cache)
+    evicted = cache_trim(0);
+    destroy_list(evicted);
+}
+
+static void
+plan_destroy(aniso_nufft *p)
+{
     if (p->plan) {
 #pragma omp critical(aniso_fftw_planner)
         fftw_destroy_plan(p->plan);

@@ -42,9 +42,14 @@ typedef struct aniso_nufft_work aniso_nufft_work;
 
 /* A plan for dim = 1 or 2 and modes |nu_i| <= kmax, meeting `tol` (bound on
  * |P~ - P| / N; 0 means 1e-12).  ANISO_ENOCONV if no width meets tol. */
-/* The caller frees *out with aniso_nufft_free. */
+/* The caller frees *out with aniso_nufft_free.  Plans are immutable and
+ * shared: equal (dim, kmax, tol) give the same plan, built once and kept
+ * in a bounded cache of released plans (64 MiB), safe to use from several
+ * threads at once. */
 int aniso_nufft_alloc(unsigned dim, size_t kmax, double tol, aniso_nufft **out);
 void aniso_nufft_free(aniso_nufft *p);
+/* Destroy every released plan the cache still keeps (plans in use stay). */
+void aniso_nufft_cache_clear(void);
 
 unsigned aniso_nufft_dim(const aniso_nufft *p);
 size_t aniso_nufft_kmax(const aniso_nufft *p);
