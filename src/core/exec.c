@@ -378,11 +378,13 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
             status = aniso_error(ANISO_ENOMEM, "out of memory");
             goto done_argv;
         }
-    if (pipe(pfd) != 0) {
+    /* Both ends close-on-exec (dup2 clears it on the child's stdout): a
+     * sampler started by another thread must not inherit this pipe, or
+     * our end-of-file would wait for that child as well. */
+    if (pipe2(pfd, O_CLOEXEC) != 0) {
         status = aniso_error(ANISO_EIO, "exec:%s: cannot create a pipe: %s", e->cmd, strerror(errno));
         goto done_argv;
     }
-    fcntl(pfd[0], F_SETFD, FD_CLOEXEC);
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, pfd[1], STDOUT_FILENO);
     posix_spawn_file_actions_addclose(&fa, pfd[1]);

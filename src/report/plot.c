@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* plot.c: figures drawn by gnuplot (see plot.h). */
+#define _GNU_SOURCE /* pipe2 */
 #include <config.h>
 
 #include <errno.h>
@@ -813,9 +814,11 @@ run_program(char *const argv[], double timeout, char *msg, size_t msgsize, int *
     char buf[512];
 
     msg[0] = '\0';
-    if (pipe(pfd) != 0)
+    /* Both ends close-on-exec (dup2 clears it on the child's copies): with
+     * reports running on several threads, another thread's gnuplot must
+     * not inherit this pipe, or our read would wait for that child too. */
+    if (pipe2(pfd, O_CLOEXEC) != 0)
         return aniso_error(ANISO_ECHILD, "cannot create a pipe: %s", strerror(errno));
-    fcntl(pfd[0], F_SETFD, FD_CLOEXEC);
     devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
     posix_spawn_file_actions_init(&fa);
     if (devnull >= 0)

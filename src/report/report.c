@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "../core/sched.h"
 #include "internal.h"
 
 void
@@ -446,6 +447,103 @@ fail:
     return st;
 }
 
+/* The samplers of one aniso_report_many call, reported on the threads. */
+typedef struct {
+    const char *dir;
+    const char *const *names;
+    const aniso_report_options *o;
+    const rctx *shared;
+    const json_t *prove;
+    size_t n;
+    aniso_report_result **res;
+    aniso_report_progress_fn progress; /* the caller's, called one at a time */
+    void *progress_ctx;
+} many_ctx;
+
+/* One sampler's status block: plain data, as the scheduler wants. */
+typedef struct {
+    int status;
+    char msg[1024];
+} sampler_status;
+
+/* The caller's progress callback need not be thread-safe: the reports
+ * running side by side take turns calling it. */
+static void
+serial_progress(void *ctx, const char *sampler, const char *step, double fraction)
+{
+    const many_ctx *m = ctx;
+#pragma omp critical(aniso_report_progress)
+    m->progress(m->progress_ctx, sampler, step, fraction);
+}
+
+static int
+sampler_item(void *ctx, size_t i, void *result)
+{
+    const many_ctx *m = ctx;
+    sampler_status *b = result;
+    aniso_report_options o = *m->o;
+    char *sub = aniso_rpt_path_join(m->dir, aniso_report_folder_name(m->names[i]));
+
+    if (o.progress) {
+        o.progress = serial_progress;
+        o.progress_ctx = (void *) m;
+    }
+    if (!sub)
+        b->status = aniso_error(ANISO_ENOMEM, "out of memory");
+    else
+        b->status = report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
+                                   (double) i / (double) m->n, 1.0 / (double) m->n,
+                                   &m->res[i]);
+    if (b->status)
+        snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
+    free(sub);
+    /* A sampler that cannot be reported is said on the page, not a failed item. */
+    return ANISO_SUCCESS;
+}
+
+/* Report every sampler, each in its own folder; (*status)[i] and
+ * (*msgs)[i] (malloc'ed, NULL on success) say how sampler i went.  The
+ * samplers run side by side on the threads, each report's own work
+ * serially inside it: a whole report is the natural unit (its verify,
+ * spectra and figures), and the reports do not share state.  Under MPI
+ * they run one after another, each distributing its own items: a report
+ * result holds pointers and cannot travel between ranks. */
+static int
+run_samplers(many_ctx *m, int **status, char ***msgs)
+{
+    sampler_status *blocks = NULL;
+    size_t i;
+    int st = ANISO_SUCCESS;
+
+    *status = calloc(m->n, sizeof **status);
+    *msgs = calloc(m->n, sizeof **msgs);
+    if (!*status || !*msgs)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    m->progress = m->o->progress;
+    m->progress_ctx = m->o->progress_ctx;
+    if (m->n > 1 && aniso_sched_size() == 1 && !aniso_sched_in_item()) {
+        if (!(blocks = calloc(m->n, sizeof *blocks)))
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        st = aniso_sched_run(m->n, sizeof *blocks, sampler_item, m, blocks);
+        for (i = 0; i < m->n && !st; i++) {
+            (*status)[i] = blocks[i].status;
+            if (blocks[i].status && !((*msgs)[i] = strdup(blocks[i].msg)))
+                st = aniso_error(ANISO_ENOMEM, "out of memory");
+        }
+        free(blocks);
+        return st;
+    }
+    for (i = 0; i < m->n && !st; i++) {
+        sampler_status b;
+        memset(&b, 0, sizeof b);
+        st = sampler_item(m, i, &b);
+        (*status)[i] = b.status;
+        if (b.status && !((*msgs)[i] = strdup(b.msg)))
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    return st;
+}
+
 int
 aniso_report_many(const char *dir, const char *const *specs, size_t n,
                   const aniso_report_options *o, aniso_report_result ***results, size_t *count)
@@ -457,8 +555,11 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     aniso_report_result **res;
     double t0 = wall_time();
     char when[32], cmd[4096], qd[1024];
-    int st, all = specs == NULL;
+    int st, all = specs == NULL, *status = NULL;
     const aniso_sampler_type *const *types = aniso_sampler_types();
+    const char **names = NULL;
+    char **msgs = NULL;
+    many_ctx many;
 
     if (!o) {
         aniso_report_options_default(&def);
@@ -476,8 +577,12 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     if ((st = aniso_rpt_make_dirs(dir)))
         return st;
     res = calloc(n ? n : 1, sizeof *res);
-    if (!res)
+    names = calloc(n, sizeof *names);
+    if (!res || !names) {
+        free(res);
+        free(names);
         return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
     memset(&shared, 0, sizeof shared);
     aniso_rpt_check_gnuplot(&shared);
     if (o->progress)
@@ -514,8 +619,19 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     json_object_set_new(sum, "samplers", rows);
     json_object_set_new(sum, "all", json_boolean(all));
 
+    many.dir = dir;
+    many.names = names;
+    many.o = o;
+    many.shared = &shared;
+    many.prove = prove;
+    many.n = n;
+    many.res = res;
+    for (i = 0; i < n; i++)
+        names[i] = all ? types[i]->name : specs[i];
+    if ((st = run_samplers(&many, &status, &msgs)))
+        goto fail;
     for (i = 0; i < n; i++) {
-        const char *name = all ? types[i]->name : specs[i];
+        const char *name = names[i];
         char *sub = aniso_rpt_path_join(dir, aniso_report_folder_name(name));
         json_t *row = json_object();
         json_object_set_new(row, "name", json_string(name));
@@ -525,8 +641,9 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
             st = aniso_error(ANISO_ENOMEM, "out of memory");
             break;
         }
-        st = report_sampler(name, sub, o, &shared, prove, 1, (double) i / (double) n,
-                            1.0 / (double) n, &res[i]);
+        st = status[i];
+        if (st)
+            aniso_error(st, "%s", msgs[i] ? msgs[i] : aniso_strerror(st));
         if (st) {
             /* A sampler that cannot be reported is said on the page; the others go on. */
             aniso_report_result *r = calloc(1, sizeof *r);
@@ -559,8 +676,15 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     json_object_set_new(sum, "seconds", jnum(wall_time() - t0));
     if (!st)
         st = aniso_rpt_write_html_file(dir, "index.html", aniso_rpt_html_index, sum);
+fail:
     json_decref(sum);
     json_decref(prove);
+    if (msgs)
+        for (i = 0; i < n; i++)
+            free(msgs[i]);
+    free(msgs);
+    free(status);
+    free(names);
     if (st) {
         for (i = 0; i < n; i++)
             aniso_report_result_free(res[i]);
