@@ -13,7 +13,6 @@
 #endif
 
 #include <gsl/gsl_cdf.h>
-#include <gsl/gsl_fit.h>
 #include <gsl/gsl_randist.h>
 
 #include "../core/error.h"
@@ -344,9 +343,10 @@ int
 aniso_variance_fit_slope(const double *n, const double *v, const double *dof, size_t count,
                          double confidence, aniso_variance_fit *fit)
 {
-    double *x, *y, *w, c0, c1, cov00, cov01, cov11, chisq, lo = INFINITY, hi = -INFINITY;
+    double *x, *y, *w, c0, c1, cov11, chisq, lo = INFINITY, hi = -INFINITY;
+    aniso_numeric_line line;
     size_t m = 0, i;
-    int weighted = dof != NULL, st;
+    int weighted = dof != NULL;
 
     memset(fit, 0, sizeof *fit);
     fit->slope = fit->intercept = fit->slope_se = fit->slope_lo = fit->slope_hi = NAN;
@@ -390,15 +390,19 @@ aniso_variance_fit_slope(const double *n, const double *v, const double *dof, si
     }
     fit->n_min = lo;
     fit->n_max = hi;
-    if (weighted)
-        st = gsl_fit_wlinear(x, 1, w, 1, y, 1, m, &c0, &c1, &cov00, &cov01, &cov11, &chisq);
-    else
-        st = gsl_fit_linear(x, 1, y, 1, m, &c0, &c1, &cov00, &cov01, &cov11, &chisq);
+    aniso_numeric_line_fit(x, y, weighted ? w : NULL, m, &line);
     free(x);
     free(y);
     free(w);
-    if (st)
+    if (!(line.sxx > 0.0))
         return aniso_error(ANISO_ENOCONV, "least-squares fit failed (all N equal?)");
+    c1 = line.slope;
+    c0 = line.intercept;
+    chisq = line.chi2;
+    /* The slope's variance: 1 / sxx with the weights as known 1 / Var(ln v);
+     * without weights, scaled by the residuals (NAN below 3 points). */
+    cov11 = weighted ? 1.0 / line.sxx
+                     : (m > 2 ? chisq / (double) (m - 2) / line.sxx : NAN);
     fit->slope = c1;
     fit->intercept = c0;
     if (m >= 3) {
@@ -413,7 +417,7 @@ aniso_variance_fit_slope(const double *n, const double *v, const double *dof, si
             if (fit->chi2_red > 1.0)
                 scale = fit->chi2_red;
         }
-        /* gsl_fit_linear's covariance is already scaled by the residuals. */
+        /* Without weights the covariance is already scaled by the residuals. */
         fit->slope_se = sqrt(cov11 * scale);
         q = gsl_cdf_tdist_Pinv(0.5 + 0.5 * confidence, (double) (m - 2));
         fit->slope_lo = c1 - q * fit->slope_se;
