@@ -74,14 +74,18 @@ n=$(grep -c "no-such-option" "$tmp/u.err")
 [ "$n" -eq 1 ] && ok || { bad "usage error said $n times, not once"; head -5 "$tmp/u.err"; }
 
 # A rank that fails alone: rank 1's sampler program fails at once while
-# rank 0's is still working (it sleeps), so rank 1 aborts the run before
-# the root could write anything.  (OMPI_COMM_WORLD_RANK is Open MPI's.)
+# rank 0's is still working (it sleeps).  The sets are work items, so the
+# failure reaches every rank at the end of that scheduler call (the
+# statuses are gathered with the blocks), before the root writes anything:
+# the run must fail with rank 1's message, leave nothing, and not hang.
+# Rank 0 makes at most its 8 sets at 2 s each, hence the 60 s bound.
+# (OMPI_COMM_WORLD_RANK is Open MPI's.)
 cat >"$tmp/rank-sampler.sh" <<'SH'
 #!/bin/sh
 if [ "${OMPI_COMM_WORLD_RANK:-0}" = 1 ]; then
     echo "rank-sampler: refusing on purpose" >&2; exit 5
 fi
-sleep 20
+sleep 2
 exec sh "$SAMPLER" "$@"
 SH
 SAMPLER="$SRC/square-sampler.sh"; export SAMPLER
@@ -94,7 +98,7 @@ grep -q "rank 1" "$tmp/f.err" && grep -q "refusing on purpose" "$tmp/f.err" && o
     || { bad "a failing rank: its message is not on stderr with its rank"; head -10 "$tmp/f.err"; }
 left=$(ls "$tmp" | grep -c '^failrun')
 [ "$left" -eq 0 ] && ok || bad "a failing rank: $left output files left"
-[ $((end - start)) -lt 20 ] && ok || bad "a failing rank: the run waited for rank 0 ($((end - start)) s)"
+[ $((end - start)) -lt 60 ] && ok || bad "a failing rank: the run took $((end - start)) s (hung?)"
 
 # The root failing alone (only it opens the output; its folder is missing)
 # while the other rank finishes: the run fails with the root's message.
