@@ -299,9 +299,9 @@ aniso_verify_snap_c(double x, const double ci[2], int *snapped)
     return x;
 }
 
-/* The most N in a profile sweep (measure_directions asks the sampler for
- * at most this many). */
-#define PROFILE_SWEEP_MAX 16
+/* The most N in a profile sweep: a sweep asking for more is refused with
+ * a message, never cut short. */
+#define PROFILE_SWEEP_MAX 64
 
 static void
 direction_clear(aniso_verify_direction *d)
@@ -432,7 +432,7 @@ static int
 measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
                    const char *name)
 {
-    size_t nv[16], Rv[16], nsweep, k, i;
+    size_t nv[PROFILE_SWEEP_MAX + 1], Rv[PROFILE_SWEEP_MAX + 1], nsweep, k, i;
     aniso_profile_sweep *sw = NULL;
     aniso_profile_sweep_options so;
     int st = ANISO_SUCCESS;
@@ -449,7 +449,12 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     nsweep = aniso_sampler_n_sweep(s, o->profile_n_min,
                                    aniso_sampler_dim(s) >= 4 ? 4 * o->profile_n_max
                                                              : o->profile_n_max,
-                                   o->profile_ratio, nv, 16);
+                                   o->profile_ratio, nv, PROFILE_SWEEP_MAX + 1);
+    if (nsweep > PROFILE_SWEEP_MAX)
+        return aniso_error(ANISO_EINVAL, "sampler '%s': the profile sweep %zu..%zu at ratio %g "
+                           "has more than %d N; use a larger profile ratio", name,
+                           o->profile_n_min, o->profile_n_max, o->profile_ratio,
+                           PROFILE_SWEEP_MAX);
     if (nsweep < 2)
         return aniso_error(ANISO_EINVAL, "sampler '%s' has fewer than 2 valid N in %zu..%zu "
                            "for the profile sweep", name, o->profile_n_min, o->profile_n_max);
