@@ -24,100 +24,11 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "benchutil.h"
+
 #ifndef ANISO_BIN
 #define ANISO_BIN "../src/aniso"
 #endif
-
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
-static double
-child_cpu(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_CHILDREN, &ru);
-    return (double) ru.ru_utime.tv_sec + 1e-6 * (double) ru.ru_utime.tv_usec
-           + (double) ru.ru_stime.tv_sec + 1e-6 * (double) ru.ru_stime.tv_usec;
-}
-
-/* Run argv with OMP_NUM_THREADS=threads, stdout to `out`; 0 on exit 0. */
-static int
-run(char *const *argv, int threads, const char *out, double *wall, double *cpu)
-{
-    char nt[16];
-    double t0 = now(), c0 = child_cpu();
-    int status;
-    pid_t pid;
-
-    snprintf(nt, sizeof nt, "%d", threads);
-    pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        int fd = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd < 0)
-            _exit(127);
-        dup2(fd, 1);
-        close(fd);
-        setenv("OMP_NUM_THREADS", nt, 1);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return -1;
-    *wall = now() - t0;
-    *cpu = child_cpu() - c0;
-    /* verify exits 1 when a claim fails: that is a result, not an error. */
-    return WIFEXITED(status) && WEXITSTATUS(status) <= 1 ? 0 : -1;
-}
-
-/* 1 if the two files agree on every line without "seconds" or "command". */
-static int
-same_output(const char *a, const char *b)
-{
-    FILE *fa = fopen(a, "r"), *fb = fopen(b, "r");
-    char la[4096], lb[4096];
-    int same = fa && fb;
-    while (same) {
-        char *pa, *pb;
-        do
-            pa = fgets(la, sizeof la, fa);
-        while (pa && (strstr(la, "seconds") || strstr(la, "\"command\"")));
-        do
-            pb = fgets(lb, sizeof lb, fb);
-        while (pb && (strstr(lb, "seconds") || strstr(lb, "\"command\"")));
-        if (!pa || !pb) {
-            same = !pa && !pb;
-            break;
-        }
-        same = strcmp(la, lb) == 0;
-    }
-    if (fa)
-        fclose(fa);
-    if (fb)
-        fclose(fb);
-    return same;
-}
-
-static void
-loadavg(char *buf, size_t len)
-{
-    FILE *fp = fopen("/proc/loadavg", "r");
-    buf[0] = '\0';
-    if (fp) {
-        if (fgets(buf, (int) len, fp))
-            buf[strcspn(buf, " ")] = '\0';
-        fclose(fp);
-    }
-    if (!buf[0])
-        snprintf(buf, len, "unknown");
-}
 
 int
 main(int argc, char **argv)
@@ -143,7 +54,7 @@ main(int argc, char **argv)
         return EXIT_FAILURE;
     }
     snprintf(prefix, sizeof prefix, "%s/variance", dir);
-    loadavg(load0, sizeof load0);
+    bench_loadavg(load0, sizeof load0);
     {
         char when[64];
         time_t t0 = time(NULL);
@@ -168,7 +79,7 @@ main(int argc, char **argv)
                 for (k = 0; k < repeats; k++) {
                     double w, c;
                     fprintf(stderr, "bench_threads: %s, %d thread(s)\n", jobs[j].label, t + 1);
-                    if (run(jobs[j].argv, t + 1, out[t], &w, &c)) {
+                    if (bench_run(jobs[j].argv, t + 1, out[t], &w, &c)) {
                         fprintf(stderr, "bench_threads: %s failed\n", jobs[j].label);
                         return EXIT_FAILURE;
                     }
@@ -178,7 +89,7 @@ main(int argc, char **argv)
                     }
                 }
             }
-            same[j] = same_output(out[0], out[1]);
+            same[j] = bench_same_output(out[0], out[1]);
             for (t = 0; t < 2; t++)
                 remove(out[t]);
         }
@@ -189,7 +100,7 @@ main(int argc, char **argv)
             remove(csv);
         }
         rmdir(dir);
-        loadavg(load1, sizeof load1);
+        bench_loadavg(load1, sizeof load1);
         printf("%s at the end, on 2 cores).  Under such load the wall-clock\n"
                "speed-up is not reliable in either direction (each run shares the cores\n"
                "with a different mix of other jobs); the CPU column, which load inflates\n"

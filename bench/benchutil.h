@@ -22,4 +22,15 @@ int bench_fail(const char *prog, const char *what);
  * times or judges the prediction through this). */
 void bench_sweep_options(aniso_variance_options *o, size_t R);
 
+/* Run argv with OMP_NUM_THREADS=threads, stdout to the file `out`; its
+ * wall-clock and CPU seconds.  0 on exit 0 or 1 (a claim that fails is a
+ * result, not an error), -1 otherwise. */
+int bench_run(char *const *argv, int threads, const char *out, double *wall, double *cpu);
+
+/* 1 if the two files agree on every line without "seconds" or "command". */
+int bench_same_output(const char *a, const char *b);
+
+/* The 1-minute load average as text ("unknown" if unreadable). */
+void bench_loadavg(char *buf, size_t len);
+
 #endif
