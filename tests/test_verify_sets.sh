@@ -10,14 +10,8 @@
 # 3 x 8 + 2 x 8 = 40.  (Before, every claim regenerated the variance
 # sets: 3 x 24 + 16 = 88 runs.)
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 SRC=${TEST_SRCDIR:-.}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 log="$tmp/runs"
 : >"$log"

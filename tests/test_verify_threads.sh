@@ -8,13 +8,7 @@
 # (seed, item) alone and reduced in item order, so equality is exact, not
 # within a tolerance.
 set -u
-ANISO=${ANISO_BIN:-../src/aniso}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+. "${TEST_SRCDIR:-$(dirname "$0")}/lib.sh"
 
 run() { # NAME THREADS ARGS...: the JSON without timing fields into $tmp/NAME.THREADS
     name=$1
