@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "../core/error.h"
+#include "../core/sched.h"
 #include "../verify/variance.h"
 #include "../verify/integrand.h"
 #include "cli.h"
@@ -862,6 +863,15 @@ aniso_cli_read_inputs(const char *cmd, const aniso_cli_common *c, aniso_pointset
     ro.columns = c->ncolumns ? c->columns : NULL;
     ro.ncolumns = c->ncolumns;
     for (i = 0; i < m; i++) {
+        /* mpirun gives standard input to rank 0 alone: the other ranks
+         * would read nothing and fail on their own.  Every rank sees the
+         * same argv, so all refuse alike (a usage error ends MPI cleanly). */
+        if (strcmp(c->inputs[i], "-") == 0 && aniso_sched_size() > 1) {
+            st = aniso_cli_usage_error(cmd, "-: points from standard input cannot be read "
+                                            "under MPI (mpirun gives them to rank 0 only); "
+                                            "write them to a file and name it");
+            goto done;
+        }
         if ((st = aniso_pointset_read(c->inputs[i], &ro, &read[i]))) {
             st = aniso_cli_error(cmd, st);
             goto done;
