@@ -116,7 +116,45 @@ typedef struct {
 
 void aniso_integrand_params_default(aniso_integrand_params *p);
 
-/* One row of the registry. */
+typedef struct aniso_integrand aniso_integrand;
+
+/* An integrand type: one row of the table aniso_integrand_types().  The
+ * operations are the library's (a built-in implements them in its own file
+ * under src/verify with the internal integrand_impl.h); callers use the
+ * aniso_integrand_* functions below, which call through the type. */
+typedef struct {
+    const char *name;         /* CLI name, e.g. "disk"; with arg, the prefix "plugin:" */
+    const char *arg;          /* NULL; or what follows the prefix in a spec, e.g. "PATH" */
+    const char *description;  /* one line */
+    aniso_integrand_class cls;
+    size_t dim_default, dim_min, dim_max; /* dim_max 0: any; dim_min 0: init decides */
+    /* The dimension the parameters ask for, before the range check (NULL:
+     * p->dim, or dim_default when it is 0). */
+    int (*dimension)(const aniso_integrand_params *p, size_t *d);
+    /* Check p (and arg, the text after a prefix), make the private data
+     * and set the reference and the description of f. */
+    int (*init)(aniso_integrand *f, const char *arg, const aniso_integrand_params *p);
+    /* f(x), any real x (reduced mod 1). */
+    double (*value)(const aniso_integrand *f, const double *x);
+    /* |f^(nu)|^2 at a finite nu (NULL: not known). */
+    int (*spectrum)(const aniso_integrand *f, const double *nu, double *out);
+    /* A(t) (NULL: not known). */
+    double (*autocorrelation)(const aniso_integrand *f, const double *t);
+    /* Frees the private data (NULL: free()). */
+    void (*free_data)(void *data);
+} aniso_integrand_type;
+
+/* The table: a NULL-terminated array of every type, the built-ins then
+ * plugin:. */
+/* A static table; do not free. */
+const aniso_integrand_type *const *aniso_integrand_types(void);
+
+/* The type a spec names (a built-in name, or a prefix such as "plugin:"
+ * followed by its argument), or NULL. */
+/* A static row of the table; do not free. */
+const aniso_integrand_type *aniso_integrand_type_lookup(const char *spec);
+
+/* One row of the list of built-ins, made from the type table. */
 typedef struct {
     const char *name;
     const char *description;
@@ -126,11 +164,10 @@ typedef struct {
     int has_spectrum;
 } aniso_integrand_info;
 
-/* The built-in integrands (plugin: not included); *count gets how many. */
+/* The built-in integrands (the types without an argument: plugin: not
+ * included); *count gets how many. */
 /* A static table; do not free. */
 const aniso_integrand_info *aniso_integrand_list(size_t *count);
-
-typedef struct aniso_integrand aniso_integrand;
 
 /* An integrand from a spec (a built-in name or "plugin:PATH") and
  * parameters (NULL: defaults).  Errors: unknown name (the message lists the
@@ -146,6 +183,9 @@ void aniso_integrand_free(aniso_integrand *f);
 const char *aniso_integrand_name(const aniso_integrand *f);
 size_t aniso_integrand_dim(const aniso_integrand *f);
 aniso_integrand_class aniso_integrand_get_class(const aniso_integrand *f);
+/* The type f was made from. */
+/* A static row of the table; do not free. */
+const aniso_integrand_type *aniso_integrand_get_type(const aniso_integrand *f);
 /* One line giving the integrand and its parameters, for provenance. */
 /* Owned by f (borrowed), valid while f lives. */
 const char *aniso_integrand_description(const aniso_integrand *f);
