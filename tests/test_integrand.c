@@ -38,6 +38,7 @@ aniso_integrand_autocorrelation(const double *t, size_t d)
 #else
 
 #include <check.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
@@ -758,13 +759,203 @@ START_TEST(test_lightfield_shear_inverts)
 }
 END_TEST
 
+/* ---- the type table -------------------------------------------------------------------------- */
+
+/* The test plugin (built from this file with -DANISO_TEST_PLUGIN). */
+#define TEST_PLUGIN TEST_BUILDDIR "/.libs/libtestintegrand.so"
+
+/* An instance of table entry t with default parameters: a prefix type gets
+ * the test plugin as its argument. */
+static aniso_integrand *
+make_type(const aniso_integrand_type *t)
+{
+    char spec[1024];
+    if (t->arg) {
+        ck_assert_msg(strcmp(t->name, "plugin:") == 0, "no test argument for prefix type %s",
+                      t->name);
+        snprintf(spec, sizeof spec, "%s%s", t->name, TEST_PLUGIN);
+    } else
+        snprintf(spec, sizeof spec, "%s", t->name);
+    ck_assert(aniso_integrand_type_lookup(spec) == t);
+    return make(spec, NULL);
+}
+
+START_TEST(test_type_table)
+{
+    /* Every entry can be made with default parameters, is what its row
+     * says, and evaluates to finite values; the list of built-ins is the
+     * table's entries without an argument, in order. */
+    const aniso_integrand_type *const *types = aniso_integrand_types();
+    size_t nlist, k = 0, i, j, m;
+    const aniso_integrand_info *list = aniso_integrand_list(&nlist);
+    gsl_rng *r = aniso_rng_alloc(5, 0);
+    for (i = 0; types[i]; i++) {
+        const aniso_integrand_type *t = types[i];
+        aniso_integrand *f = make_type(t);
+        size_t d = aniso_integrand_dim(f);
+        double x[ANISO_MAX_DIM], v;
+        ck_assert(aniso_integrand_get_type(f) == t);
+        ck_assert_uint_eq(d, t->dim_default);
+        ck_assert_int_eq(aniso_integrand_get_class(f), t->cls);
+        ck_assert_int_eq(aniso_integrand_has_spectrum(f), t->spectrum != NULL);
+        if (!t->autocorrelation)
+            ck_assert(!aniso_integrand_has_autocorrelation(f));
+        ck_assert(isfinite(aniso_integrand_integral(f)));
+        ck_assert(aniso_integrand_integral_error(f) >= 0.0);
+        ck_assert(strlen(aniso_integrand_description(f)) > 0);
+        for (m = 0; m < 256; m++) {
+            for (j = 0; j < d; j++)
+                x[j] = 4.0 * gsl_rng_uniform(r) - 2.0;
+            v = aniso_integrand_evaluate(f, x);
+            ck_assert_msg(isfinite(v), "%s: f = %g", t->name, v);
+            if (aniso_integrand_has_autocorrelation(f))
+                ck_assert(isfinite(aniso_integrand_autocorrelation(f, x)));
+            if (aniso_integrand_has_spectrum(f)) {
+                for (j = 0; j < d; j++)
+                    x[j] = floor(x[j] * 8.0);
+                ck_assert_int_eq(aniso_integrand_spectrum(f, x, &v), 0);
+                ck_assert(isfinite(v) && v >= 0.0);
+            }
+        }
+        if (!t->arg) {
+            ck_assert_uint_lt(k, nlist);
+            ck_assert_str_eq(list[k].name, t->name);
+            ck_assert_int_eq(list[k].has_spectrum, t->spectrum != NULL);
+            ck_assert_int_eq(list[k].has_autocorrelation, t->autocorrelation != NULL);
+            k++;
+        }
+        aniso_integrand_free(f);
+    }
+    ck_assert_uint_eq(k, nlist);
+    gsl_rng_free(r);
+}
+END_TEST
+
+/* (1/M^d) sum over the midpoint grid of g(t) cos(2 pi nu.t), g = A
+ * (acf = 1) or f^2 (acf = 0, nu ignored), with a compensated sum. */
+static double
+grid_coef(const aniso_integrand *f, int acf, const double *nu, size_t M)
+{
+    size_t d = aniso_integrand_dim(f), total = 1, i, j;
+    double s = 0.0, c = 0.0, t[ANISO_MAX_DIM];
+    for (j = 0; j < d; j++)
+        total *= M;
+    for (i = 0; i < total; i++) {
+        size_t q = i;
+        double ph = 0.0, v, y;
+        for (j = 0; j < d; j++) {
+            t[j] = ((double) (q % M) + 0.5) / (double) M;
+            ph += nu[j] * t[j];
+            q /= M;
+        }
+        if (acf)
+            v = aniso_integrand_autocorrelation(f, t) * cos(2.0 * M_PI * ph);
+        else {
+            v = aniso_integrand_evaluate(f, t);
+            v *= v;
+        }
+        /* Neumaier */
+        y = s + v;
+        c += fabs(s) >= fabs(v) ? (s - y) + v : (v - y) + s;
+        s = y;
+    }
+    return (s + c) / (double) total;
+}
+
+/* Per type: the grid for the checks below and the error bounds.  On the
+ * midpoint grid of M^d points the mean of A(t) cos(2 pi nu.t) is A^(nu)
+ * plus aliased coefficients A^(mu), mu = +-nu + k M with k != 0, each with
+ * a factor of modulus <= 1/2, and A^ = |f^|^2 (the Fourier series of A
+ * converges absolutely for all of these).  So the error is at most
+ * sum_{k != 0} |f^(nu + k M)|^2 plus rounding (a compensated sum: below
+ * 1e-13 A(0), from the phases); |nu| <= 4.5 below, so |nu + k M| >= |k|
+ * (M - 5).  acf_tol bounds the aliasing; sq_tol bounds |grid mean of f^2 -
+ * A(0)| likewise (NAN: not checked here). */
+static const struct {
+    const char *name;
+    size_t M;
+    double acf_tol, sq_tol;
+} table_tol[] = {
+    /* |f^|^2 <= (2 pi s^2)^2 exp(-4 pi^2 s^2 59^2) ~ e^-1370: rounding
+     * only; f^2's coefficients fall as exp(-pi^2 s^2 |nu|^2), e^-340 at 59. */
+    { "gaussian", 64, 0.0, 0.0 },
+    /* A and f^2 are trigonometric polynomials of degree <= 12 < 59: exact. */
+    { "cosines", 64, 0.0, 0.0 },
+    /* |f^(rho)|^2 = R^2 J_1(2 pi R rho)^2 / rho^2 with J_1(z)^2 <= 2/(pi z)
+     * (1 + 1e-5) for z >= 2 pi R 251 = 394: <= R / (pi^2 rho^3) (1 + 1e-5);
+     * summed over Z^2 \ 0 (sum |k|^-3 = 9.034) at rho >= 251 |k|:
+     * R 9.04 / (pi^2 251^3) = 1.45e-8.  f^2 = f for the indicators: A(0) =
+     * I is checked against the reference in test_acf_indicators_monte_carlo,
+     * and a midpoint rule on an indicator has no sharp bound (the cells
+     * within a diameter of the boundary allow 9 % for the disk, 65 % for
+     * the ball). */
+    { "disk", 256, 2e-8, NAN },
+    /* |j_1(z)| <= 1/z + 1/z^2, so |f^(rho)|^2 <= R^2 / (pi^2 rho^4)
+     * (1 + 1/z)^2 with z >= 2 pi R 59 = 92: 1.022 R^2 / (pi^2 rho^4); over
+     * Z^3 \ 0 (sum |k|^-4 = 16.53) at rho >= 59 |k|: 8.9e-9. */
+    { "ball", 64, 1e-8, NAN },
+    /* p = (1, 0): A^ lives on the line (j, 0), 1/(pi j)^2 at odd j; the
+     * aliases on it sum to <= 2 zeta(2) / (pi^2 (M - 4)^2) = 1/(3 508^2) =
+     * 1.3e-6 (the nu off the line have none).  f^2 = f jumps at x = 0 and
+     * 1/2, cell edges of an even grid: the midpoint rule is exact. */
+    { "step", 512, 1.3e-6, 0.0 },
+    /* f^2 = (1 + cos(2 pi (x + 2 y)) / 2)^2 has frequencies up to (2, 4):
+     * exact on a 16^2 grid. */
+    { "plugin:", 16, 0.0, 0.0 },
+};
+
+START_TEST(test_type_table_spectrum_acf)
+{
+    /* For every type with a spectrum and an autocorrelation, the grid
+     * Fourier coefficients of A agree with |f^|^2 at integer frequencies
+     * (0, on and off the axes, so the step's off-line zeros too); for every
+     * type with an autocorrelation, A(0) = int f^2 on the grid. */
+    const aniso_integrand_type *const *types = aniso_integrand_types();
+    const double nus[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 2, 1 }, { 3, 0, 1 },
+                               { -2, 4, 0 } };
+    size_t i, k, j;
+    for (i = 0; types[i]; i++) {
+        const aniso_integrand_type *t = types[i];
+        aniso_integrand *f;
+        double a0, tol = -1.0, sq = -1.0, zero[ANISO_MAX_DIM] = { 0 };
+        size_t M = 0;
+        if (!t->autocorrelation)
+            continue;
+        for (k = 0; k < sizeof table_tol / sizeof table_tol[0]; k++)
+            if (strcmp(table_tol[k].name, t->name) == 0) {
+                M = table_tol[k].M;
+                tol = table_tol[k].acf_tol;
+                sq = table_tol[k].sq_tol;
+            }
+        ck_assert_msg(M > 0, "type %s: add its grid and error bounds to table_tol", t->name);
+        f = make_type(t);
+        a0 = aniso_integrand_autocorrelation(f, zero);
+        if (!isnan(sq)) {
+            double g = grid_coef(f, 0, zero, M);
+            ck_assert_msg(fabs(g - a0) <= sq + 1e-13 * a0, "%s: A(0) = %.17g, grid int f^2 = "
+                          "%.17g", t->name, a0, g);
+        }
+        for (k = 0; t->spectrum && k < 6; k++) {
+            double nu[ANISO_MAX_DIM] = { 0 }, s, g;
+            for (j = 0; j < aniso_integrand_dim(f) && j < 3; j++)
+                nu[j] = nus[k][j];
+            ck_assert_int_eq(aniso_integrand_spectrum(f, nu, &s), 0);
+            g = grid_coef(f, 1, nu, M);
+            ck_assert_msg(fabs(g - s) <= tol + 1e-13 * a0, "%s nu=(%g,%g,%g): |f^|^2 = %.17g, "
+                          "grid A^ = %.17g", t->name, nu[0], nu[1], nu[2], s, g);
+        }
+        aniso_integrand_free(f);
+    }
+}
+END_TEST
+
 /* ---- plugin ------------------------------------------------------------------------------------ */
 
 START_TEST(test_plugin)
 {
     aniso_integrand *f = NULL;
     double x[2] = { 0.25, 0.1 }, t[2] = { 0.1, 0.3 };
-    int st = aniso_integrand_alloc("plugin:" TEST_BUILDDIR "/.libs/libtestintegrand.so", NULL, &f);
+    int st = aniso_integrand_alloc("plugin:" TEST_PLUGIN, NULL, &f);
     ck_assert_msg(st == 0, "%s", aniso_error_message());
     ck_assert_uint_eq(aniso_integrand_dim(f), 2);
     ck_assert(aniso_integrand_integral(f) == 1.0);
@@ -801,6 +992,8 @@ main(void)
     tcase_add_test(tc, test_spectrum_unknown);
     tcase_add_test(tc, test_lightfield_shear_inverts);
     tcase_add_test(tc, test_plugin);
+    tcase_add_test(tc, test_type_table);
+    tcase_add_test(tc, test_type_table_spectrum_acf);
     suite_add_tcase(s, tc);
     return aniso_test_run(s);
 }
