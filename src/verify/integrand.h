@@ -116,6 +116,8 @@ typedef struct {
 
 void aniso_integrand_params_default(aniso_integrand_params *p);
 
+/* An integrand: a type bound to its parameters and dimension (opaque;
+ * read-only once allocated). */
 typedef struct aniso_integrand aniso_integrand;
 
 /* An integrand type: one row of the table aniso_integrand_types().  The
