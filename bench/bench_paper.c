@@ -41,13 +41,15 @@ print_claims(const char *path)
         return -1;
     }
     results = json_object_get(doc, "results");
-    printf("| claim | rate | measured slope [95 %%] | N range | verdict |\n"
-           "| --- | --- | --- | --- | --- |\n");
+    printf("| claim | rate | measured slope [95 %%] | N range | verdict | reason (when not "
+           "PASS) |\n| --- | --- | --- | --- | --- | --- |\n");
     json_array_foreach(results, i, r) {
         claims = json_object_get(r, "claims");
         json_array_foreach(claims, j, c) {
             json_t *ci = json_object_get(c, "slope_ci"), *nr = json_object_get(c, "n_range");
-            printf("| %s | %s(%s) | %.3f [%.3f, %.3f] | %.0f .. %.0f | %s |\n",
+            const char *v = json_string_value(json_object_get(c, "verdict"));
+            const char *why = json_string_value(json_object_get(c, "reason"));
+            printf("| %s | %s(%s) | %.3f [%.3f, %.3f] | %.0f .. %.0f | %s | %s |\n",
                    json_string_value(json_object_get(c, "label")),
                    json_string_value(json_object_get(c, "bound")),
                    json_string_value(json_object_get(c, "rate")),
@@ -55,8 +57,8 @@ print_claims(const char *path)
                    json_number_value(json_array_get(ci, 0)),
                    json_number_value(json_array_get(ci, 1)),
                    json_number_value(json_array_get(nr, 0)),
-                   json_number_value(json_array_get(nr, 1)),
-                   json_string_value(json_object_get(c, "verdict")));
+                   json_number_value(json_array_get(nr, 1)), v ? v : "?",
+                   v && strcmp(v, "PASS") && why ? why : "");
         }
     }
     json_decref(doc);

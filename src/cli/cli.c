@@ -929,24 +929,33 @@ aniso_cli_default_freq(size_t n)
 int
 aniso_cli_check_integrand(const char *cmd, const char *spec)
 {
-    size_t count = 0, i, len = 0;
-    const aniso_integrand_info *list = aniso_integrand_list(&count);
+    const aniso_integrand_type *const *types = aniso_integrand_types();
+    const aniso_integrand_type *t = aniso_integrand_type_lookup(spec);
     const char *names[64], *hint;
-    char known[1024] = "";
-    if (strncmp(spec, "plugin:", 7) == 0)
-        return spec[7] ? 0 : aniso_cli_usage_error(cmd, "plugin: needs the path of a shared "
-                                                   "object, e.g. 'plugin:./f.so'");
-    for (i = 0; i < count && i < 64; i++) {
-        if (strcmp(spec, list[i].name) == 0)
-            return 0;
-        names[i] = list[i].name;
+    char known[1024] = "", with_arg[128] = "";
+    size_t i, n = 0, len = 0;
+
+    /* A type that takes an argument (plugin:PATH) needs a non-empty one. */
+    if (t && t->arg)
+        return spec[strlen(t->name)] ? 0
+               : aniso_cli_usage_error(cmd, "'%s' needs a %s after it (%s)", t->name, t->arg,
+                                       t->description);
+    if (t)
+        return 0;
+    for (i = 0; types[i]; i++) {
+        if (types[i]->arg) {
+            snprintf(with_arg, sizeof with_arg, "; or %s%s", types[i]->name, types[i]->arg);
+            continue;
+        }
+        if (n < 64)
+            names[n++] = types[i]->name;
         len += (size_t) snprintf(known + len, len < sizeof known ? sizeof known - len : 0,
-                                 "%s%s", i ? ", " : "", list[i].name);
+                                 "%s%s", len ? ", " : "", types[i]->name);
     }
-    hint = aniso_cli_suggest(spec, names, i);
+    hint = aniso_cli_suggest(spec, names, n);
     if (hint)
         return aniso_cli_usage_error(cmd, "unknown integrand '%s' (did you mean '%s'?)", spec,
                                      hint);
-    return aniso_cli_usage_error(cmd, "unknown integrand '%s' (known: %s; or plugin:PATH)",
-                                 spec, known);
+    return aniso_cli_usage_error(cmd, "unknown integrand '%s' (known: %s%s)", spec, known,
+                                 with_arg);
 }

@@ -205,17 +205,29 @@ static const char *
 epilog(void)
 {
     static char buf[4096];
-    size_t n, i, len;
-    const aniso_integrand_info *list = aniso_integrand_list(&n);
+    const aniso_integrand_type *const *t = aniso_integrand_types();
+    size_t len, i;
     len = (size_t) snprintf(buf, sizeof buf, "Integrands:\n");
-    for (i = 0; i < n && len < sizeof buf; i++)
-        len += (size_t) snprintf(buf + len, sizeof buf - len, "  %-20s %s\n", list[i].name,
-                                 list[i].description);
-    if (len < sizeof buf)
-        snprintf(buf + len, sizeof buf - len,
-                 "  %-20s a C plugin exporting double aniso_integrand_eval(const double *x,\n"
-                 "  %-20s size_t d) and const double aniso_integrand_reference\n",
-                 "plugin:PATH", "");
+    for (i = 0; t[i] && len < sizeof buf; i++) {
+        char name[64];
+        const char *d = t[i]->description, *cut, *q;
+        const char *col = name;
+        snprintf(name, sizeof name, "%s%s", t[i]->name, t[i]->arg ? t[i]->arg : "");
+        /* the description in lines of at most 56 characters, cut at spaces */
+        while (strlen(d) > 56 && len < sizeof buf) {
+            for (cut = NULL, q = d; *q && q - d <= 56; q++)
+                if (*q == ' ')
+                    cut = q;
+            if (!cut)
+                break;
+            len += (size_t) snprintf(buf + len, sizeof buf - len, "  %-20s %.*s\n", col,
+                                     (int) (cut - d), d);
+            d = cut + 1;
+            col = "";
+        }
+        if (len < sizeof buf)
+            len += (size_t) snprintf(buf + len, sizeof buf - len, "  %-20s %s\n", col, d);
+    }
     return buf;
 }
 
