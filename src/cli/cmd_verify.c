@@ -332,59 +332,218 @@ verify_parse(verify_args *a, aniso_verify_options *vo, aniso_n_rule *nrule,
     return ANISO_CLI_RUN;
 }
 
+/* The run's options beyond what verify_parse set: --thorough, progress,
+ * the sweep's N list and the user's claims; ANISO_CLI_RUN or an exit
+ * status. */
+static int
+verify_options(const verify_args *a, aniso_n_rule nrule, aniso_verify_user_claim *claims,
+               size_t nclaims, aniso_verify_options *vo)
+{
+    const char *cmd = "verify";
+    int have_rule = a->nrule_text != NULL;
+    if (a->thorough) {
+        vo->n_max = vo->n_max < 16384 ? 16384 : vo->n_max;
+        vo->realizations = vo->realizations < 1024 ? 1024 : vo->realizations;
+        vo->profile_realizations = 64;
+        vo->profile_n_max = 16384;
+    }
+    if (!a->c.quiet && aniso_cli_stderr_is_tty())
+        vo->progress = progress;
+    if (have_rule && nrule == ANISO_N_LIST && !a->c.n_count)
+        return aniso_cli_usage_error(cmd, "--n-rule list needs --n LIST");
+    if (a->c.n_count) {
+        vo->n_list = a->c.n_list;
+        vo->n_count = a->c.n_count;
+    }
+    vo->user_claims = claims;
+    vo->nuser_claims = nclaims;
+    if (a->all && (nclaims || have_rule))
+        return aniso_cli_usage_error(cmd, "--claim and --n-rule describe one sampler: not "
+                                     "with --all");
+    return ANISO_CLI_RUN;
+}
+
+/* The sampler of one run into *out (also on failure, for the caller to
+ * free): the --input sets, or the named sampler in dimension dim, held to
+ * the user's N rule.  A failure to read the inputs has been reported: its
+ * exit status goes to *code. */
+static int
+open_sampler(const verify_args *a, aniso_n_rule nrule, const char *name, size_t dim,
+             aniso_sampler **out, int *code)
+{
+    aniso_sampler *s = NULL;
+    int st;
+    *out = NULL;
+    if (a->c.ninputs) {
+        aniso_pointset **sets = NULL;
+        size_t nsets = 0;
+        if ((*code = aniso_cli_read_inputs("verify", &a->c, &sets, &nsets)))
+            return ANISO_SUCCESS;
+        if ((st = aniso_sampler_alloc_sets(a->c.inputs[0], sets, nsets, &s)))
+            aniso_cli_free_sets(sets, nsets);
+        else
+            free(sets); /* s owns the sets */
+    } else {
+        st = aniso_sampler_alloc(name, dim, &s);
+        if (!st)
+            aniso_sampler_set_timeout(s, a->c.timeout);
+    }
+    if (!st && a->nrule_text && nrule == ANISO_N_LIST)
+        st = aniso_sampler_set_n_list(s, a->c.n_list, a->c.n_count);
+    else if (!st && a->nrule_text)
+        st = aniso_sampler_set_n_rule(s, nrule);
+    *out = s;
+    return st;
+}
+
+/* Every sampler of the run into smps[0..*nres-1] (room for 32): the one
+ * given, or with --all every built-in in each dimension its type lists
+ * for verify.  *code as for open_sampler. */
+static int
+open_samplers(const verify_args *a, aniso_n_rule nrule, aniso_sampler **smps, size_t *nres,
+              int *code)
+{
+    const aniso_sampler_type *const *types = aniso_sampler_types();
+    size_t i;
+    int st = ANISO_SUCCESS;
+    for (i = 0; (a->all ? types[i] != NULL : i == 0) && !st; i++) {
+        const char *name = a->all ? types[i]->name : a->c.sampler;
+        const size_t *vdims = a->all ? types[i]->verify_dims : NULL;
+        size_t pass, npasses = 1;
+        while (vdims && vdims[npasses])
+            npasses++;
+        if (vdims && !vdims[0])
+            npasses = 0;
+        for (pass = 0; pass < npasses && !st; pass++) {
+            aniso_sampler *s;
+            size_t dim = a->all ? (vdims ? vdims[pass] : types[i]->dim_default) : a->c.dim;
+            st = open_sampler(a, nrule, name, dim, &s, code);
+            if (*code)
+                return ANISO_SUCCESS;
+            if (!st && *nres == 32)
+                st = aniso_error(ANISO_EINVAL, "more than 32 verify runs");
+            if (!st)
+                smps[(*nres)++] = s;
+            else
+                aniso_sampler_free(s);
+        }
+    }
+    return st;
+}
+
+/* How the claims of a run came out. */
+typedef struct {
+    size_t fail, pass, inconclusive, theory, nomodel, pre, hidden;
+    char hidden_text[400];     /* the first hidden discrepancy */
+} verdict_counts;
+
+static void
+count_verdicts(aniso_verify_result *const *results, size_t nres, verdict_counts *n)
+{
+    size_t i, k;
+    memset(n, 0, sizeof *n);
+    for (i = 0; i < nres; i++) {
+        for (k = 0; k < results[i]->nclaims; k++) {
+            aniso_verdict v = results[i]->claims[k].verdict;
+            n->fail += v == ANISO_VERDICT_FAIL;
+            n->pass += v == ANISO_VERDICT_PASS;
+            n->inconclusive += v == ANISO_VERDICT_INCONCLUSIVE;
+            n->theory += v == ANISO_VERDICT_THEORY;
+            n->nomodel += v == ANISO_VERDICT_NOMODEL;
+            n->pre += v == ANISO_VERDICT_PREASYMPTOTIC;
+        }
+        /* issue 11: a discrepancy beyond twice the half-width and 0.25
+         * must read FAIL or a finding, never PASS or INCONCLUSIVE. */
+        n->hidden += aniso_verify_hidden_discrepancies(results[i],
+                                                       n->hidden ? NULL : n->hidden_text,
+                                                       sizeof n->hidden_text);
+    }
+}
+
+/* The run as one JSON document on standard output; m claims in all. */
+static void
+print_json(aniso_verify_result *const *results, size_t nres, const aniso_verify_options *vo,
+           size_t m, const verdict_counts *n)
+{
+    json_t *o = json_object(), *arr = json_array();
+    char *text;
+    size_t i;
+    for (i = 0; i < nres; i++)
+        json_array_append_new(arr, result_json(results[i]));
+    json_object_set_new(o, "results", arr);
+    json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I, s:I}",
+                        "claims", (json_int_t) m, "pass", (json_int_t) n->pass, "fail",
+                        (json_int_t) n->fail, "inconclusive", (json_int_t) n->inconclusive,
+                        "theory", (json_int_t) n->theory, "nomodel", (json_int_t) n->nomodel,
+                        "preasymptotic", (json_int_t) n->pre,
+                        "hidden_discrepancies", (json_int_t) n->hidden));
+    json_object_set_new(o, "rules", json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:f, s:f}",
+                        "fail", "rejected by Holm-Bonferroni over every claim of the run",
+                        "pass", "tight: the whole interval within margin of -p (TOST); "
+                        "bound: the interval's upper end <= -p + margin",
+                        "inconclusive", "neither; or a PASS withheld (not yet asymptotic, "
+                        "half-width above max_halfwidth)",
+                        "theory", "a rejected spectrum claim whose model integral agrees "
+                        "with the measurement at the same N",
+                        "nomodel", "model does not apply: a spectrum claim whose fitted "
+                        "monomial model does not describe the sampler's variance per N "
+                        "(no symbolic rate; the measurement's decision is in the reason)",
+                        "preasymptotic", "rejected at the measured N, but holds far out "
+                        "(N = 2^40) in a model tested to agree with the measurement there",
+                        "lack_of_fit", "ln variance not a line over the sweep: no PASS "
+                        "(INCONCLUSIVE, compare per N); a FAIL stays a FAIL",
+                        "margin", vo->tolerance, "confidence", vo->confidence));
+    json_object_set_new(o, "multiple_testing", json_pack("{s:s, s:f, s:I}", "method",
+                        "Holm-Bonferroni", "alpha", vo->alpha, "family", (json_int_t) m));
+    json_object_set_new(o, "provenance", json_pack("{s:s, s:I, s:s, s:s}", "version",
+                        PACKAGE_VERSION, "seed", (json_int_t) vo->seed, "rng",
+                        aniso_rng_name(), "command", aniso_cli_command_line()));
+    text = json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    json_decref(o);
+    if (text) {
+        puts(text);
+        free(text);
+    }
+}
+
+/* The run as text on standard output; m claims in all. */
+static void
+print_text(aniso_verify_result *const *results, size_t nres, const aniso_verify_options *vo,
+           size_t m, const verdict_counts *n)
+{
+    size_t i;
+    for (i = 0; i < nres; i++)
+        print_result(results[i]);
+    printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE, %zu THEORY, %zu NOMODEL, "
+           "%zu PREASYMPTOTIC; family-wise error controlled at %.3g by Holm-Bonferroni "
+           "over all %zu claims; equivalence margin %.2g.\n", m, n->pass, n->fail,
+           n->inconclusive, n->theory, n->nomodel, n->pre, vo->alpha, m, vo->tolerance);
+    if (n->hidden)
+        printf("%zu claim%s differ from the prediction by more than twice the half-width "
+               "and 0.25 without a FAIL or finding, first: %s\n", n->hidden,
+               n->hidden == 1 ? "" : "s", n->hidden_text);
+}
+
 int
 aniso_cmd_verify(int argc, char **argv)
 {
-    const char *cmd = "verify", *sampler = NULL;
+    const char *cmd = "verify";
     aniso_verify_options vo;
     aniso_verify_result **results = NULL;
     aniso_sampler **smps = NULL;
-    size_t nres = 0, d = 0, i, nfail = 0, npass = 0, ninc = 0, ntheory = 0, m;
-    size_t nnomodel = 0, npre = 0, nhidden = 0;
-    char hidden[400] = "";
-    size_t *nlist, nn = 0;
+    size_t nres = 0, i, m;
     aniso_n_rule nrule = ANISO_N_ANY;
-    int have_rule = 0;
     aniso_verify_user_claim claims[64];
     size_t nclaims = 0;
-    int all = 0, json = 0, quiet = 0, thorough = 0, st = 0;
-    size_t ninputs = 0;
-    const aniso_sampler_type *const *types = aniso_sampler_types();
+    verdict_counts n;
+    int st, code = 0;
     verify_args a;
 
     aniso_verify_options_default(&vo);
     if ((st = verify_parse(&a, &vo, &nrule, claims, &nclaims, argc, argv)) != ANISO_CLI_RUN)
         return st;
-    st = 0;
-    sampler = a.c.sampler;
-    ninputs = a.c.ninputs;
-    d = a.c.dim;
-    nlist = a.c.n_list;
-    nn = a.c.n_count;
-    have_rule = a.nrule_text != NULL;
-    all = a.all;
-    json = a.c.json;
-    quiet = a.c.quiet;
-    thorough = a.thorough;
-    if (thorough) {
-        vo.n_max = vo.n_max < 16384 ? 16384 : vo.n_max;
-        vo.realizations = vo.realizations < 1024 ? 1024 : vo.realizations;
-        vo.profile_realizations = 64;
-        vo.profile_n_max = 16384;
-    }
-    if (!quiet && aniso_cli_stderr_is_tty())
-        vo.progress = progress;
-    if (have_rule && nrule == ANISO_N_LIST && !nn)
-        return aniso_cli_usage_error(cmd, "--n-rule list needs --n LIST");
-    if (nn) {
-        vo.n_list = nlist;
-        vo.n_count = nn;
-    }
-    vo.user_claims = claims;
-    vo.nuser_claims = nclaims;
-    if (all && (nclaims || have_rule))
-        return aniso_cli_usage_error(cmd, "--claim and --n-rule describe one sampler: not "
-                                     "with --all");
+    if ((st = verify_options(&a, nrule, claims, nclaims, &vo)) != ANISO_CLI_RUN)
+        return st;
 
     results = calloc(32, sizeof *results);
     smps = calloc(32, sizeof *smps);
@@ -393,135 +552,27 @@ aniso_cmd_verify(int argc, char **argv)
         free(smps);
         return aniso_cli_error(cmd, aniso_error(ANISO_ENOMEM, "out of memory"));
     }
-    for (i = 0; (all ? types[i] != NULL : i == 0) && !st; i++) {
-        const char *name = all ? types[i]->name : sampler;
-        const size_t *vdims = all ? types[i]->verify_dims : NULL;
-        size_t pass, npasses = 1;
-        while (vdims && vdims[npasses])
-            npasses++;
-        if (vdims && !vdims[0])
-            npasses = 0;
-        for (pass = 0; pass < npasses && !st; pass++) {
-            aniso_sampler *s = NULL;
-            size_t dim = all ? (vdims ? vdims[pass] : types[i]->dim_default) : d;
-            if (ninputs) {
-                aniso_pointset **sets = NULL;
-                size_t nsets = 0;
-                int code = aniso_cli_read_inputs(cmd, &a.c, &sets, &nsets);
-                if (code) {
-                    for (i = 0; i < nres; i++)
-                        aniso_sampler_free(smps[i]);
-                    free(smps);
-                    free(results);
-                    return code;
-                }
-                if ((st = aniso_sampler_alloc_sets(a.c.inputs[0], sets, nsets, &s)))
-                    aniso_cli_free_sets(sets, nsets);
-                else
-                    free(sets); /* s owns the sets */
-            } else {
-                st = aniso_sampler_alloc(name, dim, &s);
-                if (!st)
-                    aniso_sampler_set_timeout(s, a.c.timeout);
-            }
-            if (!st && have_rule && nrule == ANISO_N_LIST)
-                st = aniso_sampler_set_n_list(s, nlist, nn);
-            else if (!st && have_rule)
-                st = aniso_sampler_set_n_rule(s, nrule);
-            if (!st && nres == 32)
-                st = aniso_error(ANISO_EINVAL, "more than 32 verify runs");
-            if (!st)
-                smps[nres++] = s;
-            else
-                aniso_sampler_free(s);
-        }
-    }
+    st = open_samplers(&a, nrule, smps, &nres, &code);
     /* Every sampler as a work item (one after another under MPI); the
      * results in the samplers' order. */
-    if (!st)
+    if (!st && !code)
         st = aniso_verify_samplers(smps, nres, &vo, results);
     for (i = 0; i < nres; i++)
         aniso_sampler_free(smps[i]);
     free(smps);
-    if (st)
-        nres = 0;
-    if (st) {
-        int code = aniso_cli_error(cmd, st);
-        for (i = 0; i < nres; i++)
-            aniso_verify_result_free(results[i]);
+    if (code || st) {
+        /* aniso_verify_samplers leaves no result when it fails. */
         free(results);
-        return code;
+        return code ? code : aniso_cli_error(cmd, st);
     }
     m = aniso_verify_holm(results, nres, vo.alpha, vo.max_halfwidth);
-    for (i = 0; i < nres; i++) {
-        size_t k;
-        for (k = 0; k < results[i]->nclaims; k++) {
-            aniso_verdict v = results[i]->claims[k].verdict;
-            nfail += v == ANISO_VERDICT_FAIL;
-            npass += v == ANISO_VERDICT_PASS;
-            ninc += v == ANISO_VERDICT_INCONCLUSIVE;
-            ntheory += v == ANISO_VERDICT_THEORY;
-            nnomodel += v == ANISO_VERDICT_NOMODEL;
-            npre += v == ANISO_VERDICT_PREASYMPTOTIC;
-        }
-        /* issue 11: a discrepancy beyond twice the half-width and 0.25
-         * must read FAIL or a finding, never PASS or INCONCLUSIVE. */
-        nhidden += aniso_verify_hidden_discrepancies(results[i], nhidden ? NULL : hidden,
-                                                     sizeof hidden);
-    }
-    if (json) {
-        json_t *o = json_object(), *arr = json_array();
-        char *text;
-        for (i = 0; i < nres; i++)
-            json_array_append_new(arr, result_json(results[i]));
-        json_object_set_new(o, "results", arr);
-        json_object_set_new(o, "summary", json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I, s:I}",
-                            "claims", (json_int_t) m, "pass", (json_int_t) npass, "fail",
-                            (json_int_t) nfail, "inconclusive", (json_int_t) ninc,
-                            "theory", (json_int_t) ntheory, "nomodel", (json_int_t) nnomodel,
-                            "preasymptotic", (json_int_t) npre,
-                            "hidden_discrepancies", (json_int_t) nhidden));
-        json_object_set_new(o, "rules", json_pack("{s:s, s:s, s:s, s:s, s:s, s:s, s:s, s:f, s:f}",
-                            "fail", "rejected by Holm-Bonferroni over every claim of the run",
-                            "pass", "tight: the whole interval within margin of -p (TOST); "
-                            "bound: the interval's upper end <= -p + margin",
-                            "inconclusive", "neither; or a PASS withheld (not yet asymptotic, "
-                            "half-width above max_halfwidth)",
-                            "theory", "a rejected spectrum claim whose model integral agrees "
-                            "with the measurement at the same N",
-                            "nomodel", "model does not apply: a spectrum claim whose fitted "
-                            "monomial model does not describe the sampler's variance per N "
-                            "(no symbolic rate; the measurement's decision is in the reason)",
-                            "preasymptotic", "rejected at the measured N, but holds far out "
-                            "(N = 2^40) in a model tested to agree with the measurement there",
-                            "lack_of_fit", "ln variance not a line over the sweep: no PASS "
-                            "(INCONCLUSIVE, compare per N); a FAIL stays a FAIL",
-                            "margin", vo.tolerance, "confidence", vo.confidence));
-        json_object_set_new(o, "multiple_testing", json_pack("{s:s, s:f, s:I}", "method",
-                            "Holm-Bonferroni", "alpha", vo.alpha, "family", (json_int_t) m));
-        json_object_set_new(o, "provenance", json_pack("{s:s, s:I, s:s, s:s}", "version",
-                            PACKAGE_VERSION, "seed", (json_int_t) vo.seed, "rng",
-                            aniso_rng_name(), "command", aniso_cli_command_line()));
-        text = json_dumps(o, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-        json_decref(o);
-        if (text) {
-            puts(text);
-            free(text);
-        }
-    } else {
-        for (i = 0; i < nres; i++)
-            print_result(results[i]);
-        printf("\n%zu claims: %zu PASS, %zu FAIL, %zu INCONCLUSIVE, %zu THEORY, %zu NOMODEL, "
-               "%zu PREASYMPTOTIC; family-wise error controlled at %.3g by Holm-Bonferroni "
-               "over all %zu claims; equivalence margin %.2g.\n", m, npass, nfail, ninc,
-               ntheory, nnomodel, npre, vo.alpha, m, vo.tolerance);
-        if (nhidden)
-            printf("%zu claim%s differ from the prediction by more than twice the half-width "
-                   "and 0.25 without a FAIL or finding, first: %s\n", nhidden,
-                   nhidden == 1 ? "" : "s", hidden);
-    }
+    count_verdicts(results, nres, &n);
+    if (a.c.json)
+        print_json(results, nres, &vo, m, &n);
+    else
+        print_text(results, nres, &vo, m, &n);
     for (i = 0; i < nres; i++)
         aniso_verify_result_free(results[i]);
     free(results);
-    return nfail ? ANISO_EXIT_FAIL : ANISO_EXIT_OK;
+    return n.fail ? ANISO_EXIT_FAIL : ANISO_EXIT_OK;
 }

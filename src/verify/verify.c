@@ -426,6 +426,208 @@ dup_array(const double *x, size_t n)
     return y;
 }
 
+/* The N of the profile sweep into nv (room for PROFILE_SWEEP_MAX + 1, so
+ * that a sweep too long is seen as such) and their count into *nsweep. */
+static int
+profile_sweep_n(aniso_sampler *s, const aniso_verify_options *o, const char *name, size_t *nv,
+                size_t *nsweep)
+{
+    /* In 4-D the knees sit at N^(1/4): a line profile needs larger N before
+     * its low band holds enough frequencies to fit (lines are cheap). */
+    *nsweep = aniso_sampler_n_sweep(s, o->profile_n_min,
+                                    aniso_sampler_dim(s) >= 4 ? 4 * o->profile_n_max
+                                                              : o->profile_n_max,
+                                    o->profile_ratio, nv, PROFILE_SWEEP_MAX + 1);
+    if (*nsweep > PROFILE_SWEEP_MAX)
+        return aniso_error(ANISO_EINVAL, "sampler '%s': the profile sweep %zu..%zu at ratio %g "
+                           "has more than %d N; use a larger profile ratio", name,
+                           o->profile_n_min, o->profile_n_max, o->profile_ratio,
+                           PROFILE_SWEEP_MAX);
+    if (*nsweep < 2)
+        return aniso_error(ANISO_EINVAL, "sampler '%s' has fewer than 2 valid N in %zu..%zu "
+                           "for the profile sweep", name, o->profile_n_min, o->profile_n_max);
+    return ANISO_SUCCESS;
+}
+
+static void
+profile_sweep_options(const aniso_verify_options *o, int det, const dirset *ds,
+                      aniso_profile_sweep_options *so)
+{
+    size_t i;
+    aniso_profile_sweep_options_default(so);
+    so->fit.bootstrap = 100;
+    so->fit.seed = o->seed;
+    so->fit.deterministic = det;
+    so->fit.level = o->confidence;
+    so->seed = o->seed;
+    /* The cones share one half-angle (the cone specs all carry the same). */
+    for (i = 0; i < ds->ndirs; i++)
+        if (!ds->specs[i].lattice)
+            so->profile.half_angle = ds->specs[i].half_angle;
+}
+
+/* The directions keep their profiles at every N (the report plots them)
+ * after the sweep is freed. */
+static void
+copy_profiles(const aniso_profile_sweep *sw, dirset *ds, size_t nsweep)
+{
+    size_t k, i;
+    for (k = 0; k < nsweep; k++)
+        for (i = 0; i < ds->ndirs; i++) {
+            const aniso_profile *p = aniso_profile_sweep_profile(sw, i, k);
+            aniso_verify_direction *d = &ds->dirs[i];
+            d->nbins[k] = p->nbins;
+            d->rho[k] = dup_array(p->rho, p->nbins);
+            d->mean[k] = dup_array(p->mean, p->nbins);
+            if (ds->specs[i].lattice) {
+                d->jmax[k] = p->jmax;
+                d->line[k] = dup_array(p->line, p->jmax + 1);
+            }
+        }
+}
+
+/* Whether d at sweep index kk looks like a lattice or a net: no fitted b,
+ * or most of the lower quarter of its profile vanishing. */
+static int
+zero_region(const aniso_verify_direction *d, size_t kk)
+{
+    /* A lattice or a net has P = 0 (to rounding) below its first
+     * peak: count the vanishing bins of the lower quarter. */
+    size_t b, low = 0, zero = 0;
+    double rmax = d->nbins[kk] ? d->rho[kk][d->nbins[kk] - 1] : 0.0;
+    for (b = 0; b < d->nbins[kk]; b++)
+        if (d->rho[kk][b] <= rmax / 4.0) {
+            low++;
+            zero += d->mean[kk][b] < 1e-9;
+        }
+    return !isfinite(d->b_k) || (low > 0 && 2 * zero > low);
+}
+
+/* d's growths over the sweep: gamma_k's (g_k) and the knee's (c_k, which
+ * a flat profile does not have). */
+static void
+direction_growth(const aniso_profile_sweep *sw, size_t i, double confidence,
+                 aniso_verify_direction *d)
+{
+    aniso_growth g;
+    d->c_k = d->c_k_ci[0] = d->c_k_ci[1] = NAN;
+    /* issue 11 (model): gamma_k and its growth over the sweep. */
+    d->g_k = d->g_k_ci[0] = d->g_k_ci[1] = NAN;
+    d->g_used = 0.0;
+    if (aniso_profile_sweep_growth(sw, i, confidence, ANISO_GROWTH_LEVEL, &g) == 0) {
+        d->g_k = g.c_k;
+        d->g_k_ci[0] = g.c_k_ci[0];
+        d->g_k_ci[1] = g.c_k_ci[1];
+        d->g_used = aniso_modelcheck_snap_growth(d->g_k, d->g_k_ci);
+    } else
+        aniso_error_clear();
+    if (!d->flat
+        && aniso_profile_sweep_growth(sw, i, confidence, ANISO_GROWTH_KNEE, &g) == 0) {
+        d->c_k = g.c_k;
+        d->c_k_ci[0] = g.c_k_ci[0];
+        d->c_k_ci[1] = g.c_k_ci[1];
+    }
+}
+
+/* b_used and c_used, the exponents the rate takes, from the fitted b_k
+ * and c_k and their intervals. */
+static void
+direction_snap(aniso_verify_direction *d)
+{
+    /* Flatness and the log regime are decided by b's interval: b is
+     * 0 only when the interval holds 0 and no other integer. */
+    double b = aniso_verify_snap_b(d->b_k, d->b_k_ci, &d->b_snapped);
+    if (d->flat && !(d->b_snapped && b == 0.0) && isfinite(d->b_k_ci[0])
+        && d->b_k_ci[0] > 0.0)
+        d->flat = 0; /* the fit's point-estimate rule, overruled */
+    if (d->b_snapped && b == 0.0)
+        d->flat = 1;
+    d->b_used = b;
+    if (d->flat) {
+        /* A flat profile has no knee to grow: the rate is N^-1 whatever c. */
+        d->b_used = 0.0;
+        d->c_used = 0.0;
+        d->b_snapped = 1;
+        d->c_snapped = 1;
+    } else if (!isfinite(d->c_k)) {
+        /* Not flat, but no knee was found to follow: no c, no rate. */
+        d->c_used = NAN;
+        d->c_undetermined = 1;
+    } else {
+        d->c_used = aniso_verify_snap_c(d->c_k, d->c_k_ci, &d->c_snapped);
+        d->c_undetermined = !isfinite(d->c_used);
+        if (d->c_used < 0.0) /* a knee that does not grow gives no gain */
+            d->c_used = 0.0;
+    }
+}
+
+/* Direction i's exponents: b_k and the knee from the fit at the sweep's
+ * largest N, the growths over the whole sweep. */
+static void
+direction_fit(const aniso_profile_sweep *sw, size_t i, const size_t *nv, size_t nsweep,
+              double confidence, aniso_verify_direction *d)
+{
+    const aniso_profile_fit *top = aniso_profile_sweep_fit(sw, i, nsweep - 1);
+    size_t k;
+    d->nsweep = nsweep;
+    for (k = 0; k < nsweep; k++)
+        d->n[k] = nv[k];
+    d->b_k = top->b_k;
+    d->b_k_ci[0] = top->b_k_ci[0];
+    d->b_k_ci[1] = top->b_k_ci[1];
+    d->rho_k = top->rho_k;
+    d->N_k = top->N_k;
+    d->flat = top->flat;
+    d->zero_region = zero_region(d, nsweep - 1);
+    d->gamma_k = top->gamma_k;
+    direction_growth(sw, i, confidence, d);
+    direction_snap(d);
+}
+
+/* The minimum over four noisy cone estimates of c_k is biased low (an
+ * isotropic jitter would come out N^-4/3 whenever one cone lands near
+ * 1/3).  When every cone's interval holds the pooled (inverse-variance
+ * weighted) growth, the cones share one c: use it for all of them. */
+static void
+pool_cone_growth(dirset *ds, double confidence)
+{
+    double sw = 0.0, swc = 0.0, pooled, se, pci[2];
+    size_t ncones = 0, agree = 0, i;
+    const double z = gsl_cdf_ugaussian_Pinv(0.5 + confidence / 2.0);
+    for (i = 0; i < ds->ndirs; i++) {
+        const aniso_verify_direction *d = &ds->dirs[i];
+        double sd = (d->c_k_ci[1] - d->c_k_ci[0]) / (2.0 * z);
+        if (d->lattice || d->flat || !isfinite(d->c_k) || !(sd > 0))
+            continue;
+        sw += 1.0 / (sd * sd);
+        swc += d->c_k / (sd * sd);
+        ncones++;
+    }
+    if (ncones < 2)
+        return;
+    pooled = swc / sw;
+    se = 1.0 / sqrt(sw);
+    for (i = 0; i < ds->ndirs; i++) {
+        const aniso_verify_direction *d = &ds->dirs[i];
+        if (d->lattice || d->flat || !isfinite(d->c_k))
+            continue;
+        agree += pooled >= d->c_k_ci[0] && pooled <= d->c_k_ci[1];
+    }
+    if (agree != ncones)
+        return;
+    pci[0] = pooled - z * se;
+    pci[1] = pooled + z * se;
+    for (i = 0; i < ds->ndirs; i++) {
+        aniso_verify_direction *d = &ds->dirs[i];
+        if (d->lattice || d->flat || !isfinite(d->c_k))
+            continue;
+        d->c_used = aniso_verify_snap_c(pooled, pci, &d->c_snapped);
+        d->c_undetermined = !isfinite(d->c_used);
+        if (d->c_used < 0.0)
+            d->c_used = 0.0;
+    }
+}
+
 /* Measure every direction of ds: profiles at each N of the sweep, fits,
  * growth (the library's profile sweep, aniso_profile_sweep). */
 static int
@@ -443,31 +645,9 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
     /* A user's point files have what they have. */
     if (Rmax && R > Rmax)
         R = Rmax;
-
-    /* In 4-D the knees sit at N^(1/4): a line profile needs larger N before
-     * its low band holds enough frequencies to fit (lines are cheap). */
-    nsweep = aniso_sampler_n_sweep(s, o->profile_n_min,
-                                   aniso_sampler_dim(s) >= 4 ? 4 * o->profile_n_max
-                                                             : o->profile_n_max,
-                                   o->profile_ratio, nv, PROFILE_SWEEP_MAX + 1);
-    if (nsweep > PROFILE_SWEEP_MAX)
-        return aniso_error(ANISO_EINVAL, "sampler '%s': the profile sweep %zu..%zu at ratio %g "
-                           "has more than %d N; use a larger profile ratio", name,
-                           o->profile_n_min, o->profile_n_max, o->profile_ratio,
-                           PROFILE_SWEEP_MAX);
-    if (nsweep < 2)
-        return aniso_error(ANISO_EINVAL, "sampler '%s' has fewer than 2 valid N in %zu..%zu "
-                           "for the profile sweep", name, o->profile_n_min, o->profile_n_max);
-    aniso_profile_sweep_options_default(&so);
-    so.fit.bootstrap = 100;
-    so.fit.seed = o->seed;
-    so.fit.deterministic = det;
-    so.fit.level = o->confidence;
-    so.seed = o->seed;
-    /* The cones share one half-angle (the cone specs all carry the same). */
-    for (i = 0; i < ds->ndirs; i++)
-        if (!ds->specs[i].lattice)
-            so.profile.half_angle = ds->specs[i].half_angle;
+    if ((st = profile_sweep_n(s, o, name, nv, &nsweep)))
+        return st;
+    profile_sweep_options(o, det, ds, &so);
     for (k = 0; k < nsweep; k++)
         Rv[k] = R;
     if (o->progress)
@@ -480,131 +660,11 @@ measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *ds,
         st = aniso_profile_sweep_run(sw, s, nv, Rv, nsweep);
     if (!st)
         st = aniso_profile_sweep_check(sw);
-    for (k = 0; k < nsweep && !st; k++)
-        for (i = 0; i < ds->ndirs; i++) {
-            const aniso_profile *p = aniso_profile_sweep_profile(sw, i, k);
-            aniso_verify_direction *d = &ds->dirs[i];
-            d->nbins[k] = p->nbins;
-            d->rho[k] = dup_array(p->rho, p->nbins);
-            d->mean[k] = dup_array(p->mean, p->nbins);
-            if (ds->specs[i].lattice) {
-                d->jmax[k] = p->jmax;
-                d->line[k] = dup_array(p->line, p->jmax + 1);
-            }
-        }
-
-    for (i = 0; i < ds->ndirs && !st; i++) {
-        aniso_verify_direction *d = &ds->dirs[i];
-        const aniso_profile_fit *top = aniso_profile_sweep_fit(sw, i, nsweep - 1);
-        aniso_growth g;
-        d->nsweep = nsweep;
-        for (k = 0; k < nsweep; k++)
-            d->n[k] = nv[k];
-        d->b_k = top->b_k;
-        d->b_k_ci[0] = top->b_k_ci[0];
-        d->b_k_ci[1] = top->b_k_ci[1];
-        d->rho_k = top->rho_k;
-        d->N_k = top->N_k;
-        d->flat = top->flat;
-        {
-            /* A lattice or a net has P = 0 (to rounding) below its first
-             * peak: count the vanishing bins of the lower quarter. */
-            size_t kk = nsweep - 1, b, low = 0, zero = 0;
-            double rmax = d->nbins[kk] ? d->rho[kk][d->nbins[kk] - 1] : 0.0;
-            for (b = 0; b < d->nbins[kk]; b++)
-                if (d->rho[kk][b] <= rmax / 4.0) {
-                    low++;
-                    zero += d->mean[kk][b] < 1e-9;
-                }
-            d->zero_region = !isfinite(d->b_k) || (low > 0 && 2 * zero > low);
-        }
-        d->c_k = d->c_k_ci[0] = d->c_k_ci[1] = NAN;
-        /* issue 11 (model): gamma_k and its growth over the sweep. */
-        d->gamma_k = top->gamma_k;
-        d->g_k = d->g_k_ci[0] = d->g_k_ci[1] = NAN;
-        d->g_used = 0.0;
-        if (aniso_profile_sweep_growth(sw, i, o->confidence, ANISO_GROWTH_LEVEL, &g) == 0) {
-            d->g_k = g.c_k;
-            d->g_k_ci[0] = g.c_k_ci[0];
-            d->g_k_ci[1] = g.c_k_ci[1];
-            d->g_used = aniso_modelcheck_snap_growth(d->g_k, d->g_k_ci);
-        } else
-            aniso_error_clear();
-        if (!d->flat
-            && aniso_profile_sweep_growth(sw, i, o->confidence, ANISO_GROWTH_KNEE, &g) == 0) {
-            d->c_k = g.c_k;
-            d->c_k_ci[0] = g.c_k_ci[0];
-            d->c_k_ci[1] = g.c_k_ci[1];
-        }
-        {
-            /* Flatness and the log regime are decided by b's interval: b is
-             * 0 only when the interval holds 0 and no other integer. */
-            double b = aniso_verify_snap_b(d->b_k, d->b_k_ci, &d->b_snapped);
-            if (d->flat && !(d->b_snapped && b == 0.0) && isfinite(d->b_k_ci[0])
-                && d->b_k_ci[0] > 0.0)
-                d->flat = 0; /* the fit's point-estimate rule, overruled */
-            if (d->b_snapped && b == 0.0)
-                d->flat = 1;
-            d->b_used = b;
-            if (d->flat) {
-                /* A flat profile has no knee to grow: the rate is N^-1 whatever c. */
-                d->b_used = 0.0;
-                d->c_used = 0.0;
-                d->b_snapped = 1;
-                d->c_snapped = 1;
-            } else if (!isfinite(d->c_k)) {
-                /* Not flat, but no knee was found to follow: no c, no rate. */
-                d->c_used = NAN;
-                d->c_undetermined = 1;
-            } else {
-                d->c_used = aniso_verify_snap_c(d->c_k, d->c_k_ci, &d->c_snapped);
-                d->c_undetermined = !isfinite(d->c_used);
-                if (d->c_used < 0.0) /* a knee that does not grow gives no gain */
-                    d->c_used = 0.0;
-            }
-        }
-    }
     if (!st) {
-        /* The minimum over four noisy cone estimates of c_k is biased low
-         * (an isotropic jitter would come out N^-4/3 whenever one cone
-         * lands near 1/3).  When every cone's interval holds the pooled
-         * (inverse-variance weighted) growth, the cones share one c: use it
-         * for all of them. */
-        double sw = 0.0, swc = 0.0, pooled, se, pci[2];
-        size_t ncones = 0, agree = 0;
-        const double z = gsl_cdf_ugaussian_Pinv(0.5 + o->confidence / 2.0);
-        for (i = 0; i < ds->ndirs; i++) {
-            const aniso_verify_direction *d = &ds->dirs[i];
-            double sd = (d->c_k_ci[1] - d->c_k_ci[0]) / (2.0 * z);
-            if (d->lattice || d->flat || !isfinite(d->c_k) || !(sd > 0))
-                continue;
-            sw += 1.0 / (sd * sd);
-            swc += d->c_k / (sd * sd);
-            ncones++;
-        }
-        if (ncones >= 2) {
-            pooled = swc / sw;
-            se = 1.0 / sqrt(sw);
-            for (i = 0; i < ds->ndirs; i++) {
-                const aniso_verify_direction *d = &ds->dirs[i];
-                if (d->lattice || d->flat || !isfinite(d->c_k))
-                    continue;
-                agree += pooled >= d->c_k_ci[0] && pooled <= d->c_k_ci[1];
-            }
-            if (agree == ncones) {
-                pci[0] = pooled - z * se;
-                pci[1] = pooled + z * se;
-                for (i = 0; i < ds->ndirs; i++) {
-                    aniso_verify_direction *d = &ds->dirs[i];
-                    if (d->lattice || d->flat || !isfinite(d->c_k))
-                        continue;
-                    d->c_used = aniso_verify_snap_c(pooled, pci, &d->c_snapped);
-                    d->c_undetermined = !isfinite(d->c_used);
-                    if (d->c_used < 0.0)
-                        d->c_used = 0.0;
-                }
-            }
-        }
+        copy_profiles(sw, ds, nsweep);
+        for (i = 0; i < ds->ndirs; i++)
+            direction_fit(sw, i, nv, nsweep, o->confidence, &ds->dirs[i]);
+        pool_cone_growth(ds, o->confidence);
     }
     aniso_profile_sweep_free(sw);
     return st;
@@ -931,77 +991,123 @@ far_out_add(far_out **list, size_t *n, size_t *cap, size_t spec, size_t claim)
     return ANISO_SUCCESS;
 }
 
-static int
-run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
-           size_t nspec, aniso_verify_result *r)
-{
-    size_t c, i, u, nlive = 0, live[12], sweep_of[12], model_first[12], nfar = 0, far_cap = 0;
-    int st = ANISO_SUCCESS;
-    const char *name = aniso_sampler_name(s);
-    const aniso_sampler_rate *rates = aniso_sampler_rates(s);
-    aniso_integrand *fs[12] = { NULL };
-    const aniso_integrand *live_f[12];
-    aniso_variance_options vos[12], live_o[12];
-    aniso_variance_result *live_vr[12];
+/* What the steps of run_claims share: one sampler's specs, its result
+ * and what the claims are built from. */
+typedef struct {
+    aniso_sampler *s;
+    const aniso_verify_options *o;
+    const claimspec *specs;
+    size_t nspec;
+    aniso_verify_result *r;
+    aniso_integrand *fs[12];          /* per spec; NULL for a skipped one */
+    size_t sweep_of[12];              /* spec -> its sweep in r->sweeps */
+    size_t model_first[12];           /* spec -> its first row of mtab */
+    model_point *mtab;
+    /* Per spec, its directions: the far-out jobs point at them. */
     const aniso_verify_direction *dps[12][8];
-    model_point *mtab = NULL;
-    far_out *far = NULL;
+    far_out *far;
+    size_t nfar, far_cap;
+} claims_ctx;
 
-    if (nspec > 12)
-        return aniso_error(ANISO_EINTERNAL, "verify: %zu claim specs, at most 12", nspec);
-
-    /* Every user claim must name a claim this dimension has. */
+/* Every user claim must name a claim this dimension has. */
+static int
+check_user_claims(const claims_ctx *x)
+{
+    const aniso_verify_options *o = x->o;
+    size_t c, u;
     for (u = 0; u < o->nuser_claims; u++) {
-        for (c = 0; c < nspec; c++)
-            if (!strcmp(o->user_claims[u].key, specs[c].key))
+        for (c = 0; c < x->nspec; c++)
+            if (!strcmp(o->user_claims[u].key, x->specs[c].key))
                 break;
-        if (c == nspec) {
+        if (c == x->nspec) {
             char known[256] = "";
-            for (c = 0; c < nspec; c++) {
+            for (c = 0; c < x->nspec; c++) {
                 if (c)
                     strncat(known, ", ", sizeof known - strlen(known) - 1);
-                strncat(known, specs[c].key, sizeof known - strlen(known) - 1);
+                strncat(known, x->specs[c].key, sizeof known - strlen(known) - 1);
             }
             return aniso_error(ANISO_EINVAL, "claim '%s': no integrand '%s' in a %zu-D verify "
                                "(known: %s)", o->user_claims[u].text, o->user_claims[u].key,
-                               aniso_sampler_dim(s), known);
+                               aniso_sampler_dim(x->s), known);
         }
     }
+    return ANISO_SUCCESS;
+}
 
-    /* Every claim's sweep on the same sets: each (N, realisation) set is
-     * made once and measured for every integrand. */
-    for (c = 0; c < nspec && !st; c++) {
-        aniso_variance_options *vo = &vos[c];
-        if (specs[c].skip)   /* issue 11 (model) */
+static void
+claim_variance_options(const claims_ctx *x, const claimspec *cs, aniso_variance_options *vo)
+{
+    const aniso_verify_options *o = x->o;
+    aniso_variance_options_default(vo);
+    vo->n_min = o->n_min;
+    vo->n_max = aniso_sampler_dim(x->s) >= 4 && o->n_max_4d ? o->n_max_4d : o->n_max;
+    vo->n_ratio = o->n_ratio;
+    if (o->n_list && o->n_count) {
+        vo->n_list = o->n_list;
+        vo->n_count = o->n_count;
+    }
+    vo->realizations = o->realizations;
+    vo->seed = o->seed;
+    vo->predict_max_n = o->predict_max_n;
+    /* The prediction is shown beside the measurement, not used for the
+     * verdict: a smaller pair budget keeps --all quick. */
+    vo->predict_pairs = (double) (1 << 20);
+    vo->confidence = o->confidence;
+    vo->shear_set = cs->sheared;
+    vo->shear = cs->shear;
+}
+
+/* r takes the sweeps vr[0..nlive-1] of specs live[] (the claims index
+ * them by position); on failure the ones not taken are freed. */
+static int
+keep_sweeps(claims_ctx *x, const size_t *live, aniso_variance_result **vr, size_t nlive)
+{
+    aniso_verify_result *r = x->r;
+    size_t i;
+    for (i = 0; i < nlive; i++) {
+        aniso_variance_result **ns = realloc(r->sweeps, (r->nsweeps + 1) * sizeof *ns);
+        char (*nl)[96] = ns ? realloc(r->sweep_label, (r->nsweeps + 1) * sizeof *nl) : NULL;
+        if (ns)
+            r->sweeps = ns;
+        if (!nl) {
+            for (; i < nlive; i++)
+                aniso_variance_result_free(vr[i]);
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        }
+        r->sweep_label = nl;
+        snprintf(r->sweep_label[r->nsweeps], sizeof r->sweep_label[0], "%s",
+                 x->specs[live[i]].label);
+        x->sweep_of[live[i]] = r->nsweeps;
+        r->sweeps[r->nsweeps++] = vr[i];
+    }
+    return ANISO_SUCCESS;
+}
+
+/* Every claim's sweep on the same sets: each (N, realisation) set is
+ * made once and measured for every integrand. */
+static int
+run_sweeps(claims_ctx *x)
+{
+    const aniso_integrand *live_f[12];
+    aniso_variance_options live_o[12];
+    aniso_variance_result *live_vr[12] = { NULL };
+    size_t live[12], nlive = 0, c, i;
+    int st = ANISO_SUCCESS;
+
+    for (c = 0; c < x->nspec && !st; c++) {
+        if (x->specs[c].skip)   /* issue 11 (model) */
             continue;
-        st = aniso_integrand_alloc(specs[c].integrand, &specs[c].params, &fs[c]);
+        st = aniso_integrand_alloc(x->specs[c].integrand, &x->specs[c].params, &x->fs[c]);
         if (st)
             break;
-        aniso_variance_options_default(vo);
-        vo->n_min = o->n_min;
-        vo->n_max = aniso_sampler_dim(s) >= 4 && o->n_max_4d ? o->n_max_4d : o->n_max;
-        vo->n_ratio = o->n_ratio;
-        if (o->n_list && o->n_count) {
-            vo->n_list = o->n_list;
-            vo->n_count = o->n_count;
-        }
-        vo->realizations = o->realizations;
-        vo->seed = o->seed;
-        vo->predict_max_n = o->predict_max_n;
-        /* The prediction is shown beside the measurement, not used for the
-         * verdict: a smaller pair budget keeps --all quick. */
-        vo->predict_pairs = (double) (1 << 20);
-        vo->confidence = o->confidence;
-        vo->shear_set = specs[c].sheared;
-        vo->shear = specs[c].shear;
-        live_f[nlive] = fs[c];
-        live_o[nlive] = *vo;
+        claim_variance_options(x, &x->specs[c], &live_o[nlive]);
+        live_f[nlive] = x->fs[c];
         live[nlive++] = c;
     }
     if (!st && nlive) {
-        if (o->progress)
-            o->progress(o->progress_ctx, name, "variance sweeps", 0.3);
-        st = aniso_variance_sweep_multi(s, live_f, live_o, nlive, live_vr);
+        if (x->o->progress)
+            x->o->progress(x->o->progress_ctx, aniso_sampler_name(x->s), "variance sweeps", 0.3);
+        st = aniso_variance_sweep_multi(x->s, live_f, live_o, nlive, live_vr);
     }
     for (i = 0; i < nlive && !st; i++) {
         /* issue 11 (model): the measurement must agree with the exact
@@ -1011,266 +1117,385 @@ run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *spe
     if (st) {
         for (i = 0; i < nlive; i++)
             aniso_variance_result_free(live_vr[i]);
-        goto done;
+        return st;
     }
-    for (i = 0; i < nlive; i++) {
-        /* Every sweep is kept (the claims index them by position). */
-        aniso_variance_result **ns = realloc(r->sweeps, (r->nsweeps + 1) * sizeof *ns);
-        char (*nl)[96] = ns ? realloc(r->sweep_label, (r->nsweeps + 1) * sizeof *nl) : NULL;
-        if (ns)
-            r->sweeps = ns;
-        if (!nl) {
-            for (; i < nlive; i++)
-                aniso_variance_result_free(live_vr[i]);
-            st = aniso_error(ANISO_ENOMEM, "out of memory");
-            goto done;
-        }
-        r->sweep_label = nl;
-        snprintf(r->sweep_label[r->nsweeps], sizeof r->sweep_label[0], "%s",
-                 specs[live[i]].label);
-        sweep_of[live[i]] = r->nsweeps;
-        r->sweeps[r->nsweeps++] = live_vr[i];
+    return keep_sweeps(x, live, live_vr, nlive);
+}
+
+/* Direction k of cs, counting its first part's directions, then its
+ * second part's. */
+static const aniso_verify_direction *
+spec_direction(const claimspec *cs, const aniso_verify_result *r, size_t k)
+{
+    return &r->directions[k < cs->ndir ? cs->dir_index[k] : cs->dir_index2[k - cs->ndir]];
+}
+
+/* Slope over the upper half of the sweep (in log N), for the asymptotic
+ * check; NaN when that half has too few points. */
+static double
+upper_half_slope(aniso_variance_result *vr)
+{
+    double upper_lo = sqrt(vr->fit.n_min * vr->fit.n_max);
+    aniso_variance_fit upper;
+    if (aniso_variance_refit(vr, 0, upper_lo, vr->fit.n_max, &upper) != 0
+        || upper.points_used < 3)
+        return NAN;
+    return upper.slope;
+}
+
+/* The spectrum claim's identity and measurement: what cs is, and the fit
+ * of its sweep vr (number `sweep`). */
+static void
+claim_measurement(const claimspec *cs, const aniso_integrand *f, size_t sweep,
+                  const aniso_variance_result *vr, double slope_upper, double tolerance,
+                  aniso_verify_claim *cl)
+{
+    snprintf(cl->integrand, sizeof cl->integrand, "%s", cs->integrand);
+    snprintf(cl->label, sizeof cl->label, "%s", cs->label);
+    snprintf(cl->integrand_class, sizeof cl->integrand_class, "%s",
+             aniso_integrand_class_name(aniso_integrand_get_class(f)));
+    snprintf(cl->source, sizeof cl->source, "spectrum");
+    cl->sheared = cs->sheared;
+    cl->shear = cs->shear;
+    cl->sweep = (int) sweep;
+    cl->slope = vr->fit.slope;
+    cl->slope_ci[0] = vr->fit.slope_lo;
+    cl->slope_ci[1] = vr->fit.slope_hi;
+    cl->slope_upper = slope_upper;
+    cl->n_lo = vr->fit.n_min;
+    cl->n_hi = vr->fit.n_max;
+    cl->points = vr->fit.points_used;
+    cl->lack_of_fit = vr->fit.lack_of_fit;
+    cl->lof_p = vr->fit.lof_p;
+    cl->chi2_red = vr->fit.chi2_red;
+    cl->tolerance = tolerance;
+}
+
+/* cl->rate from the measured exponents of cs's directions, and which
+ * direction dominates it (numbered as spec_direction); *undetermined
+ * when a direction has no b or no c, and then no rate. */
+static int
+claim_rate(const claimspec *cs, const aniso_verify_result *r, aniso_verify_claim *cl,
+           size_t *dominant, int *undetermined)
+{
+    aniso_rate_direction rd[8];
+    size_t k;
+    int st = ANISO_SUCCESS;
+
+    for (k = 0; k < cs->ndir + cs->ndir2; k++) {
+        const aniso_verify_direction *d = spec_direction(cs, r, k);
+        if (!isfinite(d->b_used) || !isfinite(d->c_used))
+            *undetermined = 1;
     }
-    if (o->progress)
-        o->progress(o->progress_ctx, name, "model integrals", 0.6);
-    if ((st = model_table(specs, nspec, r, model_first, &mtab)))
-        goto done;
-
-    for (c = 0; c < nspec && !st; c++) {
-        const claimspec *cs = &specs[c];
-        const aniso_integrand *f = fs[c];
-        aniso_variance_result *vr;
-        aniso_verify_claim *cl;
-        aniso_rate_direction rd[8];
-        size_t dominant = 0, k, base, used = 0;
-        double upper_lo;
-        aniso_variance_fit upper;
-        int undetermined = 0;
-
-        if (cs->skip)   /* issue 11 (model) */
-            continue;
-        vr = r->sweeps[sweep_of[c]];
-        /* Slope over the upper half of the sweep (in log N), for the
-         * asymptotic check. */
-        upper_lo = sqrt(vr->fit.n_min * vr->fit.n_max);
-        if (aniso_variance_refit(vr, 0, upper_lo, vr->fit.n_max, &upper) != 0
-            || upper.points_used < 3)
-            upper.slope = NAN;
-
-        /* The spectrum claim. */
-        if ((st = result_add_claim(r, &cl)))
-            break;
-        base = r->nclaims - 1;
-        snprintf(cl->integrand, sizeof cl->integrand, "%s", cs->integrand);
-        snprintf(cl->label, sizeof cl->label, "%s", cs->label);
-        snprintf(cl->integrand_class, sizeof cl->integrand_class, "%s",
-                 aniso_integrand_class_name(aniso_integrand_get_class(f)));
-        snprintf(cl->source, sizeof cl->source, "spectrum");
-        cl->sheared = cs->sheared;
-        cl->shear = cs->shear;
-        cl->sweep = (int) sweep_of[c];
-        cl->slope = vr->fit.slope;
-        cl->slope_ci[0] = vr->fit.slope_lo;
-        cl->slope_ci[1] = vr->fit.slope_hi;
-        cl->slope_upper = upper.slope;
-        cl->n_lo = vr->fit.n_min;
-        cl->n_hi = vr->fit.n_max;
-        cl->points = vr->fit.points_used;
-        cl->lack_of_fit = vr->fit.lack_of_fit;
-        cl->lof_p = vr->fit.lof_p;
-        cl->chi2_red = vr->fit.chi2_red;
-        cl->tolerance = o->tolerance;
-        for (k = 0; k < cs->ndir + cs->ndir2; k++) {
-            const aniso_verify_direction *d =
-                &r->directions[k < cs->ndir ? cs->dir_index[k] : cs->dir_index2[k - cs->ndir]];
-            if (!isfinite(d->b_used) || !isfinite(d->c_used))
-                undetermined = 1;
-        }
-        for (k = 0; k < cs->ndir && !undetermined; k++) {
-            const aniso_verify_direction *d = &r->directions[cs->dir_index[k]];
+    if (*undetermined)
+        return ANISO_SUCCESS;
+    for (k = 0; k < cs->ndir; k++) {
+        const aniso_verify_direction *d = &r->directions[cs->dir_index[k]];
+        rd[k].b = d->b_used;
+        rd[k].c = d->c_used;
+        rd[k].measure = d->lattice ? 1.0 : d->measure;
+    }
+    {
+        /* issue 11 (model): the rate with gamma_k's growth (N^-(p - g)). */
+        double gk[8];
+        for (k = 0; k < cs->ndir; k++)
+            gk[k] = r->directions[cs->dir_index[k]].g_used;
+        st = aniso_modelcheck_rate_growth(cs->cls, cs->d_rate, rd, gk, cs->ndir, &cl->rate,
+                                          dominant);
+    }
+    if (!st && cs->ndir2) {
+        aniso_rate r2;
+        size_t dom2 = 0;
+        for (k = 0; k < cs->ndir2; k++) {
+            const aniso_verify_direction *d = &r->directions[cs->dir_index2[k]];
             rd[k].b = d->b_used;
             rd[k].c = d->c_used;
-            rd[k].measure = d->lattice ? 1.0 : d->measure;
+            rd[k].measure = 1.0;
         }
-        if (!undetermined) {
-            /* issue 11 (model): the rate with gamma_k's growth (N^-(p - g)). */
-            double gk[8];
-            for (k = 0; k < cs->ndir; k++)
-                gk[k] = r->directions[cs->dir_index[k]].g_used;
-            st = aniso_modelcheck_rate_growth(cs->cls, cs->d_rate, rd, gk, cs->ndir, &cl->rate,
-                                              &dominant);
+        st = aniso_rate_combine(cs->cls2, cs->d_rate2, rd, cs->ndir2, &r2, &dom2);
+        /* The sum of the two parts' variances is the big-O of the larger. */
+        if (!st && (r2.p < cl->rate.p || (r2.p == cl->rate.p && r2.q > cl->rate.q))) {
+            cl->rate = r2;
+            *dominant = cs->ndir + dom2;
         }
-        if (!st && !undetermined && cs->ndir2) {
-            aniso_rate r2;
-            size_t dom2 = 0;
-            for (k = 0; k < cs->ndir2; k++) {
-                const aniso_verify_direction *d = &r->directions[cs->dir_index2[k]];
-                rd[k].b = d->b_used;
-                rd[k].c = d->c_used;
-                rd[k].measure = 1.0;
-            }
-            st = aniso_rate_combine(cs->cls2, cs->d_rate2, rd, cs->ndir2, &r2, &dom2);
-            /* The sum of the two parts' variances is the big-O of the larger. */
-            if (!st && (r2.p < cl->rate.p || (r2.p == cl->rate.p && r2.q > cl->rate.q))) {
-                cl->rate = r2;
-                dominant = cs->ndir + dom2;
-            }
-        }
-        if (st)
-            break;
-        /* A fitted (unsnapped) input gives a measured number, not a
-         * fraction: print it with three significant digits. */
-        if (cl->rate.p_den > 24)
-            cl->rate.exact = 0;
-        if (!undetermined && !cl->rate.exact) {
-            char lg[24] = "";
-            if (cl->rate.q == 1)
-                snprintf(lg, sizeof lg, " log N");
-            else if (cl->rate.q > 1)
-                snprintf(lg, sizeof lg, " (log N)^%d", cl->rate.q);
-            snprintf(cl->rate_text, sizeof cl->rate_text, "N^-%.3g%s (fitted)", cl->rate.p, lg);
-        } else if (!undetermined)
-            aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
-        cl->expected_slope = undetermined ? NAN : claim_slope(&cl->rate, cl->n_lo, cl->n_hi);
-        for (k = 0; k < cs->ndir + cs->ndir2; k++)
-            if (r->directions[k < cs->ndir ? cs->dir_index[k]
-                                           : cs->dir_index2[k - cs->ndir]].zero_region)
-                break;
-        if (k < cs->ndir + cs->ndir2 || undetermined) {
-            size_t j;
-            cl->expected_slope = NAN;
-            cl->rate.p = NAN;
-            snprintf(cl->rate_text, sizeof cl->rate_text, "none");
-            if (k < cs->ndir + cs->ndir2)
-                snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its "
-                         "first peak (a lattice or net): no monomial law, no symbolic rate",
-                         r->directions[k < cs->ndir ? cs->dir_index[k]
-                                                    : cs->dir_index2[k - cs->ndir]].label);
-            else
-                for (j = 0; j < cs->ndir + cs->ndir2; j++) {
-                    const aniso_verify_direction *d =
-                        &r->directions[j < cs->ndir ? cs->dir_index[j]
-                                                    : cs->dir_index2[j - cs->ndir]];
-                    char bt[96], ct[96];
-                    if (isfinite(d->b_used) && isfinite(d->c_used))
-                        continue;
-                    describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used,
-                                      d->b_snapped, !isfinite(d->b_used));
-                    describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used,
-                                      d->c_snapped, !isfinite(d->c_used));
-                    snprintf(cl->rule, sizeof cl->rule, "along %s the data do not fix the "
-                             "exponents (%s; %s): no symbolic rate", d->label, bt, ct);
-                    break;
-                }
-        } else {
-            const aniso_verify_direction *d =
-                &r->directions[dominant < cs->ndir ? cs->dir_index[dominant]
-                                                   : cs->dir_index2[dominant - cs->ndir]];
-            char bt[96], ct[96];
-            describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used, d->b_snapped,
-                              0);
-            if (d->flat)
-                snprintf(ct, sizeof ct, "flat: c_k unused");
-            else
-                describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used,
-                                  d->c_snapped, 0);
-            snprintf(cl->rule, sizeof cl->rule, "%s%s class; %s over %zu direction%s: dominant %s "
-                     "(%s; %s; %s)",
-                     cs->ndir2 ? "slower of edge (worst, 1 line) and texture (best); " : "",
-                     aniso_rate_class_name(dominant < cs->ndir ? cs->cls : cs->cls2),
-                     cs->ndir + cs->ndir2 > 1 ? "infimum" : "one line", cs->ndir + cs->ndir2,
-                     cs->ndir + cs->ndir2 > 1 ? "s" : "", d->label, bt, ct, cl->rate.regime);
-        }
-        cl->model_slope = model_slope(cs, r, mtab + model_first[c], 0.0, INFINITY, &used,
-                                      cl->model_note, sizeof cl->model_note);
-        /* The model and the measurement over the N both sweeps share: the
-         * THEORY verdict compares them at the same N. */
-        {
-            char note2[160];
-            aniso_variance_fit common;
-            cl->model_slope_common = model_slope(cs, r, mtab + model_first[c], vr->fit.n_min,
-                                                 vr->fit.n_max, &used, note2, sizeof note2);
-            cl->slope_common = cl->slope_common_ci[0] = cl->slope_common_ci[1] = NAN;
-            cl->common_n[0] = cl->common_n[1] = NAN;
-            if (isfinite(cl->model_slope_common)) {
-                const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
-                size_t k0 = 0;
-                while (k0 < d0->nsweep && (double) d0->n[k0] < vr->fit.n_min)
-                    k0++;
-                cl->common_n[0] = (double) d0->n[k0];
-                cl->common_n[1] = (double) d0->n[k0 + used - 1];
-                if (aniso_variance_refit(vr, 0, cl->common_n[0], cl->common_n[1], &common) == 0
-                    && common.points_used >= 2) {
-                    cl->slope_common = common.slope;
-                    cl->slope_common_ci[0] = common.slope_lo;
-                    cl->slope_common_ci[1] = common.slope_hi;
-                }
-            }
-        }
-        cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)
-                              && fabs(cl->model_slope_common - cl->expected_slope)
-                                 > cl->tolerance;
-        /* issue 11 (model): the claim checked far out in the fitted model
-         * (below, with every claim's), and whether that model describes the
-         * sweep. */
-        for (k = 0; k < cs->ndir; k++)
-            dps[c][k] = &r->directions[cs->dir_index[k]];
-        if ((st = far_out_add(&far, &nfar, &far_cap, c, base)))
-            break;
-        aniso_modelcheck_verify_shape(dps[c], cs->ndir, cs->cls, cs->d_rate, vr, cl);
+    }
+    return st;
+}
 
-        /* The published claims, from the sampler's type. */
-        for (i = 0; o->theory_claims && rates && rates[i].claim && !st; i++) {
-            char rule[400];
-            if (strcmp(rates[i].claim, cs->key))
-                continue;
-            snprintf(rule, sizeof rule, "%s: %s", rates[i].proven ? "proven" : "empirical",
-                     rates[i].citation);
-            st = add_fixed_claim(r, base, "theory", rates[i].p_num, rates[i].p_den, rates[i].q,
-                                 1, rule);
-            if (!st)
-                st = far_out_add(&far, &nfar, &far_cap, c, r->nclaims - 1);
-        }
-        /* The user's claims. */
-        for (u = 0; u < o->nuser_claims && !st; u++) {
-            const aniso_verify_user_claim *uc = &o->user_claims[u];
-            char rule[400];
-            if (strcmp(uc->key, cs->key))
-                continue;
-            snprintf(rule, sizeof rule, "the user's claim '%s'", uc->text);
-            st = add_fixed_claim(r, base, "user", uc->rate.p_num, uc->rate.p_den, uc->rate.q,
-                                 uc->upper_bound, rule);
-            if (!st)
-                st = far_out_add(&far, &nfar, &far_cap, c, r->nclaims - 1);
+static void
+claim_rate_text(aniso_verify_claim *cl, int undetermined)
+{
+    /* A fitted (unsnapped) input gives a measured number, not a
+     * fraction: print it with three significant digits. */
+    if (cl->rate.p_den > 24)
+        cl->rate.exact = 0;
+    if (!undetermined && !cl->rate.exact) {
+        char lg[24] = "";
+        if (cl->rate.q == 1)
+            snprintf(lg, sizeof lg, " log N");
+        else if (cl->rate.q > 1)
+            snprintf(lg, sizeof lg, " (log N)^%d", cl->rate.q);
+        snprintf(cl->rate_text, sizeof cl->rate_text, "N^-%.3g%s (fitted)", cl->rate.p, lg);
+    } else if (!undetermined)
+        aniso_rate_format(&cl->rate, cl->rate_text, sizeof cl->rate_text);
+    cl->expected_slope = undetermined ? NAN : claim_slope(&cl->rate, cl->n_lo, cl->n_hi);
+}
+
+/* A claim without a symbolic rate, and its rule saying why: direction
+ * `zero` of cs (numbered as spec_direction) vanishes below its first
+ * peak, or, when zero is past the last one, a direction's exponents are
+ * undetermined. */
+static void
+rule_no_rate(const claimspec *cs, const aniso_verify_result *r, aniso_verify_claim *cl,
+             size_t zero)
+{
+    size_t j, total = cs->ndir + cs->ndir2;
+    cl->expected_slope = NAN;
+    cl->rate.p = NAN;
+    snprintf(cl->rate_text, sizeof cl->rate_text, "none");
+    if (zero < total) {
+        snprintf(cl->rule, sizeof cl->rule, "the profile along %s vanishes below its "
+                 "first peak (a lattice or net): no monomial law, no symbolic rate",
+                 spec_direction(cs, r, zero)->label);
+        return;
+    }
+    for (j = 0; j < total; j++) {
+        const aniso_verify_direction *d = spec_direction(cs, r, j);
+        char bt[96], ct[96];
+        if (isfinite(d->b_used) && isfinite(d->c_used))
+            continue;
+        describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used,
+                          d->b_snapped, !isfinite(d->b_used));
+        describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used,
+                          d->c_snapped, !isfinite(d->c_used));
+        snprintf(cl->rule, sizeof cl->rule, "along %s the data do not fix the "
+                 "exponents (%s; %s): no symbolic rate", d->label, bt, ct);
+        break;
+    }
+}
+
+/* The rule of a claim with a rate: its class and the dominant direction's
+ * exponents. */
+static void
+rule_dominant(const claimspec *cs, const aniso_verify_result *r, aniso_verify_claim *cl,
+              size_t dominant)
+{
+    const aniso_verify_direction *d = spec_direction(cs, r, dominant);
+    size_t total = cs->ndir + cs->ndir2;
+    char bt[96], ct[96];
+    describe_exponent(bt, sizeof bt, "b_k", d->b_k, d->b_k_ci, d->b_used, d->b_snapped, 0);
+    if (d->flat)
+        snprintf(ct, sizeof ct, "flat: c_k unused");
+    else
+        describe_exponent(ct, sizeof ct, "c_k", d->c_k, d->c_k_ci, d->c_used, d->c_snapped, 0);
+    snprintf(cl->rule, sizeof cl->rule, "%s%s class; %s over %zu direction%s: dominant %s "
+             "(%s; %s; %s)",
+             cs->ndir2 ? "slower of edge (worst, 1 line) and texture (best); " : "",
+             aniso_rate_class_name(dominant < cs->ndir ? cs->cls : cs->cls2),
+             total > 1 ? "infimum" : "one line", total, total > 1 ? "s" : "", d->label, bt, ct,
+             cl->rate.regime);
+}
+
+static void
+claim_rule(const claimspec *cs, const aniso_verify_result *r, aniso_verify_claim *cl,
+           size_t dominant, int undetermined)
+{
+    size_t k;
+    for (k = 0; k < cs->ndir + cs->ndir2; k++)
+        if (spec_direction(cs, r, k)->zero_region)
+            break;
+    if (k < cs->ndir + cs->ndir2 || undetermined)
+        rule_no_rate(cs, r, cl, k);
+    else
+        rule_dominant(cs, r, cl, dominant);
+}
+
+/* Spec c's model slopes: over the whole profile sweep, and over the N it
+ * shares with the variance sweep vr, beside the measured slope there. */
+static void
+claim_model(const claims_ctx *x, size_t c, aniso_variance_result *vr, aniso_verify_claim *cl)
+{
+    const claimspec *cs = &x->specs[c];
+    const aniso_verify_result *r = x->r;
+    const model_point *row = x->mtab + x->model_first[c];
+    size_t used = 0;
+    char note2[160];
+    aniso_variance_fit common;
+
+    cl->model_slope = model_slope(cs, r, row, 0.0, INFINITY, &used, cl->model_note,
+                                  sizeof cl->model_note);
+    /* The model and the measurement over the N both sweeps share: the
+     * THEORY verdict compares them at the same N. */
+    cl->model_slope_common = model_slope(cs, r, row, vr->fit.n_min, vr->fit.n_max, &used, note2,
+                                         sizeof note2);
+    cl->slope_common = cl->slope_common_ci[0] = cl->slope_common_ci[1] = NAN;
+    cl->common_n[0] = cl->common_n[1] = NAN;
+    if (isfinite(cl->model_slope_common)) {
+        const aniso_verify_direction *d0 = &r->directions[cs->dir_index[0]];
+        size_t k0 = 0;
+        while (k0 < d0->nsweep && (double) d0->n[k0] < vr->fit.n_min)
+            k0++;
+        cl->common_n[0] = (double) d0->n[k0];
+        cl->common_n[1] = (double) d0->n[k0 + used - 1];
+        if (aniso_variance_refit(vr, 0, cl->common_n[0], cl->common_n[1], &common) == 0
+            && common.points_used >= 2) {
+            cl->slope_common = common.slope;
+            cl->slope_common_ci[0] = common.slope_lo;
+            cl->slope_common_ci[1] = common.slope_hi;
         }
     }
-    if (!st && nfar) {
-        /* issue 11 (model): every claim checked far out in the model fitted
-         * to its spec's directions, all the integrals as one set of items
-         * (the published and user claims share their spectrum claim's). */
-        aniso_modelcheck_job *jobs = malloc(nfar * sizeof *jobs);
-        if (!jobs)
-            st = aniso_error(ANISO_ENOMEM, "out of memory");
-        for (i = 0; i < nfar && !st; i++) {
-            const claimspec *cs = &specs[far[i].spec];
-            jobs[i].dirs = dps[far[i].spec];
-            jobs[i].ndir = cs->ndir;
-            jobs[i].cls = cs->cls;
-            jobs[i].d = cs->d_rate;
-            jobs[i].claim = &r->claims[far[i].claim];
-        }
-        if (!st) {
-            if (o->progress)
-                o->progress(o->progress_ctx, name, "far-out model", 0.8);
-            st = aniso_modelcheck_verify_claims(jobs, nfar);
-        }
-        free(jobs);
+    cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)
+                          && fabs(cl->model_slope_common - cl->expected_slope)
+                             > cl->tolerance;
+}
+
+/* Spec c's spectrum claim, added to r as claim *base: the rate its
+ * measured directions imply against its sweep. */
+static int
+spectrum_claim(claims_ctx *x, size_t c, size_t *base)
+{
+    const claimspec *cs = &x->specs[c];
+    aniso_verify_result *r = x->r;
+    aniso_variance_result *vr = r->sweeps[x->sweep_of[c]];
+    aniso_verify_claim *cl;
+    size_t dominant = 0, k;
+    double slope_upper = upper_half_slope(vr);
+    int undetermined = 0, st;
+
+    if ((st = result_add_claim(r, &cl)))
+        return st;
+    *base = r->nclaims - 1;
+    claim_measurement(cs, x->fs[c], x->sweep_of[c], vr, slope_upper, x->o->tolerance, cl);
+    if ((st = claim_rate(cs, r, cl, &dominant, &undetermined)))
+        return st;
+    claim_rate_text(cl, undetermined);
+    claim_rule(cs, r, cl, dominant, undetermined);
+    claim_model(x, c, vr, cl);
+    /* issue 11 (model): the claim checked far out in the fitted model
+     * (later, with every claim's), and whether that model describes the
+     * sweep. */
+    for (k = 0; k < cs->ndir; k++)
+        x->dps[c][k] = &r->directions[cs->dir_index[k]];
+    if ((st = far_out_add(&x->far, &x->nfar, &x->far_cap, c, *base)))
+        return st;
+    aniso_modelcheck_verify_shape(x->dps[c], cs->ndir, cs->cls, cs->d_rate, vr, cl);
+    return ANISO_SUCCESS;
+}
+
+/* The claims published for spec c, from the sampler's type, measured as
+ * spectrum claim `base`. */
+static int
+published_claims(claims_ctx *x, size_t c, size_t base)
+{
+    const aniso_sampler_rate *rates = aniso_sampler_rates(x->s);
+    size_t i;
+    int st = ANISO_SUCCESS;
+    for (i = 0; x->o->theory_claims && rates && rates[i].claim && !st; i++) {
+        char rule[400];
+        if (strcmp(rates[i].claim, x->specs[c].key))
+            continue;
+        snprintf(rule, sizeof rule, "%s: %s", rates[i].proven ? "proven" : "empirical",
+                 rates[i].citation);
+        st = add_fixed_claim(x->r, base, "theory", rates[i].p_num, rates[i].p_den, rates[i].q,
+                             1, rule);
+        if (!st)
+            st = far_out_add(&x->far, &x->nfar, &x->far_cap, c, x->r->nclaims - 1);
     }
-done:
+    return st;
+}
+
+/* The user's claims about spec c, measured as spectrum claim `base`. */
+static int
+user_claims(claims_ctx *x, size_t c, size_t base)
+{
+    const aniso_verify_options *o = x->o;
+    size_t u;
+    int st = ANISO_SUCCESS;
+    for (u = 0; u < o->nuser_claims && !st; u++) {
+        const aniso_verify_user_claim *uc = &o->user_claims[u];
+        char rule[400];
+        if (strcmp(uc->key, x->specs[c].key))
+            continue;
+        snprintf(rule, sizeof rule, "the user's claim '%s'", uc->text);
+        st = add_fixed_claim(x->r, base, "user", uc->rate.p_num, uc->rate.p_den, uc->rate.q,
+                             uc->upper_bound, rule);
+        if (!st)
+            st = far_out_add(&x->far, &x->nfar, &x->far_cap, c, x->r->nclaims - 1);
+    }
+    return st;
+}
+
+/* issue 11 (model): every claim checked far out in the model fitted to
+ * its spec's directions, all the integrals as one set of items (the
+ * published and user claims share their spectrum claim's). */
+static int
+check_far_out(const claims_ctx *x)
+{
+    aniso_modelcheck_job *jobs;
+    size_t i;
+    int st = ANISO_SUCCESS;
+
+    if (!x->nfar)
+        return ANISO_SUCCESS;
+    jobs = malloc(x->nfar * sizeof *jobs);
+    if (!jobs)
+        st = aniso_error(ANISO_ENOMEM, "out of memory");
+    for (i = 0; i < x->nfar && !st; i++) {
+        const claimspec *cs = &x->specs[x->far[i].spec];
+        jobs[i].dirs = x->dps[x->far[i].spec];
+        jobs[i].ndir = cs->ndir;
+        jobs[i].cls = cs->cls;
+        jobs[i].d = cs->d_rate;
+        jobs[i].claim = &x->r->claims[x->far[i].claim];
+    }
+    if (!st) {
+        if (x->o->progress)
+            x->o->progress(x->o->progress_ctx, aniso_sampler_name(x->s), "far-out model", 0.8);
+        st = aniso_modelcheck_verify_claims(jobs, x->nfar);
+    }
+    free(jobs);
+    return st;
+}
+
+static int
+run_claims(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
+           size_t nspec, aniso_verify_result *r)
+{
+    claims_ctx x;
+    size_t c, i, base = 0;
+    int st;
+
+    if (nspec > 12)
+        return aniso_error(ANISO_EINTERNAL, "verify: %zu claim specs, at most 12", nspec);
+    memset(&x, 0, sizeof x);
+    x.s = s;
+    x.o = o;
+    x.specs = specs;
+    x.nspec = nspec;
+    x.r = r;
+    if ((st = check_user_claims(&x)))
+        return st;
+    st = run_sweeps(&x);
+    if (!st) {
+        if (o->progress)
+            o->progress(o->progress_ctx, aniso_sampler_name(s), "model integrals", 0.6);
+        st = model_table(specs, nspec, r, x.model_first, &x.mtab);
+    }
+    for (c = 0; c < nspec && !st; c++) {
+        if (specs[c].skip)   /* issue 11 (model) */
+            continue;
+        st = spectrum_claim(&x, c, &base);
+        if (!st)
+            st = published_claims(&x, c, base);
+        if (!st)
+            st = user_claims(&x, c, base);
+    }
+    if (!st)
+        st = check_far_out(&x);
     for (c = 0; c < nspec; c++)
-        aniso_integrand_free(fs[c]);
-    free(mtab);
-    free(far);
+        aniso_integrand_free(x.fs[c]);
+    free(x.mtab);
+    free(x.far);
     if (st)
         return st;
     for (i = 0; i < r->nclaims; i++)
@@ -1278,7 +1503,7 @@ done:
                                                     r->claims[i].slope, r->claims[i].slope_ci,
                                                     r->claims[i].tolerance, o->confidence,
                                                     r->claims[i].upper_bound);
-    return st;
+    return ANISO_SUCCESS;
 }
 
 static dirspec
@@ -1331,6 +1556,188 @@ add_plane_lines(dirset *ds, long k, claimspec *cs)
     return ANISO_SUCCESS;
 }
 
+/* The 2-D claims (disk, gaussian, step) and their directions. */
+static void
+specs_2d(dirset *ds, claimspec *specs, size_t *nspec)
+{
+    double a;
+    size_t i, first = *nspec;
+    claimspec *disk = &specs[(*nspec)++], *gauss = &specs[(*nspec)++],
+              *step = &specs[(*nspec)++];
+    /* Four cones between the axes and the diagonals, each standing for
+     * its 45-degree sector (and the antipode): the lattice lines 0, 45,
+     * 90, 135 degrees are hairlines of measure zero, and a cone that
+     * contains one mixes two laws (multi-jitter's axes have N strata,
+     * the rest sqrt(N)), which no monomial fits. */
+    for (a = 22.5; a < 180.0; a += 45.0) {
+        dirspec c = cone(a, 15.0);
+        long idx = dirset_add(ds, &c);
+        disk->dir_index[disk->ndir++] = idx;
+        gauss->dir_index[gauss->ndir++] = idx;
+    }
+    {
+        dirspec l = line2(1, 0), l2 = line2(0, 1), l3 = line2(1, 1);
+        step->dir_index[step->ndir++] = dirset_add(ds, &l);
+        dirset_add(ds, &l2);
+        dirset_add(ds, &l3);
+    }
+    disk->key = "disk";
+    disk->integrand = "disk";
+    snprintf(disk->label, sizeof disk->label, "disk R=1/4 (worst)");
+    disk->cls = ANISO_RATE_WORST;
+    disk->d_rate = 2;
+    gauss->key = "gaussian";
+    gauss->integrand = "gaussian";
+    snprintf(gauss->label, sizeof gauss->label, "periodic gaussian sigma=0.1 (best)");
+    gauss->cls = ANISO_RATE_BEST;
+    gauss->d_rate = 2;
+    step->key = "step";
+    step->integrand = "step";
+    snprintf(step->label, sizeof step->label, "step along (1,0) (line)");
+    step->cls = ANISO_RATE_WORST;
+    step->d_rate = 1;
+    step->line_claim = 1;
+    disk->model = MODEL_DISK;
+    gauss->model = MODEL_GAUSS2;
+    step->model = MODEL_STEP_LINE;
+    step->step_dir[0] = 1;
+    step->step_len = 2;
+    for (i = first; i < *nspec; i++)
+        aniso_integrand_params_default(&specs[i].params);
+    step->params.direction = step->step_dir;
+    step->params.direction_len = 2;
+}
+
+/* The 3-D claim (ball) and its directions. */
+static void
+specs_3d(dirset *ds, claimspec *specs, size_t *nspec)
+{
+    claimspec *ball = &specs[(*nspec)++];
+    long v[3][3] = { { 1, 0, 0 }, { 1, 1, 0 }, { 1, 1, 1 } };
+    size_t i;
+    for (i = 0; i < 3; i++) {
+        dirspec l = lineN(v[i], 3);
+        ball->dir_index[ball->ndir++] = dirset_add(ds, &l);
+    }
+    ball->key = "ball";
+    ball->integrand = "ball";
+    snprintf(ball->label, sizeof ball->label, "ball R=1/4 (worst)");
+    ball->cls = ANISO_RATE_WORST;
+    ball->d_rate = 3;
+    aniso_integrand_params_default(&ball->params);
+}
+
+/* The occluder pixel (defaults s1 = 3 in front, s2 = 1 behind), sheared
+ * by the nearest and by the farthest depth: sheared by s, the stripe edge
+ * frac(x - s1 u) is seen along (1,0,s-s1,0) and the texture along the
+ * plane (a, b, (s-s2) a, (s-s2) b). */
+static int
+specs_occluder(dirset *ds, claimspec *specs, size_t *nspec)
+{
+    const long s1 = 3, s2o = 1;
+    const long sh[2] = { s1, s2o };
+    size_t w;
+    int st;
+    for (w = 0; w < 2; w++) {
+        claimspec *oc = &specs[(*nspec)++];
+        claimspec tmp;
+        long e[4] = { 1, 0, sh[w] - s1, 0 };
+        dirspec l = lineN(e, 4);
+        aniso_integrand_params_default(&oc->params);
+        oc->key = w ? "occ-far" : "occ-near";
+        oc->integrand = "lightfield-occluder";
+        snprintf(oc->label, sizeof oc->label, "occluder pixel, sheared by %s depth (%ld)",
+                 w ? "farthest" : "nearest", sh[w]);
+        oc->cls = ANISO_RATE_WORST;
+        oc->d_rate = 1;
+        oc->dir_index[oc->ndir++] = dirset_add(ds, &l);
+        oc->sheared = 1;
+        oc->shear = (double) sh[w];
+        memset(&tmp, 0, sizeof tmp);
+        if ((st = add_plane_lines(ds, sh[w] - s2o, &tmp)))
+            return st;
+        memcpy(oc->dir_index2, tmp.dir_index, sizeof tmp.dir_index);
+        oc->ndir2 = tmp.ndir;
+        oc->cls2 = ANISO_RATE_BEST;
+        oc->d_rate2 = 2;
+    }
+    return ANISO_SUCCESS;
+}
+
+/* The 4-D claims (the light field unsheared and sheared by the plane
+ * shear, the occluder pixel, a 4-D gaussian) and their directions. */
+static int
+specs_4d(dirset *ds, claimspec *specs, size_t *nspec, double shear)
+{
+    long s2 = (long) llround(shear);
+    /* issue 11 (model): a non-integer plane shear s is allowed; the
+     * light field is then not periodic in (u, v), so the unsheared claim
+     * has no lattice directions and is skipped, while sheared by s (shift,
+     * then shear) it is exactly 2-D integration of T along (a, b, 0, 0). */
+    int s_int = shear == floor(shear), st;
+    size_t i, first = *nspec;
+    claimspec *lf = &specs[(*nspec)++], *lfs = &specs[(*nspec)++], *g4 = &specs[(*nspec)++];
+    long v[4][4] = { { 1, 0, 0, 0 }, { 0, 0, 1, 0 }, { 1, 0, 1, 0 }, { 1, 1, 1, 1 } };
+    for (i = 0; i < 4; i++) {
+        dirspec l = lineN(v[i], 4);
+        g4->dir_index[g4->ndir++] = dirset_add(ds, &l);
+    }
+    /* L = T(x - s u, y - s v): unsheared, the estimator sees directions
+     * (a, b, -s a, -s b); sheared by s, (a, b, 0, 0). */
+    if (s_int && (st = add_plane_lines(ds, -s2, lf)))
+        return st;
+    for (i = first; i < *nspec; i++)
+        aniso_integrand_params_default(&specs[i].params);
+    lf->key = "lf";
+    lf->integrand = "lightfield";
+    snprintf(lf->label, sizeof lf->label, "lightfield s=%ld, no shear", s2);
+    lf->cls = ANISO_RATE_BEST;
+    lf->d_rate = 2;
+    lf->params.shear = (double) s2;
+    if (!s_int) {
+        snprintf(lf->label, sizeof lf->label, "lightfield s=%g, no shear", shear);
+        lf->params.shear = shear;
+        lf->skip = 1;
+    }
+    *lfs = *lf;
+    lfs->skip = 0;
+    lfs->key = "lf-sheared";
+    snprintf(lfs->label, sizeof lfs->label, "lightfield s=%ld, sheared by %ld", s2, s2);
+    if (!s_int)
+        snprintf(lfs->label, sizeof lfs->label, "lightfield s=%g, sheared by %g", shear, shear);
+    lfs->sheared = 1;
+    lfs->shear = lf->params.shear;
+    lfs->ndir = 0;
+    if ((st = add_plane_lines(ds, 0, lfs)))
+        return st;
+    if ((st = specs_occluder(ds, specs, nspec)))
+        return st;
+    g4->key = "gaussian4";
+    g4->integrand = "gaussian";
+    snprintf(g4->label, sizeof g4->label, "periodic gaussian 4-D sigma=0.1 (best)");
+    g4->cls = ANISO_RATE_BEST;
+    g4->d_rate = 4;
+    g4->params.dim = 4;
+    return ANISO_SUCCESS;
+}
+
+/* The claims of a d-dimensional verify into specs[0..*nspec-1], their
+ * directions into ds. */
+static int
+build_specs(size_t d, const aniso_verify_options *o, dirset *ds, claimspec *specs,
+            size_t *nspec)
+{
+    if (d == 2)
+        specs_2d(ds, specs, nspec);
+    else if (d == 3)
+        specs_3d(ds, specs, nspec);
+    else if (d == 4)
+        return specs_4d(ds, specs, nspec, o->shear);
+    else
+        return aniso_error(ANISO_ENOTSUP, "verify covers 2-, 3- and 4-D samplers, not %zu-D", d);
+    return ANISO_SUCCESS;
+}
+
 int
 aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
                      aniso_verify_result **out)
@@ -1358,151 +1765,8 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
     r->deterministic = aniso_sampler_is_deterministic(s);
     r->seed = o.seed;
 
-    if (d == 2) {
-        double a;
-        claimspec *disk = &specs[nspec++], *gauss = &specs[nspec++], *step = &specs[nspec++];
-        /* Four cones between the axes and the diagonals, each standing for
-         * its 45-degree sector (and the antipode): the lattice lines 0, 45,
-         * 90, 135 degrees are hairlines of measure zero, and a cone that
-         * contains one mixes two laws (multi-jitter's axes have N strata,
-         * the rest sqrt(N)), which no monomial fits. */
-        for (a = 22.5; a < 180.0; a += 45.0) {
-            dirspec c = cone(a, 15.0);
-            long idx = dirset_add(&ds, &c);
-            disk->dir_index[disk->ndir++] = idx;
-            gauss->dir_index[gauss->ndir++] = idx;
-        }
-        {
-            dirspec l = line2(1, 0), l2 = line2(0, 1), l3 = line2(1, 1);
-            step->dir_index[step->ndir++] = dirset_add(&ds, &l);
-            dirset_add(&ds, &l2);
-            dirset_add(&ds, &l3);
-        }
-        disk->key = "disk";
-        disk->integrand = "disk";
-        snprintf(disk->label, sizeof disk->label, "disk R=1/4 (worst)");
-        disk->cls = ANISO_RATE_WORST;
-        disk->d_rate = 2;
-        gauss->key = "gaussian";
-        gauss->integrand = "gaussian";
-        snprintf(gauss->label, sizeof gauss->label, "periodic gaussian sigma=0.1 (best)");
-        gauss->cls = ANISO_RATE_BEST;
-        gauss->d_rate = 2;
-        step->key = "step";
-        step->integrand = "step";
-        snprintf(step->label, sizeof step->label, "step along (1,0) (line)");
-        step->cls = ANISO_RATE_WORST;
-        step->d_rate = 1;
-        step->line_claim = 1;
-        disk->model = MODEL_DISK;
-        gauss->model = MODEL_GAUSS2;
-        step->model = MODEL_STEP_LINE;
-        step->step_dir[0] = 1;
-        step->step_len = 2;
-        for (i = 0; i < nspec; i++)
-            aniso_integrand_params_default(&specs[i].params);
-        step->params.direction = step->step_dir;
-        step->params.direction_len = 2;
-    } else if (d == 3) {
-        claimspec *ball = &specs[nspec++];
-        long v[3][3] = { { 1, 0, 0 }, { 1, 1, 0 }, { 1, 1, 1 } };
-        for (i = 0; i < 3; i++) {
-            dirspec l = lineN(v[i], 3);
-            ball->dir_index[ball->ndir++] = dirset_add(&ds, &l);
-        }
-        ball->key = "ball";
-        ball->integrand = "ball";
-        snprintf(ball->label, sizeof ball->label, "ball R=1/4 (worst)");
-        ball->cls = ANISO_RATE_WORST;
-        ball->d_rate = 3;
-        aniso_integrand_params_default(&ball->params);
-    } else if (d == 4) {
-        long s2 = (long) llround(o.shear);
-        /* issue 11 (model): a non-integer plane shear s is allowed; the
-         * light field is then not periodic in (u, v), so the unsheared claim
-         * has no lattice directions and is skipped, while sheared by s (shift,
-         * then shear) it is exactly 2-D integration of T along (a, b, 0, 0). */
-        int s_int = o.shear == floor(o.shear);
-        claimspec *lf = &specs[nspec++], *lfs = &specs[nspec++], *g4 = &specs[nspec++];
-        long v[4][4] = { { 1, 0, 0, 0 }, { 0, 0, 1, 0 }, { 1, 0, 1, 0 }, { 1, 1, 1, 1 } };
-        for (i = 0; i < 4; i++) {
-            dirspec l = lineN(v[i], 4);
-            g4->dir_index[g4->ndir++] = dirset_add(&ds, &l);
-        }
-        /* L = T(x - s u, y - s v): unsheared, the estimator sees directions
-         * (a, b, -s a, -s b); sheared by s, (a, b, 0, 0). */
-        if (s_int && (st = add_plane_lines(&ds, -s2, lf)))
-            goto fail;
-        for (i = 0; i < nspec; i++)
-            aniso_integrand_params_default(&specs[i].params);
-        lf->key = "lf";
-        lf->integrand = "lightfield";
-        snprintf(lf->label, sizeof lf->label, "lightfield s=%ld, no shear", s2);
-        lf->cls = ANISO_RATE_BEST;
-        lf->d_rate = 2;
-        lf->params.shear = (double) s2;
-        if (!s_int) {
-            snprintf(lf->label, sizeof lf->label, "lightfield s=%g, no shear", o.shear);
-            lf->params.shear = o.shear;
-            lf->skip = 1;
-        }
-        *lfs = *lf;
-        lfs->skip = 0;
-        lfs->key = "lf-sheared";
-        snprintf(lfs->label, sizeof lfs->label, "lightfield s=%ld, sheared by %ld", s2, s2);
-        if (!s_int)
-            snprintf(lfs->label, sizeof lfs->label, "lightfield s=%g, sheared by %g", o.shear,
-                     o.shear);
-        lfs->sheared = 1;
-        lfs->shear = lf->params.shear;
-        lfs->ndir = 0;
-        if ((st = add_plane_lines(&ds, 0, lfs)))
-            goto fail;
-        {
-            /* The occluder pixel (defaults s1 = 3 in front, s2 = 1 behind),
-             * sheared by the nearest and by the farthest depth: sheared by
-             * s, the stripe edge frac(x - s1 u) is seen along (1,0,s-s1,0)
-             * and the texture along the plane (a, b, (s-s2) a, (s-s2) b). */
-            const long s1 = 3, s2o = 1;
-            const long sh[2] = { s1, s2o };
-            size_t w;
-            for (w = 0; w < 2; w++) {
-                claimspec *oc = &specs[nspec++];
-                long e[4] = { 1, 0, sh[w] - s1, 0 };
-                dirspec l = lineN(e, 4);
-                aniso_integrand_params_default(&oc->params);
-                oc->key = w ? "occ-far" : "occ-near";
-                oc->integrand = "lightfield-occluder";
-                snprintf(oc->label, sizeof oc->label, "occluder pixel, sheared by %s depth (%ld)",
-                         w ? "farthest" : "nearest", sh[w]);
-                oc->cls = ANISO_RATE_WORST;
-                oc->d_rate = 1;
-                oc->dir_index[oc->ndir++] = dirset_add(&ds, &l);
-                oc->sheared = 1;
-                oc->shear = (double) sh[w];
-                {
-                    claimspec tmp;
-                    memset(&tmp, 0, sizeof tmp);
-                    if ((st = add_plane_lines(&ds, sh[w] - s2o, &tmp)))
-                        goto fail;
-                    memcpy(oc->dir_index2, tmp.dir_index, sizeof tmp.dir_index);
-                    oc->ndir2 = tmp.ndir;
-                }
-                oc->cls2 = ANISO_RATE_BEST;
-                oc->d_rate2 = 2;
-            }
-        }
-        g4->key = "gaussian4";
-        g4->integrand = "gaussian";
-        snprintf(g4->label, sizeof g4->label, "periodic gaussian 4-D sigma=0.1 (best)");
-        g4->cls = ANISO_RATE_BEST;
-        g4->d_rate = 4;
-        g4->params.dim = 4;
-    } else {
-        st = aniso_error(ANISO_ENOTSUP, "verify covers 2-, 3- and 4-D samplers, not %zu-D", d);
+    if ((st = build_specs(d, &o, &ds, specs, &nspec)))
         goto fail;
-    }
-
     if ((st = measure_directions(s, &o, &ds, r->sampler)))
         goto fail;
     r->directions = ds.dirs;
