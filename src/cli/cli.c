@@ -384,7 +384,7 @@ group_opts(aniso_cli_common *c, unsigned g, aniso_cli_opt *o)
     if (g & ANISO_CLI_SIZES_PRESET)
         OPT("sizes", 0, ANISO_CLI_STRING, &c->sizes_text, 0, 0, 0, "NAME",
             "sweep sizes: quick (seconds), default, paper (the\nsupplementary's N and R; "
-            "hours); -n, --n-range,\n-r and the like override it", .seen = &c->have_sizes);
+            "minutes per sampler);\n-n, --n-range, -r and the like override it", .seen = &c->have_sizes);
     if (g & ANISO_CLI_QUIET)
         OPT("quiet", 'q', ANISO_CLI_FLAG, &c->quiet, 0, 0, 0, NULL,
             "no progress or notes on standard error (errors\nare still printed)", .seen = NULL);
