@@ -146,23 +146,48 @@ fit_polynomials(aniso_nufft *p)
 
 /* phihat(k / n) for k = 0..kmax, integrated over the fitted polynomials by
  * Gauss-Legendre quadrature in each cell; the cosines come from a rotating
- * phasor re-anchored every 64 modes.  Fills p->dinv with the reciprocals. */
+ * phasor re-anchored every KT_BLOCK modes.  Each block of modes depends only
+ * on its own anchor, so blocks are made on demand (a kernel width that the
+ * error scan refuses after a few modes needs only their blocks) and give
+ * the same bits in any order.  p->dinv gets the reciprocals. */
+#define KT_BLOCK 64
+
+typedef struct {
+    unsigned nq;
+    double *val, *tt, *cr, *ci, *sr, *si;
+    unsigned char *done;   /* per block */
+} kernel_ft;
+
+static void
+kernel_ft_free(kernel_ft *kt)
+{
+    free(kt->val); free(kt->tt); free(kt->cr); free(kt->ci); free(kt->sr); free(kt->si);
+    free(kt->done);
+    memset(kt, 0, sizeof *kt);
+}
+
 static int
-kernel_transform(aniso_nufft *p)
+kernel_ft_init(const aniso_nufft *p, kernel_ft *kt)
 {
     const unsigned w = p->w, nq = w * GL_NODES;
     gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc(GL_NODES);
-    double *val = malloc(sizeof(double) * nq), *tt = malloc(sizeof(double) * nq);
-    double *cr = malloc(sizeof(double) * nq), *ci = malloc(sizeof(double) * nq);
-    double *sr = malloc(sizeof(double) * nq), *si = malloc(sizeof(double) * nq);
     double vals[LANES];
     unsigned i, q, a;
-    size_t k;
-    int st = ANISO_SUCCESS;
 
-    if (!gl || !val || !tt || !cr || !ci || !sr || !si) {
-        st = aniso_error(ANISO_ENOMEM, "nufft: out of memory for the kernel transform");
-        goto done;
+    memset(kt, 0, sizeof *kt);
+    kt->nq = nq;
+    kt->val = malloc(sizeof(double) * nq);
+    kt->tt = malloc(sizeof(double) * nq);
+    kt->cr = malloc(sizeof(double) * nq);
+    kt->ci = malloc(sizeof(double) * nq);
+    kt->sr = malloc(sizeof(double) * nq);
+    kt->si = malloc(sizeof(double) * nq);
+    kt->done = calloc(p->kmax / KT_BLOCK + 1, 1);
+    if (!gl || !kt->val || !kt->tt || !kt->cr || !kt->ci || !kt->sr || !kt->si || !kt->done) {
+        if (gl)
+            gsl_integration_glfixed_table_free(gl);
+        kernel_ft_free(kt);
+        return aniso_error(ANISO_ENOMEM, "nufft: out of memory for the kernel transform");
     }
     for (q = 0; q < GL_NODES; q++) {
         double f, wt;
@@ -170,21 +195,37 @@ kernel_transform(aniso_nufft *p)
         kernel_values(p, f, vals);
         for (i = 0; i < w; i++) {
             a = i * GL_NODES + q;
-            val[a] = vals[i] * wt;
-            tt[a] = 0.5 * w - i - f;
-            sr[a] = cos(2.0 * M_PI * tt[a] / p->n);
-            si[a] = sin(2.0 * M_PI * tt[a] / p->n);
+            kt->val[a] = vals[i] * wt;
+            kt->tt[a] = 0.5 * w - i - f;
+            kt->sr[a] = cos(2.0 * M_PI * kt->tt[a] / p->n);
+            kt->si[a] = sin(2.0 * M_PI * kt->tt[a] / p->n);
         }
     }
-    for (k = 0; k <= p->kmax; k++) {
+    gsl_integration_glfixed_table_free(gl);
+    return ANISO_SUCCESS;
+}
+
+/* p->dinv for the modes of block kb (once). */
+static int
+kernel_ft_block(aniso_nufft *p, kernel_ft *kt, size_t kb)
+{
+    const unsigned nq = kt->nq;
+    double *cr = kt->cr, *ci = kt->ci;
+    const double *sr = kt->sr, *si = kt->si, *val = kt->val, *tt = kt->tt;
+    size_t k, k0 = kb * KT_BLOCK, k1 = k0 + KT_BLOCK - 1;
+    unsigned a;
+
+    if (kt->done[kb])
+        return ANISO_SUCCESS;
+    if (k1 > p->kmax)
+        k1 = p->kmax;
+    for (a = 0; a < nq; a++) {
+        double ang = 2.0 * M_PI * fmod((double) k0 * tt[a], (double) p->n) / p->n;
+        cr[a] = cos(ang);
+        ci[a] = sin(ang);
+    }
+    for (k = k0; k <= k1; k++) {
         double s = 0.0;
-        if (k % 64 == 0) {
-            for (a = 0; a < nq; a++) {
-                double ang = 2.0 * M_PI * fmod((double) k * tt[a], (double) p->n) / p->n;
-                cr[a] = cos(ang);
-                ci[a] = sin(ang);
-            }
-        }
         for (a = 0; a < nq; a++)
             s += val[a] * cr[a];
         for (a = 0; a < nq; a++) {
@@ -192,42 +233,69 @@ kernel_transform(aniso_nufft *p)
             ci[a] = cr[a] * si[a] + ci[a] * sr[a];
             cr[a] = r;
         }
-        if (!(s > 0.0)) {
-            st = aniso_error(ANISO_ENOCONV, "nufft: kernel transform vanishes at mode %zu", k);
-            goto done;
-        }
+        if (!(s > 0.0))
+            return aniso_error(ANISO_ENOCONV, "nufft: kernel transform vanishes at mode %zu", k);
         p->dinv[k] = 1.0 / s;
     }
-done:
-    if (gl)
-        gsl_integration_glfixed_table_free(gl);
-    free(val); free(tt); free(cr); free(ci); free(sr); free(si);
-    return st;
+    kt->done[kb] = 1;
+    return ANISO_SUCCESS;
 }
 
-/* The sampled sup of |E_k(f)| over offsets and modes (see nufft.h). */
+/* All of p->dinv. */
+static int
+kernel_ft_all(aniso_nufft *p, kernel_ft *kt)
+{
+    size_t kb;
+    int st;
+    for (kb = 0; kb <= p->kmax / KT_BLOCK; kb++)
+        if ((st = kernel_ft_block(p, kt, kb)))
+            return st;
+    return ANISO_SUCCESS;
+}
+
+/* The bound on |P~ - P| / N from the sampled sup of |E_k(f)| (see
+ * nufft.h); non-decreasing in worst, also in floating point. */
 static double
-sampled_error(const aniso_nufft *p)
+plan_bound(const aniso_nufft *p, double worst)
+{
+    double e1 = 2.0 * worst + 10.0 * DBL_EPSILON * p->dim * log2((double) p->n);
+    e1 = p->dim == 1 ? e1 : e1 * (2.0 + e1);
+    return e1 * (2.0 + e1);
+}
+
+/* The sampled sup of |E_k(f)| over offsets and modes (see nufft.h) into
+ * *worst.  The modes run from the top down, where the error of a too
+ * narrow kernel shows first, and the scan stops as soon as the sup so far
+ * already puts the bound above tol: the sup only grows and plan_bound is
+ * monotone, so a width is refused exactly when the full scan would refuse
+ * it, and an accepted width has scanned every sampled mode. */
+static int
+sampled_error(aniso_nufft *p, kernel_ft *kt, double tol, double *worst_out)
 {
     const unsigned w = p->w;
     const size_t kmax = p->kmax;
-    size_t stride = 1, k;
-    double worst = 0.0, vals[LANES];
+    size_t stride = 1, kk;
+    double worst = 0.0, vals[BOUND_OFFSETS][LANES];
     unsigned m, i;
+    int st;
 
     if (kmax + 1 > 4096)
         stride = (kmax + 1 + 2047) / 2048;
-    for (k = 0; k <= kmax; k++) {
+    for (m = 0; m < BOUND_OFFSETS; m++)
+        kernel_values(p, (double) m / BOUND_OFFSETS, vals[m]);
+    for (kk = kmax + 1; kk-- > 0;) {
+        const size_t k = kk;
         if (stride > 1 && k >= 1024 && k + 2048 < kmax && (k % stride) != 0)
             continue;
+        if ((st = kernel_ft_block(p, kt, k / KT_BLOCK)))
+            return st;
         for (m = 0; m < BOUND_OFFSETS; m++) {
             double f = (double) m / BOUND_OFFSETS, re = 0.0, im = 0.0, e;
-            kernel_values(p, f, vals);
             for (i = 0; i < w; i++) {
                 double t = 0.5 * w - i - f;
                 double ang = 2.0 * M_PI * fmod((double) k * t, (double) p->n) / p->n;
-                re += vals[i] * cos(ang);
-                im += vals[i] * sin(ang);
+                re += vals[m][i] * cos(ang);
+                im += vals[m][i] * sin(ang);
             }
             re = re * p->dinv[k] - 1.0;
             im = im * p->dinv[k];
@@ -235,8 +303,11 @@ sampled_error(const aniso_nufft *p)
             if (e > worst)
                 worst = e;
         }
+        if (plan_bound(p, worst) > tol)
+            break;
     }
-    return worst;
+    *worst_out = worst;
+    return ANISO_SUCCESS;
 }
 
 static void
@@ -279,8 +350,9 @@ static int
 plan_build(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
 {
     aniso_nufft *p;
+    kernel_ft kt;
     unsigned w, w0;
-    double sigma;
+    double sigma, worst;
     int st;
 
     *out = NULL;
@@ -305,7 +377,6 @@ plan_build(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
     if (w0 < MIN_WIDTH + 2)
         w0 = MIN_WIDTH + 2;
     for (w = w0 - 2; w <= MAX_WIDTH; w++) {
-        double e1;
         p->w = w;
         p->deg = w + 4 <= MAX_DEG ? w + 4 : MAX_DEG;
         p->beta = 0.97 * M_PI * w * (1.0 - 1.0 / (2.0 * sigma));
@@ -317,14 +388,19 @@ plan_build(unsigned dim, size_t kmax, double tol, aniso_nufft **out)
             return aniso_error(ANISO_ENOMEM, "nufft: out of memory");
         }
         fit_polynomials(p);
-        if ((st = kernel_transform(p))) {
+        if (!(st = kernel_ft_init(p, &kt))) {
+            if (!(st = sampled_error(p, &kt, tol, &worst))) {
+                p->bound = plan_bound(p, worst);
+                if (p->bound <= tol)
+                    st = kernel_ft_all(p, &kt);
+            }
+            kernel_ft_free(&kt);
+        }
+        if (st) {
             plan_clear(p);
             free(p);
             return st;
         }
-        e1 = 2.0 * sampled_error(p) + 10.0 * DBL_EPSILON * dim * log2((double) p->n);
-        e1 = dim == 1 ? e1 : e1 * (2.0 + e1);
-        p->bound = e1 * (2.0 + e1);
         if (p->bound <= tol)
             break;
         plan_clear(p);
