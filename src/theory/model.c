@@ -485,16 +485,41 @@ typedef struct {
     const ppl *ps;
     const aniso_model_spectrum *pf;
     unsigned d;
+    mpfr_t s, t, g;  /* temporaries, at the precision of the last call */
+    mpfr_t lnC;      /* the Gaussian's ln C at that precision */
 } radial_ctx;
+
+/* The guard bits of radial_u at node u: 16, and one more per bit of |u|
+ * beyond 2^10.  The exponent d u + ln P_S + ln P_f is a sum of terms of
+ * size up to about (d + |slopes|) |u|, each with a relative rounding error
+ * of 2^-(p + guard), so that its absolute error stays a fraction of 2^-p
+ * and exp() of it is good to about an ulp: the integrand is accurate to a
+ * few ulps wherever it is not negligible, as quad.h's error estimate
+ * assumes. */
+static mpfr_prec_t
+radial_guard(const mpfr_t u)
+{
+    mpfr_exp_t e = mpfr_regular_p(u) ? mpfr_get_exp(u) : 0;
+    return 16 + (e > 10 ? (mpfr_prec_t) (e - 10) : 0);
+}
 
 /* h(u) = exp(d u + ln P_S(e^u) + ln P_f(e^u)). */
 static int
 radial_u(mpfr_t y, const mpfr_t u, void *params)
 {
-    const radial_ctx *c = params;
-    mpfr_prec_t p = mpfr_get_prec(y) + 16;
-    mpfr_t s, t, g;
-    mpfr_inits2(p, s, t, g, (mpfr_ptr) 0);
+    radial_ctx *c = params;
+    mpfr_prec_t p = mpfr_get_prec(y) + radial_guard(u);
+    mpfr_ptr s = c->s, t = c->t, g = c->g;
+    if (mpfr_get_prec(s) != p) {
+        mpfr_set_prec(s, p);
+        mpfr_set_prec(t, p);
+        mpfr_set_prec(g, p);
+        if (c->pf->kind == S_GAUSS) {
+            mpfr_set_prec(c->lnC, p);
+            mpfr_set_d(c->lnC, c->pf->C, MPFR_RNDN);
+            mpfr_log(c->lnC, c->lnC, MPFR_RNDN);
+        }
+    }
     ppl_ln(c->ps, s, u, t);
     mpfr_mul_ui(t, u, c->d, MPFR_RNDN);
     mpfr_add(s, s, t, MPFR_RNDN);
@@ -504,15 +529,12 @@ radial_u(mpfr_t y, const mpfr_t u, void *params)
         mpfr_exp(g, g, MPFR_RNDN);
         mpfr_mul_d(g, g, -c->pf->c, MPFR_RNDN);
         mpfr_add(s, s, g, MPFR_RNDN);
-        mpfr_set_d(g, c->pf->C, MPFR_RNDN);
-        mpfr_log(g, g, MPFR_RNDN);
-        mpfr_add(s, s, g, MPFR_RNDN);
+        mpfr_add(s, s, c->lnC, MPFR_RNDN);
     } else {
         ppl_ln(&c->pf->pl, g, u, t);
         mpfr_add(s, s, g, MPFR_RNDN);
     }
     mpfr_exp(y, s, MPFR_RNDN);
-    mpfr_clears(s, t, g, (mpfr_ptr) 0);
     return ANISO_SUCCESS;
 }
 
@@ -669,11 +691,13 @@ aniso_model_radial(const aniso_model_profile *ps, const aniso_model_spectrum *pf
     c.ps = &ps->pl;
     c.pf = pf;
     c.d = d;
+    mpfr_inits2(MPFR_PREC_MIN, c.s, c.t, c.g, c.lnC, (mpfr_ptr) 0);
     mpfr_set_inf(a, -1);
     mpfr_set_inf(b, 1);
     if (opt.scale <= 0)
         opt.scale = 1;
     st = aniso_quad_integrate(radial_u, &c, a, b, m, pts, &opt, w, r);
+    mpfr_clears(c.s, c.t, c.g, c.lnC, (mpfr_ptr) 0);
     mpfr_clears(a, b, g, gc, (mpfr_ptr) 0);
     free(pts);
     return st;
@@ -697,6 +721,16 @@ aniso_model_variance(const aniso_model_cone *cones, size_t ncones,
         if (!cones[k].profile || !(cones[k].measure >= 0) || !isfinite(cones[k].measure))
             return aniso_error(ANISO_EINVAL, "aniso_model_variance: cone %zu needs a profile "
                                "and a measure >= 0", k + 1);
+    if (!w) {
+        /* One workspace for all the cones' integrals (and, for the disk,
+         * all their segments): its nodes and Bessel zeros are made once. */
+        aniso_quad_workspace *own = aniso_quad_alloc();
+        if (!own)
+            return ANISO_ENOMEM;
+        st = aniso_model_variance(cones, ncones, pf, d, N, opt, own, r);
+        aniso_quad_free(own);
+        return st;
+    }
     aniso_quad_result_init(&cr);
     mpfr_inits2(64, sum, t, (mpfr_ptr) 0);
     mpfr_init2(err, 64);

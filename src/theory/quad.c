@@ -53,6 +53,15 @@ struct aniso_quad_workspace {
     double tsmooth;               /* node range for pieces with smooth ends */
     level_nodes lev[MAX_LEVELS + 1];
     mpfr_t x, y, term, tmp;       /* temporaries at the working precision */
+    /* j_(zn,1..nz) at precision zprec for aniso_quad_besselj2_integral: a
+     * sum of such integrals over many ranges (the disk spectrum's profile
+     * segments) needs the same zeros every time, and Newton on mpfr_jn
+     * costs as much as the integral.  The values do not depend on who
+     * asks first. */
+    long zn;
+    mpfr_prec_t zprec;
+    size_t nz, zcap;
+    mpfr_t *zeros;
 };
 
 /* ---- Options and results -------------------------------------------- */
@@ -153,6 +162,17 @@ level_clear(level_nodes *L)
     memset(L, 0, sizeof *L);
 }
 
+static void
+ws_zeros_clear(aniso_quad_workspace *w)
+{
+    size_t i;
+    for (i = 0; i < w->nz; i++)
+        mpfr_clear(w->zeros[i]);
+    free(w->zeros);
+    w->zeros = NULL;
+    w->nz = w->zcap = 0;
+}
+
 aniso_quad_workspace *
 aniso_quad_alloc(void)
 {
@@ -176,11 +196,43 @@ aniso_quad_free(aniso_quad_workspace *w)
         return;
     for (k = 0; k <= MAX_LEVELS; k++)
         level_clear(&w->lev[k]);
+    ws_zeros_clear(w);
     mpfr_clear(w->x);
     mpfr_clear(w->y);
     mpfr_clear(w->term);
     mpfr_clear(w->tmp);
     free(w);
+}
+
+/* The k-th zero of J_n (k >= 1) at precision prec into z (z's precision
+ * becomes prec), from the workspace's table, which grows in order. */
+static int
+ws_zero(aniso_quad_workspace *w, mpfr_t z, long n, unsigned long k, mpfr_prec_t prec)
+{
+    int st;
+    if (w->nz && (w->zn != n || w->zprec != prec))
+        ws_zeros_clear(w);
+    w->zn = n;
+    w->zprec = prec;
+    while (w->nz < k) {
+        if (w->nz == w->zcap) {
+            size_t nc = w->zcap ? 2 * w->zcap : 64;
+            mpfr_t *nzz = realloc(w->zeros, nc * sizeof *nzz);
+            if (!nzz)
+                return aniso_error(ANISO_ENOMEM, "aniso_quad: out of memory for zeros");
+            w->zeros = nzz;
+            w->zcap = nc;
+        }
+        mpfr_init2(w->zeros[w->nz], prec);
+        if ((st = aniso_quad_besselj_zero(w->zeros[w->nz], n, (unsigned long) w->nz + 1))) {
+            mpfr_clear(w->zeros[w->nz]);
+            return st;
+        }
+        w->nz++;
+    }
+    mpfr_set_prec(z, prec);
+    mpfr_set(z, w->zeros[k - 1], MPFR_RNDN);
+    return ANISO_SUCCESS;
 }
 
 /* Make the caches valid for precision prec (dropping all levels if it
@@ -1209,6 +1261,14 @@ aniso_quad_besselj2_integral(long n, const mpfr_t mu, const mpfr_t lo, const mpf
     if (mpfr_inf_p(hi) && mpfr_sgn(mu) >= 0)
         return aniso_error(ANISO_EINVAL,
                            "aniso_quad_besselj2_integral: int to inf diverges for mu >= 0");
+    if (!w) {
+        aniso_quad_workspace *own = aniso_quad_alloc();
+        if (!own)
+            return ANISO_ENOMEM;
+        st = aniso_quad_besselj2_integral(n, mu, lo, hi, &opt, own, r);
+        aniso_quad_free(own);
+        return st;
+    }
     bits = first_prec(&opt);
     /* The Hankel series' error near its smallest term is about e^-2X: the
      * cut-off where that is below the tolerance, with 12 units to spare
@@ -1228,7 +1288,7 @@ aniso_quad_besselj2_integral(long n, const mpfr_t mu, const mpfr_t lo, const mpf
         mpfr_set(cut, lo, MPFR_RNDN);
     } else {
         for (k = 1;; k++) {
-            if ((st = aniso_quad_besselj_zero(zk, n, k)))
+            if ((st = ws_zero(w, zk, n, k, zp)))
                 goto out;
             if (mpfr_cmp(zk, lo) > 0 && !kfirst)
                 kfirst = k;
@@ -1244,7 +1304,7 @@ aniso_quad_besselj2_integral(long n, const mpfr_t mu, const mpfr_t lo, const mpf
     /* Zeros strictly inside (lo, cut) as breakpoints. */
     if (numeric && kfirst) {
         for (k = kfirst;; k++) {
-            if ((st = aniso_quad_besselj_zero(zk, n, k)))
+            if ((st = ws_zero(w, zk, n, k, zp)))
                 goto out;
             if (mpfr_cmp(zk, cut) >= 0)
                 break;
