@@ -268,66 +268,73 @@ hankel_square(hankel *h)
     return ANISO_SUCCESS;
 }
 
-/* x^(mu - j), j = 0 .. count - 1, at precision p, each computed on first
- * use: the smooth part needs X^(mu - j) and Y^(mu - j), the oscillating
- * part the same powers one step on (x^-s_j = x^(mu - 1 - j)), so each is
- * one mpfr_pow instead of three. */
+/* x^(mu - j), j = 0 .. count - 1, at precision p, rounded to nearest (v)
+ * and upward (up): the smooth part needs X^(mu - j) and Y^(mu - j), the
+ * oscillating part the same powers one step on (x^-s_j = x^(mu - 1 - j))
+ * and upper bounds X^(1 - s_j) = X^(mu - j) for its remainders.  One
+ * mpfr_pow (its logarithm is most of the cost) instead of three per j:
+ * x^mu and x^-j are formed with 32 extra bits and multiplied, so that v
+ * is within about an ulp of the correctly rounded power (inside the
+ * rounding allowance of the bound, 2^8 ulps per term), and up uses upward
+ * rounding throughout (positive factors), so that it stays an upper
+ * bound. */
 typedef struct {
-    mpfr_srcptr x, mu;
     unsigned long count;
-    mpfr_t *v;
-    char *have;
+    mpfr_t *v, *up;
 } power_table;
-
-static int
-power_table_init(power_table *pt, const mpfr_t x, const mpfr_t mu, unsigned long count,
-                 mpfr_prec_t p)
-{
-    unsigned long j;
-    pt->x = x;
-    pt->mu = mu;
-    pt->count = count;
-    pt->v = malloc(count * sizeof *pt->v);
-    pt->have = calloc(count, 1);
-    if (!pt->v || !pt->have) {
-        free(pt->v);
-        free(pt->have);
-        pt->v = NULL;
-        pt->have = NULL;
-        return aniso_error(ANISO_ENOMEM, "aniso_quad_besselj2_power: out of memory");
-    }
-    for (j = 0; j < count; j++)
-        mpfr_init2(pt->v[j], p);
-    return ANISO_SUCCESS;
-}
 
 static void
 power_table_clear(power_table *pt)
 {
     unsigned long j;
     if (pt->v)
-        for (j = 0; j < pt->count; j++)
+        for (j = 0; j < pt->count; j++) {
             mpfr_clear(pt->v[j]);
+            mpfr_clear(pt->up[j]);
+        }
     free(pt->v);
-    free(pt->have);
-    pt->v = NULL;
-    pt->have = NULL;
+    free(pt->up);
+    pt->v = pt->up = NULL;
 }
 
-/* x^(mu - j), RNDN.  mu - j is formed at the table's precision with RNDN,
- * which is exactly -(j - mu) rounded the same way, so the value equals the
- * one the oscillating part's x^-s computed directly. */
-static mpfr_srcptr
-power_at(power_table *pt, unsigned long j)
+static int
+power_table_init(power_table *pt, const mpfr_t x, const mpfr_t mu, unsigned long count,
+                 mpfr_prec_t p)
 {
-    if (!pt->have[j]) {
-        mpfr_t e;
-        mpfr_init2(e, mpfr_get_prec(pt->v[j]));
-        mpfr_sub_ui(e, pt->mu, j, MPFR_RNDN);
-        mpfr_pow(pt->v[j], pt->x, e, MPFR_RNDN);
-        mpfr_clear(e);
-        pt->have[j] = 1;
+    mpfr_t xm, xmu, xj, xju;
+    unsigned long j;
+    pt->count = count;
+    pt->v = malloc(count * sizeof *pt->v);
+    pt->up = malloc(count * sizeof *pt->up);
+    if (!pt->v || !pt->up) {
+        free(pt->v);
+        free(pt->up);
+        pt->v = pt->up = NULL;
+        return aniso_error(ANISO_ENOMEM, "aniso_quad_besselj2_power: out of memory");
     }
+    mpfr_inits2(p + 32, xm, xmu, xj, xju, (mpfr_ptr) 0);
+    mpfr_pow(xm, x, mu, MPFR_RNDN);
+    mpfr_set(xmu, xm, MPFR_RNDN);
+    mpfr_nextabove(xmu);                 /* >= x^mu: xm is within half an ulp */
+    mpfr_set_ui(xj, 1, MPFR_RNDN);
+    mpfr_set_ui(xju, 1, MPFR_RNDN);
+    for (j = 0; j < count; j++) {
+        mpfr_init2(pt->v[j], p);
+        mpfr_init2(pt->up[j], p);
+        if (j) {
+            mpfr_div(xj, xj, x, MPFR_RNDN);
+            mpfr_div(xju, xju, x, MPFR_RNDU);
+        }
+        mpfr_mul(pt->v[j], xm, xj, MPFR_RNDN);
+        mpfr_mul(pt->up[j], xmu, xju, MPFR_RNDU);
+    }
+    mpfr_clears(xm, xmu, xj, xju, (mpfr_ptr) 0);
+    return ANISO_SUCCESS;
+}
+
+static mpfr_srcptr
+power_at(const power_table *pt, unsigned long j)
+{
     return pt->v[j];
 }
 
@@ -372,18 +379,16 @@ smooth_part(const hankel *h, const mpfr_t mu, const mpfr_t X, const mpfr_t Y, in
  * term is reached first (rem still valid). */
 static int
 parts_terms(const mpfr_t sj, const mpfr_t cr, const mpfr_t ci, const mpfr_t X,
-            const mpfr_t tgt, unsigned long nterms, mpfr_prec_t p, unsigned long *Jout,
-            mpfr_t rem)
+            const mpfr_t xs1, const mpfr_t tgt, unsigned long nterms, mpfr_prec_t p,
+            unsigned long *Jout, mpfr_t rem)
 {
-    mpfr_t c, t, t1, t2, xs1, cm;
+    mpfr_t c, t, t1, t2, cm;
     unsigned long J;
     int st = ANISO_SUCCESS;
 
-    mpfr_inits2(p, c, t, t1, t2, xs1, cm, (mpfr_ptr) 0);
+    mpfr_inits2(p, c, t, t1, t2, cm, (mpfr_ptr) 0);
     mpfr_set_ui(c, 1, MPFR_RNDN);   /* |(s)_J| / (2X)^J */
-    /* X^(1-s) and |cr| + |ci| do not depend on J */
-    mpfr_ui_sub(xs1, 1, sj, MPFR_RNDN);
-    mpfr_pow(xs1, X, xs1, MPFR_RNDU);
+    /* |cr| + |ci| (and xs1 >= X^(1-s)) do not depend on J */
     mpfr_abs(t1, cr, MPFR_RNDU);
     mpfr_abs(t2, ci, MPFR_RNDU);
     mpfr_add(cm, t1, t2, MPFR_RNDU);
@@ -413,7 +418,7 @@ parts_terms(const mpfr_t sj, const mpfr_t cr, const mpfr_t ci, const mpfr_t X,
         }
     }
     *Jout = J;
-    mpfr_clears(c, t, t1, t2, xs1, cm, (mpfr_ptr) 0);
+    mpfr_clears(c, t, t1, t2, cm, (mpfr_ptr) 0);
     return st;
 }
 
@@ -452,7 +457,8 @@ oscillating_part(const hankel *h, long n, const mpfr_t mu, const mpfr_t X, const
         mpfr_neg(t1, h->C[j], MPFR_RNDN);
         cmul(cr, ci, h->B[j], t1, phr, phi, t, t2);
         mpfr_ui_sub(sj, j + 1, mu, MPFR_RNDN);
-        if (parts_terms(sj, cr, ci, X, tgt, 2 * h->deg + 1, p, &J, rem) == ANISO_ENOCONV)
+        if (parts_terms(sj, cr, ci, X, px->up[j], tgt, 2 * h->deg + 1, p, &J, rem)
+            == ANISO_ENOCONV)
             st = ANISO_ENOCONV;
         mpfr_add(bound, bound, rem, MPFR_RNDU);
         if (!yinf) {

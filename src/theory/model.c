@@ -782,6 +782,16 @@ aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
     int st;
     aniso_quad_options_default(&opt);
     opt.epsrel = 1e-12;
+    /* One pass (no confirming pass at 1.5 times the bits): that pass only
+     * compares rounding noise, and these integrands have none to speak
+     * of.  They are positive (int |f| = |int f|, no cancellation), and
+     * accurate to a few ulps where they matter: the piecewise power laws
+     * and the Gaussian are exp() of a sum formed with guard bits
+     * (radial_guard), the disk's x^mu J_1(x)^2 is a product of correctly
+     * rounded MPFR functions, and its Hankel tails carry rigorous bounds.
+     * The working precision has 32 bits beyond the tolerance, so even
+     * 2^20 ulps of integrand error would stay below 2^-12 of it. */
+    opt.confirm = 0;
     aniso_quad_result_init(&r);
     mpfr_init2(n, 64);
     mpfr_set_d(n, N, MPFR_RNDN);
