@@ -85,7 +85,54 @@ es_kernel(double beta, unsigned w, double t)
 }
 
 /* Kernel values at the w grid points a point with fractional offset f in
- * [0,1) touches: vals[i] = phi(w/2 - i - f). */
+ * [0,1) touches: vals[i] = phi(w/2 - i - f).  Horner's rule on all 16
+ * lanes at once; with GCC's or clang's vector types the 16 partial values
+ * stay in registers for the whole polynomial (the plain loop stored and
+ * reloaded them at every degree, which made it most of the spreading
+ * time).  Each lane does the same multiply and add in the same order
+ * either way, so the bits are the same. */
+#if defined(__GNUC__) && LANES == 16
+typedef double kv_pair __attribute__((vector_size(2 * sizeof(double))));
+
+static inline kv_pair
+kv_load(const double *c)
+{
+    kv_pair v;
+    memcpy(&v, c, sizeof v);
+    return v;
+}
+
+static inline void
+kernel_values(const aniso_nufft *p, double f, double *restrict vals)
+{
+    const double u = 2.0 * f - 1.0;
+    const kv_pair uu = { u, u };
+    const double *c = p->coef + (size_t) p->deg * LANES;
+    kv_pair a0 = kv_load(c), a1 = kv_load(c + 2), a2 = kv_load(c + 4), a3 = kv_load(c + 6);
+    kv_pair a4 = kv_load(c + 8), a5 = kv_load(c + 10), a6 = kv_load(c + 12);
+    kv_pair a7 = kv_load(c + 14);
+    int j;
+    for (j = (int) p->deg - 1; j >= 0; j--) {
+        c = p->coef + (size_t) j * LANES;
+        a0 = a0 * uu + kv_load(c);
+        a1 = a1 * uu + kv_load(c + 2);
+        a2 = a2 * uu + kv_load(c + 4);
+        a3 = a3 * uu + kv_load(c + 6);
+        a4 = a4 * uu + kv_load(c + 8);
+        a5 = a5 * uu + kv_load(c + 10);
+        a6 = a6 * uu + kv_load(c + 12);
+        a7 = a7 * uu + kv_load(c + 14);
+    }
+    memcpy(vals, &a0, sizeof a0);
+    memcpy(vals + 2, &a1, sizeof a1);
+    memcpy(vals + 4, &a2, sizeof a2);
+    memcpy(vals + 6, &a3, sizeof a3);
+    memcpy(vals + 8, &a4, sizeof a4);
+    memcpy(vals + 10, &a5, sizeof a5);
+    memcpy(vals + 12, &a6, sizeof a6);
+    memcpy(vals + 14, &a7, sizeof a7);
+}
+#else
 static inline void
 kernel_values(const aniso_nufft *p, double f, double *restrict vals)
 {
@@ -103,6 +150,7 @@ kernel_values(const aniso_nufft *p, double f, double *restrict vals)
             vals[i] = vals[i] * u + c[i];
     }
 }
+#endif
 
 /* Fit the piecewise polynomials: in cell i, phi(w/2 - i - f) as a
  * polynomial in u = 2 f - 1, interpolated at Chebyshev points. */
