@@ -119,13 +119,17 @@ typedef struct {
 } aniso_model_cone;
 
 /* Var = (1/N) sum_k measure_k R(n_k).  N > 0.  The error estimate is the
- * sum of the cones' estimates over N. */
+ * sum of the cones' estimates over N.  w may be NULL (one temporary
+ * workspace then serves all the cones). */
 int aniso_model_variance(const aniso_model_cone *cones, size_t ncones,
                          const aniso_model_spectrum *pf, unsigned d, const mpfr_t N,
                          const aniso_quad_options *opt, aniso_quad_workspace *w,
                          aniso_quad_result *r);
 
-/* The same in doubles (relative accuracy 1e-12). */
+/* The same in doubles (relative accuracy 1e-12), in one precision pass:
+ * these integrands are positive and accurate to a few ulps, so the
+ * confirming pass of aniso_quad_options.confirm would compare only
+ * rounding noise far below the tolerance (see model.c). */
 int aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
                            const aniso_model_spectrum *pf, unsigned d, double N, double *var,
                            double *abserr);

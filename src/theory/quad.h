@@ -97,9 +97,11 @@ int aniso_quad_result_get_str(const aniso_quad_result *r, int digits, char *buf,
  * estimate is not finite. */
 int aniso_quad_result_digits(const aniso_quad_result *r);
 
-/* Workspace: node and weight caches (per precision) and temporaries.  One
+/* Workspace: node and weight caches (per precision), the zeros of J_n that
+ * aniso_quad_besselj2_integral needed so far, and temporaries.  One
  * workspace serves one integration at a time; nested integrals need one
- * workspace each. */
+ * workspace each.  Reusing it for a series of integrals saves the nodes and
+ * zeros and changes no bits. */
 typedef struct aniso_quad_workspace aniso_quad_workspace;
 
 /* NULL when out of memory (message recorded). */
