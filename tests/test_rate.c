@@ -390,6 +390,66 @@ START_TEST(test_model_disk)
 }
 END_TEST
 
+/* aniso_model_variance_d runs one precision pass (no confirming pass):
+ * on the kind of profile verify measures (a tabulated, jitter-like
+ * 1 - exp(-(rho/rho_k)^2) on 48 bins, flat below the first) it must still
+ * agree with the confirmed integral at 1e-20 (an independent pass at far
+ * higher precision and tolerance) to the 1e-12 it promises, for the disk
+ * and the Gaussian; likewise a monomial profile with the worst-case
+ * envelope.  A workspace reused over the three spectra must give the same
+ * bits as a fresh one per call (it keeps only nodes and Bessel zeros). */
+START_TEST(test_model_variance_one_pass)
+{
+    double rho[49], val[49], var, err, want;
+    aniso_model_profile *p[2];
+    aniso_model_spectrum *s[3];
+    aniso_model_cone cones[2];
+    aniso_quad_options o;
+    aniso_quad_result r, q;
+    aniso_quad_workspace *w = aniso_quad_alloc();
+    mpfr_t N;
+    int i, k;
+    rho[0] = 1.0 / 64;
+    val[0] = 1 - exp(-1.0 / 64);
+    for (i = 1; i < 49; i++) {
+        rho[i] = 1.5 * i;
+        val[i] = 1 - exp(-pow(rho[i] / 12.0, 2)) + 0.01 * sin(i);
+    }
+    ck_assert_int_eq(aniso_model_profile_tabulated(rho, val, 49, &p[0]), 0);
+    ck_assert_int_eq(aniso_model_profile_monomial(0.9, 2, 12.0, &p[1]), 0);
+    ck_assert_int_eq(aniso_model_spectrum_disk(0.25, &s[0]), 0);
+    ck_assert_int_eq(aniso_model_spectrum_gaussian(pow(2 * M_PI * 0.01, 2),
+                                                   4 * M_PI * M_PI * 0.01, &s[1]), 0);
+    ck_assert_int_eq(aniso_model_spectrum_worst(1, 1, 2, &s[2]), 0);
+    aniso_quad_options_default(&o);
+    o.epsrel = 1e-20;
+    aniso_quad_result_init(&r);
+    aniso_quad_result_init(&q);
+    mpfr_init2(N, 64);
+    mpfr_set_ui(N, 4096, MPFR_RNDN);
+    for (k = 0; k < 3; k++) {
+        cones[0].profile = cones[1].profile = p[k == 2];
+        cones[0].measure = 2.0;
+        cones[1].measure = 2 * M_PI - 2.0;
+        ck_assert_int_eq(aniso_model_variance(cones, 2, s[k], 2, N, &o, NULL, &r), 0);
+        want = aniso_quad_result_get_d(&r);
+        ck_assert_int_eq(aniso_model_variance_d(cones, 2, s[k], 2, 4096, &var, &err), 0);
+        ck_assert_msg(fabs(var - want) <= 1e-12 * want && err <= 1e-12 * var,
+                      "spectrum %d: %.17g vs %.17g (estimate %g)", k, var, want, err);
+        ck_assert_int_eq(aniso_model_variance(cones, 2, s[k], 2, N, &o, w, &q), 0);
+        ck_assert(mpfr_equal_p(q.value, r.value));
+    }
+    mpfr_clear(N);
+    aniso_quad_free(w);
+    for (k = 0; k < 3; k++)
+        aniso_model_spectrum_free(s[k]);
+    aniso_model_profile_free(p[0]);
+    aniso_model_profile_free(p[1]);
+    aniso_quad_result_clear(&r);
+    aniso_quad_result_clear(&q);
+}
+END_TEST
+
 #include "testutil.h"
 
 int
@@ -408,6 +468,7 @@ main(void)
     tcase_add_test(tc, test_model_eval);
     tcase_add_test(tc, test_model_radial);
     tcase_add_test(tc, test_model_disk);
+    tcase_add_test(tc, test_model_variance_one_pass);
     suite_add_tcase(s, tc);
     return aniso_test_run(s);
 }
