@@ -622,6 +622,66 @@ radial_disk(const ppl *ps, const aniso_model_spectrum *pf, const aniso_quad_opti
     return st;
 }
 
+/* The Gaussian's radial integral split at its cut-off pts[icut] (where
+ * exp(-c rho^2) is below the tolerance times 2^-32): below it as one
+ * integral with the knots as breakpoints, above it as a second one without
+ * them, given what is left of the tolerance, eps v1 - e1.  A profile
+ * measured far beyond the Gaussian's reach (verify's go to rho ~ 250, the
+ * cut-off is near 11) had every far knot as a piece of its own, each
+ * integrated to the full relative tolerance at the cost of a real piece
+ * though the sum of them is below 1e-20 of the total.  The two errors add
+ * up to at most eps (v1 + v2) (positive integrand).  If the far integral
+ * does not converge without its knots (a profile with real weight and
+ * corners out there), it is redone with them. */
+static int
+radial_gauss_split(radial_ctx *c, mpfr_srcptr *pts, size_t m, size_t icut,
+                   const aniso_quad_options *opt, aniso_quad_workspace *w,
+                   aniso_quad_result *r)
+{
+    aniso_quad_options o2 = *opt;
+    aniso_quad_result r2;
+    mpfr_t lo, hi, t;
+    mpfr_prec_t p;
+    int st;
+
+    mpfr_inits2(LN_PREC, lo, hi, (mpfr_ptr) 0);
+    mpfr_set_inf(lo, -1);
+    mpfr_set_inf(hi, 1);
+    aniso_quad_result_init(&r2);
+    st = aniso_quad_integrate(radial_u, c, lo, pts[icut], icut, pts, opt, w, r);
+    if (st == ANISO_SUCCESS) {
+        mpfr_init2(t, 64);
+        mpfr_abs(t, r->value, MPFR_RNDD);
+        mpfr_mul_d(t, t, opt->epsrel, MPFR_RNDD);
+        mpfr_sub(t, t, r->abserr, MPFR_RNDD);
+        o2.epsabs = mpfr_sgn(t) > 0 ? mpfr_get_d(t, MPFR_RNDD) : 0.0;
+        mpfr_clear(t);
+        st = aniso_quad_integrate(radial_u, c, pts[icut], hi, 0, NULL, &o2, w, &r2);
+        if (st == ANISO_ENOCONV && icut + 1 < m) {
+            aniso_error_clear();
+            st = aniso_quad_integrate(radial_u, c, pts[icut], hi, m - icut - 1, pts + icut + 1,
+                                      &o2, w, &r2);
+        }
+    }
+    if (st == ANISO_SUCCESS) {
+        p = mpfr_get_prec(r->value) > mpfr_get_prec(r2.value) ? mpfr_get_prec(r->value)
+                                                              : mpfr_get_prec(r2.value);
+        mpfr_prec_round(r->value, p, MPFR_RNDN);
+        mpfr_add(r->value, r->value, r2.value, MPFR_RNDN);
+        mpfr_add(r->abserr, r->abserr, r2.abserr, MPFR_RNDU);
+        r->neval += r2.neval;
+        if (r2.passes > r->passes)
+            r->passes = r2.passes;
+        if (r2.level > r->level)
+            r->level = r2.level;
+        if (r2.prec > r->prec)
+            r->prec = r2.prec;
+    }
+    aniso_quad_result_clear(&r2);
+    mpfr_clears(lo, hi, (mpfr_ptr) 0);
+    return st;
+}
+
 int
 aniso_model_radial(const aniso_model_profile *ps, const aniso_model_spectrum *pf, unsigned d,
                    const aniso_quad_options *opt_in, aniso_quad_workspace *w,
@@ -696,7 +756,13 @@ aniso_model_radial(const aniso_model_profile *ps, const aniso_model_spectrum *pf
     mpfr_set_inf(b, 1);
     if (opt.scale <= 0)
         opt.scale = 1;
-    st = aniso_quad_integrate(radial_u, &c, a, b, m, pts, &opt, w, r);
+    for (i = 0; i < m && pf->kind == S_GAUSS && opt.epsabs == 0 && opt.epsrel > 0; i++)
+        if (pts[i] == (mpfr_srcptr) gc || mpfr_equal_p(pts[i], gc))
+            break;
+    if (pf->kind == S_GAUSS && opt.epsabs == 0 && opt.epsrel > 0 && i < m)
+        st = radial_gauss_split(&c, pts, m, i, &opt, w, r);
+    else
+        st = aniso_quad_integrate(radial_u, &c, a, b, m, pts, &opt, w, r);
     mpfr_clears(c.s, c.t, c.g, c.lnC, (mpfr_ptr) 0);
     mpfr_clears(a, b, g, gc, (mpfr_ptr) 0);
     free(pts);
