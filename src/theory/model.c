@@ -485,16 +485,41 @@ typedef struct {
     const ppl *ps;
     const aniso_model_spectrum *pf;
     unsigned d;
+    mpfr_t s, t, g;  /* temporaries, at the precision of the last call */
+    mpfr_t lnC;      /* the Gaussian's ln C at that precision */
 } radial_ctx;
+
+/* The guard bits of radial_u at node u: 16, and one more per bit of |u|
+ * beyond 2^10.  The exponent d u + ln P_S + ln P_f is a sum of terms of
+ * size up to about (d + |slopes|) |u|, each with a relative rounding error
+ * of 2^-(p + guard), so that its absolute error stays a fraction of 2^-p
+ * and exp() of it is good to about an ulp: the integrand is accurate to a
+ * few ulps wherever it is not negligible, as quad.h's error estimate
+ * assumes. */
+static mpfr_prec_t
+radial_guard(const mpfr_t u)
+{
+    mpfr_exp_t e = mpfr_regular_p(u) ? mpfr_get_exp(u) : 0;
+    return 16 + (e > 10 ? (mpfr_prec_t) (e - 10) : 0);
+}
 
 /* h(u) = exp(d u + ln P_S(e^u) + ln P_f(e^u)). */
 static int
 radial_u(mpfr_t y, const mpfr_t u, void *params)
 {
-    const radial_ctx *c = params;
-    mpfr_prec_t p = mpfr_get_prec(y) + 16;
-    mpfr_t s, t, g;
-    mpfr_inits2(p, s, t, g, (mpfr_ptr) 0);
+    radial_ctx *c = params;
+    mpfr_prec_t p = mpfr_get_prec(y) + radial_guard(u);
+    mpfr_ptr s = c->s, t = c->t, g = c->g;
+    if (mpfr_get_prec(s) != p) {
+        mpfr_set_prec(s, p);
+        mpfr_set_prec(t, p);
+        mpfr_set_prec(g, p);
+        if (c->pf->kind == S_GAUSS) {
+            mpfr_set_prec(c->lnC, p);
+            mpfr_set_d(c->lnC, c->pf->C, MPFR_RNDN);
+            mpfr_log(c->lnC, c->lnC, MPFR_RNDN);
+        }
+    }
     ppl_ln(c->ps, s, u, t);
     mpfr_mul_ui(t, u, c->d, MPFR_RNDN);
     mpfr_add(s, s, t, MPFR_RNDN);
@@ -504,15 +529,12 @@ radial_u(mpfr_t y, const mpfr_t u, void *params)
         mpfr_exp(g, g, MPFR_RNDN);
         mpfr_mul_d(g, g, -c->pf->c, MPFR_RNDN);
         mpfr_add(s, s, g, MPFR_RNDN);
-        mpfr_set_d(g, c->pf->C, MPFR_RNDN);
-        mpfr_log(g, g, MPFR_RNDN);
-        mpfr_add(s, s, g, MPFR_RNDN);
+        mpfr_add(s, s, c->lnC, MPFR_RNDN);
     } else {
         ppl_ln(&c->pf->pl, g, u, t);
         mpfr_add(s, s, g, MPFR_RNDN);
     }
     mpfr_exp(y, s, MPFR_RNDN);
-    mpfr_clears(s, t, g, (mpfr_ptr) 0);
     return ANISO_SUCCESS;
 }
 
@@ -600,6 +622,66 @@ radial_disk(const ppl *ps, const aniso_model_spectrum *pf, const aniso_quad_opti
     return st;
 }
 
+/* The Gaussian's radial integral split at its cut-off pts[icut] (where
+ * exp(-c rho^2) is below the tolerance times 2^-32): below it as one
+ * integral with the knots as breakpoints, above it as a second one without
+ * them, given what is left of the tolerance, eps v1 - e1.  A profile
+ * measured far beyond the Gaussian's reach (verify's go to rho ~ 250, the
+ * cut-off is near 11) had every far knot as a piece of its own, each
+ * integrated to the full relative tolerance at the cost of a real piece
+ * though the sum of them is below 1e-20 of the total.  The two errors add
+ * up to at most eps (v1 + v2) (positive integrand).  If the far integral
+ * does not converge without its knots (a profile with real weight and
+ * corners out there), it is redone with them. */
+static int
+radial_gauss_split(radial_ctx *c, mpfr_srcptr *pts, size_t m, size_t icut,
+                   const aniso_quad_options *opt, aniso_quad_workspace *w,
+                   aniso_quad_result *r)
+{
+    aniso_quad_options o2 = *opt;
+    aniso_quad_result r2;
+    mpfr_t lo, hi, t;
+    mpfr_prec_t p;
+    int st;
+
+    mpfr_inits2(LN_PREC, lo, hi, (mpfr_ptr) 0);
+    mpfr_set_inf(lo, -1);
+    mpfr_set_inf(hi, 1);
+    aniso_quad_result_init(&r2);
+    st = aniso_quad_integrate(radial_u, c, lo, pts[icut], icut, pts, opt, w, r);
+    if (st == ANISO_SUCCESS) {
+        mpfr_init2(t, 64);
+        mpfr_abs(t, r->value, MPFR_RNDD);
+        mpfr_mul_d(t, t, opt->epsrel, MPFR_RNDD);
+        mpfr_sub(t, t, r->abserr, MPFR_RNDD);
+        o2.epsabs = mpfr_sgn(t) > 0 ? mpfr_get_d(t, MPFR_RNDD) : 0.0;
+        mpfr_clear(t);
+        st = aniso_quad_integrate(radial_u, c, pts[icut], hi, 0, NULL, &o2, w, &r2);
+        if (st == ANISO_ENOCONV && icut + 1 < m) {
+            aniso_error_clear();
+            st = aniso_quad_integrate(radial_u, c, pts[icut], hi, m - icut - 1, pts + icut + 1,
+                                      &o2, w, &r2);
+        }
+    }
+    if (st == ANISO_SUCCESS) {
+        p = mpfr_get_prec(r->value) > mpfr_get_prec(r2.value) ? mpfr_get_prec(r->value)
+                                                              : mpfr_get_prec(r2.value);
+        mpfr_prec_round(r->value, p, MPFR_RNDN);
+        mpfr_add(r->value, r->value, r2.value, MPFR_RNDN);
+        mpfr_add(r->abserr, r->abserr, r2.abserr, MPFR_RNDU);
+        r->neval += r2.neval;
+        if (r2.passes > r->passes)
+            r->passes = r2.passes;
+        if (r2.level > r->level)
+            r->level = r2.level;
+        if (r2.prec > r->prec)
+            r->prec = r2.prec;
+    }
+    aniso_quad_result_clear(&r2);
+    mpfr_clears(lo, hi, (mpfr_ptr) 0);
+    return st;
+}
+
 int
 aniso_model_radial(const aniso_model_profile *ps, const aniso_model_spectrum *pf, unsigned d,
                    const aniso_quad_options *opt_in, aniso_quad_workspace *w,
@@ -669,11 +751,19 @@ aniso_model_radial(const aniso_model_profile *ps, const aniso_model_spectrum *pf
     c.ps = &ps->pl;
     c.pf = pf;
     c.d = d;
+    mpfr_inits2(MPFR_PREC_MIN, c.s, c.t, c.g, c.lnC, (mpfr_ptr) 0);
     mpfr_set_inf(a, -1);
     mpfr_set_inf(b, 1);
     if (opt.scale <= 0)
         opt.scale = 1;
-    st = aniso_quad_integrate(radial_u, &c, a, b, m, pts, &opt, w, r);
+    for (i = 0; i < m && pf->kind == S_GAUSS && opt.epsabs == 0 && opt.epsrel > 0; i++)
+        if (pts[i] == (mpfr_srcptr) gc || mpfr_equal_p(pts[i], gc))
+            break;
+    if (pf->kind == S_GAUSS && opt.epsabs == 0 && opt.epsrel > 0 && i < m)
+        st = radial_gauss_split(&c, pts, m, i, &opt, w, r);
+    else
+        st = aniso_quad_integrate(radial_u, &c, a, b, m, pts, &opt, w, r);
+    mpfr_clears(c.s, c.t, c.g, c.lnC, (mpfr_ptr) 0);
     mpfr_clears(a, b, g, gc, (mpfr_ptr) 0);
     free(pts);
     return st;
@@ -697,6 +787,16 @@ aniso_model_variance(const aniso_model_cone *cones, size_t ncones,
         if (!cones[k].profile || !(cones[k].measure >= 0) || !isfinite(cones[k].measure))
             return aniso_error(ANISO_EINVAL, "aniso_model_variance: cone %zu needs a profile "
                                "and a measure >= 0", k + 1);
+    if (!w) {
+        /* One workspace for all the cones' integrals (and, for the disk,
+         * all their segments): its nodes and Bessel zeros are made once. */
+        aniso_quad_workspace *own = aniso_quad_alloc();
+        if (!own)
+            return ANISO_ENOMEM;
+        st = aniso_model_variance(cones, ncones, pf, d, N, opt, own, r);
+        aniso_quad_free(own);
+        return st;
+    }
     aniso_quad_result_init(&cr);
     mpfr_inits2(64, sum, t, (mpfr_ptr) 0);
     mpfr_init2(err, 64);
@@ -748,6 +848,16 @@ aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
     int st;
     aniso_quad_options_default(&opt);
     opt.epsrel = 1e-12;
+    /* One pass (no confirming pass at 1.5 times the bits): that pass only
+     * compares rounding noise, and these integrands have none to speak
+     * of.  They are positive (int |f| = |int f|, no cancellation), and
+     * accurate to a few ulps where they matter: the piecewise power laws
+     * and the Gaussian are exp() of a sum formed with guard bits
+     * (radial_guard), the disk's x^mu J_1(x)^2 is a product of correctly
+     * rounded MPFR functions, and its Hankel tails carry rigorous bounds.
+     * The working precision has 32 bits beyond the tolerance, so even
+     * 2^20 ulps of integrand error would stay below 2^-12 of it. */
+    opt.confirm = 0;
     aniso_quad_result_init(&r);
     mpfr_init2(n, 64);
     mpfr_set_d(n, N, MPFR_RNDN);
