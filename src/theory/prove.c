@@ -569,6 +569,45 @@ set_grid_point(step *S, mpfr_t *vals, mpfr_prec_t p, size_t i)
     }
 }
 
+/* The verdict of a sampled step that evaluated at every point: worst is
+ * the smallest slack (inequality) or the largest error, at worst_pt; qerr
+ * the largest error estimate of an integral. */
+static void
+points_verdict(const step *S, verdict *v, double worst, double qerr, const char *worst_pt,
+               int all, size_t npts)
+{
+    static const char *const cmps[] = { "<=", "<", ">=", ">" };
+    if (S->kind == K_INEQUALITY) {
+        int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
+        v->pass = strict ? worst > 0 : worst >= 0;
+        v->margin_value = worst;
+        v->measured = fmt("min slack %.3g", worst);
+        v->expected = fmt("LHS %s RHS at %s%zu point%s (sampled)", cmps[S->cmp],
+                          all ? "all " : "", npts, npts == 1 ? "" : "s");
+        v->margin = fmt("%.3g", worst);
+        v->note = fmt("sampled, not certified: worst point %s; slack = (RHS - LHS) / "
+                      "max(|LHS|, |RHS|)", worst_pt && *worst_pt ? worst_pt : "(no parameters)");
+    } else {
+        double dig = worst > 0 ? log10(S->tol / worst) : INFINITY;
+        v->pass = worst <= S->tol && !isnan(worst);
+        if (isnan(worst))
+            dig = -INFINITY;
+        if (S->kind == K_INTEGRAL && qerr > S->tol) {
+            v->pass = 0;
+            dig = fmin(dig, log10(S->tol / qerr));
+        }
+        v->margin_value = dig;
+        v->measured = fmt("%.3g", worst);
+        v->expected = fmt("<= %.3g %s at %s%zu point%s (sampled)", S->tol,
+                          S->rel ? "rel" : "abs", all ? "all " : "", npts, npts == 1 ? "" : "s");
+        v->margin = isinf(dig) && dig > 0 ? fmt("exact") : isinf(dig) ? fmt("-")
+                  : fmt("%.1f digits", dig);
+        v->note = fmt("sampled, not certified: worst point %s; largest integral error "
+                      "estimate %.3g (relative)",
+                      worst_pt && *worst_pt ? worst_pt : "(no parameters)", qerr);
+    }
+}
+
 /* identity, integral, inequality: random points. */
 static int
 run_points(claimfile *cf, step *S, size_t index, verdict *v)
@@ -580,7 +619,6 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
     double worst = S->kind == K_INEQUALITY ? INFINITY : 0, qerr = 0;
     char *worst_pt = NULL;
     int st = ANISO_SUCCESS, nan = 0, all = 0;
-    static const char *const cmps[] = { "<=", "<", ">=", ">" };
 
     vals = calloc(S->nparams + 1, sizeof *vals);
     if (!r || !vals) {
@@ -667,35 +705,8 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
                  worst_pt && *worst_pt ? worst_pt : "the point");
         vfail(v, msg);
         v->measured = (free(v->measured), fmt("%s", nan == 1 ? "NaN" : "inf"));
-    } else if (S->kind == K_INEQUALITY) {
-        int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
-        v->pass = strict ? worst > 0 : worst >= 0;
-        v->margin_value = worst;
-        v->measured = fmt("min slack %.3g", worst);
-        v->expected = fmt("LHS %s RHS at %s%zu point%s (sampled)", cmps[S->cmp],
-                          all ? "all " : "", npts, npts == 1 ? "" : "s");
-        v->margin = fmt("%.3g", worst);
-        v->note = fmt("sampled, not certified: worst point %s; slack = (RHS - LHS) / "
-                      "max(|LHS|, |RHS|)", worst_pt && *worst_pt ? worst_pt : "(no parameters)");
-    } else {
-        double dig = worst > 0 ? log10(S->tol / worst) : INFINITY;
-        v->pass = worst <= S->tol && !isnan(worst);
-        if (isnan(worst))
-            dig = -INFINITY;
-        if (S->kind == K_INTEGRAL && qerr > S->tol) {
-            v->pass = 0;
-            dig = fmin(dig, log10(S->tol / qerr));
-        }
-        v->margin_value = dig;
-        v->measured = fmt("%.3g", worst);
-        v->expected = fmt("<= %.3g %s at %s%zu point%s (sampled)", S->tol,
-                          S->rel ? "rel" : "abs", all ? "all " : "", npts, npts == 1 ? "" : "s");
-        v->margin = isinf(dig) && dig > 0 ? fmt("exact") : isinf(dig) ? fmt("-")
-                  : fmt("%.1f digits", dig);
-        v->note = fmt("sampled, not certified: worst point %s; largest integral error "
-                      "estimate %.3g (relative)",
-                      worst_pt && *worst_pt ? worst_pt : "(no parameters)", qerr);
-    }
+    } else
+        points_verdict(S, v, worst, qerr, worst_pt, all, npts);
     for (i = 0; i < S->nparams; i++)
         mpfr_clear(vals[i]);
     free(vals);
@@ -1056,6 +1067,288 @@ lsq(const double *X, const double *g, size_t n, size_t m, double *c, double *cov
  * log power, ln(1 + c0/u) = c0/u - c0^2/(2u^2) + ... */
 #define ASY_NINV 4
 #define ASY_MOVES 5
+#define ASY_M (3 + ASY_NINV)   /* the fit's columns: 1, u, ln u, u^-1 .. u^-4 */
+
+/* The state of an asymptotic step across its sweeps: the sweep, the
+ * normalised g, the fit and its tolerances. */
+typedef struct {
+    size_t n;                   /* points along the sweep */
+    mpfr_t *xs, *fs;            /* the variable and f at each point */
+    double *X, *g, *u;          /* the fit's columns (n x ASY_M), g and u = |ln V| */
+    mpfr_prec_t pu;             /* the precision the sweep needed */
+    double P, C;                /* the claimed exponent and constant */
+    int sign;                   /* f's sign along the sweep */
+    double c[ASY_M], covd[ASY_M], rms, noise, gate;
+    double tol_d, tol_k, tol_a, a0;
+    double l2lo, l2hi, first_l2lo;   /* log2 of the sweep's ends; of the first sweep's */
+    int moves, gate_ok;
+    char *moved_err;            /* why the sweep could not move further out; NULL: it could */
+} asy_state;
+
+static void
+asy_free(asy_state *A)
+{
+    size_t i;
+    if (A->xs && A->fs)
+        for (i = 0; i < A->n; i++) {
+            mpfr_clear(A->xs[i]);
+            mpfr_clear(A->fs[i]);
+        }
+    free(A->xs);
+    free(A->fs);
+    free(A->X);
+    free(A->g);
+    free(A->u);
+    free(A->moved_err);
+}
+
+static int
+asy_alloc(asy_state *A, size_t n, mpfr_prec_t p)
+{
+    size_t i;
+    memset(A, 0, sizeof *A);
+    A->n = n;
+    A->pu = p;
+    A->C = 1;
+    A->xs = calloc(n, sizeof *A->xs);
+    A->fs = calloc(n, sizeof *A->fs);
+    A->X = calloc(n * ASY_M, sizeof *A->X);
+    A->g = calloc(n, sizeof *A->g);
+    A->u = calloc(n, sizeof *A->u);
+    if (!A->xs || !A->fs || !A->X || !A->g || !A->u) {
+        free(A->xs);
+        free(A->fs);
+        A->xs = A->fs = NULL;
+        asy_free(A);
+        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    }
+    for (i = 0; i < n; i++) {
+        mpfr_init2(A->xs[i], 64);
+        mpfr_init2(A->fs[i], 64);
+    }
+    return ANISO_SUCCESS;
+}
+
+/* From the sweep just evaluated: the claimed P and C, and
+ * g = ln|f| - P ln V - Q ln u at every point; *gmax is max(1, |g|). */
+static int
+asy_normalise(claimfile *cf, step *S, asy_state *A, double *gmax)
+{
+    const size_t n = A->n;
+    mpfr_t t, t2;
+    size_t i;
+    int st;
+    mpfr_inits2(A->pu, t, t2, (mpfr_ptr) 0);
+    bind_globals(cf, S->expo);
+    bind_globals(cf, S->coef);
+    st = aniso_expr_eval(S->expo, t);
+    A->P = to_d(t);
+    if (!st)
+        st = aniso_expr_eval(S->coef, t);
+    A->C = to_d(t);
+    A->sign = 0;
+    *gmax = 1;
+    for (i = 0; i < n && !st; i++) {
+        int sg = mpfr_sgn(A->fs[i]);
+        if (sg == 0 || !mpfr_number_p(A->fs[i])) {
+            st = aniso_error(ANISO_EDOM, "the expression is %s at %s = 2^%.6g",
+                             mpfr_nan_p(A->fs[i]) ? "NaN" : "zero or infinite", S->var,
+                             log2_of(A->xs[i]));
+            break;
+        }
+        if (A->sign && sg != A->sign) {
+            st = aniso_error(ANISO_EDOM, "the expression changes sign along the sweep");
+            break;
+        }
+        A->sign = sg;
+        /* g = ln|f| - P ln V - Q ln u, in MPFR: the terms cancel */
+        mpfr_log(t2, A->xs[i], MPFR_RNDN);
+        A->u[i] = fabs(to_d(t2));
+        mpfr_mul_d(t2, t2, A->P, MPFR_RNDN);
+        mpfr_abs(t, A->fs[i], MPFR_RNDN);
+        mpfr_log(t, t, MPFR_RNDN);
+        mpfr_sub(t, t, t2, MPFR_RNDN);
+        mpfr_set_d(t2, A->u[i], MPFR_RNDN);
+        mpfr_log(t2, t2, MPFR_RNDN);
+        mpfr_mul_si(t2, t2, S->q, MPFR_RNDN);
+        mpfr_sub(t, t, t2, MPFR_RNDN);
+        A->g[i] = to_d(t);
+        if (fabs(A->g[i]) > *gmax)
+            *gmax = fabs(A->g[i]);
+    }
+    mpfr_clears(t, t2, (mpfr_ptr) 0);
+    return st;
+}
+
+/* Fit g over the sweep, with the tolerances of delta and kappa and the
+ * residual's gate (A->gate_ok). */
+static int
+asy_fit(step *S, asy_state *A, double gmax)
+{
+    const size_t n = A->n, m = ASY_M;
+    const double *u = A->u;
+    double *X = A->X, *Xr, cr[ASY_M], cvr[ASY_M], rr, bias_d, bias_k, se_scale;
+    size_t i, k;
+    int st;
+    A->l2lo = log2_of(A->xs[0]);
+    A->l2hi = log2_of(A->xs[n - 1]);
+    if (A->moves == 0)
+        A->first_l2lo = A->l2lo;
+    /* columns scaled to order 1 (s = u0/u in (0, 1]) for conditioning */
+    for (i = 0; i < n; i++) {
+        double sc = u[0] / u[i];
+        X[i * m + 0] = 1;
+        X[i * m + 1] = u[i] / u[0];
+        X[i * m + 2] = log(u[i] / u[0]);
+        for (k = 0; k < ASY_NINV; k++)
+            X[i * m + 3 + k] = pow(sc, (double) (k + 1));
+    }
+    if ((st = lsq(X, A->g, n, m, A->c, A->covd, &A->rms)))
+        return st;
+    /* the truncation of the u^-j series biases the fit where the residual
+     * does not show it: the change when the last term is dropped
+     * estimates that bias */
+    Xr = malloc(n * (m - 1) * sizeof *Xr);
+    if (!Xr)
+        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    for (i = 0; i < n; i++)
+        for (k = 0; k + 1 < m; k++)
+            Xr[i * (m - 1) + k] = X[i * m + k];
+    st = lsq(Xr, A->g, n, m - 1, cr, cvr, &rr);
+    free(Xr);
+    if (st)
+        return st;
+    bias_d = fabs(cr[1] - A->c[1]) / u[0];
+    bias_k = fabs(cr[2] - A->c[2]);
+    /* the noise of g: its rounding to double, and f's own error */
+    A->noise = 4 * DBL_EPSILON * gmax + 1e-22;
+    A->gate = 1e3 * A->noise;
+    se_scale = fmax(A->rms, A->noise);
+    A->tol_d = 8 * se_scale * sqrt(A->covd[1]) / u[0] + 2 * bias_d;
+    A->tol_k = 8 * se_scale * sqrt(A->covd[2]) + 2 * bias_k;
+    if (S->tol_set)
+        A->tol_d = fmax(A->tol_d, S->tol);
+    A->c[1] /= u[0];
+    A->gate_ok = A->rms <= A->gate;
+    return ANISO_SUCCESS;
+}
+
+/* The constant: a refit of g with the claimed exponent and log power,
+ * giving a0 -> ln|C| and its tolerance. */
+static int
+asy_fit_constant(step *S, asy_state *A)
+{
+    const size_t n = A->n, m = 1 + ASY_NINV;
+    double cc[1 + ASY_NINV], cv[1 + ASY_NINV], r2;
+    double *X2 = calloc(n * m, sizeof *X2);
+    size_t i, k;
+    int st;
+    if (!X2)
+        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    for (i = 0; i < n; i++) {
+        X2[i * m] = 1;
+        for (k = 0; k < ASY_NINV; k++)
+            X2[i * m + 1 + k] = pow(A->u[0] / A->u[i], (double) (k + 1));
+    }
+    st = lsq(X2, A->g, n, m, cc, cv, &r2);
+    A->a0 = cc[0];
+    A->tol_a = 8 * fmax(r2, A->noise) * sqrt(cv[0]);
+    if (!st) {
+        /* bias: the same fit without its last term, on a packed copy */
+        double cr[1 + ASY_NINV], cvr[1 + ASY_NINV], rr;
+        for (i = 0; i < n; i++)
+            for (k = 0; k < ASY_NINV; k++)
+                X2[i * ASY_NINV + k] = X2[i * m + k];
+        if (!(st = lsq(X2, A->g, n, ASY_NINV, cr, cvr, &rr)))
+            A->tol_a += 2 * fabs(cr[0] - cc[0]);
+    }
+    free(X2);
+    if (S->ctol_set)
+        A->tol_a = fmax(A->tol_a, S->ctol);
+    return st;
+}
+
+/* P as a small fraction (-3/2) when it is one, else in %g. */
+static void
+power_text(double P, char *buf, size_t size)
+{
+    double ab = fabs(P);
+    long num = 0, den;
+    for (den = 1; den <= 1000; den++) {
+        num = lround(ab * (double) den);
+        if (fabs(ab * (double) den - (double) num) < 1e-9)
+            break;
+    }
+    if (den <= 1000 && den > 1)
+        snprintf(buf, size, "%s%ld/%ld", P < 0 ? "-" : "", num, den);
+    else
+        snprintf(buf, size, "%.6g", P);
+}
+
+/* The verdict of a fitted asymptotic step. */
+static void
+asy_verdict(const step *S, const asy_state *A, verdict *v)
+{
+    /* measured exponent: delta along u = |ln V| is -delta in ln V as V -> 0 */
+    const double P = A->P, C = A->C, tol_d = A->tol_d, tol_k = A->tol_k, tol_a = A->tol_a;
+    const int moves = A->moves, gate_ok = A->gate_ok;
+    double delta = A->c[1], kappa = A->c[2], pm = S->to_zero ? P - delta : P + delta;
+    double md = tol_d > 0 ? 1 - fabs(delta) / tol_d : -1;
+    double mk = tol_k > 0 ? 1 - fabs(kappa) / tol_k : -1;
+    double ma = 1, crel = 0, cfit = 0;
+    char ptxt[64], where[200];
+    power_text(P, ptxt, sizeof ptxt);
+    if (moves)
+        snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g (moved out %d time%s "
+                 "from 2^%.6g)", S->var, A->l2lo, A->l2hi, moves, moves == 1 ? "" : "s",
+                 A->first_l2lo);
+    else
+        snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g", S->var, A->l2lo, A->l2hi);
+    if (S->has_coef && gate_ok) {
+        cfit = A->sign * exp(A->a0);
+        crel = fabs(cfit - C) / fabs(C);
+        ma = (C * A->sign > 0 && tol_a > 0) ? 1 - fabs(A->a0 - log(fabs(C))) / tol_a : -1;
+    }
+    if (!gate_ok) {
+        v->undecided = 1;
+        v->pass = 0;
+        v->margin_value = -1;
+    } else if (S->bound_o) {
+        /* O: a strictly faster power, or the same power with at most the
+         * claimed log power (V^P's exponent error along u: delta) */
+        int faster = delta < -tol_d;
+        v->pass = faster || (fabs(delta) <= tol_d && kappa <= tol_k);
+        v->margin_value = faster ? 1 : fmin(md, kappa <= 0 ? 1 : mk);
+        if (!v->pass && v->margin_value >= 0)
+            v->margin_value = -fabs(v->margin_value) - 1e-9;
+    } else {
+        v->pass = md >= 0 && mk >= 0 && (!S->has_coef || ma >= 0);
+        v->margin_value = fmin(md, fmin(mk, S->has_coef ? ma : 1));
+    }
+    v->measured = S->has_coef && gate_ok
+        ? fmt("p=%.9g q=%.5g C=%.9g", pm, S->q + kappa, cfit)
+        : fmt("p=%.9g q=%.5g", pm, S->q + kappa);
+    v->expected = S->has_coef
+        ? fmt("%sp=%s q=%d C=%.9g", S->bound_o ? "O: " : "", ptxt, S->q, C)
+        : fmt("%sp=%s q=%d", S->bound_o ? "O: " : "", ptxt, S->q);
+    v->margin = !gate_ok ? fmt("fit rms %.2g > gate", A->rms) : fmt("%.3f", v->margin_value);
+    v->note = fmt("looked over %s (%zu points, %ld bits); fit g = a + delta u + kappa "
+                  "ln u + sum_j lambda_j u^-j of g = ln|f| - P ln %s - Q ln u, u = |ln "
+                  "%s|: rms %.2g (gate %.2g), delta %.3g (tol %.2g), kappa %.3g (tol "
+                  "%.2g)%s%s", where, A->n, (long) A->pu, S->var, S->var, A->rms, A->gate,
+                  delta, tol_d, kappa, tol_k, S->has_coef ? "; constant relative error " : "",
+                  S->has_coef ? "" : "");
+    if (S->has_coef) {
+        char *nn = fmt("%s%.3g (tol %.2g in ln C)", v->note, crel, tol_a);
+        free(v->note);
+        v->note = nn;
+    }
+    if (A->moved_err) {
+        char *nn = fmt("%s; could not move further out: %s", v->note, A->moved_err);
+        free(v->note);
+        v->note = nn;
+    }
+}
 
 /* f ~ C V^P (ln V)^Q.  Along a geometric sweep of V (u = |ln V|), the
  * normalised g = ln|f| - P ln V - Q ln u is fitted as
@@ -1069,250 +1362,42 @@ lsq(const double *X, const double *g, size_t n, size_t m, double *c, double *cov
 static int
 run_asymptotic(claimfile *cf, step *S, verdict *v)
 {
-    size_t n = S->points < 10 ? 10 : S->points, i, k;
-    const size_t m = 3 + ASY_NINV;
-    mpfr_t *xs = calloc(n, sizeof *xs), *fs = calloc(n, sizeof *fs), t, t2;
-    double *X = calloc(n * m, sizeof *X), *g = calloc(n, sizeof *g), *u = calloc(n, sizeof *u);
-    double P = 0, C = 1, c[3 + ASY_NINV], covd[3 + ASY_NINV], rms = 0, noise = 0, gate = 0;
-    double tol_d = 0, tol_k = 0, tol_a = 0, a0 = 0, se_scale = 0, l2lo = 0, l2hi = 0;
-    double first_l2lo = 0, bias_d = 0, bias_k = 0;
-    mpfr_prec_t pu = S->prec;
-    int st = ANISO_SUCCESS, sign = 0, moves = 0, gate_ok = 0;
-    char *moved_err = NULL;
+    asy_state A;
+    int st;
 
-    if (!xs || !fs || !X || !g || !u) {
-        free(xs);
-        free(fs);
-        free(X);
-        free(g);
-        free(u);
-        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
-    }
-    for (i = 0; i < n; i++) {
-        mpfr_init2(xs[i], 64);
-        mpfr_init2(fs[i], 64);
-    }
-    mpfr_inits2(64, t, t2, (mpfr_ptr) 0);
+    if ((st = asy_alloc(&A, S->points < 10 ? 10 : S->points, S->prec)))
+        return st;
     S->sweep_scale = 1;
-    for (moves = 0; moves <= ASY_MOVES && !st; moves++) {
-        double gmax = 1;
-        S->sweep_scale = pow(4.0, moves);
+    for (A.moves = 0; A.moves <= ASY_MOVES && !st; A.moves++) {
+        double gmax;
+        S->sweep_scale = pow(4.0, A.moves);
         /* g needs f to about 22 digits: the fit works in doubles */
-        st = stable_sweep(cf, S, n, xs, fs, 1e-22, &pu);
-        if (st && moves > 0) {
+        st = stable_sweep(cf, S, A.n, A.xs, A.fs, 1e-22, &A.pu);
+        if (st && A.moves > 0) {
             /* cannot look further out (a limit of the claim's own terms):
              * the last sweep's fit stands, undecided */
             char msg[400];
             snprintf(msg, sizeof msg, "%s", aniso_error_message());
-            free(moved_err);
-            moved_err = fmt("%s", msg);
+            free(A.moved_err);
+            A.moved_err = fmt("%s", msg);
             st = ANISO_SUCCESS;
-            moves--;
+            A.moves--;
             break;
         }
-        if (!st) {
-            mpfr_set_prec(t, pu);
-            mpfr_set_prec(t2, pu);
-            bind_globals(cf, S->expo);
-            bind_globals(cf, S->coef);
-            st = aniso_expr_eval(S->expo, t);
-            P = to_d(t);
-            if (!st)
-                st = aniso_expr_eval(S->coef, t);
-            C = to_d(t);
-        }
-        sign = 0;
-        for (i = 0; i < n && !st; i++) {
-            int sg = mpfr_sgn(fs[i]);
-            if (sg == 0 || !mpfr_number_p(fs[i])) {
-                st = aniso_error(ANISO_EDOM, "the expression is %s at %s = 2^%.6g",
-                                 mpfr_nan_p(fs[i]) ? "NaN" : "zero or infinite", S->var,
-                                 log2_of(xs[i]));
-                break;
-            }
-            if (sign && sg != sign) {
-                st = aniso_error(ANISO_EDOM, "the expression changes sign along the sweep");
-                break;
-            }
-            sign = sg;
-            /* g = ln|f| - P ln V - Q ln u, in MPFR: the terms cancel */
-            mpfr_log(t2, xs[i], MPFR_RNDN);
-            u[i] = fabs(to_d(t2));
-            mpfr_mul_d(t2, t2, P, MPFR_RNDN);
-            mpfr_abs(t, fs[i], MPFR_RNDN);
-            mpfr_log(t, t, MPFR_RNDN);
-            mpfr_sub(t, t, t2, MPFR_RNDN);
-            mpfr_set_d(t2, u[i], MPFR_RNDN);
-            mpfr_log(t2, t2, MPFR_RNDN);
-            mpfr_mul_si(t2, t2, S->q, MPFR_RNDN);
-            mpfr_sub(t, t, t2, MPFR_RNDN);
-            g[i] = to_d(t);
-            if (fabs(g[i]) > gmax)
-                gmax = fabs(g[i]);
-        }
-        if (st)
+        if (st || (st = asy_normalise(cf, S, &A, &gmax)) || (st = asy_fit(S, &A, gmax)))
             break;
-        l2lo = log2_of(xs[0]);
-        l2hi = log2_of(xs[n - 1]);
-        if (moves == 0)
-            first_l2lo = l2lo;
-        /* columns scaled to order 1 (s = u0/u in (0, 1]) for conditioning */
-        for (i = 0; i < n; i++) {
-            double sc = u[0] / u[i];
-            X[i * m + 0] = 1;
-            X[i * m + 1] = u[i] / u[0];
-            X[i * m + 2] = log(u[i] / u[0]);
-            for (k = 0; k < ASY_NINV; k++)
-                X[i * m + 3 + k] = pow(sc, (double) (k + 1));
-        }
-        if ((st = lsq(X, g, n, m, c, covd, &rms)))
-            break;
-        {
-            /* the truncation of the u^-j series biases the fit where the
-             * residual does not show it: the change when the last term is
-             * dropped estimates that bias */
-            double *Xr = malloc(n * (m - 1) * sizeof *Xr), cr[3 + ASY_NINV], cvr[3 + ASY_NINV];
-            double rr;
-            if (!Xr) {
-                st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
-                break;
-            }
-            for (i = 0; i < n; i++)
-                for (k = 0; k + 1 < m; k++)
-                    Xr[i * (m - 1) + k] = X[i * m + k];
-            st = lsq(Xr, g, n, m - 1, cr, cvr, &rr);
-            free(Xr);
-            if (st)
-                break;
-            bias_d = fabs(cr[1] - c[1]) / u[0];
-            bias_k = fabs(cr[2] - c[2]);
-        }
-        /* the noise of g: its rounding to double, and f's own error */
-        noise = 4 * DBL_EPSILON * gmax + 1e-22;
-        gate = 1e3 * noise;
-        se_scale = fmax(rms, noise);
-        tol_d = 8 * se_scale * sqrt(covd[1]) / u[0] + 2 * bias_d;
-        tol_k = 8 * se_scale * sqrt(covd[2]) + 2 * bias_k;
-        if (S->tol_set)
-            tol_d = fmax(tol_d, S->tol);
-        c[1] /= u[0];
-        gate_ok = rms <= gate;
-        if (gate_ok || out_of_time(v))
+        if (A.gate_ok || out_of_time(v))
             break;
     }
-    if (moves > ASY_MOVES)
-        moves = ASY_MOVES;
-    if (!st && gate_ok && S->has_coef) {
-        /* the constant: refit with the claimed exponent and log power */
-        double cc[1 + ASY_NINV], cv[1 + ASY_NINV], r2;
-        double *X2 = calloc(n * (1 + ASY_NINV), sizeof *X2);
-        if (!X2)
-            st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
-        else {
-            for (i = 0; i < n; i++) {
-                X2[i * (1 + ASY_NINV)] = 1;
-                for (k = 0; k < ASY_NINV; k++)
-                    X2[i * (1 + ASY_NINV) + 1 + k] = pow(u[0] / u[i], (double) (k + 1));
-            }
-            st = lsq(X2, g, n, 1 + ASY_NINV, cc, cv, &r2);
-            a0 = cc[0];
-            tol_a = 8 * fmax(r2, noise) * sqrt(cv[0]);
-            if (!st) {
-                /* bias: the same fit without its last term, on a packed copy */
-                double cr[1 + ASY_NINV], cvr[1 + ASY_NINV], rr;
-                for (i = 0; i < n; i++)
-                    for (k = 0; k < ASY_NINV; k++)
-                        X2[i * ASY_NINV + k] = X2[i * (1 + ASY_NINV) + k];
-                if (!(st = lsq(X2, g, n, ASY_NINV, cr, cvr, &rr)))
-                    tol_a += 2 * fabs(cr[0] - cc[0]);
-            }
-            free(X2);
-            if (S->ctol_set)
-                tol_a = fmax(tol_a, S->ctol);
-        }
-    }
+    if (A.moves > ASY_MOVES)
+        A.moves = ASY_MOVES;
+    if (!st && A.gate_ok && S->has_coef)
+        st = asy_fit_constant(S, &A);
     if (st)
         st = verror(v, st, aniso_error_message());
-    else {
-        /* measured exponent: delta along u = |ln V| is -delta in ln V as V -> 0 */
-        double delta = c[1], kappa = c[2], pm = S->to_zero ? P - delta : P + delta;
-        double md = tol_d > 0 ? 1 - fabs(delta) / tol_d : -1;
-        double mk = tol_k > 0 ? 1 - fabs(kappa) / tol_k : -1;
-        double ma = 1, crel = 0, cfit = 0;
-        char ptxt[64], where[200];
-        long num, den;
-        double ab = fabs(P);
-        for (den = 1; den <= 1000; den++) {
-            num = lround(ab * (double) den);
-            if (fabs(ab * (double) den - (double) num) < 1e-9)
-                break;
-        }
-        if (den <= 1000 && den > 1)
-            snprintf(ptxt, sizeof ptxt, "%s%ld/%ld", P < 0 ? "-" : "", num, den);
-        else
-            snprintf(ptxt, sizeof ptxt, "%.6g", P);
-        if (moves)
-            snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g (moved out %d time%s "
-                     "from 2^%.6g)", S->var, l2lo, l2hi, moves, moves == 1 ? "" : "s",
-                     first_l2lo);
-        else
-            snprintf(where, sizeof where, "%.40s = 2^%.6g .. 2^%.6g", S->var, l2lo, l2hi);
-        if (S->has_coef && gate_ok) {
-            cfit = sign * exp(a0);
-            crel = fabs(cfit - C) / fabs(C);
-            ma = (C * sign > 0 && tol_a > 0) ? 1 - fabs(a0 - log(fabs(C))) / tol_a : -1;
-        }
-        if (!gate_ok) {
-            v->undecided = 1;
-            v->pass = 0;
-            v->margin_value = -1;
-        } else if (S->bound_o) {
-            /* O: a strictly faster power, or the same power with at most the
-             * claimed log power (V^P's exponent error along u: delta) */
-            int faster = delta < -tol_d;
-            v->pass = faster || (fabs(delta) <= tol_d && kappa <= tol_k);
-            v->margin_value = faster ? 1 : fmin(md, kappa <= 0 ? 1 : mk);
-            if (!v->pass && v->margin_value >= 0)
-                v->margin_value = -fabs(v->margin_value) - 1e-9;
-        } else {
-            v->pass = md >= 0 && mk >= 0 && (!S->has_coef || ma >= 0);
-            v->margin_value = fmin(md, fmin(mk, S->has_coef ? ma : 1));
-        }
-        v->measured = S->has_coef && gate_ok
-            ? fmt("p=%.9g q=%.5g C=%.9g", pm, S->q + kappa, cfit)
-            : fmt("p=%.9g q=%.5g", pm, S->q + kappa);
-        v->expected = S->has_coef
-            ? fmt("%sp=%s q=%d C=%.9g", S->bound_o ? "O: " : "", ptxt, S->q, C)
-            : fmt("%sp=%s q=%d", S->bound_o ? "O: " : "", ptxt, S->q);
-        v->margin = !gate_ok ? fmt("fit rms %.2g > gate", rms) : fmt("%.3f", v->margin_value);
-        v->note = fmt("looked over %s (%zu points, %ld bits); fit g = a + delta u + kappa "
-                      "ln u + sum_j lambda_j u^-j of g = ln|f| - P ln %s - Q ln u, u = |ln "
-                      "%s|: rms %.2g (gate %.2g), delta %.3g (tol %.2g), kappa %.3g (tol "
-                      "%.2g)%s%s", where, n, (long) pu, S->var, S->var, rms, gate, delta,
-                      tol_d, kappa, tol_k, S->has_coef ? "; constant relative error " : "",
-                      S->has_coef ? "" : "");
-        if (S->has_coef) {
-            char *nn = fmt("%s%.3g (tol %.2g in ln C)", v->note, crel, tol_a);
-            free(v->note);
-            v->note = nn;
-        }
-        if (moved_err) {
-            char *nn = fmt("%s; could not move further out: %s", v->note, moved_err);
-            free(v->note);
-            v->note = nn;
-        }
-    }
-    for (i = 0; i < n; i++) {
-        mpfr_clear(xs[i]);
-        mpfr_clear(fs[i]);
-    }
-    free(xs);
-    free(fs);
-    free(X);
-    free(g);
-    free(u);
-    mpfr_clears(t, t2, (mpfr_ptr) 0);
-    free(moved_err);
+    else
+        asy_verdict(S, &A, v);
+    asy_free(&A);
     return st;
 }
 

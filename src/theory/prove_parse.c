@@ -375,6 +375,141 @@ parse_for(const pctx *P, step *S, size_t i, size_t b)
     }
 }
 
+/* Whether s[i, we) is the word w. */
+static int
+word_is(const char *s, size_t i, size_t we, const char *w)
+{
+    return we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0;
+}
+
+/* tol X [rel|abs]; `we` is the end of the keyword. */
+static int
+parse_tol_clause(const pctx *P, step *S, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    double v;
+    int st;
+    size_t e = skipws(s, we), ne = e;
+    while (ne < b && s[ne] != ' ' && s[ne] != '\t')
+        ne++;
+    if ((st = parse_number_at(P, e, ne, &v)))
+        return st;
+    if (!(v > 0))
+        return perr(P, e, "tol must be > 0");
+    S->tol = v;
+    S->tol_set = 1;
+    e = skipws(s, ne);
+    if (e < b) {
+        size_t w2 = word_end(s, e);
+        if (w2 - e == 3 && strncmp(s + e, "rel", 3) == 0)
+            S->rel = 1;
+        else if (w2 - e == 3 && strncmp(s + e, "abs", 3) == 0)
+            S->rel = 0;
+        else
+            return perr(P, e, "expected 'rel' or 'abs' after the tolerance");
+        if (skipws(s, w2) < b)
+            return perr(P, skipws(s, w2), "unexpected text after the tolerance");
+    }
+    return ANISO_SUCCESS;
+}
+
+/* certify auto|require|off; kw is the keyword's offset, we its end. */
+static int
+parse_certify_clause(const pctx *P, step *S, size_t kw, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    size_t e = skipws(s, we), w2 = word_end(s, e);
+    if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
+        return perr(P, kw, "certify applies to identity and inequality steps only");
+    if (w2 - e == 4 && strncmp(s + e, "auto", 4) == 0)
+        S->certify = CERT_AUTO;
+    else if (w2 - e == 7 && strncmp(s + e, "require", 7) == 0)
+        S->certify = CERT_REQUIRE;
+    else if (w2 - e == 3 && strncmp(s + e, "off", 3) == 0)
+        S->certify = CERT_OFF;
+    else
+        return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
+    if (skipws(s, w2) < b)
+        return perr(P, skipws(s, w2), "unexpected text after certify");
+    return ANISO_SUCCESS;
+}
+
+/* The clauses of one number: precision, points, seed, samples, z, detect,
+ * ctol (the keyword is s[i, we)). */
+static int
+parse_number_clause(const pctx *P, step *S, size_t i, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    double v;
+    int st;
+#define KW(w) word_is(s, i, we, w)
+    if ((st = parse_number_at(P, we, b, &v)))
+        return st;
+    if (KW("precision")) {
+        if (v < 32 || v > 65536 || v != floor(v))
+            return perr(P, we, "precision must be a whole number of bits in 32..65536");
+        S->prec = (mpfr_prec_t) v;
+    } else if (KW("points")) {
+        if (v < 1 || v > 100000 || v != floor(v))
+            return perr(P, we, "points must be a whole number in 1..100000");
+        S->points = (size_t) v;
+    } else if (KW("seed")) {
+        /* 2^53: every integer below it is exact in a double and fits
+         * an unsigned long, so the conversion is defined */
+        if (v < 0 || v != floor(v) || v > 9007199254740992.0)
+            return perr(P, we, "seed must be an integer in 0..2^53");
+        S->seed = (unsigned long) v;
+    } else if (KW("samples")) {
+        if (v < 10 || v > 1e8 || v != floor(v))
+            return perr(P, we, "samples must be a whole number in 10..1e8");
+        S->samples = (size_t) v;
+    } else if (KW("z")) {
+        if (!(v > 0))
+            return perr(P, we, "z must be > 0");
+        S->z = v;
+    } else if (KW("detect")) {
+        if (!(v > 0 && v < 1))
+            return perr(P, we, "detect must be a relative deviation in (0, 1), e.g. 0.01");
+        S->detect = v;
+    } else {
+        if (!(v > 0))
+            return perr(P, we, "ctol must be > 0");
+        S->ctol = v;
+        S->ctol_set = 1;
+    }
+#undef KW
+    return ANISO_SUCCESS;
+}
+
+/* as VAR -> 0|inf */
+static int
+parse_as_clause(const pctx *P, step *S, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    size_t e = skipws(s, we), w2 = word_end(s, e), t;
+    if (w2 == e)
+        return perr(P, e, "expected 'as VAR -> 0' or 'as VAR -> inf'");
+    free(S->var);
+    S->var = strndup(s + e, w2 - e);
+    if (!S->var)
+        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    t = skipws(s, w2);
+    if (strncmp(s + t, "->", 2) != 0)
+        return perr(P, t, "expected '->' after the variable");
+    t = skipws(s, t + 2);
+    w2 = word_end(s, t);
+    if (w2 - t == 3 && strncmp(s + t, "inf", 3) == 0)
+        S->to_zero = 0;
+    else if (w2 - t == 1 && s[t] == '0')
+        S->to_zero = 1;
+    else
+        return perr(P, t, "the limit point must be 0 or inf");
+    if (skipws(s, w2) < b)
+        return perr(P, skipws(s, w2), "unexpected text after the limit");
+    return ANISO_SUCCESS;
+}
+
+/* One clause of a step, s[a, b): a keyword and its arguments. */
 static int
 parse_clause(const pctx *P, step *S, size_t a, size_t b)
 {
@@ -383,49 +518,13 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
     size_t kw = i;
     double v;
     int st;
-#define KW(w) (we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0)
+#define KW(w) word_is(s, i, we, w)
     if (KW("for"))
         return parse_for(P, S, we, b);
-    if (KW("tol")) {
-        size_t e = skipws(s, we), ne = e;
-        while (ne < b && s[ne] != ' ' && s[ne] != '\t')
-            ne++;
-        if ((st = parse_number_at(P, e, ne, &v)))
-            return st;
-        if (!(v > 0))
-            return perr(P, e, "tol must be > 0");
-        S->tol = v;
-        S->tol_set = 1;
-        e = skipws(s, ne);
-        if (e < b) {
-            size_t w2 = word_end(s, e);
-            if (w2 - e == 3 && strncmp(s + e, "rel", 3) == 0)
-                S->rel = 1;
-            else if (w2 - e == 3 && strncmp(s + e, "abs", 3) == 0)
-                S->rel = 0;
-            else
-                return perr(P, e, "expected 'rel' or 'abs' after the tolerance");
-            if (skipws(s, w2) < b)
-                return perr(P, skipws(s, w2), "unexpected text after the tolerance");
-        }
-        return ANISO_SUCCESS;
-    }
-    if (KW("certify")) {
-        size_t e = skipws(s, we), w2 = word_end(s, e);
-        if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
-            return perr(P, kw, "certify applies to identity and inequality steps only");
-        if (w2 - e == 4 && strncmp(s + e, "auto", 4) == 0)
-            S->certify = CERT_AUTO;
-        else if (w2 - e == 7 && strncmp(s + e, "require", 7) == 0)
-            S->certify = CERT_REQUIRE;
-        else if (w2 - e == 3 && strncmp(s + e, "off", 3) == 0)
-            S->certify = CERT_OFF;
-        else
-            return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
-        if (skipws(s, w2) < b)
-            return perr(P, skipws(s, w2), "unexpected text after certify");
-        return ANISO_SUCCESS;
-    }
+    if (KW("tol"))
+        return parse_tol_clause(P, S, we, b);
+    if (KW("certify"))
+        return parse_certify_clause(P, S, kw, we, b);
     if (KW("boxes")) {
         if ((st = parse_number_at(P, we, b, &v)))
             return st;
@@ -435,66 +534,10 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         return ANISO_SUCCESS;
     }
     if (KW("precision") || KW("points") || KW("seed") || KW("samples") || KW("z")
-        || KW("ctol") || KW("detect")) {
-        if ((st = parse_number_at(P, we, b, &v)))
-            return st;
-        if (KW("precision")) {
-            if (v < 32 || v > 65536 || v != floor(v))
-                return perr(P, we, "precision must be a whole number of bits in 32..65536");
-            S->prec = (mpfr_prec_t) v;
-        } else if (KW("points")) {
-            if (v < 1 || v > 100000 || v != floor(v))
-                return perr(P, we, "points must be a whole number in 1..100000");
-            S->points = (size_t) v;
-        } else if (KW("seed")) {
-            /* 2^53: every integer below it is exact in a double and fits
-             * an unsigned long, so the conversion is defined */
-            if (v < 0 || v != floor(v) || v > 9007199254740992.0)
-                return perr(P, we, "seed must be an integer in 0..2^53");
-            S->seed = (unsigned long) v;
-        } else if (KW("samples")) {
-            if (v < 10 || v > 1e8 || v != floor(v))
-                return perr(P, we, "samples must be a whole number in 10..1e8");
-            S->samples = (size_t) v;
-        } else if (KW("z")) {
-            if (!(v > 0))
-                return perr(P, we, "z must be > 0");
-            S->z = v;
-        } else if (KW("detect")) {
-            if (!(v > 0 && v < 1))
-                return perr(P, we, "detect must be a relative deviation in (0, 1), e.g. 0.01");
-            S->detect = v;
-        } else {
-            if (!(v > 0))
-                return perr(P, we, "ctol must be > 0");
-            S->ctol = v;
-            S->ctol_set = 1;
-        }
-        return ANISO_SUCCESS;
-    }
-    if (KW("as")) {
-        size_t e = skipws(s, we), w2 = word_end(s, e), t;
-        if (w2 == e)
-            return perr(P, e, "expected 'as VAR -> 0' or 'as VAR -> inf'");
-        free(S->var);
-        S->var = strndup(s + e, w2 - e);
-        if (!S->var)
-            return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
-        t = skipws(s, w2);
-        if (strncmp(s + t, "->", 2) != 0)
-            return perr(P, t, "expected '->' after the variable");
-        t = skipws(s, t + 2);
-        w2 = word_end(s, t);
-        if (w2 - t == 3 && strncmp(s + t, "inf", 3) == 0)
-            S->to_zero = 0;
-        else if (w2 - t == 1 && s[t] == '0')
-            S->to_zero = 1;
-        else
-            return perr(P, t, "the limit point must be 0 or inf");
-        if (skipws(s, w2) < b)
-            return perr(P, skipws(s, w2), "unexpected text after the limit");
-        return ANISO_SUCCESS;
-    }
+        || KW("ctol") || KW("detect"))
+        return parse_number_clause(P, S, i, we, b);
+    if (KW("as"))
+        return parse_as_clause(P, S, we, b);
     if (KW("over")) {
         size_t next, lo_off, hi_off;
         aniso_expr_free(S->over_lo);
