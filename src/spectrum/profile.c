@@ -614,6 +614,139 @@ aniso_profile_cone_size(size_t n, const aniso_profile_options *opt)
     return (size_t) floor((double) cone_window(&o, n) / shell);
 }
 
+static void
+cone_state_free(cone_state *cs)
+{
+    size_t a;
+    if (cs->members)
+        for (a = 0; a < cs->count; a++)
+            free(cs->members[a]);
+    if (cs->bin)
+        for (a = 0; a < cs->count; a++)
+            free(cs->bin[a]);
+    free(cs->members);
+    free(cs->bin);
+    free(cs->nmem);
+    free(cs->acc);
+}
+
+/* The members of cone a: the frequencies of the half plane v > 0 or
+ * (v = 0, u > 0) with |nu| < nshell * shell within h degrees of `angle`,
+ * in cs->members[a] (half-plane indices) and cs->bin[a] (their shells);
+ * cnt and rs (nshell each, zeroed) get each shell's count and sum of
+ * |nu|. */
+static int
+cone_collect(cone_state *cs, size_t a, double angle, double h, double shell, size_t nshell,
+             size_t *cnt, double *rs)
+{
+    const size_t K = cs->K;
+    size_t cap = 64, m = 0;
+    long u, v;
+    cs->members[a] = malloc(sizeof(size_t) * cap);
+    cs->bin[a] = malloc(sizeof(size_t) * cap);
+    if (!cs->members[a] || !cs->bin[a])
+        return aniso_error(ANISO_ENOMEM, "profile: out of memory");
+    for (u = -(long) K; u <= (long) K; u++)
+        for (v = 0; v <= (long) K; v++) {
+            double rho, ang;
+            size_t b;
+            if (v == 0 && u <= 0)
+                continue;
+            rho = sqrt((double) (u * u + v * v));
+            b = (size_t) floor(rho / shell);
+            if (b >= nshell)
+                continue;
+            ang = atan2((double) v, (double) u) * 180.0 / M_PI;
+            if (angle_distance(ang, angle) > h + 1e-9)
+                continue;
+            if (m == cap) {
+                size_t *nm, *nbn;
+                cap *= 2;
+                nm = realloc(cs->members[a], sizeof(size_t) * cap);
+                if (nm)
+                    cs->members[a] = nm;
+                nbn = realloc(cs->bin[a], sizeof(size_t) * cap);
+                if (nbn)
+                    cs->bin[a] = nbn;
+                if (!nm || !nbn)
+                    return aniso_error(ANISO_ENOMEM, "profile: out of memory");
+            }
+            cs->members[a][m] = (size_t) (u + (long) K) * (K + 1) + (size_t) v;
+            cs->bin[a][m] = b;
+            cnt[b]++;
+            rs[b] += rho;
+            m++;
+        }
+    cs->nmem[a] = m;
+    return ANISO_SUCCESS;
+}
+
+/* The profile of cone a over its non-empty shells (cnt, rs from
+ * cone_collect), for R realisations: cs->prof[a], with cs->bin[a]
+ * renumbered to the kept shells.  raw_bin and raw_rho are scratch of
+ * nshell entries. */
+static int
+cone_profile(cone_state *cs, size_t a, size_t nshell, const size_t *cnt, const double *rs,
+             size_t R, size_t *raw_bin, double *raw_rho)
+{
+    aniso_profile *p;
+    size_t i, nb = 0;
+    /* compact the non-empty shells */
+    for (i = 0; i < nshell; i++)
+        if (cnt[i]) {
+            raw_bin[i] = nb;
+            raw_rho[nb] = rs[i] / (double) cnt[i];
+            nb++;
+        }
+    p = cs->prof[a] = profile_alloc(nb, R);
+    if (!p)
+        return aniso_error(ANISO_ENOMEM, "profile: out of memory");
+    for (i = 0; i < nshell; i++)
+        if (cnt[i]) {
+            p->rho[raw_bin[i]] = raw_rho[raw_bin[i]];
+            p->count[raw_bin[i]] = (double) cnt[i];
+        }
+    for (i = 0; i < cs->nmem[a]; i++)
+        cs->bin[a][i] = raw_bin[cs->bin[a][i]];
+    return ANISO_SUCCESS;
+}
+
+/* Fill the cone profiles of cs from one pass over the periodograms of ps
+ * (window cs->K) and average them over the realisations. */
+static int
+cone_measure(cone_state *cs, const aniso_pointset *ps, const aniso_profile_options *o)
+{
+    const size_t n = aniso_pointset_n(ps), d = aniso_pointset_dim(ps);
+    const size_t R = aniso_pointset_realizations(ps);
+    aniso_spectrum_options so = aniso_spectrum_options_default(cs->K);
+    aniso_spectrum_plan *plan = NULL;
+    size_t a;
+    int st;
+    so.dims[0] = o->dims[0];
+    so.dims[1] = o->dims[1];
+    so.path = o->path;
+    so.tol = o->tol;
+    if ((st = aniso_spectrum_plan_alloc(&so, n, d, &plan))
+        || (st = aniso_spectrum_execute_each(plan, ps, cone_each, cs, NULL))) {
+        aniso_spectrum_plan_free(plan);
+        return st;
+    }
+    for (a = 0; a < cs->count; a++) {
+        aniso_profile *p = cs->prof[a];
+        size_t b, r;
+        p->path = aniso_spectrum_plan_path(plan);
+        p->error_bound = aniso_spectrum_plan_error_bound(plan);
+        for (b = 0; b < p->nbins; b++) {
+            double s = 0.0;
+            for (r = 0; r < R; r++)
+                s += p->each[r * p->nbins + b];
+            p->mean[b] = s / (double) R;
+        }
+    }
+    aniso_spectrum_plan_free(plan);
+    return ANISO_SUCCESS;
+}
+
 int
 aniso_profile_cones(const aniso_pointset *ps, const double *angles, size_t count,
                     const aniso_profile_options *opt, aniso_profile **out)
@@ -621,14 +754,11 @@ aniso_profile_cones(const aniso_pointset *ps, const double *angles, size_t count
     aniso_profile_options o = opt ? *opt : aniso_profile_options_default();
     const size_t n = ps ? aniso_pointset_n(ps) : 0, d = ps ? aniso_pointset_dim(ps) : 0;
     const size_t R = ps ? aniso_pointset_realizations(ps) : 0;
-    aniso_spectrum_options so;
-    aniso_spectrum_plan *plan = NULL;
     cone_state cs;
-    size_t K, nshell, a, i;
+    size_t K, nshell, a;
     double h, shell;
     size_t *raw_bin = NULL;
     double *raw_rho = NULL;
-    long u, v;
     int st = ANISO_SUCCESS;
 
     for (a = 0; a < count; a++)
@@ -660,121 +790,28 @@ aniso_profile_cones(const aniso_pointset *ps, const double *angles, size_t count
         st = aniso_error(ANISO_ENOMEM, "profile: out of memory");
         goto done;
     }
-    /* membership: half plane v > 0 or (v = 0, u > 0), |nu| < nshell * shell */
-    for (a = 0; a < count; a++) {
-        size_t cap = 64, m = 0, nb = 0, *cnt;
-        double *rs;
-        cs.members[a] = malloc(sizeof(size_t) * cap);
-        cs.bin[a] = malloc(sizeof(size_t) * cap);
-        cnt = calloc(nshell, sizeof(size_t));
-        rs = calloc(nshell, sizeof(double));
-        if (!cs.members[a] || !cs.bin[a] || !cnt || !rs) {
-            free(cnt);
-            free(rs);
+    for (a = 0; a < count && !st; a++) {
+        size_t *cnt = calloc(nshell, sizeof(size_t));
+        double *rs = calloc(nshell, sizeof(double));
+        if (!cnt || !rs)
             st = aniso_error(ANISO_ENOMEM, "profile: out of memory");
-            goto done;
+        else if (!(st = cone_collect(&cs, a, angles[a], h, shell, nshell, cnt, rs))
+                 && !(st = cone_profile(&cs, a, nshell, cnt, rs, R, raw_bin, raw_rho))) {
+            out[a]->n = n;
+            out[a]->d = d;
+            out[a]->lattice = 0;
+            out[a]->angle = angles[a];
+            out[a]->half_angle = h;
+            out[a]->dims[0] = o.dims[0];
+            out[a]->dims[1] = o.dims[1];
         }
-        for (u = -(long) K; u <= (long) K; u++)
-            for (v = 0; v <= (long) K; v++) {
-                double rho, ang;
-                size_t b;
-                if (v == 0 && u <= 0)
-                    continue;
-                rho = sqrt((double) (u * u + v * v));
-                b = (size_t) floor(rho / shell);
-                if (b >= nshell)
-                    continue;
-                ang = atan2((double) v, (double) u) * 180.0 / M_PI;
-                if (angle_distance(ang, angles[a]) > h + 1e-9)
-                    continue;
-                if (m == cap) {
-                    size_t *nm, *nbn;
-                    cap *= 2;
-                    nm = realloc(cs.members[a], sizeof(size_t) * cap);
-                    if (nm)
-                        cs.members[a] = nm;
-                    nbn = realloc(cs.bin[a], sizeof(size_t) * cap);
-                    if (nbn)
-                        cs.bin[a] = nbn;
-                    if (!nm || !nbn) {
-                        free(cnt);
-                        free(rs);
-                        st = aniso_error(ANISO_ENOMEM, "profile: out of memory");
-                        goto done;
-                    }
-                }
-                cs.members[a][m] = (size_t) (u + (long) K) * (K + 1) + (size_t) v;
-                cs.bin[a][m] = b;
-                cnt[b]++;
-                rs[b] += rho;
-                m++;
-            }
-        cs.nmem[a] = m;
-        /* compact the non-empty shells */
-        for (i = 0; i < nshell; i++)
-            if (cnt[i]) {
-                raw_bin[i] = nb;
-                raw_rho[nb] = rs[i] / (double) cnt[i];
-                nb++;
-            }
-        out[a] = profile_alloc(nb, R);
-        if (!out[a]) {
-            free(cnt);
-            free(rs);
-            st = aniso_error(ANISO_ENOMEM, "profile: out of memory");
-            goto done;
-        }
-        for (i = 0; i < nshell; i++)
-            if (cnt[i]) {
-                out[a]->rho[raw_bin[i]] = raw_rho[raw_bin[i]];
-                out[a]->count[raw_bin[i]] = (double) cnt[i];
-            }
-        for (i = 0; i < m; i++)
-            cs.bin[a][i] = raw_bin[cs.bin[a][i]];
         free(cnt);
         free(rs);
-        out[a]->n = n;
-        out[a]->d = d;
-        out[a]->lattice = 0;
-        out[a]->angle = angles[a];
-        out[a]->half_angle = h;
-        out[a]->dims[0] = o.dims[0];
-        out[a]->dims[1] = o.dims[1];
     }
-
-    so = aniso_spectrum_options_default(K);
-    so.dims[0] = o.dims[0];
-    so.dims[1] = o.dims[1];
-    so.path = o.path;
-    so.tol = o.tol;
-    if ((st = aniso_spectrum_plan_alloc(&so, n, d, &plan)))
-        goto done;
-    if ((st = aniso_spectrum_execute_each(plan, ps, cone_each, &cs, NULL)))
-        goto done;
-    for (a = 0; a < count; a++) {
-        aniso_profile *p = out[a];
-        size_t b, r;
-        p->path = aniso_spectrum_plan_path(plan);
-        p->error_bound = aniso_spectrum_plan_error_bound(plan);
-        for (b = 0; b < p->nbins; b++) {
-            double s = 0.0;
-            for (r = 0; r < R; r++)
-                s += p->each[r * p->nbins + b];
-            p->mean[b] = s / (double) R;
-        }
-    }
+    if (!st)
+        st = cone_measure(&cs, ps, &o);
 done:
-    aniso_spectrum_plan_free(plan);
-    if (cs.members)
-        for (a = 0; a < count; a++)
-            free(cs.members[a]);
-    if (cs.bin)
-        for (a = 0; a < count; a++)
-            free(cs.bin[a]);
-    free(cs.members);
-    free(cs.bin);
-    free(cs.nmem);
-    free(cs.acc);
+    cone_state_free(&cs);
     free(raw_bin);
     free(raw_rho);
     if (st)

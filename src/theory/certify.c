@@ -349,6 +349,50 @@ initial_box(claimfile *cf, step *S, arf_struct *b, double *w0)
     return st;
 }
 
+/* Split box b in two along dimension sd at its midpoint (mid + sd is
+ * overwritten) and append both halves to the queue q[*head, *tail),
+ * compacting or growing it as needed.  On failure b is freed. */
+static int
+queue_split(const step *S, arf_struct ***qp, size_t *head, size_t *tail, size_t *cap,
+            arf_struct *b, arf_struct *mid, long sd)
+{
+    const size_t np = S->nparams;
+    arf_struct **q = *qp, *c;
+    size_t k;
+    if (*tail + 2 > *cap) {
+        /* compact the queue, then grow it */
+        arf_struct **nq;
+        memmove(q, q + *head, (*tail - *head) * sizeof *q);
+        *tail -= *head;
+        *head = 0;
+        if (*tail + 2 > *cap) {
+            nq = realloc(q, 2 * *cap * sizeof *q);
+            if (!nq) {
+                box_free(b, np);
+                return ANISO_ENOMEM;
+            }
+            *qp = q = nq;
+            *cap *= 2;
+        }
+    }
+    c = box_new(np);
+    if (!c) {
+        box_free(b, np);
+        return ANISO_ENOMEM;
+    }
+    for (k = 0; k < 2 * np; k++)
+        arf_set(c + k, b + k);
+    box_mid(S, b, mid + sd, (size_t) sd);
+    /* b keeps [lo, mid], c gets [mid, hi] ([mid + 1, hi] on integers) */
+    arf_set(b + 2 * sd + 1, mid + sd);
+    arf_set(c + 2 * sd, mid + sd);
+    if (S->params[sd].mode == R_INT)
+        arf_add_ui(c + 2 * sd, c + 2 * sd, 1, ARF_PREC_EXACT, ARF_RND_DOWN);
+    q[(*tail)++] = b;
+    q[(*tail)++] = c;
+    return ANISO_SUCCESS;
+}
+
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
@@ -431,41 +475,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             box_free(b, np);
             continue;
         }
-        if (tail + 2 > cap) {
-            /* compact the queue, then grow it */
-            arf_struct **nq;
-            memmove(q, q + head, (tail - head) * sizeof *q);
-            tail -= head;
-            head = 0;
-            if (tail + 2 > cap) {
-                nq = realloc(q, 2 * cap * sizeof *q);
-                if (!nq) {
-                    box_free(b, np);
-                    st = ANISO_ENOMEM;
-                    goto done;
-                }
-                q = nq;
-                cap *= 2;
-            }
-        }
-        {
-            arf_struct *c = box_new(np);
-            if (!c) {
-                box_free(b, np);
-                st = ANISO_ENOMEM;
-                goto done;
-            }
-            for (k = 0; k < 2 * np; k++)
-                arf_set(c + k, b + k);
-            box_mid(S, b, mid + sd, (size_t) sd);
-            /* b keeps [lo, mid], c gets [mid, hi] ([mid + 1, hi] on integers) */
-            arf_set(b + 2 * sd + 1, mid + sd);
-            arf_set(c + 2 * sd, mid + sd);
-            if (S->params[sd].mode == R_INT)
-                arf_add_ui(c + 2 * sd, c + 2 * sd, 1, ARF_PREC_EXACT, ARF_RND_DOWN);
-            q[tail++] = b;
-            q[tail++] = c;
-        }
+        if ((st = queue_split(S, &q, &head, &tail, &cap, b, mid, sd)))
+            goto done;
     }
     if (r->outcome == CERT_UNDECIDED) {
         r->left += tail - head;
