@@ -47,9 +47,6 @@ EXTRA_DIST += lib.sh test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.s
 EXTRA_DIST += test_sched_mpi.sh test_mpi.sh test_sched_mpi.c
 if HAVE_MPI
 AM_TESTS_ENVIRONMENT += MPIRUN='$(MPIRUN)'; export MPIRUN;
-check_PROGRAMS += test_sched_mpi
-test_sched_mpi_SOURCES = test_sched_mpi.c
-test_sched_mpi_LDADD = $(top_builddir)/src/libaniso.la $(GSL_LIBS) $(MPFR_LIBS) -lm
 TESTS += test_sched_mpi.sh test_mpi.sh
 endif
 
@@ -63,6 +60,12 @@ libtestutil_la_SOURCES = testutil.c
 
 check_PROGRAMS += test_error test_rng test_pointset test_transform test_sched
 TESTS += test_error test_rng test_pointset test_transform test_sched
+# test_sched_mpi takes its items from the shared test library, so it is
+# built where that library is (without Check, test_sched_mpi.sh skips).
+if HAVE_MPI
+check_PROGRAMS += test_sched_mpi
+test_sched_mpi_SOURCES = test_sched_mpi.c
+endif
 
 include samplers.am
 include theory.am

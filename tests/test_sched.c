@@ -12,46 +12,22 @@
 #endif
 #include <string.h>
 
-#include <gsl/gsl_rng.h>
-
 #include "core/error.h"
-#include "core/rng.h"
 #include "core/sched.h"
-
-typedef struct {
-    double sum;
-    unsigned long first;
-    int nested;
-} block;
-
-/* An item whose result depends only on its index: 1000 draws from the
- * stream (seed 5, item). */
-static int
-draw_item(void *ctx, size_t item, void *result)
-{
-    block *b = result;
-    gsl_rng *r = aniso_rng_alloc(5, item);
-    int i;
-
-    (void) ctx;
-    b->first = gsl_rng_get(r);
-    for (i = 0; i < 1000; i++)
-        b->sum += gsl_rng_uniform(r);
-    b->nested = aniso_sched_in_item();
-    gsl_rng_free(r);
-    return 0;
-}
+#include "testutil.h"
 
 START_TEST(test_same_bits_any_threads)
 {
     enum { N = 97 };
-    static block one[N], two[N];
+    static testutil_block one[N], two[N];
     size_t k;
 
     omp_set_num_threads(1);
-    ck_assert_int_eq(aniso_sched_run(N, sizeof(block), draw_item, NULL, one), 0);
+    ck_assert_int_eq(aniso_sched_run(N, sizeof(testutil_block), testutil_draw_item, NULL, one),
+                     0);
     omp_set_num_threads(2);
-    ck_assert_int_eq(aniso_sched_run(N, sizeof(block), draw_item, NULL, two), 0);
+    ck_assert_int_eq(aniso_sched_run(N, sizeof(testutil_block), testutil_draw_item, NULL, two),
+                     0);
     ck_assert(memcmp(one, two, sizeof one) == 0);
     for (k = 0; k < N; k++)
         ck_assert_int_eq(one[k].nested, 1);
@@ -89,34 +65,17 @@ START_TEST(test_lowest_failure_wins)
 }
 END_TEST
 
-/* An item that runs its own items: they run serially inside it, and give
- * what a top-level call gives. */
-static int
-outer_item(void *ctx, size_t item, void *result)
-{
-    block inner[5];
-    size_t k;
-    double *sum = result;
-
-    (void) ctx;
-    (void) item;
-    if (aniso_sched_run(5, sizeof(block), draw_item, NULL, inner))
-        return 1;
-    for (k = 0; k < 5; k++)
-        *sum += inner[k].sum;
-    return 0;
-}
-
 START_TEST(test_nested_serial)
 {
     double sums[8];
-    block top[5];
+    testutil_block top[5];
     double want = 0;
     size_t k;
 
     omp_set_num_threads(2);
-    ck_assert_int_eq(aniso_sched_run(8, sizeof(double), outer_item, NULL, sums), 0);
-    ck_assert_int_eq(aniso_sched_run(5, sizeof(block), draw_item, NULL, top), 0);
+    ck_assert_int_eq(aniso_sched_run(8, sizeof(double), testutil_outer_item, NULL, sums), 0);
+    ck_assert_int_eq(aniso_sched_run(5, sizeof(testutil_block), testutil_draw_item, NULL, top),
+                     0);
     for (k = 0; k < 5; k++)
         want += top[k].sum;
     for (k = 0; k < 8; k++)
@@ -129,12 +88,10 @@ START_TEST(test_single_process_defaults)
     ck_assert_int_eq(aniso_sched_init(NULL, NULL), 0);
     ck_assert_int_eq(aniso_sched_size() >= 1, 1);
     ck_assert_int_eq(aniso_sched_is_root(), aniso_sched_rank() == 0);
-    ck_assert_int_eq(aniso_sched_run(0, 8, draw_item, NULL, NULL), 0);
+    ck_assert_int_eq(aniso_sched_run(0, 8, testutil_draw_item, NULL, NULL), 0);
     ck_assert_int_ne(aniso_sched_run(3, 8, NULL, NULL, NULL), 0);
 }
 END_TEST
-
-#include "testutil.h"
 
 int
 main(void)

@@ -6,7 +6,8 @@
  * process, that the lowest failing item's status and message reach every
  * rank whichever rank ran it, that nested and parallel-region calls run
  * locally, and that only the root leaves a file.  Not a Check suite: Check
- * forks each test, and a forked child cannot use its parent's MPI.
+ * forks each test, and a forked child cannot use its parent's MPI (the
+ * items come from the shared test library, testutil.c).
  * Each rank exits 0 only if all its checks passed; the root prints
  * "N passed, M failed". */
 #include <config.h>
@@ -18,12 +19,10 @@
 #include <omp.h>
 #endif
 
-#include <gsl/gsl_rng.h>
-
 #include "core/error.h"
 #include "core/outfile.h"
-#include "core/rng.h"
 #include "core/sched.h"
+#include "testutil.h"
 
 static int pass, fail;
 
@@ -39,30 +38,6 @@ static int pass, fail;
         }                                                                                     \
     } while (0)
 
-typedef struct {
-    double sum;
-    unsigned long first;
-    int nested;
-    int pad;
-} block;
-
-/* A result that depends only on the item: 1000 draws from (seed 5, item). */
-static int
-draw_item(void *ctx, size_t item, void *result)
-{
-    block *b = result;
-    gsl_rng *r = aniso_rng_alloc(5, item);
-    int i;
-
-    (void) ctx;
-    b->first = gsl_rng_get(r);
-    for (i = 0; i < 1000; i++)
-        b->sum += gsl_rng_uniform(r);
-    b->nested = aniso_sched_in_item();
-    gsl_rng_free(r);
-    return 0;
-}
-
 /* Items 31 (rank 1 of 2, by the cyclic deal) and 70 (rank 0) fail. */
 static int
 fail_item(void *ctx, size_t item, void *result)
@@ -74,23 +49,6 @@ fail_item(void *ctx, size_t item, void *result)
     if (item == 31)
         return aniso_error(ANISO_EINVAL, "item %zu failed on rank %d", item,
                            aniso_sched_rank());
-    return 0;
-}
-
-/* An item that cuts its own work into items: they run inside it. */
-static int
-outer_item(void *ctx, size_t item, void *result)
-{
-    block inner[5];
-    double *sum = result;
-    size_t k;
-
-    (void) ctx;
-    (void) item;
-    if (aniso_sched_run(5, sizeof(block), draw_item, NULL, inner))
-        return ANISO_EINTERNAL;
-    for (k = 0; k < 5; k++)
-        *sum += inner[k].sum;
     return 0;
 }
 
@@ -130,19 +88,19 @@ static void
 test_same_bits(void)
 {
     enum { N = 97 };
-    static block got[N], want[N];
+    static testutil_block got[N], want[N];
     size_t k;
     int t;
 
     for (k = 0; k < N; k++)
-        draw_item(NULL, k, &want[k]);
+        testutil_draw_item(NULL, k, &want[k]);
     for (t = 1; t <= 2; t++) {
 #ifdef _OPENMP
         omp_set_num_threads(t);
 #endif
         memset(got, 0xAB, sizeof got);
-        CHECK(aniso_sched_run(N, sizeof(block), draw_item, NULL, got) == 0, "run failed: %s",
-              aniso_error_message());
+        CHECK(aniso_sched_run(N, sizeof(testutil_block), testutil_draw_item, NULL, got) == 0,
+              "run failed: %s", aniso_error_message());
         for (k = 0; k < N; k++) {
             CHECK(got[k].sum == want[k].sum && got[k].first == want[k].first,
                   "item %zu differs (threads %d)", k, t);
@@ -218,12 +176,14 @@ static void
 test_nested(void)
 {
     double sums[8];
-    block top[5];
+    testutil_block top[5];
     double want = 0;
     size_t k;
 
-    CHECK(aniso_sched_run(8, sizeof(double), outer_item, NULL, sums) == 0, "nested run failed");
-    CHECK(aniso_sched_run(5, sizeof(block), draw_item, NULL, top) == 0, "run failed");
+    CHECK(aniso_sched_run(8, sizeof(double), testutil_outer_item, NULL, sums) == 0,
+          "nested run failed");
+    CHECK(aniso_sched_run(5, sizeof(testutil_block), testutil_draw_item, NULL, top) == 0,
+          "run failed");
     for (k = 0; k < 5; k++)
         want += top[k].sum;
     for (k = 0; k < 8; k++)
@@ -242,13 +202,13 @@ test_parallel_region(void)
 #endif
 #pragma omp parallel reduction(+ : bad)
     {
-        block b[6], w;
+        testutil_block b[6], w;
         size_t k;
-        if (aniso_sched_run(6, sizeof(block), draw_item, NULL, b))
+        if (aniso_sched_run(6, sizeof(testutil_block), testutil_draw_item, NULL, b))
             bad++;
         for (k = 0; k < 6; k++) {
             memset(&w, 0, sizeof w);
-            draw_item(NULL, k, &w);
+            testutil_draw_item(NULL, k, &w);
             if (b[k].sum != w.sum)
                 bad++;
         }

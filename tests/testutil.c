@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/pointset.h"
 #include "core/rng.h"
+#include "core/sched.h"
 #include "testutil.h"
 #include "verify/integrand.h"
 
@@ -112,4 +113,36 @@ double
 testutil_sinc(double t)
 {
     return t == 0.0 ? 1.0 : sin(t) / t;
+}
+
+int
+testutil_draw_item(void *ctx, size_t item, void *result)
+{
+    testutil_block *b = result;
+    gsl_rng *r = aniso_rng_alloc(5, item);
+    int i;
+
+    (void) ctx;
+    b->first = gsl_rng_get(r);
+    for (i = 0; i < 1000; i++)
+        b->sum += gsl_rng_uniform(r);
+    b->nested = aniso_sched_in_item();
+    gsl_rng_free(r);
+    return 0;
+}
+
+int
+testutil_outer_item(void *ctx, size_t item, void *result)
+{
+    testutil_block inner[5];
+    double *sum = result;
+    size_t k;
+
+    (void) ctx;
+    (void) item;
+    if (aniso_sched_run(5, sizeof(testutil_block), testutil_draw_item, NULL, inner))
+        return ANISO_EINTERNAL;
+    for (k = 0; k < 5; k++)
+        *sum += inner[k].sum;
+    return 0;
 }

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * Copyright (C) 2026 the aniso authors; see COPYING. */
 /* testutil.h: the shared test library (tests/testutil.c): one Check runner
- * for every suite, the expensive tier, temporary files and point sets. */
+ * for every suite, the expensive tier, temporary files, point sets and the
+ * scheduler's test items. */
 #ifndef ANISO_TESTUTIL_H
 #define ANISO_TESTUTIL_H
 
@@ -58,5 +59,27 @@ aniso_integrand *testutil_integrand(const char *name, const aniso_integrand_para
 
 /* sin(t) / t, 1 at t = 0. */
 double testutil_sinc(double t);
+
+/* The result of testutil_draw_item: the stream's first word, the sum of
+ * its next 1000 uniform draws, and aniso_sched_in_item() as the item saw
+ * it.  `pad` makes the padding explicit, so memcmp of two blocks the
+ * scheduler filled compares no indeterminate bytes. */
+typedef struct {
+    double sum;
+    unsigned long first;
+    int nested;
+    int pad;
+} testutil_block;
+
+/* An aniso_sched item (result: a testutil_block, zeroed by the caller or
+ * the scheduler) that depends only on its index: draws from the stream
+ * (seed 5, item).  Shared by test_sched and test_sched_mpi, which compare
+ * its blocks across thread and rank counts. */
+int testutil_draw_item(void *ctx, size_t item, void *result);
+
+/* An aniso_sched item (result: a double, zeroed) that runs its own five
+ * testutil_draw_item items inside itself and adds their sums; nonzero when
+ * that inner run fails. */
+int testutil_outer_item(void *ctx, size_t item, void *result);
 
 #endif
