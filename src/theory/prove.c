@@ -1183,7 +1183,7 @@ asy_normalise(claimfile *cf, step *S, asy_state *A, double *gmax)
 /* Fit g over the sweep, with the tolerances of delta and kappa and the
  * residual's gate (A->gate_ok). */
 static int
-asy_fit(step *S, asy_state *A, double gmax)
+asy_fit(const step *S, asy_state *A, double gmax)
 {
     const size_t n = A->n, m = ASY_M;
     const double *u = A->u;
@@ -1236,7 +1236,7 @@ asy_fit(step *S, asy_state *A, double gmax)
 /* The constant: a refit of g with the claimed exponent and log power,
  * giving a0 -> ln|C| and its tolerance. */
 static int
-asy_fit_constant(step *S, asy_state *A)
+asy_fit_constant(const step *S, asy_state *A)
 {
     const size_t n = A->n, m = 1 + ASY_NINV;
     double cc[1 + ASY_NINV], cv[1 + ASY_NINV], r2;

@@ -132,6 +132,13 @@ word_end(const char *s, size_t i)
     return i;
 }
 
+/* Whether s[i, we) is the word w. */
+static int
+word_is(const char *s, size_t i, size_t we, const char *w)
+{
+    return we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0;
+}
+
 /* Trim [a, b) of spaces. */
 static void
 trim(const char *s, size_t *a, size_t *b)
@@ -330,11 +337,11 @@ parse_for(const pctx *P, step *S, size_t i, size_t b)
         i = skipws(s, i);
         we = word_end(s, i);
         if (we > i) {
-            if (we - i == 3 && strncmp(s + i, "log", 3) == 0)
+            if (word_is(s, i, we, "log"))
                 mode = R_LOG;
-            else if (we - i == 3 && strncmp(s + i, "int", 3) == 0)
+            else if (word_is(s, i, we, "int"))
                 mode = R_INT;
-            else if (we - i == 3 && strncmp(s + i, "lin", 3) == 0)
+            else if (word_is(s, i, we, "lin"))
                 mode = R_LIN;
             else {
                 free(v);
@@ -375,13 +382,6 @@ parse_for(const pctx *P, step *S, size_t i, size_t b)
     }
 }
 
-/* Whether s[i, we) is the word w. */
-static int
-word_is(const char *s, size_t i, size_t we, const char *w)
-{
-    return we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0;
-}
-
 /* tol X [rel|abs]; `we` is the end of the keyword. */
 static int
 parse_tol_clause(const pctx *P, step *S, size_t we, size_t b)
@@ -401,9 +401,9 @@ parse_tol_clause(const pctx *P, step *S, size_t we, size_t b)
     e = skipws(s, ne);
     if (e < b) {
         size_t w2 = word_end(s, e);
-        if (w2 - e == 3 && strncmp(s + e, "rel", 3) == 0)
+        if (word_is(s, e, w2, "rel"))
             S->rel = 1;
-        else if (w2 - e == 3 && strncmp(s + e, "abs", 3) == 0)
+        else if (word_is(s, e, w2, "abs"))
             S->rel = 0;
         else
             return perr(P, e, "expected 'rel' or 'abs' after the tolerance");
@@ -421,11 +421,11 @@ parse_certify_clause(const pctx *P, step *S, size_t kw, size_t we, size_t b)
     size_t e = skipws(s, we), w2 = word_end(s, e);
     if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
         return perr(P, kw, "certify applies to identity and inequality steps only");
-    if (w2 - e == 4 && strncmp(s + e, "auto", 4) == 0)
+    if (word_is(s, e, w2, "auto"))
         S->certify = CERT_AUTO;
-    else if (w2 - e == 7 && strncmp(s + e, "require", 7) == 0)
+    else if (word_is(s, e, w2, "require"))
         S->certify = CERT_REQUIRE;
-    else if (w2 - e == 3 && strncmp(s + e, "off", 3) == 0)
+    else if (word_is(s, e, w2, "off"))
         S->certify = CERT_OFF;
     else
         return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
@@ -498,7 +498,7 @@ parse_as_clause(const pctx *P, step *S, size_t we, size_t b)
         return perr(P, t, "expected '->' after the variable");
     t = skipws(s, t + 2);
     w2 = word_end(s, t);
-    if (w2 - t == 3 && strncmp(s + t, "inf", 3) == 0)
+    if (word_is(s, t, w2, "inf"))
         S->to_zero = 0;
     else if (w2 - t == 1 && s[t] == '0')
         S->to_zero = 1;
@@ -556,7 +556,7 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         size_t e = skipws(s, we), w2 = word_end(s, e);
         if (w2 - e == 1 && s[e] == 'O')
             S->bound_o = 1;
-        else if (w2 - e == 5 && strncmp(s + e, "Theta", 5) == 0)
+        else if (word_is(s, e, w2, "Theta"))
             S->bound_o = 0;
         else
             return perr(P, e, "bound must be 'O' (upper bound) or 'Theta' (tight)");
@@ -809,6 +809,47 @@ parse_def(const pctx *P, size_t i)
     return st;
 }
 
+/* The key=value settings of a pointset line from offset i: d, n,
+ * realizations, seed (the caller's defaults stay for keys not given). */
+static int
+parse_pset_keys(const pctx *P, size_t i, size_t *d, size_t *n, size_t *R,
+                unsigned long long *seed)
+{
+    const char *s = P->L->text;
+    const size_t b = strlen(s);
+    while (i < b) {
+        size_t ke = word_end(s, i), ve;
+        char key[16], val[32], *end;
+        unsigned long long v;
+        if (ke == i || ke - i >= sizeof key || s[ke] != '=')
+            return perr(P, i, "expected d=, n=, realizations= or seed=");
+        memcpy(key, s + i, ke - i);
+        key[ke - i] = '\0';
+        ve = ke + 1;
+        while (ve < b && s[ve] != ' ' && s[ve] != '\t')
+            ve++;
+        if (ve - ke - 1 == 0 || ve - ke - 1 >= sizeof val)
+            return perr(P, ke + 1, "expected a value");
+        memcpy(val, s + ke + 1, ve - ke - 1);
+        val[ve - ke - 1] = '\0';
+        v = strtoull(val, &end, 10);
+        if (*end || val[0] == '-')
+            return perr(P, ke + 1, "'%s' is not a non-negative integer", val);
+        if (strcmp(key, "d") == 0)
+            *d = (size_t) v;
+        else if (strcmp(key, "n") == 0)
+            *n = (size_t) v;
+        else if (strcmp(key, "realizations") == 0)
+            *R = (size_t) v;
+        else if (strcmp(key, "seed") == 0)
+            *seed = v;
+        else
+            return perr(P, i, "unknown key '%s' (d, n, realizations, seed)", key);
+        i = skipws(s, ve);
+    }
+    return ANISO_SUCCESS;
+}
+
 static int
 parse_pointset(const pctx *P, size_t i)
 {
@@ -847,45 +888,8 @@ parse_pointset(const pctx *P, size_t i)
         st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
         goto fail;
     }
-    i = skipws(s, we);
-    while (i < b) {
-        size_t ke = word_end(s, i), ve;
-        char key[16], val[32], *end;
-        unsigned long long v;
-        if (ke == i || ke - i >= sizeof key || s[ke] != '=') {
-            st = perr(P, i, "expected d=, n=, realizations= or seed=");
-            goto fail;
-        }
-        memcpy(key, s + i, ke - i);
-        key[ke - i] = '\0';
-        ve = ke + 1;
-        while (ve < b && s[ve] != ' ' && s[ve] != '\t')
-            ve++;
-        if (ve - ke - 1 == 0 || ve - ke - 1 >= sizeof val) {
-            st = perr(P, ke + 1, "expected a value");
-            goto fail;
-        }
-        memcpy(val, s + ke + 1, ve - ke - 1);
-        val[ve - ke - 1] = '\0';
-        v = strtoull(val, &end, 10);
-        if (*end || val[0] == '-') {
-            st = perr(P, ke + 1, "'%s' is not a non-negative integer", val);
-            goto fail;
-        }
-        if (strcmp(key, "d") == 0)
-            d = (size_t) v;
-        else if (strcmp(key, "n") == 0)
-            n = (size_t) v;
-        else if (strcmp(key, "realizations") == 0)
-            R = (size_t) v;
-        else if (strcmp(key, "seed") == 0)
-            seed = v;
-        else {
-            st = perr(P, i, "unknown key '%s' (d, n, realizations, seed)", key);
-            goto fail;
-        }
-        i = skipws(s, ve);
-    }
+    if ((st = parse_pset_keys(P, skipws(s, we), &d, &n, &R, &seed)))
+        goto fail;
     if (!n || !R) {
         st = perr(P, sampoff, "a point set needs n >= 1 and realizations >= 1");
         goto fail;
@@ -1078,7 +1082,7 @@ aniso_prove_parse(claimfile *cf, const char *text)
                 break;
         }
         we = word_end(s, a);
-#define DIR(w) (we - a == strlen(w) && strncmp(s + a, w, strlen(w)) == 0)
+#define DIR(w) word_is(s, a, we, w)
         if (DIR("identity") || DIR("integral") || DIR("inequality") || DIR("limit")
             || DIR("asymptotic") || DIR("mc")) {
             int kind = DIR("identity") ? K_IDENTITY : DIR("integral") ? K_INTEGRAL
