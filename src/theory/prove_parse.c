@@ -116,6 +116,22 @@ perr(const pctx *P, size_t off, const char *f, ...)
     return aniso_error(ANISO_EFORMAT, "%s:%u:%zu: %s", P->cf->file, line, col, msg);
 }
 
+/* The expression module's last error ("column C: what") as an error of
+ * the claim file at column C of the text that starts at line offset base:
+ * the parser's column prefix is dropped, perr gives file:line:col. */
+static int
+perr_expr(const pctx *P, size_t base, size_t col)
+{
+    const char *m = aniso_error_message(), *p = m;
+    char msg[768];
+    if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
+        p += 2;
+    else
+        p = m;
+    snprintf(msg, sizeof msg, "%s", p);
+    return perr(P, base + (col ? col - 1 : 0), "%s", msg);
+}
+
 static size_t
 skipws(const char *s, size_t i)
 {
@@ -190,18 +206,7 @@ parse_expr_at(const pctx *P, size_t a, size_t b, aniso_expr **out)
         return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
     st = aniso_expr_parse(sub, P->cf->defs, out, &col);
     free(sub);
-    if (st == ANISO_EFORMAT) {
-        const char *m = aniso_error_message(), *p = m;
-        char msg[768];
-        /* drop the parser's "column C: " prefix: we give file:line:col */
-        if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-            p += 2;
-        else
-            p = m;
-        snprintf(msg, sizeof msg, "%s", p);
-        return perr(P, a + (col ? col - 1 : 0), "%s", msg);
-    }
-    return st;
+    return st == ANISO_EFORMAT ? perr_expr(P, a, col) : st;
 }
 
 static int
@@ -723,16 +728,8 @@ finish_step(const pctx *P, step *S, size_t lhs_off, size_t rhs_off)
     if (S->kind == K_ASYMPTOTIC) {
         size_t col = 0;
         st = aniso_expr_power_law(S->rhs, S->var, &S->coef, &S->expo, &S->q, &col);
-        if (st) {
-            const char *m = aniso_error_message(), *p = m;
-            char msg[512];
-            if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-                p += 2;
-            else
-                p = m;
-            snprintf(msg, sizeof msg, "%s", p);
-            return perr(P, rhs_off + (col ? col - 1 : 0), "%s", msg);
-        }
+        if (st)
+            return perr_expr(P, rhs_off, col);
         /* C given when the text has a factor besides V^p and log(V)^q */
         S->has_coef = strcmp(aniso_expr_text(S->coef), "1") != 0;
     }
@@ -796,17 +793,7 @@ parse_def(const pctx *P, size_t i)
 {
     size_t col = 0;
     int st = aniso_expr_defs_define(P->cf->defs, P->L->text + i, &col);
-    if (st == ANISO_EFORMAT) {
-        const char *m = aniso_error_message(), *p = m;
-        char msg[768];
-        if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-            p += 2;
-        else
-            p = m;
-        snprintf(msg, sizeof msg, "%s", p);
-        return perr(P, i + (col ? col - 1 : 0), "%s", msg);
-    }
-    return st;
+    return st == ANISO_EFORMAT ? perr_expr(P, i, col) : st;
 }
 
 /* The key=value settings of a pointset line from offset i: d, n,
