@@ -479,6 +479,32 @@ draw_params(claimfile *cf, step *S, gsl_rng *r, mpfr_t *vals, mpfr_prec_t p)
     return ANISO_SUCCESS;
 }
 
+/* Room for a step's parameter values, initialised at p bits (one spare
+ * entry, so a step without parameters still gets an array); NULL when
+ * out of memory. */
+static mpfr_t *
+params_alloc(const step *S, mpfr_prec_t p)
+{
+    mpfr_t *vals = calloc(S->nparams + 1, sizeof *vals);
+    size_t i;
+    if (vals)
+        for (i = 0; i < S->nparams; i++)
+            mpfr_init2(vals[i], p);
+    return vals;
+}
+
+/* Free params_alloc's array; NULL is a no-op. */
+static void
+params_free(const step *S, mpfr_t *vals)
+{
+    size_t i;
+    if (!vals)
+        return;
+    for (i = 0; i < S->nparams; i++)
+        mpfr_clear(vals[i]);
+    free(vals);
+}
+
 static void
 bind_params(step *S, aniso_expr *e, mpfr_t *vals)
 {
@@ -620,14 +646,12 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
     char *worst_pt = NULL;
     int st = ANISO_SUCCESS, nan = 0, all = 0;
 
-    vals = calloc(S->nparams + 1, sizeof *vals);
+    vals = params_alloc(S, p);
     if (!r || !vals) {
         gsl_rng_free(r);
-        free(vals);
+        params_free(S, vals);
         return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
     }
-    for (i = 0; i < S->nparams; i++)
-        mpfr_init2(vals[i], p);
     mpfr_inits2(p, L, R, d, sc, (mpfr_ptr) 0);
     bind_globals(cf, S->lhs);
     bind_globals(cf, S->rhs);
@@ -707,9 +731,7 @@ run_points(claimfile *cf, step *S, size_t index, verdict *v)
         v->measured = (free(v->measured), fmt("%s", nan == 1 ? "NaN" : "inf"));
     } else
         points_verdict(S, v, worst, qerr, worst_pt, all, npts);
-    for (i = 0; i < S->nparams; i++)
-        mpfr_clear(vals[i]);
-    free(vals);
+    params_free(S, vals);
     free(worst_pt);
     mpfr_clears(L, R, d, sc, (mpfr_ptr) 0);
     gsl_rng_free(r);
@@ -1410,14 +1432,12 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
     double mean = 0, m2 = 0, se, zs, e, det;
     size_t i, nsamp = S->samples;
     int st = ANISO_SUCCESS, enumerate = 0;
-    vals = calloc(S->nparams + 1, sizeof *vals);
+    vals = params_alloc(S, p);
     if (!r || !vals) {
         gsl_rng_free(r);
-        free(vals);
+        params_free(S, vals);
         return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
     }
-    for (i = 0; i < S->nparams; i++)
-        mpfr_init2(vals[i], p);
     mpfr_inits2(p, f, E, (mpfr_ptr) 0);
     bind_globals(cf, S->lhs);
     bind_globals(cf, S->rhs);
@@ -1481,9 +1501,7 @@ run_mc(claimfile *cf, step *S, size_t index, verdict *v)
             v->note = nn;
         }
     }
-    for (i = 0; i < S->nparams; i++)
-        mpfr_clear(vals[i]);
-    free(vals);
+    params_free(S, vals);
     mpfr_clears(f, E, (mpfr_ptr) 0);
     gsl_rng_free(r);
     return st;
