@@ -116,6 +116,22 @@ perr(const pctx *P, size_t off, const char *f, ...)
     return aniso_error(ANISO_EFORMAT, "%s:%u:%zu: %s", P->cf->file, line, col, msg);
 }
 
+/* The expression module's last error ("column C: what") as an error of
+ * the claim file at column C of the text that starts at line offset base:
+ * the parser's column prefix is dropped, perr gives file:line:col. */
+static int
+perr_expr(const pctx *P, size_t base, size_t col)
+{
+    const char *m = aniso_error_message(), *p = m;
+    char msg[768];
+    if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
+        p += 2;
+    else
+        p = m;
+    snprintf(msg, sizeof msg, "%s", p);
+    return perr(P, base + (col ? col - 1 : 0), "%s", msg);
+}
+
 static size_t
 skipws(const char *s, size_t i)
 {
@@ -130,6 +146,13 @@ word_end(const char *s, size_t i)
     while (isalnum((unsigned char) s[i]) || s[i] == '_')
         i++;
     return i;
+}
+
+/* Whether s[i, we) is the word w. */
+static int
+word_is(const char *s, size_t i, size_t we, const char *w)
+{
+    return we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0;
 }
 
 /* Trim [a, b) of spaces. */
@@ -183,18 +206,7 @@ parse_expr_at(const pctx *P, size_t a, size_t b, aniso_expr **out)
         return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
     st = aniso_expr_parse(sub, P->cf->defs, out, &col);
     free(sub);
-    if (st == ANISO_EFORMAT) {
-        const char *m = aniso_error_message(), *p = m;
-        char msg[768];
-        /* drop the parser's "column C: " prefix: we give file:line:col */
-        if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-            p += 2;
-        else
-            p = m;
-        snprintf(msg, sizeof msg, "%s", p);
-        return perr(P, a + (col ? col - 1 : 0), "%s", msg);
-    }
-    return st;
+    return st == ANISO_EFORMAT ? perr_expr(P, a, col) : st;
 }
 
 static int
@@ -330,11 +342,11 @@ parse_for(const pctx *P, step *S, size_t i, size_t b)
         i = skipws(s, i);
         we = word_end(s, i);
         if (we > i) {
-            if (we - i == 3 && strncmp(s + i, "log", 3) == 0)
+            if (word_is(s, i, we, "log"))
                 mode = R_LOG;
-            else if (we - i == 3 && strncmp(s + i, "int", 3) == 0)
+            else if (word_is(s, i, we, "int"))
                 mode = R_INT;
-            else if (we - i == 3 && strncmp(s + i, "lin", 3) == 0)
+            else if (word_is(s, i, we, "lin"))
                 mode = R_LIN;
             else {
                 free(v);
@@ -375,6 +387,134 @@ parse_for(const pctx *P, step *S, size_t i, size_t b)
     }
 }
 
+/* tol X [rel|abs]; `we` is the end of the keyword. */
+static int
+parse_tol_clause(const pctx *P, step *S, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    double v;
+    int st;
+    size_t e = skipws(s, we), ne = e;
+    while (ne < b && s[ne] != ' ' && s[ne] != '\t')
+        ne++;
+    if ((st = parse_number_at(P, e, ne, &v)))
+        return st;
+    if (!(v > 0))
+        return perr(P, e, "tol must be > 0");
+    S->tol = v;
+    S->tol_set = 1;
+    e = skipws(s, ne);
+    if (e < b) {
+        size_t w2 = word_end(s, e);
+        if (word_is(s, e, w2, "rel"))
+            S->rel = 1;
+        else if (word_is(s, e, w2, "abs"))
+            S->rel = 0;
+        else
+            return perr(P, e, "expected 'rel' or 'abs' after the tolerance");
+        if (skipws(s, w2) < b)
+            return perr(P, skipws(s, w2), "unexpected text after the tolerance");
+    }
+    return ANISO_SUCCESS;
+}
+
+/* certify auto|require|off; kw is the keyword's offset, we its end. */
+static int
+parse_certify_clause(const pctx *P, step *S, size_t kw, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    size_t e = skipws(s, we), w2 = word_end(s, e);
+    if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
+        return perr(P, kw, "certify applies to identity and inequality steps only");
+    if (word_is(s, e, w2, "auto"))
+        S->certify = CERT_AUTO;
+    else if (word_is(s, e, w2, "require"))
+        S->certify = CERT_REQUIRE;
+    else if (word_is(s, e, w2, "off"))
+        S->certify = CERT_OFF;
+    else
+        return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
+    if (skipws(s, w2) < b)
+        return perr(P, skipws(s, w2), "unexpected text after certify");
+    return ANISO_SUCCESS;
+}
+
+/* The clauses of one number: precision, points, seed, samples, z, detect,
+ * ctol (the keyword is s[i, we)). */
+static int
+parse_number_clause(const pctx *P, step *S, size_t i, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    double v;
+    int st;
+#define KW(w) word_is(s, i, we, w)
+    if ((st = parse_number_at(P, we, b, &v)))
+        return st;
+    if (KW("precision")) {
+        if (v < 32 || v > 65536 || v != floor(v))
+            return perr(P, we, "precision must be a whole number of bits in 32..65536");
+        S->prec = (mpfr_prec_t) v;
+    } else if (KW("points")) {
+        if (v < 1 || v > 100000 || v != floor(v))
+            return perr(P, we, "points must be a whole number in 1..100000");
+        S->points = (size_t) v;
+    } else if (KW("seed")) {
+        /* 2^53: every integer below it is exact in a double and fits
+         * an unsigned long, so the conversion is defined */
+        if (v < 0 || v != floor(v) || v > 9007199254740992.0)
+            return perr(P, we, "seed must be an integer in 0..2^53");
+        S->seed = (unsigned long) v;
+    } else if (KW("samples")) {
+        if (v < 10 || v > 1e8 || v != floor(v))
+            return perr(P, we, "samples must be a whole number in 10..1e8");
+        S->samples = (size_t) v;
+    } else if (KW("z")) {
+        if (!(v > 0))
+            return perr(P, we, "z must be > 0");
+        S->z = v;
+    } else if (KW("detect")) {
+        if (!(v > 0 && v < 1))
+            return perr(P, we, "detect must be a relative deviation in (0, 1), e.g. 0.01");
+        S->detect = v;
+    } else {
+        if (!(v > 0))
+            return perr(P, we, "ctol must be > 0");
+        S->ctol = v;
+        S->ctol_set = 1;
+    }
+#undef KW
+    return ANISO_SUCCESS;
+}
+
+/* as VAR -> 0|inf */
+static int
+parse_as_clause(const pctx *P, step *S, size_t we, size_t b)
+{
+    const char *s = P->L->text;
+    size_t e = skipws(s, we), w2 = word_end(s, e), t;
+    if (w2 == e)
+        return perr(P, e, "expected 'as VAR -> 0' or 'as VAR -> inf'");
+    free(S->var);
+    S->var = strndup(s + e, w2 - e);
+    if (!S->var)
+        return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
+    t = skipws(s, w2);
+    if (strncmp(s + t, "->", 2) != 0)
+        return perr(P, t, "expected '->' after the variable");
+    t = skipws(s, t + 2);
+    w2 = word_end(s, t);
+    if (word_is(s, t, w2, "inf"))
+        S->to_zero = 0;
+    else if (w2 - t == 1 && s[t] == '0')
+        S->to_zero = 1;
+    else
+        return perr(P, t, "the limit point must be 0 or inf");
+    if (skipws(s, w2) < b)
+        return perr(P, skipws(s, w2), "unexpected text after the limit");
+    return ANISO_SUCCESS;
+}
+
+/* One clause of a step, s[a, b): a keyword and its arguments. */
 static int
 parse_clause(const pctx *P, step *S, size_t a, size_t b)
 {
@@ -383,49 +523,13 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
     size_t kw = i;
     double v;
     int st;
-#define KW(w) (we - i == strlen(w) && strncmp(s + i, w, strlen(w)) == 0)
+#define KW(w) word_is(s, i, we, w)
     if (KW("for"))
         return parse_for(P, S, we, b);
-    if (KW("tol")) {
-        size_t e = skipws(s, we), ne = e;
-        while (ne < b && s[ne] != ' ' && s[ne] != '\t')
-            ne++;
-        if ((st = parse_number_at(P, e, ne, &v)))
-            return st;
-        if (!(v > 0))
-            return perr(P, e, "tol must be > 0");
-        S->tol = v;
-        S->tol_set = 1;
-        e = skipws(s, ne);
-        if (e < b) {
-            size_t w2 = word_end(s, e);
-            if (w2 - e == 3 && strncmp(s + e, "rel", 3) == 0)
-                S->rel = 1;
-            else if (w2 - e == 3 && strncmp(s + e, "abs", 3) == 0)
-                S->rel = 0;
-            else
-                return perr(P, e, "expected 'rel' or 'abs' after the tolerance");
-            if (skipws(s, w2) < b)
-                return perr(P, skipws(s, w2), "unexpected text after the tolerance");
-        }
-        return ANISO_SUCCESS;
-    }
-    if (KW("certify")) {
-        size_t e = skipws(s, we), w2 = word_end(s, e);
-        if (S->kind != K_IDENTITY && S->kind != K_INEQUALITY)
-            return perr(P, kw, "certify applies to identity and inequality steps only");
-        if (w2 - e == 4 && strncmp(s + e, "auto", 4) == 0)
-            S->certify = CERT_AUTO;
-        else if (w2 - e == 7 && strncmp(s + e, "require", 7) == 0)
-            S->certify = CERT_REQUIRE;
-        else if (w2 - e == 3 && strncmp(s + e, "off", 3) == 0)
-            S->certify = CERT_OFF;
-        else
-            return perr(P, e, "expected 'certify auto', 'certify require' or 'certify off'");
-        if (skipws(s, w2) < b)
-            return perr(P, skipws(s, w2), "unexpected text after certify");
-        return ANISO_SUCCESS;
-    }
+    if (KW("tol"))
+        return parse_tol_clause(P, S, we, b);
+    if (KW("certify"))
+        return parse_certify_clause(P, S, kw, we, b);
     if (KW("boxes")) {
         if ((st = parse_number_at(P, we, b, &v)))
             return st;
@@ -435,66 +539,10 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         return ANISO_SUCCESS;
     }
     if (KW("precision") || KW("points") || KW("seed") || KW("samples") || KW("z")
-        || KW("ctol") || KW("detect")) {
-        if ((st = parse_number_at(P, we, b, &v)))
-            return st;
-        if (KW("precision")) {
-            if (v < 32 || v > 65536 || v != floor(v))
-                return perr(P, we, "precision must be a whole number of bits in 32..65536");
-            S->prec = (mpfr_prec_t) v;
-        } else if (KW("points")) {
-            if (v < 1 || v > 100000 || v != floor(v))
-                return perr(P, we, "points must be a whole number in 1..100000");
-            S->points = (size_t) v;
-        } else if (KW("seed")) {
-            /* 2^53: every integer below it is exact in a double and fits
-             * an unsigned long, so the conversion is defined */
-            if (v < 0 || v != floor(v) || v > 9007199254740992.0)
-                return perr(P, we, "seed must be an integer in 0..2^53");
-            S->seed = (unsigned long) v;
-        } else if (KW("samples")) {
-            if (v < 10 || v > 1e8 || v != floor(v))
-                return perr(P, we, "samples must be a whole number in 10..1e8");
-            S->samples = (size_t) v;
-        } else if (KW("z")) {
-            if (!(v > 0))
-                return perr(P, we, "z must be > 0");
-            S->z = v;
-        } else if (KW("detect")) {
-            if (!(v > 0 && v < 1))
-                return perr(P, we, "detect must be a relative deviation in (0, 1), e.g. 0.01");
-            S->detect = v;
-        } else {
-            if (!(v > 0))
-                return perr(P, we, "ctol must be > 0");
-            S->ctol = v;
-            S->ctol_set = 1;
-        }
-        return ANISO_SUCCESS;
-    }
-    if (KW("as")) {
-        size_t e = skipws(s, we), w2 = word_end(s, e), t;
-        if (w2 == e)
-            return perr(P, e, "expected 'as VAR -> 0' or 'as VAR -> inf'");
-        free(S->var);
-        S->var = strndup(s + e, w2 - e);
-        if (!S->var)
-            return aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
-        t = skipws(s, w2);
-        if (strncmp(s + t, "->", 2) != 0)
-            return perr(P, t, "expected '->' after the variable");
-        t = skipws(s, t + 2);
-        w2 = word_end(s, t);
-        if (w2 - t == 3 && strncmp(s + t, "inf", 3) == 0)
-            S->to_zero = 0;
-        else if (w2 - t == 1 && s[t] == '0')
-            S->to_zero = 1;
-        else
-            return perr(P, t, "the limit point must be 0 or inf");
-        if (skipws(s, w2) < b)
-            return perr(P, skipws(s, w2), "unexpected text after the limit");
-        return ANISO_SUCCESS;
-    }
+        || KW("ctol") || KW("detect"))
+        return parse_number_clause(P, S, i, we, b);
+    if (KW("as"))
+        return parse_as_clause(P, S, we, b);
     if (KW("over")) {
         size_t next, lo_off, hi_off;
         aniso_expr_free(S->over_lo);
@@ -513,7 +561,7 @@ parse_clause(const pctx *P, step *S, size_t a, size_t b)
         size_t e = skipws(s, we), w2 = word_end(s, e);
         if (w2 - e == 1 && s[e] == 'O')
             S->bound_o = 1;
-        else if (w2 - e == 5 && strncmp(s + e, "Theta", 5) == 0)
+        else if (word_is(s, e, w2, "Theta"))
             S->bound_o = 0;
         else
             return perr(P, e, "bound must be 'O' (upper bound) or 'Theta' (tight)");
@@ -680,16 +728,8 @@ finish_step(const pctx *P, step *S, size_t lhs_off, size_t rhs_off)
     if (S->kind == K_ASYMPTOTIC) {
         size_t col = 0;
         st = aniso_expr_power_law(S->rhs, S->var, &S->coef, &S->expo, &S->q, &col);
-        if (st) {
-            const char *m = aniso_error_message(), *p = m;
-            char msg[512];
-            if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-                p += 2;
-            else
-                p = m;
-            snprintf(msg, sizeof msg, "%s", p);
-            return perr(P, rhs_off + (col ? col - 1 : 0), "%s", msg);
-        }
+        if (st)
+            return perr_expr(P, rhs_off, col);
         /* C given when the text has a factor besides V^p and log(V)^q */
         S->has_coef = strcmp(aniso_expr_text(S->coef), "1") != 0;
     }
@@ -753,17 +793,48 @@ parse_def(const pctx *P, size_t i)
 {
     size_t col = 0;
     int st = aniso_expr_defs_define(P->cf->defs, P->L->text + i, &col);
-    if (st == ANISO_EFORMAT) {
-        const char *m = aniso_error_message(), *p = m;
-        char msg[768];
-        if (strncmp(p, "column ", 7) == 0 && (p = strstr(p, ": ")))
-            p += 2;
+    return st == ANISO_EFORMAT ? perr_expr(P, i, col) : st;
+}
+
+/* The key=value settings of a pointset line from offset i: d, n,
+ * realizations, seed (the caller's defaults stay for keys not given). */
+static int
+parse_pset_keys(const pctx *P, size_t i, size_t *d, size_t *n, size_t *R,
+                unsigned long long *seed)
+{
+    const char *s = P->L->text;
+    const size_t b = strlen(s);
+    while (i < b) {
+        size_t ke = word_end(s, i), ve;
+        char key[16], val[32], *end;
+        unsigned long long v;
+        if (ke == i || ke - i >= sizeof key || s[ke] != '=')
+            return perr(P, i, "expected d=, n=, realizations= or seed=");
+        memcpy(key, s + i, ke - i);
+        key[ke - i] = '\0';
+        ve = ke + 1;
+        while (ve < b && s[ve] != ' ' && s[ve] != '\t')
+            ve++;
+        if (ve - ke - 1 == 0 || ve - ke - 1 >= sizeof val)
+            return perr(P, ke + 1, "expected a value");
+        memcpy(val, s + ke + 1, ve - ke - 1);
+        val[ve - ke - 1] = '\0';
+        v = strtoull(val, &end, 10);
+        if (*end || val[0] == '-')
+            return perr(P, ke + 1, "'%s' is not a non-negative integer", val);
+        if (strcmp(key, "d") == 0)
+            *d = (size_t) v;
+        else if (strcmp(key, "n") == 0)
+            *n = (size_t) v;
+        else if (strcmp(key, "realizations") == 0)
+            *R = (size_t) v;
+        else if (strcmp(key, "seed") == 0)
+            *seed = v;
         else
-            p = m;
-        snprintf(msg, sizeof msg, "%s", p);
-        return perr(P, i + (col ? col - 1 : 0), "%s", msg);
+            return perr(P, i, "unknown key '%s' (d, n, realizations, seed)", key);
+        i = skipws(s, ve);
     }
-    return st;
+    return ANISO_SUCCESS;
 }
 
 static int
@@ -804,45 +875,8 @@ parse_pointset(const pctx *P, size_t i)
         st = aniso_error(ANISO_ENOMEM, "aniso_prove: out of memory");
         goto fail;
     }
-    i = skipws(s, we);
-    while (i < b) {
-        size_t ke = word_end(s, i), ve;
-        char key[16], val[32], *end;
-        unsigned long long v;
-        if (ke == i || ke - i >= sizeof key || s[ke] != '=') {
-            st = perr(P, i, "expected d=, n=, realizations= or seed=");
-            goto fail;
-        }
-        memcpy(key, s + i, ke - i);
-        key[ke - i] = '\0';
-        ve = ke + 1;
-        while (ve < b && s[ve] != ' ' && s[ve] != '\t')
-            ve++;
-        if (ve - ke - 1 == 0 || ve - ke - 1 >= sizeof val) {
-            st = perr(P, ke + 1, "expected a value");
-            goto fail;
-        }
-        memcpy(val, s + ke + 1, ve - ke - 1);
-        val[ve - ke - 1] = '\0';
-        v = strtoull(val, &end, 10);
-        if (*end || val[0] == '-') {
-            st = perr(P, ke + 1, "'%s' is not a non-negative integer", val);
-            goto fail;
-        }
-        if (strcmp(key, "d") == 0)
-            d = (size_t) v;
-        else if (strcmp(key, "n") == 0)
-            n = (size_t) v;
-        else if (strcmp(key, "realizations") == 0)
-            R = (size_t) v;
-        else if (strcmp(key, "seed") == 0)
-            seed = v;
-        else {
-            st = perr(P, i, "unknown key '%s' (d, n, realizations, seed)", key);
-            goto fail;
-        }
-        i = skipws(s, ve);
-    }
+    if ((st = parse_pset_keys(P, skipws(s, we), &d, &n, &R, &seed)))
+        goto fail;
     if (!n || !R) {
         st = perr(P, sampoff, "a point set needs n >= 1 and realizations >= 1");
         goto fail;
@@ -1035,7 +1069,7 @@ aniso_prove_parse(claimfile *cf, const char *text)
                 break;
         }
         we = word_end(s, a);
-#define DIR(w) (we - a == strlen(w) && strncmp(s + a, w, strlen(w)) == 0)
+#define DIR(w) word_is(s, a, we, w)
         if (DIR("identity") || DIR("integral") || DIR("inequality") || DIR("limit")
             || DIR("asymptotic") || DIR("mc")) {
             int kind = DIR("identity") ? K_IDENTITY : DIR("integral") ? K_INTEGRAL
