@@ -38,8 +38,8 @@ check-expensive:
 	ANISO_TEST_LEVEL=expensive; export ANISO_TEST_LEVEL; \
 	$(MAKE) $(AM_MAKEFLAGS) check
 
-TESTS += test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh
-EXTRA_DIST += lib.sh test_cli.sh check-layers.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
+TESTS += test_cli.sh check-layers.sh check-funclen.sh test_robust.sh test_pkgconfig.sh
+EXTRA_DIST += lib.sh test_cli.sh check-layers.sh check-funclen.sh test_robust.sh test_pkgconfig.sh fuzz/fuzz.am
 
 # MPI (configure --with-mpi): the scheduler and the program under mpirun.
 # test_sched_mpi is a plain program (Check forks, and a forked child cannot
