@@ -26,7 +26,9 @@
 #endif
 #ifdef ANISO_HAVE_MPI
 #include <limits.h>
+#include <math.h>
 #include <mpi.h>
+#include <stdint.h>
 #endif
 
 #include "error.h"
@@ -228,6 +230,34 @@ distributed(size_t count, size_t result_size)
     return is_main && count <= INT_MAX && result_size <= INT_MAX;
 }
 
+/* The lowest failing item's status and message on every rank, sent by
+ * the rank that ran it (owner[k], or k mod size when owner is NULL);
+ * ANISO_SUCCESS when no item failed.  status is already merged. */
+static int
+share_failure(size_t count, const int *status, char **msg, const int *owner)
+{
+    char buf[1024];
+    const char *text;
+    size_t k;
+    int from, len;
+
+    for (k = 0; k < count && !status[k]; k++)
+        ;
+    if (k == count)
+        return ANISO_SUCCESS;
+    from = owner ? owner[k] : (int) (k % (size_t) world_size);
+    text = msg[k] ? msg[k] : aniso_strerror(status[k]);
+    len = from == world_rank ? (int) strlen(text) : 0;
+    if (len > (int) sizeof buf - 1)
+        len = (int) sizeof buf - 1;
+    if (from == world_rank)
+        memcpy(buf, text, (size_t) len);
+    MPI_Bcast(&len, 1, MPI_INT, from, comm);
+    MPI_Bcast(buf, len, MPI_CHAR, from, comm);
+    buf[len] = '\0';
+    return aniso_error(status[k], "%s", buf);
+}
+
 /* This rank's share of the cyclic deal, run, and every rank's blocks,
  * statuses and the lowest failure's message gathered on every rank.
  * status and msg may be NULL (their allocation failed): the rank still
@@ -236,10 +266,10 @@ static int
 run_distributed(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
                 char *results, int *status, char **msg)
 {
-    size_t K = (size_t) world_size, r = (size_t) world_rank, mine, j, k, q;
+    size_t K = (size_t) world_size, r = (size_t) world_rank, mine, j, q;
     int *counts = malloc(K * sizeof *counts), *displs = malloc(K * sizeof *displs);
-    char *send = NULL, *stage = NULL, *text;
-    int fail, len, ret = ANISO_SUCCESS;
+    char *send = NULL, *stage = NULL;
+    int fail, ret = ANISO_SUCCESS;
     MPI_Datatype block;
 
     mine = r < count ? (count - r + K - 1) / K : 0;
@@ -280,24 +310,7 @@ run_distributed(size_t count, size_t result_size, aniso_sched_item_fn fn, void *
                        stage + ((size_t) displs[q] + j) * result_size, result_size);
     }
 
-    /* The lowest failing item's message, from the rank that ran it. */
-    for (k = 0; k < count && !status[k]; k++)
-        ;
-    if (k < count) {
-        char buf[1024];
-        int owner = (int) (k % K);
-
-        text = msg[k] ? msg[k] : (char *) aniso_strerror(status[k]);
-        len = owner == world_rank ? (int) strlen(text) : 0;
-        if (len > (int) sizeof buf - 1)
-            len = (int) sizeof buf - 1;
-        if (owner == world_rank)
-            memcpy(buf, text, (size_t) len);
-        MPI_Bcast(&len, 1, MPI_INT, owner, comm);
-        MPI_Bcast(buf, len, MPI_CHAR, owner, comm);
-        buf[len] = '\0';
-        ret = aniso_error(status[k], "%s", buf);
-    }
+    ret = share_failure(count, status, msg, NULL);
 done:
     free(stage);
     free(send);
@@ -338,6 +351,343 @@ aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *
     for (k = 0; k < count; k++)
         if (status[k]) {
             ret = aniso_error(status[k], "%s", msg[k] ? msg[k] : aniso_strerror(status[k]));
+            break;
+        }
+#ifdef ANISO_HAVE_MPI
+done:
+#endif
+    for (k = 0; msg && k < count; k++)
+        free(msg[k]);
+    free(msg);
+    free(status);
+    return ret;
+}
+
+/* ---- results of any size ------------------------------------------------------------- */
+
+/* The items of items[0..n-1] (0..n-1 when items is NULL) on the threads,
+ * each buffer into bufs[item], lens[item]; a failing item's buffer is
+ * freed and its status and message kept as run_local does.  An empty
+ * result is (NULL, 0) on every rank, whatever pointer the item set. */
+static void
+run_bytes_local(const size_t *items, size_t n, aniso_sched_bytes_fn fn, void *ctx, void **bufs,
+                size_t *lens, int *status, char **msg, int parallel)
+{
+    long j;
+
+    (void) parallel;
+#pragma omp parallel for schedule(dynamic, 1) if (parallel && n > 1)
+    for (j = 0; j < (long) n; j++) {
+        size_t item = items ? items[j] : (size_t) j, len = 0;
+        void *buf = NULL;
+        int outer = in_item, st;
+
+        in_item = 1;
+        st = fn(ctx, item, &buf, &len);
+        in_item = outer;
+        if (!st && len && !buf)
+            st = aniso_error(ANISO_EINTERNAL, "aniso_sched_run_bytes: item %zu gave %zu bytes "
+                             "and no buffer", item, len);
+        if (st || !len) {
+            free(buf);
+            buf = NULL;
+            len = 0;
+        }
+        if (st) {
+            status[item] = st;
+            msg[item] = strdup(aniso_error_message());
+        }
+        bufs[item] = buf;
+        lens[item] = len;
+    }
+}
+
+static void
+free_bufs(size_t count, void **bufs, size_t *lens)
+{
+    size_t k;
+
+    for (k = 0; k < count; k++) {
+        free(bufs[k]);
+        bufs[k] = NULL;
+        lens[k] = 0;
+    }
+}
+
+#ifdef ANISO_HAVE_MPI
+typedef struct {
+    double cost;
+    size_t item;
+} costed;
+
+static int
+cmp_costed(const void *a, const void *b)
+{
+    const costed *x = a, *y = b;
+
+    if (x->cost != y->cost)
+        return x->cost > y->cost ? -1 : 1;
+    return x->item < y->item ? -1 : x->item > y->item;
+}
+
+/* owner[k], the rank that runs item k: the snake deal, or with estimates
+ * the greedy longest-first deal (each item, costliest first, to the rank with
+ * the least estimated work, then the fewest items, then the lowest
+ * number).  A function of (count, cost, K) only, so every rank deals
+ * alike.  scratch: count entries; load and nitems: K. */
+static void
+deal_items(size_t count, const double *cost, size_t K, int *owner, costed *scratch,
+           double *load, size_t *nitems)
+{
+    size_t k, q, best;
+
+    if (!cost) {
+        /* Snake: 0, 1, .., K-1, K-1, .., 1, 0, 0, 1, ...; items the caller
+         * ordered costliest first then even out over each pair of rounds,
+         * where the cyclic deal gives rank 0 the costliest of every round. */
+        for (k = 0; k < count; k++)
+            owner[k] = (int) ((k / K) % 2 ? K - 1 - k % K : k % K);
+        return;
+    }
+    for (k = 0; k < count; k++) {
+        scratch[k].cost = isfinite(cost[k]) && cost[k] > 0.0 ? cost[k] : 0.0;
+        scratch[k].item = k;
+    }
+    qsort(scratch, count, sizeof *scratch, cmp_costed);
+    for (q = 0; q < K; q++) {
+        load[q] = 0.0;
+        nitems[q] = 0;
+    }
+    for (k = 0; k < count; k++) {
+        for (best = 0, q = 1; q < K; q++)
+            if (load[q] < load[best] || (load[q] == load[best] && nitems[q] < nitems[best]))
+                best = q;
+        owner[scratch[k].item] = (int) best;
+        load[best] += scratch[k].cost;
+        nitems[best]++;
+    }
+}
+
+/* The most bytes one MPI_Allgatherv moves: its counts and displacements
+ * are ints.  ANISO_SCHED_PIECE (bytes, the smallest over the ranks) sets
+ * a smaller piece, so that the tests can send in pieces without 2 GiB of
+ * data. */
+static size_t
+gather_piece(void)
+{
+    const char *env = getenv("ANISO_SCHED_PIECE");
+    long long piece = (long long) INT_MAX / world_size;
+    char *end;
+
+    if (env && *env) {
+        long long v = strtoll(env, &end, 10);
+        if (*end == '\0' && v > 0 && v < piece)
+            piece = v;
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &piece, 1, MPI_LONG_LONG, MPI_MIN, comm);
+    return (size_t) piece;
+}
+
+/* Rounds of at most a piece per rank that rank totals total[] need. */
+static size_t
+gather_rounds(const size_t *total, size_t piece)
+{
+    size_t q, rounds = 0;
+
+    for (q = 0; q < (size_t) world_size; q++)
+        if ((total[q] + piece - 1) / piece > rounds)
+            rounds = (total[q] + piece - 1) / piece;
+    return rounds;
+}
+
+/* Every rank's concatenated buffers (rank q's total[q] bytes from send on
+ * that rank) into all, rank q's at base[q]: one MPI_Allgatherv when each
+ * rank's total fits a piece (then the sum fits an int), else `rounds`
+ * rounds of at most a piece per rank through stage (K pieces). */
+static void
+gather_bytes(const char *send, char *all, char *stage, const size_t *total, const size_t *base,
+             size_t piece, size_t rounds, int *counts, int *displs)
+{
+    size_t K = (size_t) world_size, q, off, t;
+
+    if (rounds <= 1) {
+        for (q = 0; q < K; q++) {
+            counts[q] = (int) total[q];
+            displs[q] = (int) base[q];
+        }
+        MPI_Allgatherv(send, counts[world_rank], MPI_BYTE, all, counts, displs, MPI_BYTE, comm);
+        return;
+    }
+    for (t = 0; t < rounds; t++) {
+        off = t * piece;
+        for (q = 0; q < K; q++) {
+            size_t left = total[q] > off ? total[q] - off : 0;
+            counts[q] = (int) (left < piece ? left : piece);
+            displs[q] = q ? displs[q - 1] + counts[q - 1] : 0;
+        }
+        MPI_Allgatherv(send + (counts[world_rank] ? off : 0), counts[world_rank], MPI_BYTE,
+                       stage, counts, displs, MPI_BYTE, comm);
+        for (q = 0; q < K; q++)
+            if (counts[q])
+                memcpy(all + base[q] + off, stage + displs[q], (size_t) counts[q]);
+    }
+}
+
+/* The distributed aniso_sched_run_bytes: deal, run this rank's share,
+ * agree on the statuses, then all-gather the lengths (64-bit) and the
+ * bytes, and copy every other rank's buffers out.  Every allocation is
+ * agreed on before the collective that needs it, so a rank short of
+ * memory fails the call on every rank instead of leaving them waiting. */
+static int
+run_bytes_distributed(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
+                      void **bufs, size_t *lens, int *status, char **msg)
+{
+    size_t K = (size_t) world_size, k, q, nmine = 0, piece, rounds, sum = 0;
+    int *owner = malloc(count * sizeof *owner), *counts = malloc(K * sizeof *counts);
+    int *displs = malloc(K * sizeof *displs), fail;
+    size_t *mine = malloc(count * sizeof *mine), *total = calloc(K, sizeof *total);
+    size_t *base = calloc(K, sizeof *base), *off = calloc(K, sizeof *off);
+    size_t *nitems = malloc(K * sizeof *nitems);
+    uint64_t *len64 = calloc(count, sizeof *len64);
+    costed *scratch = cost ? malloc(count * sizeof *scratch) : NULL;
+    double *load = malloc(K * sizeof *load);
+    char *send = NULL, *all = NULL, *stage = NULL;
+    int ret = ANISO_SUCCESS;
+
+    fail = !status || !msg || !owner || !counts || !displs || !mine || !total || !base || !off
+           || !nitems || !len64 || !load || (cost && !scratch);
+    MPI_Allreduce(MPI_IN_PLACE, &fail, 1, MPI_INT, MPI_MAX, comm);
+    if (fail) {
+        ret = aniso_error(ANISO_ENOMEM, "aniso_sched_run_bytes: the bookkeeping of %zu items "
+                                        "could not be allocated on every rank", count);
+        goto done;
+    }
+    deal_items(count, cost, K, owner, scratch, load, nitems);
+    /* With estimates, this rank's threads take its items costliest first. */
+    for (k = 0; k < count; k++) {
+        size_t item = cost ? scratch[k].item : k;
+        if (owner[item] == world_rank)
+            mine[nmine++] = item;
+    }
+    run_bytes_local(mine, nmine, fn, ctx, bufs, lens, status, msg, 1);
+    MPI_Allreduce(MPI_IN_PLACE, status, (int) count, MPI_INT, MPI_MAX, comm);
+    if ((ret = share_failure(count, status, msg, owner)))
+        goto done;
+
+    /* Each length is set by its owner alone, 0 elsewhere. */
+    for (k = 0; k < nmine; k++)
+        len64[mine[k]] = (uint64_t) lens[mine[k]];
+    MPI_Allreduce(MPI_IN_PLACE, len64, (int) count, MPI_UINT64_T, MPI_MAX, comm);
+    for (k = 0; k < count && !fail; k++) {
+        q = (size_t) owner[k];
+        if (len64[k] > (uint64_t) (SIZE_MAX - sum))
+            fail = 1;
+        else {
+            total[q] += (size_t) len64[k];
+            sum += (size_t) len64[k];
+        }
+    }
+    if (fail) {
+        ret = aniso_error(ANISO_ENOMEM, "aniso_sched_run_bytes: %zu items give more bytes "
+                                        "than this process can address", count);
+        goto done;
+    }
+    for (q = 1; q < K; q++)
+        base[q] = base[q - 1] + total[q - 1];
+    piece = gather_piece();
+    rounds = gather_rounds(total, piece);
+    send = malloc(total[world_rank] ? total[world_rank] : 1);
+    all = malloc(sum ? sum : 1);
+    stage = rounds > 1 ? malloc(piece * K) : NULL;
+    fail = !send || !all || (rounds > 1 && !stage);
+    MPI_Allreduce(MPI_IN_PLACE, &fail, 1, MPI_INT, MPI_MAX, comm);
+    if (fail) {
+        ret = aniso_error(ANISO_ENOMEM, "aniso_sched_run_bytes: cannot allocate the %zu bytes "
+                                        "of %zu items on every rank", sum, count);
+        goto done;
+    }
+    for (k = 0, q = 0; k < count; k++)
+        if (owner[k] == world_rank && lens[k]) {
+            memcpy(send + q, bufs[k], lens[k]);
+            q += lens[k];
+        }
+    gather_bytes(send, all, stage, total, base, piece, rounds, counts, displs);
+    /* Rank q's buffers lie in item order from base[q]. */
+    for (k = 0; k < count; k++) {
+        q = (size_t) owner[k];
+        if (owner[k] != world_rank) {
+            lens[k] = (size_t) len64[k];
+            bufs[k] = lens[k] ? malloc(lens[k]) : NULL;
+            if (lens[k] && !bufs[k])
+                fail = 1;
+            else if (lens[k])
+                memcpy(bufs[k], all + base[q] + off[q], lens[k]);
+        }
+        off[q] += (size_t) len64[k];
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &fail, 1, MPI_INT, MPI_MAX, comm);
+    if (fail)
+        ret = aniso_error(ANISO_ENOMEM, "aniso_sched_run_bytes: cannot copy out the %zu bytes "
+                                        "of %zu items on every rank", sum, count);
+done:
+    if (ret)
+        free_bufs(count, bufs, lens);
+    free(stage);
+    free(all);
+    free(send);
+    free(load);
+    free(scratch);
+    free(len64);
+    free(nitems);
+    free(off);
+    free(base);
+    free(total);
+    free(mine);
+    free(displs);
+    free(counts);
+    free(owner);
+    return ret;
+}
+#endif
+
+int
+aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
+                      void **bufs, size_t *lens)
+{
+    int *status, ret = ANISO_SUCCESS;
+    char **msg;
+    size_t k;
+
+    if (count == 0)
+        return ANISO_SUCCESS;
+    if (!fn || !bufs || !lens)
+        return aniso_error(ANISO_EINVAL, "aniso_sched_run_bytes: no item function or no "
+                                         "buffer arrays");
+    for (k = 0; k < count; k++) {
+        bufs[k] = NULL;
+        lens[k] = 0;
+    }
+    status = calloc(count, sizeof *status);
+    msg = calloc(count, sizeof *msg);
+#ifdef ANISO_HAVE_MPI
+    if (distributed(count, 1)) {
+        ret = run_bytes_distributed(count, fn, ctx, cost, bufs, lens, status, msg);
+        goto done;
+    }
+#else
+    (void) cost;
+#endif
+    if (!status || !msg) {
+        free(status);
+        free(msg);
+        return aniso_error(ANISO_ENOMEM, "aniso_sched_run_bytes: cannot allocate %zu item "
+                                         "slots", count);
+    }
+    run_bytes_local(NULL, count, fn, ctx, bufs, lens, status, msg, !in_item && count > 1);
+    for (k = 0; k < count; k++)
+        if (status[k]) {
+            ret = aniso_error(status[k], "%s", msg[k] ? msg[k] : aniso_strerror(status[k]));
+            free_bufs(count, bufs, lens);
             break;
         }
 #ifdef ANISO_HAVE_MPI

@@ -41,6 +41,34 @@ typedef int (*aniso_sched_item_fn)(void *ctx, size_t item, void *result);
 int aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
                     void *results);
 
+/* One item of aniso_sched_run_bytes: set *buf to a buffer from malloc()
+ * holding item `item`'s result, *len bytes long (*buf may stay NULL when
+ * *len is 0), or return an aniso error status with the message set
+ * through aniso_error().  *buf and *len are NULL and 0 on entry.  The
+ * buffer passes to the scheduler, which frees it if the item failed. */
+typedef int (*aniso_sched_bytes_fn)(void *ctx, size_t item, void **buf, size_t *len);
+
+/* aniso_sched_run for results of any size and layout (e.g. a serialised
+ * structure): items 0..count-1 run as aniso_sched_run's do (on the
+ * threads; under MPI over the ranks; nested calls serially), and on
+ * return every rank holds every item's buffer: bufs[k] (malloc'ed, owned
+ * by the caller, who frees each with free()) and lens[k] its length.
+ * Under MPI the ranks agree on the statuses, then all-gather the lengths
+ * and the bytes; beyond what MPI's int counts hold the bytes travel in
+ * pieces.  The deal over the ranks: with cost NULL, "snake" order (items
+ * 0, 1, .., K-1 to ranks 0, 1, .., K-1, the next K to ranks K-1, .., 0,
+ * and so on), which balances items the caller orders costliest first
+ * better than the cyclic deal; with cost, count non-negative estimates of
+ * the items' run times (any unit; the same on every rank), greedily, the
+ * costliest first, each to the rank with the least estimated work so far
+ * (then the fewest items, then the lowest rank).  The deal changes where
+ * an item runs, never its bytes.  On failure the
+ * status and message are those of the lowest-numbered failing item, on
+ * every rank, and every bufs[k] is NULL (lens[k] 0): no buffer is
+ * returned. */
+int aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
+                          void **bufs, size_t *lens);
+
 /* Start the process group: MPI_Init_thread (MPI_THREAD_FUNNELED) when
  * aniso was built with MPI and the process was started by an MPI launcher
  * (mpirun, mpiexec, srun: seen in its environment; ANISO_MPI=1 forces MPI,

@@ -835,6 +835,10 @@ sweep_item(void *ctx, size_t k, void *result)
     return st;
 }
 
+/* Work items of one N that may run at once within the memory cap
+ * batch_values (see sweep_one_multi). */
+#define ITEMS_IN_CAP 8
+
 /* One N of a sweep over m integrands into pts[i] (integrand i's point). */
 static int
 sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
@@ -842,7 +846,7 @@ sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
                 const int *predict_ok, aniso_variance_point *const *pts)
 {
     const aniso_variance_options *o0 = &o[0];
-    size_t d = aniso_integrand_dim(f[0]), R = o0->realizations, P = 0, T = thread_count();
+    size_t d = aniso_integrand_dim(f[0]), R = o0->realizations, P = 0;
     size_t cap = o0->batch_values ? o0->batch_values : ((size_t) 1 << 22);
     size_t nitems, k, j, i, bd;
     aniso_pointset *ps = NULL;
@@ -879,7 +883,12 @@ sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
         c.np = 0;
     } else {
         c.P = P;
-        c.B = cap / (n * d * T);
+        /* The item count depends on the inputs alone (N, R, d, P, the cap),
+         * never on the thread count: under MPI every rank must make the
+         * same aniso_sched_run call whatever its OMP_NUM_THREADS.  Items
+         * are sized so that ITEMS_IN_CAP of them at once keep within the
+         * memory cap (more threads than that hold proportionally more). */
+        c.B = cap / (n * d * ITEMS_IN_CAP);
         if (c.B > (R + 15) / 16)
             c.B = (R + 15) / 16;
         if (c.B < 1)

@@ -1531,8 +1531,8 @@ fail:
     return aniso_error_prefix(st, "verify %s", aniso_sampler_name(s));
 }
 
-/* One sampler of aniso_verify_samplers: its status and message (the
- * result itself stays in the process, see below). */
+/* One sampler of aniso_verify_samplers on the threads: its status and
+ * message (the result itself stays in the process, see below). */
 typedef struct {
     int status;
     char msg[1024];
@@ -1540,8 +1540,9 @@ typedef struct {
 
 typedef struct {
     aniso_sampler *const *s;
-    const size_t *order;          /* item -> sampler, the costliest first */
-    const aniso_verify_options *o;
+    const size_t *order;          /* item -> sampler, the costliest first (NULL: item i
+                                   * is sampler i) */
+    const aniso_verify_options *const *o;  /* sampler i's options */
     aniso_verify_result **out;
 } samplers_ctx;
 
@@ -1551,7 +1552,7 @@ sampler_item(void *ctx, size_t item, void *result)
     const samplers_ctx *c = ctx;
     sampler_block *b = result;
     size_t i = c->order[item];
-    b->status = aniso_verify_sampler(c->s[i], c->o, &c->out[i]);
+    b->status = aniso_verify_sampler(c->s[i], c->o[i], &c->out[i]);
     if (b->status)
         snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
     /* The first failing sampler in the caller's order is reported, as when
@@ -1559,9 +1560,105 @@ sampler_item(void *ctx, size_t item, void *result)
     return ANISO_SUCCESS;
 }
 
-int
-aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
-                      aniso_verify_result **out)
+/* The samplers as whole items of aniso_sched_run_bytes (under MPI): item
+ * k is sampler order[k]; its buffer is its status (an int) followed by
+ * its packed result or, when it failed, its message, so that the first
+ * failing sampler in the caller's order is reported whatever the deal. */
+static int
+sampler_bytes_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    const samplers_ctx *c = ctx;
+    size_t i = c->order[item], n = 0;
+    aniso_verify_result *r = NULL;
+    void *packed = NULL;
+    char *out;
+    int st = aniso_verify_sampler(c->s[i], c->o[i], &r);
+
+    if (!st)
+        st = aniso_verify_result_pack(r, &packed, &n);
+    aniso_verify_result_free(r);
+    if (st) {
+        packed = strdup(aniso_error_message());
+        n = packed ? strlen(packed) + 1 : 0;
+    }
+    if (!(out = malloc(sizeof st + n))) {
+        free(packed);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    memcpy(out, &st, sizeof st);
+    if (n)
+        memcpy(out + sizeof st, packed, n);
+    free(packed);
+    *buf = out;
+    *len = sizeof st + n;
+    return ANISO_SUCCESS;
+}
+
+/* Under MPI: every sampler an item on some rank, its packed result
+ * gathered on every rank and unpacked.  The items go costliest first (the
+ * 4-D samplers, then within a dimension the random before the
+ * deterministic ones, which have one set per N) for the scheduler's snake
+ * deal: over `verify --all` at 2 ranks that deal came within 2 % of the
+ * best split of the measured per-sampler times, where the cyclic one was
+ * 8 % and a greedy deal by an estimate of the points measured 11 % off
+ * (doc/scaling.md). */
+static int
+samplers_over_ranks(aniso_sampler *const *s, size_t count, const aniso_verify_options *const *o,
+                    aniso_verify_result **out)
+{
+    void **bufs = calloc(count, sizeof *bufs);
+    size_t *lens = calloc(count, sizeof *lens), *order = malloc(count * sizeof *order);
+    size_t i, k = 0, d, maxd = 0, item;
+    int det, st = ANISO_SUCCESS, fst;
+    samplers_ctx c;
+
+    /* A rank short of these few bytes returns before the collectives; its
+     * ENOMEM is its own, and aniso_sched_finalize ends the others. */
+    if (!bufs || !lens || !order) {
+        free(bufs);
+        free(lens);
+        free(order);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < count; i++)
+        if (aniso_sampler_dim(s[i]) > maxd)
+            maxd = aniso_sampler_dim(s[i]);
+    for (d = maxd + 1; d-- > 0;)
+        for (det = 0; det < 2; det++)
+            for (i = 0; i < count; i++)
+                if (aniso_sampler_dim(s[i]) == d && !!aniso_sampler_is_deterministic(s[i]) == det)
+                    order[k++] = i;
+    c.s = s;
+    c.order = order;
+    c.o = o;
+    c.out = out;
+    st = aniso_sched_run_bytes(k, sampler_bytes_item, &c, NULL, bufs, lens);
+    for (i = 0; i < count && !st; i++) {
+        for (item = 0; item < k && order[item] != i; item++)
+            ;
+        if (item == k || lens[item] < sizeof fst) {
+            st = aniso_error(ANISO_EINTERNAL, "verify: no result for sampler %zu", i);
+            break;
+        }
+        memcpy(&fst, bufs[item], sizeof fst);
+        if (fst)
+            st = aniso_error(fst, "%.*s", (int) (lens[item] - sizeof fst),
+                             (const char *) bufs[item] + sizeof fst);
+        else
+            st = aniso_verify_result_unpack((const char *) bufs[item] + sizeof fst,
+                                            lens[item] - sizeof fst, &out[i]);
+    }
+    for (i = 0; i < k; i++)
+        free(bufs[i]);
+    free(bufs);
+    free(lens);
+    free(order);
+    return st;
+}
+
+static int
+verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *const *o,
+                aniso_verify_result **out)
 {
     sampler_block *blocks;
     size_t *order, i, k = 0, d;
@@ -1572,18 +1669,18 @@ aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_
         out[i] = NULL;
     if (count == 0)
         return ANISO_SUCCESS;
-    /* Under MPI (or inside an item) the samplers run one after another and
-     * their own items are what is distributed: a sampler's result holds
-     * pointers and cannot travel as a block. */
+    if (count >= 2 * (size_t) aniso_sched_size() && aniso_sched_size() > 1
+        && !aniso_sched_in_item()) {
+        st = samplers_over_ranks(s, count, o, out);
+        goto done;
+    }
+    /* Inside an item, one sampler, or fewer than two per rank: the
+     * samplers run one after another and their own items are what is
+     * distributed. */
     if (count == 1 || aniso_sched_size() > 1 || aniso_sched_in_item()) {
         for (i = 0; i < count && !st; i++)
-            st = aniso_verify_sampler(s[i], o, &out[i]);
-        if (st)
-            for (i = 0; i < count; i++) {
-                aniso_verify_result_free(out[i]);
-                out[i] = NULL;
-            }
-        return st;
+            st = aniso_verify_sampler(s[i], o[i], &out[i]);
+        goto done;
     }
     blocks = calloc(count, sizeof *blocks);
     order = malloc(count * sizeof *order);
@@ -1614,13 +1711,31 @@ aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_
         if (blocks[item].status)
             st = aniso_error(blocks[item].status, "%s", blocks[item].msg);
     }
+    free(blocks);
+    free(order);
+done:
     if (st)
         for (i = 0; i < count; i++) {
             aniso_verify_result_free(out[i]);
             out[i] = NULL;
         }
-    free(blocks);
-    free(order);
+    return st;
+}
+
+int
+aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
+                      aniso_verify_result **out)
+{
+    const aniso_verify_options **each = malloc((count ? count : 1) * sizeof *each);
+    size_t i;
+    int st;
+
+    if (!each)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (i = 0; i < count; i++)
+        each[i] = o;
+    st = verify_samplers(s, count, each, out);
+    free(each);
     return st;
 }
 
@@ -1886,4 +2001,11 @@ aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c)
     c->rate.regime = "claimed";
     c->upper_bound = bound;
     return ANISO_SUCCESS;
+}
+
+int
+aniso_verify_samplers_each(aniso_sampler *const *s, size_t count,
+                           const aniso_verify_options *const *o, aniso_verify_result **out)
+{
+    return verify_samplers(s, count, o, out);
 }

@@ -256,14 +256,37 @@ int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
 
 /* aniso_verify_sampler for count samplers, out[i] the result of s[i]
  * (the same bits as one call each).  Without MPI the samplers are work
- * items on the threads (whole samplers, the 4-D ones first); under MPI
- * they run in turn and their own items are distributed.  On failure, the
- * first failing sampler's status and message (in the order of s), and
- * every out[i] NULL.  Verdicts are per sampler: call aniso_verify_holm()
- * over the results for one family. */
+ * items on the threads (whole samplers, the 4-D ones first).  Under MPI,
+ * with at least two samplers per rank, whole samplers are the items of
+ * aniso_sched_run_bytes, the costliest first (4-D, then random before
+ * deterministic samplers) in the scheduler's snake deal; each result is packed
+ * (aniso_verify_result_pack), gathered and unpacked on every rank, so
+ * every rank returns every result.  With fewer samplers (or inside an
+ * item) they run in turn and their own items are distributed.  On
+ * failure, the first failing sampler's status and message (in the order
+ * of s), and every out[i] NULL.  Verdicts are per sampler: call
+ * aniso_verify_holm() over the results for one family. */
 /* The caller frees each out[i] with aniso_verify_result_free. */
 int aniso_verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_options *o,
                           aniso_verify_result **out);
+
+/* aniso_verify_samplers with options o[i] for sampler s[i]. */
+/* The caller frees each out[i] with aniso_verify_result_free. */
+int aniso_verify_samplers_each(aniso_sampler *const *s, size_t count,
+                               const aniso_verify_options *const *o, aniso_verify_result **out);
+
+/* The whole of r (directions with their profile arrays, claims, sweeps
+ * with their points, sweep labels) as one byte buffer: *buf (malloc'ed,
+ * the caller frees it with free()) of *len bytes, for another process of
+ * the same build (an MPI rank).  Numbers travel as their bytes, so the
+ * unpacked result has the same bits. */
+int aniso_verify_result_pack(const aniso_verify_result *r, void **buf, size_t *len);
+
+/* A result from aniso_verify_result_pack's buffer (len bytes) into *out,
+ * which the caller frees with aniso_verify_result_free.  ANISO_EFORMAT,
+ * with *out NULL, for a buffer that is truncated, damaged, or packed by
+ * another version or build of aniso. */
+int aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **out);
 
 /* Frees every claim, sweep and direction with its arrays. */
 void aniso_verify_result_free(aniso_verify_result *r);
