@@ -440,13 +440,52 @@ sweep_json(rctx *c, const aniso_verify_result *r, size_t k)
     return o;
 }
 
+/* The options the report's verify runs with: verify's sizes (its preset),
+ * or the report's own with --tiny and --thorough (see below). */
+void
+aniso_rpt_verify_options(const rctx *c, aniso_verify_options *vo)
+{
+    aniso_verify_options_default(vo);
+    if (!c->o.tiny && !c->o.thorough) {
+        /* verify's sizes (its preset, as `aniso verify --sizes`), so that
+         * the report's verdicts are verify's; its profile sweep too (the
+         * report's own fits have theirs).  The 4-D limit of the preset
+         * holds unless the user gave another variance range. */
+        aniso_verify_options_sizes(vo, (aniso_sizes) c->o.sizes);
+        if (c->o.variance_n_max != vo->n_max)
+            vo->n_max_4d = 0;
+        if (c->o.verify_profile_n_min && c->o.verify_profile_n_max) {
+            vo->profile_n_min = c->o.verify_profile_n_min;
+            vo->profile_n_max = c->o.verify_profile_n_max;
+        }
+    } else {
+        vo->profile_n_min = c->o.profile_n_min;
+        vo->profile_n_max = c->o.profile_n_max;
+        vo->profile_ratio = c->o.profile_ratio;
+        vo->profile_realizations = c->o.spectrum_realizations;
+    }
+    vo->n_min = c->o.variance_n_min;
+    vo->n_max = c->o.variance_n_max;
+    vo->n_ratio = c->o.variance_ratio;
+    /* Every run of an exec: sampler is a process: it gets its own (smaller)
+     * realisation count; point files are rotated, which is cheap. */
+    vo->realizations = c->smp && !c->type ? c->o.exec_realizations : c->o.variance_realizations;
+    vo->predict_max_n = c->o.predict_max_n;
+    vo->seed = c->o.seed;
+    vo->confidence = CONFIDENCE;
+    vo->tolerance = MODEL_TOLERANCE;
+    vo->max_halfwidth = INCONCLUSIVE_HALF_WIDTH;
+}
+
 /* Variance sweeps, predicted rates and verdicts of a sampler from
- * aniso_verify_sampler(): the verdict table is verify's. */
+ * aniso_verify_sampler(), or the result aniso_report_many computed for it
+ * beforehand with the same options (c->verify_pre): the verdict table is
+ * verify's. */
 static int
 section_variance_verify(rctx *c)
 {
     aniso_verify_options vo;
-    aniso_verify_result *r = NULL;
+    aniso_verify_result *r = c->verify_pre;
     json_t *arr, *ver, *dirs;
     size_t k, i;
     int st;
@@ -456,42 +495,15 @@ section_variance_verify(rctx *c)
         aniso_rpt_problem(c, "verdicts", "no sampler and no point files to verify");
         return ANISO_EINVAL;
     }
-    aniso_verify_options_default(&vo);
-    if (!c->o.tiny && !c->o.thorough) {
-        /* verify's sizes (its preset, as `aniso verify --sizes`), so that
-         * the report's verdicts are verify's; its profile sweep too (the
-         * report's own fits have theirs).  The 4-D limit of the preset
-         * holds unless the user gave another variance range. */
-        aniso_verify_options_sizes(&vo, (aniso_sizes) c->o.sizes);
-        if (c->o.variance_n_max != vo.n_max)
-            vo.n_max_4d = 0;
-        if (c->o.verify_profile_n_min && c->o.verify_profile_n_max) {
-            vo.profile_n_min = c->o.verify_profile_n_min;
-            vo.profile_n_max = c->o.verify_profile_n_max;
-        }
-    } else {
-        vo.profile_n_min = c->o.profile_n_min;
-        vo.profile_n_max = c->o.profile_n_max;
-        vo.profile_ratio = c->o.profile_ratio;
-        vo.profile_realizations = c->o.spectrum_realizations;
-    }
-    vo.n_min = c->o.variance_n_min;
-    vo.n_max = c->o.variance_n_max;
-    vo.n_ratio = c->o.variance_ratio;
-    /* Every run of an exec: sampler is a process: it gets its own (smaller)
-     * realisation count; point files are rotated, which is cheap. */
-    vo.realizations = c->smp && !c->type ? c->o.exec_realizations : c->o.variance_realizations;
-    vo.predict_max_n = c->o.predict_max_n;
-    vo.seed = c->o.seed;
-    vo.confidence = CONFIDENCE;
-    vo.tolerance = MODEL_TOLERANCE;
-    vo.max_halfwidth = INCONCLUSIVE_HALF_WIDTH;
-    vo.progress = verify_progress;
-    vo.progress_ctx = c;
     aniso_rpt_progress(c, "verify", 0.40);
-    if ((st = aniso_verify_sampler(s, &vo, &r))) {
-        aniso_rpt_problem_lib(c, "verdicts", "aniso verify", st);
-        return st;
+    if (!r) {
+        aniso_rpt_verify_options(c, &vo);
+        vo.progress = verify_progress;
+        vo.progress_ctx = c;
+        if ((st = aniso_verify_sampler(s, &vo, &r))) {
+            aniso_rpt_problem_lib(c, "verdicts", "aniso verify", st);
+            return st;
+        }
     }
     arr = json_array();
     ver = json_array();
@@ -509,7 +521,8 @@ section_variance_verify(rctx *c)
         verdict_json_add(ver, &v);
         count_verdict(c, v.verdict);
     }
-    aniso_verify_result_free(r);
+    if (r != c->verify_pre)
+        aniso_verify_result_free(r);
     return ANISO_SUCCESS;
 }
 

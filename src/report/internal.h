@@ -75,6 +75,10 @@ typedef struct {
     const json_t *prove;
     aniso_sampler *vsmp;          /* point files as a sampler, for verify (owns copies) */
     int tmp_lock;                 /* lock on tmp (see make_temp_dir), -1 or 0: none */
+    /* verify's result computed before the report (aniso_report_many under
+     * MPI, with aniso_rpt_verify_options), or NULL: the report runs
+     * verify itself.  Owned by the caller of the report. */
+    aniso_verify_result *verify_pre;
     /* profile sweep */
     size_t pn[MAX_N], npn, ispec;  /* N values, index of the spectrum N */
     direction dirs[MAX_DIRS];
@@ -273,6 +277,11 @@ void
 aniso_rpt_section_scan(rctx *c);
 
 /* ---- collect_verify.c ---- */
+
+/* The options of the report's verify of c's sampler (c->o resolved,
+ * c->smp and c->type set), without progress. */
+void
+aniso_rpt_verify_options(const rctx *c, aniso_verify_options *vo);
 
 /* Every verdict comes from verify (one engine for built-in samplers,
  * exec: samplers and point files); when verify cannot run, the page says

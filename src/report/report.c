@@ -243,11 +243,13 @@ new_result(rctx *c, const char *name)
     return ANISO_SUCCESS;
 }
 
-/* One sampler's report with the given gnuplot state and prove status. */
+/* One sampler's report with the given gnuplot state and prove status;
+ * pre: verify's result for it computed beforehand (kept by the caller), or
+ * NULL. */
 static int
 report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
                const rctx *shared, const json_t *prove, int in_collection, double base,
-               double span, aniso_report_result **out)
+               double span, aniso_verify_result *pre, aniso_report_result **out)
 {
     rctx *c = calloc(1, sizeof *c);
     int st;
@@ -259,6 +261,7 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
     resolve(&c->o);
     c->base = base;
     c->span = span;
+    c->verify_pre = pre;
     c->gnuplot_ok = shared->gnuplot_ok;
     snprintf(c->gnuplot_msg, sizeof c->gnuplot_msg, "%s", shared->gnuplot_msg);
     snprintf(c->gnuplot_version, sizeof c->gnuplot_version, "%s", shared->gnuplot_version);
@@ -319,7 +322,7 @@ aniso_report_sampler(const char *spec, const char *dir, const aniso_report_optio
     if (o->progress)
         o->progress(o->progress_ctx, spec, "proofs", 0.0);
     prove = maybe_prove(o);
-    st = report_sampler(spec, dir, o, &shared, prove, 0, 0.0, 1.0, out);
+    st = report_sampler(spec, dir, o, &shared, prove, 0, 0.0, 1.0, NULL, out);
     json_decref(prove);
     return st;
 }
@@ -456,6 +459,7 @@ typedef struct {
     const json_t *prove;
     size_t n;
     aniso_report_result **res;
+    aniso_verify_result **pre;         /* verify's results computed first, or NULL */
     aniso_report_progress_fn progress; /* the caller's, called one at a time */
     void *progress_ctx;
 } many_ctx;
@@ -493,7 +497,7 @@ sampler_item(void *ctx, size_t i, void *result)
     else
         b->status = report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
                                    (double) i / (double) m->n, 1.0 / (double) m->n,
-                                   &m->res[i]);
+                                   m->pre ? m->pre[i] : NULL, &m->res[i]);
     if (b->status)
         snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
     free(sub);
@@ -501,13 +505,69 @@ sampler_item(void *ctx, size_t i, void *result)
     return ANISO_SUCCESS;
 }
 
+/* Under MPI: verify every sampler first, whole samplers over the ranks
+ * (aniso_verify_samplers_each), with the options each report would give
+ * its verify; m->pre[i] gets sampler i's result.  The reports then run
+ * one after another with their own items distributed and take their
+ * verdicts from m->pre, instead of each running verify with too few items
+ * per call to keep the ranks busy.  The same bits as verify inside the
+ * report: the same sampler, options and seed.  When anything fails here
+ * nothing is precomputed: each report runs its verify and says why it
+ * failed, as without MPI. */
+static void
+precompute_verify(many_ctx *m)
+{
+    aniso_sampler **smps = calloc(m->n, sizeof *smps);
+    aniso_verify_options *vos = calloc(m->n, sizeof *vos);
+    const aniso_verify_options **vp = calloc(m->n, sizeof *vp);
+    aniso_verify_result **res = calloc(m->n, sizeof *res);
+    size_t *which = calloc(m->n, sizeof *which), i, k = 0;
+    rctx *c = calloc(1, sizeof *c);
+
+    if (smps && vos && vp && res && which && c && (m->pre = calloc(m->n, sizeof *m->pre))) {
+        for (i = 0; i < m->n; i++) {
+            /* the report's own resolution of the options and of the sampler */
+            c->o = *m->o;
+            resolve(&c->o);
+            if (aniso_sampler_alloc(m->names[i], c->o.dim, &c->smp))
+                continue; /* its report says why */
+            c->type = aniso_sampler_get_type(c->smp);
+            if (!c->type)
+                aniso_sampler_set_timeout(c->smp, c->o.exec_timeout);
+            aniso_rpt_verify_options(c, &vos[k]);
+            vp[k] = &vos[k];
+            which[k] = i;
+            smps[k++] = c->smp;
+        }
+        if (m->o->progress)
+            m->o->progress(m->o->progress_ctx, "all samplers", "verify", 0.0);
+        if (k && !aniso_verify_samplers_each(smps, k, vp, res))
+            for (i = 0; i < k; i++)
+                m->pre[which[i]] = res[i];
+        else {
+            free(m->pre);
+            m->pre = NULL;
+        }
+    }
+    aniso_error_clear();
+    for (i = 0; i < k; i++)
+        aniso_sampler_free(smps[i]);
+    free(smps);
+    free(vos);
+    free(vp);
+    free(res);
+    free(which);
+    free(c);
+}
+
 /* Report every sampler, each in its own folder; (*status)[i] and
  * (*msgs)[i] (malloc'ed, NULL on success) say how sampler i went.  The
  * samplers run side by side on the threads, each report's own work
  * serially inside it: a whole report is the natural unit (its verify,
  * spectra and figures), and the reports do not share state.  Under MPI
- * they run one after another, each distributing its own items: a report
- * result holds pointers and cannot travel between ranks. */
+ * they run one after another, each distributing its own items (a report
+ * result holds pointers and its files are the root's), with verify's
+ * results computed first over the ranks (precompute_verify). */
 static int
 run_samplers(many_ctx *m, int **status, char ***msgs)
 {
@@ -533,6 +593,8 @@ run_samplers(many_ctx *m, int **status, char ***msgs)
         free(blocks);
         return st;
     }
+    if (m->n > 1 && aniso_sched_size() > 1 && !aniso_sched_in_item())
+        precompute_verify(m);
     for (i = 0; i < m->n && !st; i++) {
         sampler_status b;
         memset(&b, 0, sizeof b);
@@ -542,6 +604,87 @@ run_samplers(many_ctx *m, int **status, char ***msgs)
             st = aniso_error(ANISO_ENOMEM, "out of memory");
     }
     return st;
+}
+
+/* The summary page's header fields: version, seed, mode, date, the
+ * command that reproduces the run, the proofs; rows are added later. */
+static void
+summary_header(json_t *sum, const char *dir, const char *const *specs, size_t n, int all,
+               const aniso_report_options *o, const json_t *prove, json_t *rows)
+{
+    char when[32], cmd[4096], qd[1024];
+    size_t i, k;
+
+    aniso_rpt_iso_time(when, sizeof when);
+    aniso_rpt_shell_quote(qd, sizeof qd, dir);
+    if (all) {
+        snprintf(cmd, sizeof cmd, "aniso report --all");
+    } else {
+        k = (size_t) snprintf(cmd, sizeof cmd, "aniso report");
+        for (i = 0; i < n && k < sizeof cmd; i++) {
+            char q[1024];
+            aniso_rpt_shell_quote(q, sizeof q, specs[i]);
+            k += (size_t) snprintf(cmd + k, sizeof cmd - k, " --sampler %s", q);
+        }
+    }
+    k = strlen(cmd);
+    if (k < sizeof cmd)
+        snprintf(cmd + k, sizeof cmd - k, " --seed %llu%s -o %s", (unsigned long long) o->seed,
+                 o->thorough ? " --thorough" : o->tiny ? " --tiny" : "", qd);
+    json_object_set_new(sum, "aniso_version", json_string(PACKAGE_VERSION));
+    json_object_set_new(sum, "seed", json_integer((json_int_t) o->seed));
+    json_object_set_new(sum, "mode", json_string(o->thorough ? "thorough"
+                                                 : o->tiny ? "tiny" : "quick"));
+    json_object_set_new(sum, "generated", json_string(when));
+    json_object_set_new(sum, "reproduce", json_string(cmd));
+    json_object_set_new(sum, "prove", prove ? json_incref((json_t *) prove) : json_null());
+    json_object_set_new(sum, "samplers", rows);
+    json_object_set_new(sum, "all", json_boolean(all));
+}
+
+/* Sampler name's row of the summary: its report.json, or the error that
+ * stopped it (status st, message msg), in which case res[i] becomes a
+ * result that says so. */
+static int
+summary_row(json_t *rows, const char *dir, const char *name, int st, const char *msg,
+            aniso_report_result **res)
+{
+    char *sub = aniso_rpt_path_join(dir, aniso_report_folder_name(name));
+    json_t *row = json_object();
+
+    json_object_set_new(row, "name", json_string(name));
+    json_object_set_new(row, "folder", json_string(aniso_report_folder_name(name)));
+    if (!sub) {
+        json_decref(row);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    if (st) {
+        /* A sampler that cannot be reported is said on the page; the others go on. */
+        aniso_report_result *r = calloc(1, sizeof *r);
+        const char *m = msg && msg[0] ? msg : aniso_strerror(st);
+        json_object_set_new(row, "error", json_string(m));
+        if (r) {
+            snprintf(r->name, sizeof r->name, "%s", name);
+            r->problems = 1;
+            r->messages = malloc(sizeof *r->messages);
+            if (r->messages && !(r->messages[0] = strdup(m)))
+                r->problems = 0;
+            if (!r->messages)
+                r->problems = 0;
+        }
+        *res = r;
+    } else {
+        char *jp = aniso_rpt_path_join(sub, "report.json");
+        json_error_t je;
+        json_t *doc = jp ? json_load_file(jp, 0, &je) : NULL;
+        json_object_set_new(row, "report", doc ? doc : json_null());
+        if (!doc)
+            json_object_set_new(row, "error", json_string("report.json could not be read"));
+        free(jp);
+    }
+    json_array_append_new(rows, row);
+    free(sub);
+    return ANISO_SUCCESS;
 }
 
 int
@@ -554,7 +697,6 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     json_t *prove, *sum, *rows;
     aniso_report_result **res;
     double t0 = wall_time();
-    char when[32], cmd[4096], qd[1024];
     int st, all = specs == NULL, *status = NULL;
     const aniso_sampler_type *const *types = aniso_sampler_types();
     const char **names = NULL;
@@ -590,35 +732,9 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     prove = maybe_prove(o);
     sum = json_object();
     rows = json_array();
-    aniso_rpt_iso_time(when, sizeof when);
-    aniso_rpt_shell_quote(qd, sizeof qd, dir);
-    if (all) {
-        snprintf(cmd, sizeof cmd, "aniso report --all");
-    } else {
-        size_t k = (size_t) snprintf(cmd, sizeof cmd, "aniso report");
-        for (i = 0; i < n && k < sizeof cmd; i++) {
-            char q[1024];
-            aniso_rpt_shell_quote(q, sizeof q, specs[i]);
-            k += (size_t) snprintf(cmd + k, sizeof cmd - k, " --sampler %s", q);
-        }
-    }
-    {
-        size_t k = strlen(cmd);
-        if (k < sizeof cmd)
-            snprintf(cmd + k, sizeof cmd - k, " --seed %llu%s -o %s",
-                     (unsigned long long) o->seed,
-                     o->thorough ? " --thorough" : o->tiny ? " --tiny" : "", qd);
-    }
-    json_object_set_new(sum, "aniso_version", json_string(PACKAGE_VERSION));
-    json_object_set_new(sum, "seed", json_integer((json_int_t) o->seed));
-    json_object_set_new(sum, "mode", json_string(o->thorough ? "thorough"
-                                                 : o->tiny ? "tiny" : "quick"));
-    json_object_set_new(sum, "generated", json_string(when));
-    json_object_set_new(sum, "reproduce", json_string(cmd));
-    json_object_set_new(sum, "prove", prove ? json_incref(prove) : json_null());
-    json_object_set_new(sum, "samplers", rows);
-    json_object_set_new(sum, "all", json_boolean(all));
+    summary_header(sum, dir, specs, n, all, o, prove, rows);
 
+    memset(&many, 0, sizeof many);
     many.dir = dir;
     many.names = names;
     many.o = o;
@@ -630,53 +746,15 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
         names[i] = all ? types[i]->name : specs[i];
     if ((st = run_samplers(&many, &status, &msgs)))
         goto fail;
-    for (i = 0; i < n; i++) {
-        const char *name = names[i];
-        char *sub = aniso_rpt_path_join(dir, aniso_report_folder_name(name));
-        json_t *row = json_object();
-        json_object_set_new(row, "name", json_string(name));
-        json_object_set_new(row, "folder", json_string(aniso_report_folder_name(name)));
-        if (!sub) {
-            json_decref(row);
-            st = aniso_error(ANISO_ENOMEM, "out of memory");
-            break;
-        }
-        st = status[i];
-        if (st)
-            aniso_error(st, "%s", msgs[i] ? msgs[i] : aniso_strerror(st));
-        if (st) {
-            /* A sampler that cannot be reported is said on the page; the others go on. */
-            aniso_report_result *r = calloc(1, sizeof *r);
-            const char *m = aniso_error_message();
-            json_object_set_new(row, "error", json_string(m[0] ? m : aniso_strerror(st)));
-            if (r) {
-                snprintf(r->name, sizeof r->name, "%s", name);
-                r->problems = 1;
-                r->messages = malloc(sizeof *r->messages);
-                if (r->messages && !(r->messages[0] = strdup(m[0] ? m : aniso_strerror(st))))
-                    r->problems = 0;
-                if (!r->messages)
-                    r->problems = 0;
-            }
-            res[i] = r;
-            aniso_error_clear();
-            st = ANISO_SUCCESS;
-        } else {
-            char *jp = aniso_rpt_path_join(sub, "report.json");
-            json_error_t je;
-            json_t *doc = jp ? json_load_file(jp, 0, &je) : NULL;
-            json_object_set_new(row, "report", doc ? doc : json_null());
-            if (!doc)
-                json_object_set_new(row, "error", json_string("report.json could not be read"));
-            free(jp);
-        }
-        json_array_append_new(rows, row);
-        free(sub);
-    }
+    for (i = 0; i < n && !st; i++)
+        st = summary_row(rows, dir, names[i], status[i], msgs[i], &res[i]);
     json_object_set_new(sum, "seconds", jnum(wall_time() - t0));
     if (!st)
         st = aniso_rpt_write_html_file(dir, "index.html", aniso_rpt_html_index, sum);
 fail:
+    for (i = 0; many.pre && i < n; i++)
+        aniso_verify_result_free(many.pre[i]);
+    free(many.pre);
     json_decref(sum);
     json_decref(prove);
     if (msgs)
