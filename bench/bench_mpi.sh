@@ -5,8 +5,10 @@
 # Markdown section for doc/benchmarks.md (run by `make bench` in a build
 # configured --with-mpi).  Wall-clock seconds of `mpirun -np 1` and
 # `mpirun -np 2 --oversubscribe` of `aniso verify --all --json` and
-# `aniso report --all`, one OpenMP thread per rank, and whether the two
-# verify outputs are the same bytes apart from their "seconds" fields.
+# `aniso report --all`, one OpenMP thread per rank, whether the outputs
+# are the same bytes apart from their timing fields (verify's JSON; each
+# report.json without provenance and "seconds", and every CSV), and the
+# machine's load average before and after (it is shared).
 #   ANISO, MPIRUN          the program and the launcher (default: ../src/aniso, mpirun)
 #   BENCH_MPI_RANKS        rank counts to time (default "1 2")
 #   BENCH_MPI_VERIFY       verify's arguments (default "--all")
@@ -36,12 +38,33 @@ run() {
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }'
 }
 strip() { grep -v '"seconds":' "$1"; }
+# same_report A B: every sampler's report.json (without its provenance and
+# timing) and every CSV file of report folder A equal B's.
+same_report() {
+    command -v jq >/dev/null 2>&1 || return 2
+    for j in "$1"/*/report.json; do
+        [ -f "$j" ] || return 1
+        s=${j#"$1"/}
+        f='del(.provenance) | walk(if type == "object" then del(.seconds) else . end)'
+        jq -S "$f" "$j" >"$tmp/ra" 2>/dev/null && jq -S "$f" "$2/$s" >"$tmp/rb" 2>/dev/null \
+            && cmp -s "$tmp/ra" "$tmp/rb" || return 1
+    done
+    for c in "$1"/*/*.csv; do
+        [ -f "$c" ] || continue
+        cmp -s "$c" "$2/${c#"$1"/}" || return 1
+    done
+    return 0
+}
+load() { awk '{ print $1 ", " $2 ", " $3 }' /proc/loadavg 2>/dev/null || echo unknown; }
+load0=$(load)
 
 echo "## MPI strong scaling (wall-clock, 1 OpenMP thread per rank)"
 echo
 echo "\`mpirun -np K --oversubscribe\` on this machine; speed-up is the 1-rank time"
 echo "over the K-rank time.  Same bits: the K-rank \`verify --json\` equals the"
-echo "1-rank one apart from its \"seconds\" fields."
+echo "1-rank one apart from its \"seconds\" fields; the K-rank report's"
+echo "report.json files (without provenance and \"seconds\") and CSV files equal"
+echo "the 1-rank ones."
 echo
 printf '| command |'
 for k in $ranks; do printf ' %s rank(s) (s) |' "$k"; done
@@ -66,9 +89,12 @@ row() {
             strip "$tmp/out.$k" >"$tmp/a"; strip "$tmp/out.${ranks%% *}" >"$tmp/b"
             cmp -s "$tmp/a" "$tmp/b" || same=no
         fi
+        if [ "$kind" = report ] && [ "$k" != "${ranks%% *}" ]; then
+            same_report "$tmp/rep.${ranks%% *}" "$tmp/rep.$k"
+            case $? in 0) ;; 2) same="(no jq)" ;; *) same=no ;; esac
+        fi
     done
     sp=$(awk -v a="$first" -v b="$last" 'BEGIN { if (a + 0 > 0 && b + 0 > 0) printf "%.2fx", a / b; else print "-" }')
-    [ "$kind" = verify ] || same="-"
     printf ' %s | %s |\n' "$sp" "$same"
 }
 
@@ -76,6 +102,8 @@ row() {
 row "aniso verify $vargs --json" verify verify $vargs --json -q
 # shellcheck disable=SC2086
 [ -n "$rargs" ] && row "aniso report $rargs" report report $rargs -q
+echo
+echo "Load average (1, 5, 15 min) before: $load0; after: $(load)."
 if [ -x ./bench_sched_mpi ]; then
     echo
     echo "### The scheduler's cost per aniso_sched_run call"

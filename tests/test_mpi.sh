@@ -2,12 +2,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Copyright (C) 2026 the aniso authors; see COPYING.
 # test_mpi.sh: `aniso` under mpirun.  One process, `mpirun -np 1` and
-# `mpirun -np 2` give the same bytes for verify --json and variance --json
-# (apart from the run's time in seconds); stdout comes from the root only
+# `mpirun -np 2` give the same bytes for verify --json (one sampler, and
+# several with whole samplers as the items) and variance --json (apart
+# from the run's time in seconds); stdout comes from the root only
 # (once); a usage error is reported once with its usual status; a rank
 # that fails alone fails the run with its message and leaves no output;
 # report writes its folder from the root only, with the numbers of one
-# process.  Registered only in a build configured --with-mpi; skips (77)
+# process (one sampler, and two with verify run first over the ranks).  Registered only in a build configured --with-mpi; skips (77)
 # without mpirun.
 set -u
 ANISO=${ANISO_BIN:-../src/aniso}
@@ -61,6 +62,12 @@ same_json() {
 # Small sweeps: the point is the equality of the bits, not the verdicts.
 same_json verify verify --sampler jitter --json -n 16,64,256 -r 32 --profile-range 256:1024 -q
 same_json variance variance --sampler jitter -f disk -n 16,64,256 -r 64 --json -q
+
+# Several samplers, a 4-D one among them: under -np 2 whole samplers are
+# the work items, their results packed and gathered (aniso_verify_samplers);
+# the JSON must still be one process's.
+same_json verify-many verify --sampler jitter --sampler sobol --sampler nrooks \
+    --sampler multijitter-shuffled -n 16,64,256 -r 32 --profile-range 256:1024 --json -q
 
 # stdout from the root only: printed once, not once per rank.
 "$ANISO" samplers >"$tmp/s.0" 2>&1
@@ -128,6 +135,30 @@ if command -v jq >/dev/null 2>&1; then
     [ -s "$tmp/rep.json" ] && cmp -s "$tmp/rep.json" "$tmp/rep1.json" && ok \
         || { bad "report.json under -np 2 differs from one process"; diff "$tmp/rep.json" "$tmp/rep1.json" | head -10; }
 fi
+# report of two samplers: verify runs first, one whole sampler per rank,
+# and each report takes its result; every report.json (without provenance
+# and timing) and every CSV file equal one process's.
+if command -v jq >/dev/null 2>&1; then
+    two="--sampler jitter --sampler stratified2d --tiny --no-prove -q"
+    # shellcheck disable=SC2086
+    "$ANISO" report $two -o "$tmp/two1" >/dev/null 2>&1
+    # shellcheck disable=SC2086
+    mpi 2 "$ANISO" report $two -o "$tmp/two2" >/dev/null 2>"$tmp/two.err"
+    same=1
+    for s in jitter stratified2d; do
+        for d in two1 two2; do
+            jq -S 'del(.provenance) | walk(if type == "object" then del(.seconds) else . end)' \
+                "$tmp/$d/$s/report.json" >"$tmp/$d.$s.json" 2>/dev/null || same=0
+        done
+        [ -s "$tmp/two1.$s.json" ] && cmp -s "$tmp/two1.$s.json" "$tmp/two2.$s.json" || {
+            same=0; diff "$tmp/two1.$s.json" "$tmp/two2.$s.json" | head -10; }
+        for c in "$tmp/two1/$s"/*.csv; do
+            cmp -s "$c" "$tmp/two2/$s/${c##*/}" || { same=0; echo "  $s: ${c##*/} differs"; }
+        done
+    done
+    [ "$same" -eq 1 ] && ok || { bad "report of two samplers under -np 2 differs from one process"; head -5 "$tmp/two.err"; }
+fi
+
 stray=$(ls -A "$tmp/rep" | grep -c 'tmp')
 [ "$stray" -eq 0 ] && [ -z "$(ls -A "$tmp/tmpdir")" ] && ok \
     || { bad "report under -np 2 left temporary folders"; ls -A "$tmp/rep" "$tmp/tmpdir"; }

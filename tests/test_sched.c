@@ -10,6 +10,7 @@
 #else
 #define omp_set_num_threads(t) ((void) (t))
 #endif
+#include <stdlib.h>
 #include <string.h>
 
 #include <gsl/gsl_rng.h>
@@ -134,6 +135,144 @@ START_TEST(test_single_process_defaults)
 }
 END_TEST
 
+/* ---- aniso_sched_run_bytes -------------------------------------------------------------- */
+
+/* Item k's result: 3k bytes (none for item 0) that depend on k alone. */
+static int
+bytes_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    unsigned char *b;
+    size_t i, n = 3 * item;
+
+    (void) ctx;
+    if (!n)
+        return 0;
+    if (!(b = malloc(n)))
+        return ANISO_ENOMEM;
+    for (i = 0; i < n; i++)
+        b[i] = (unsigned char) (item * 131 + i * 7);
+    *buf = b;
+    *len = n;
+    return 0;
+}
+
+static void
+check_bytes(void **bufs, const size_t *lens, size_t count)
+{
+    size_t k, i;
+
+    for (k = 0; k < count; k++) {
+        ck_assert_uint_eq(lens[k], 3 * k);
+        ck_assert((bufs[k] == NULL) == (k == 0));
+        for (i = 0; i < lens[k]; i++)
+            ck_assert_uint_eq(((unsigned char *) bufs[k])[i], (unsigned char) (k * 131 + i * 7));
+    }
+}
+
+static void
+free_all(void **bufs, size_t count)
+{
+    size_t k;
+    for (k = 0; k < count; k++)
+        free(bufs[k]);
+}
+
+START_TEST(test_bytes_any_threads)
+{
+    enum { N = 41 };
+    void *bufs[N];
+    size_t lens[N], k;
+    double cost[N];
+    int t;
+
+    for (k = 0; k < N; k++)
+        cost[k] = (double) (N - k);
+    for (t = 1; t <= 2; t++) {
+        omp_set_num_threads(t);
+        ck_assert_int_eq(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens), 0);
+        check_bytes(bufs, lens, N);
+        free_all(bufs, N);
+        /* a cost hint changes where items run, never what they give */
+        ck_assert_int_eq(aniso_sched_run_bytes(N, bytes_item, NULL, cost, bufs, lens), 0);
+        check_bytes(bufs, lens, N);
+        free_all(bufs, N);
+    }
+    ck_assert_int_eq(aniso_sched_in_item(), 0);
+    ck_assert_int_eq(aniso_sched_run_bytes(0, bytes_item, NULL, NULL, NULL, NULL), 0);
+    ck_assert_int_eq(aniso_sched_run_bytes(3, NULL, NULL, NULL, bufs, lens), ANISO_EINVAL);
+}
+END_TEST
+
+/* Items 30 and 70 fail (30 after setting a buffer, which must not leak
+ * or be returned). */
+static int
+bytes_fail_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    int st = bytes_item(ctx, item, buf, len);
+    if (st)
+        return st;
+    if (item == 70)
+        return aniso_error(ANISO_EDOM, "item %zu failed", item);
+    if (item == 30)
+        return aniso_error(ANISO_EINVAL, "item %zu failed", item);
+    return 0;
+}
+
+START_TEST(test_bytes_lowest_failure)
+{
+    void *bufs[100];
+    size_t lens[100], k;
+    int t;
+
+    for (t = 1; t <= 2; t++) {
+        omp_set_num_threads(t);
+        ck_assert_int_eq(aniso_sched_run_bytes(100, bytes_fail_item, NULL, NULL, bufs, lens),
+                         ANISO_EINVAL);
+        ck_assert_str_eq(aniso_error_message(), "item 30 failed");
+        /* on failure no buffer is returned */
+        for (k = 0; k < 100; k++) {
+            ck_assert_ptr_null(bufs[k]);
+            ck_assert_uint_eq(lens[k], 0);
+        }
+    }
+}
+END_TEST
+
+/* An item of aniso_sched_run that makes a bytes call: it runs inside the
+ * item, serially, and gives what a top-level call gives. */
+static int
+outer_bytes_item(void *ctx, size_t item, void *result)
+{
+    void *bufs[6];
+    size_t lens[6], k, *total = result;
+
+    (void) ctx;
+    (void) item;
+    if (aniso_sched_run_bytes(6, bytes_item, NULL, NULL, bufs, lens))
+        return 1;
+    for (k = 0; k < 6; k++)
+        *total += lens[k] + (bufs[k] ? ((unsigned char *) bufs[k])[lens[k] - 1] : 0);
+    free_all(bufs, 6);
+    return 0;
+}
+
+START_TEST(test_bytes_nested)
+{
+    size_t totals[4], want = 0, k;
+    void *bufs[6];
+    size_t lens[6];
+
+    omp_set_num_threads(2);
+    ck_assert_int_eq(aniso_sched_run(4, sizeof(size_t), outer_bytes_item, NULL, totals), 0);
+    ck_assert_int_eq(aniso_sched_run_bytes(6, bytes_item, NULL, NULL, bufs, lens), 0);
+    for (k = 0; k < 6; k++)
+        want += lens[k] + (bufs[k] ? ((unsigned char *) bufs[k])[lens[k] - 1] : 0);
+    free_all(bufs, 6);
+    for (k = 0; k < 4; k++)
+        ck_assert_uint_eq(totals[k], want);
+}
+END_TEST
+
 #include "testutil.h"
 
 int
@@ -146,6 +285,9 @@ main(void)
     tcase_add_test(tc, test_lowest_failure_wins);
     tcase_add_test(tc, test_nested_serial);
     tcase_add_test(tc, test_single_process_defaults);
+    tcase_add_test(tc, test_bytes_any_threads);
+    tcase_add_test(tc, test_bytes_lowest_failure);
+    tcase_add_test(tc, test_bytes_nested);
     suite_add_tcase(s, tc);
     return aniso_test_run(s);
 }

@@ -256,6 +256,125 @@ test_parallel_region(void)
     CHECK(bad == 0, "%d mismatches in calls from a parallel region", bad);
 }
 
+/* ---- aniso_sched_run_bytes under MPI ---------------------------------------------------- */
+
+/* Item k: 3k + k % 5 bytes that depend on k alone (none for item 0), and
+ * the rank that made them as the first byte. */
+static int
+bytes_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    unsigned char *b;
+    size_t i, n = 3 * item + item % 5;
+
+    (void) ctx;
+    if (!n)
+        return 0;
+    if (!(b = malloc(n)))
+        return ANISO_ENOMEM;
+    for (i = 0; i < n; i++)
+        b[i] = (unsigned char) (item * 131 + i * 7);
+    b[0] = (unsigned char) aniso_sched_rank();
+    *buf = b;
+    *len = n;
+    return 0;
+}
+
+/* Every rank holds every item's bytes; who[k] the rank that made item k. */
+static int
+bytes_ok(void **bufs, const size_t *lens, size_t count, int *who)
+{
+    size_t k, i, n;
+    int ok = 1;
+
+    for (k = 0; k < count; k++) {
+        n = 3 * k + k % 5;
+        ok &= lens[k] == n && (bufs[k] == NULL) == (n == 0);
+        for (i = 1; ok && i < n; i++)
+            ok &= ((unsigned char *) bufs[k])[i] == (unsigned char) (k * 131 + i * 7);
+        who[k] = ok && n ? ((unsigned char *) bufs[k])[0] : -1;
+    }
+    return ok;
+}
+
+static void
+test_bytes(void)
+{
+    enum { N = 23 };
+    void *bufs[N];
+    size_t lens[N], k, K = (size_t) aniso_sched_size();
+    double cost[N], load[2] = { 0, 0 };
+    int who[N], t;
+
+    for (t = 1; t <= 2; t++) {
+#ifdef _OPENMP
+        omp_set_num_threads(t);
+#endif
+        CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "run: %s",
+              aniso_error_message());
+        CHECK(bytes_ok(bufs, lens, N, who), "bytes differ (threads %d)", t);
+        /* the snake deal: 0, 1, .., K-1, K-1, .., 0, ... */
+        for (k = 1; k < N; k++) {
+            size_t want = (k / K) % 2 ? K - 1 - k % K : k % K;
+            CHECK(who[k] == (int) want, "item %zu ran on rank %d, not %zu", k, who[k], want);
+        }
+        for (k = 0; k < N; k++)
+            free(bufs[k]);
+    }
+    /* a cost hint: with 2 ranks, item 0 (cost 10) alone on rank 0 and the
+     * nine others (cost 1 each) on rank 1 */
+    for (k = 0; k < N; k++)
+        cost[k] = k == 0 ? 10.0 : k < 10 ? 1.0 : 0.0;
+    CHECK(aniso_sched_run_bytes(10, bytes_item, NULL, cost, bufs, lens) == 0, "run: %s",
+          aniso_error_message());
+    CHECK(bytes_ok(bufs, lens, 10, who), "bytes differ with a cost hint");
+    for (k = 1; k < 10; k++)
+        if (who[k] >= 0 && who[k] < 2)
+            load[who[k]] += cost[k];
+    if (K == 2)
+        CHECK(load[0] == 0.0 && load[1] == 9.0, "cost hint: loads %g and %g", load[0], load[1]);
+    for (k = 0; k < 10; k++)
+        free(bufs[k]);
+    /* in pieces: a gather of at most 50 bytes per rank at a time */
+    setenv("ANISO_SCHED_PIECE", "50", 1);
+    CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "pieces: %s",
+          aniso_error_message());
+    CHECK(bytes_ok(bufs, lens, N, who), "bytes differ when sent in pieces");
+    unsetenv("ANISO_SCHED_PIECE");
+    for (k = 0; k < N; k++)
+        free(bufs[k]);
+}
+
+/* Items 5 (rank 1 of 2 in the snake deal) and 8 (rank 0) fail. */
+static int
+bytes_fail_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    int st = bytes_item(ctx, item, buf, len);
+    if (!st && item == 8)
+        return aniso_error(ANISO_EDOM, "item %zu failed", item);
+    if (!st && item == 5)
+        return aniso_error(ANISO_EINVAL, "item %zu failed on rank %d", item,
+                           aniso_sched_rank());
+    return st;
+}
+
+static void
+test_bytes_failure(void)
+{
+    void *bufs[12];
+    size_t lens[12], k;
+    char want[80];
+    int st, none = 1;
+
+    snprintf(want, sizeof want, "item 5 failed on rank %d", aniso_sched_size() > 1 ? 1 : 0);
+    st = aniso_sched_run_bytes(12, bytes_fail_item, NULL, NULL, bufs, lens);
+    CHECK(st == ANISO_EINVAL, "status %d, not EINVAL", st);
+    CHECK(strcmp(aniso_error_message(), want) == 0, "message '%s', not '%s'",
+          aniso_error_message(), want);
+    for (k = 0; k < 12; k++)
+        none &= bufs[k] == NULL && lens[k] == 0;
+    CHECK(none, "buffers returned after a failure");
+}
+
 /* Every rank writes the same file; only the root's lands. */
 static void
 test_root_writes(const char *dir)
@@ -303,6 +422,8 @@ main(int argc, char **argv)
     test_lowest_failure();
     test_nested();
     test_parallel_region();
+    test_bytes();
+    test_bytes_failure();
     if (argc > 1)
         test_root_writes(argv[1]);
     if (aniso_sched_is_root())

@@ -1669,12 +1669,12 @@ verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_option
         out[i] = NULL;
     if (count == 0)
         return ANISO_SUCCESS;
-    if (count >= 2 * (size_t) aniso_sched_size() && aniso_sched_size() > 1
+    if (count > 1 && count >= (size_t) aniso_sched_size() && aniso_sched_size() > 1
         && !aniso_sched_in_item()) {
         st = samplers_over_ranks(s, count, o, out);
         goto done;
     }
-    /* Inside an item, one sampler, or fewer than two per rank: the
+    /* Inside an item, one sampler, or fewer samplers than ranks: the
      * samplers run one after another and their own items are what is
      * distributed. */
     if (count == 1 || aniso_sched_size() > 1 || aniso_sched_in_item()) {

@@ -257,7 +257,7 @@ int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
 /* aniso_verify_sampler for count samplers, out[i] the result of s[i]
  * (the same bits as one call each).  Without MPI the samplers are work
  * items on the threads (whole samplers, the 4-D ones first).  Under MPI,
- * with at least two samplers per rank, whole samplers are the items of
+ * with at least one sampler per rank, whole samplers are the items of
  * aniso_sched_run_bytes, the costliest first (4-D, then random before
  * deterministic samplers) in the scheduler's snake deal; each result is packed
  * (aniso_verify_result_pack), gathered and unpacked on every rank, so
