@@ -13,7 +13,13 @@
  * inside an item is therefore never rank-local: every rank returns the
  * same status and message and goes on (or stops) identically.  Only
  * failures outside aniso_sched_run can leave one rank behind while the
- * others wait in a collective; aniso_sched_finalize aborts the run then. */
+ * others wait in a collective; aniso_sched_finalize aborts the run then.
+ *
+ * aniso_sched_run_bytes (results of any size) follows the same pattern:
+ * the deal (snake, or greedy by the caller's cost estimates), the
+ * agreement on allocations and statuses, then an MPI_Allreduce of the
+ * 64-bit lengths and MPI_Allgatherv of the bytes, in rounds of at most
+ * INT_MAX / K bytes per rank when they exceed MPI's int counts. */
 #include <config.h>
 
 #include <stdio.h>
