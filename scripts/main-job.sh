@@ -3,7 +3,7 @@
 # Copyright (C) 2026 the aniso authors; see COPYING.
 # The main job on built-in defaults: a convergence report of every built-in
 # sampler in reports/ (reports/index.html compares them; reports/NAME/ holds
-# each sampler's page, report.json and figures).  73 s on 2 idle cores, 143 s
+# each sampler's page, report.json and figures).  36 s on 2 idle cores, 68 s
 # on one (doc/benchmarks.md, bench_all).
 # --builddir DIR: where aniso was built (default: the source tree).
 set -eu
