@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Copyright (C) 2026 the aniso authors; see COPYING.
 # Install the Debian packages aniso needs to build, test and report.
-# (Open MPI is optional, for configure --with-mpi; CI tests that build.)
+# (Open MPI is optional, for configure --with-mpi; CI tests that build.
+# jq is for the tests only: test_mpi.sh compares report.json files with it.)
 # Skips packages that are already present; needs root or sudo for the rest.
 set -eu
 
@@ -10,7 +11,7 @@ PKGS="build-essential autoconf automake libtool autoconf-archive pkg-config
 libgsl-dev libmpfr-dev libgmp-dev libflint-arb-dev check libfftw3-dev libopenblas-dev
 libjansson-dev libpng-dev gnuplot-nox chromium
 clang libclang-rt-dev
-libopenmpi-dev openmpi-bin"
+libopenmpi-dev openmpi-bin jq"
 
 missing=""
 for p in $PKGS; do

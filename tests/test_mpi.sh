@@ -80,6 +80,13 @@ mpi 2 "$ANISO" verify --no-such-option >"$tmp/u.out" 2>"$tmp/u.err"; st=$?
 n=$(grep -c "no-such-option" "$tmp/u.err")
 [ "$n" -eq 1 ] && ok || { bad "usage error said $n times, not once"; head -5 "$tmp/u.err"; }
 
+# Points on standard input: mpirun gives them to rank 0 only, so every
+# rank refuses alike (a usage error, said once) instead of rank 1 failing
+# alone on an empty read.
+printf '0.1 0.2\n0.6 0.7\n' | mpi 2 "$ANISO" spectrum -i - >"$tmp/i.out" 2>"$tmp/i.err"; st=$?
+[ "$st" -eq 2 ] && [ "$(grep -c 'standard input cannot be read under MPI' "$tmp/i.err")" -eq 1 ] \
+    && ok || { bad "points on stdin under -np 2: exit $st"; head -5 "$tmp/i.err"; }
+
 # A rank that fails alone: rank 1's sampler program fails at once while
 # rank 0's is still working (it sleeps).  The sets are work items, so the
 # failure reaches every rank at the end of that scheduler call (the
