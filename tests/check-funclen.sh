@@ -19,7 +19,8 @@ out=$(awk -v lim="$limit" '
         if (len > lim) { printf "FAIL: %s: %s is %d lines (limit %d)\n", where, name, len, lim; bad++ }
         start = 0
     }
-    END { printf "%d functions, %d over %d lines\n", n, bad + 0, lim; exit bad > 0 }
+    END { printf "%d passed, %d failed (functions of at most %d lines)\n", n - bad, bad + 0, lim
+          exit bad > 0 }
 ' "$srcdir"/*/*.c)
 st=$?
 echo "$out"
