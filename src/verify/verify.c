@@ -351,6 +351,7 @@ typedef struct {
     aniso_verify_direction *dirs;
     size_t ndirs, cap;
     dirspec *specs;
+    int oom;        /* an add failed for memory: the claims' indices are void */
 } dirset;
 
 static int
@@ -363,9 +364,10 @@ same_spec(const dirspec *a, const dirspec *b)
     return a->angle == b->angle && a->half_angle == b->half_angle;
 }
 
-/* Index of spec in the set, adding it (unmeasured) when new. */
+/* Index of spec in the set, adding it (unmeasured) when new; -1 when out
+ * of memory. */
 static long
-dirset_add(dirset *ds, const dirspec *spec)
+dirset_insert(dirset *ds, const dirspec *spec)
 {
     size_t i;
     for (i = 0; i < ds->ndirs; i++)
@@ -415,6 +417,17 @@ dirset_add(dirset *ds, const dirspec *spec)
         }
     }
     return (long) ds->ndirs++;
+}
+
+/* dirset_insert that remembers a failure, so that the claim builders can
+ * store indices unchecked and build_specs refuses the whole set once. */
+static long
+dirset_add(dirset *ds, const dirspec *spec)
+{
+    long i = dirset_insert(ds, spec);
+    if (i < 0)
+        ds->oom = 1;
+    return i;
 }
 
 static double *
@@ -1727,15 +1740,18 @@ static int
 build_specs(size_t d, const aniso_verify_options *o, dirset *ds, claimspec *specs,
             size_t *nspec)
 {
+    int st = ANISO_SUCCESS;
     if (d == 2)
         specs_2d(ds, specs, nspec);
     else if (d == 3)
         specs_3d(ds, specs, nspec);
     else if (d == 4)
-        return specs_4d(ds, specs, nspec, o->shear);
+        st = specs_4d(ds, specs, nspec, o->shear);
     else
         return aniso_error(ANISO_ENOTSUP, "verify covers 2-, 3- and 4-D samplers, not %zu-D", d);
-    return ANISO_SUCCESS;
+    if (!st && ds->oom)
+        st = aniso_error(ANISO_ENOMEM, "verify: out of memory for the directions");
+    return st;
 }
 
 int
