@@ -1391,8 +1391,9 @@ spectrum_claim(claims_ctx *x, size_t c, size_t *base)
         x->dps[c][k] = &r->directions[cs->dir_index[k]];
     if ((st = far_out_add(&x->far, &x->nfar, &x->far_cap, c, *base)))
         return st;
-    aniso_modelcheck_verify_shape(x->dps[c], cs->ndir, cs->cls, cs->d_rate, vr, cl);
-    return ANISO_SUCCESS;
+    /* Its own failure (memory for the class spectrum) must not pass as
+     * "not tested". */
+    return aniso_modelcheck_verify_shape(x->dps[c], cs->ndir, cs->cls, cs->d_rate, vr, cl);
 }
 
 /* The claims published for spec c, from the sampler's type, measured as
