@@ -44,7 +44,10 @@ make_result(void)
     return r;
 }
 
-/* Made once (an unchecked fixture, before the tests fork), used by all. */
+/* Made in each test's own process (a checked fixture): made once before
+ * Check forks, the OpenMP threads that computed it would be gone in the
+ * children, and the sanitizer build would count their MPFR caches as
+ * leaks. */
 static aniso_verify_result *shared;
 
 static void
@@ -269,7 +272,7 @@ main(void)
     TCase *tc = tcase_create("verify result");
 
     tcase_set_timeout(tc, 120);
-    tcase_add_unchecked_fixture(tc, setup, teardown);
+    tcase_add_checked_fixture(tc, setup, teardown);
     tcase_add_test(tc, test_pack_round_trip);
     tcase_add_test(tc, test_pack_truncated);
     tcase_add_test(tc, test_pack_damaged);
