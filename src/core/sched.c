@@ -326,13 +326,35 @@ done:
 }
 #endif
 
+/* The status and message of the lowest-numbered failing item of a local
+ * run, set as the error; ANISO_SUCCESS when none failed. */
+static int
+lowest_failure(size_t count, const int *status, char *const *msg)
+{
+    size_t k;
+    for (k = 0; k < count; k++)
+        if (status[k])
+            return aniso_error(status[k], "%s", msg[k] ? msg[k] : aniso_strerror(status[k]));
+    return ANISO_SUCCESS;
+}
+
+/* Free the per-item statuses and messages (msg may be NULL). */
+static void
+free_slots(size_t count, int *status, char **msg)
+{
+    size_t k;
+    for (k = 0; msg && k < count; k++)
+        free(msg[k]);
+    free(msg);
+    free(status);
+}
+
 int
 aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
                 void *results)
 {
     int *status;
     char **msg;
-    size_t k;
     int ret = ANISO_SUCCESS;
 
     if (count == 0)
@@ -354,18 +376,11 @@ aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *
                            count);
     }
     run_local(0, 1, count, result_size, fn, ctx, results, status, msg, !in_item && count > 1);
-    for (k = 0; k < count; k++)
-        if (status[k]) {
-            ret = aniso_error(status[k], "%s", msg[k] ? msg[k] : aniso_strerror(status[k]));
-            break;
-        }
+    ret = lowest_failure(count, status, msg);
 #ifdef ANISO_HAVE_MPI
 done:
 #endif
-    for (k = 0; msg && k < count; k++)
-        free(msg[k]);
-    free(msg);
-    free(status);
+    free_slots(count, status, msg);
     return ret;
 }
 
@@ -690,18 +705,11 @@ aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const do
                                          "slots", count);
     }
     run_bytes_local(NULL, count, fn, ctx, bufs, lens, status, msg, !in_item && count > 1);
-    for (k = 0; k < count; k++)
-        if (status[k]) {
-            ret = aniso_error(status[k], "%s", msg[k] ? msg[k] : aniso_strerror(status[k]));
-            free_bufs(count, bufs, lens);
-            break;
-        }
+    if ((ret = lowest_failure(count, status, msg)))
+        free_bufs(count, bufs, lens);
 #ifdef ANISO_HAVE_MPI
 done:
 #endif
-    for (k = 0; msg && k < count; k++)
-        free(msg[k]);
-    free(msg);
-    free(status);
+    free_slots(count, status, msg);
     return ret;
 }
