@@ -1875,6 +1875,27 @@ sampler_bytes_item(void *ctx, size_t item, void **buf, size_t *len)
     return ANISO_SUCCESS;
 }
 
+/* order[0..count-1]: the samplers, costliest first as far as their types
+ * tell: higher dimensions first, and within one the random samplers before
+ * the deterministic ones (which have one set per N).  Both the threads'
+ * dynamic schedule and the ranks' snake deal want the long items early.
+ * Returns count. */
+static size_t
+costliest_first(aniso_sampler *const *s, size_t count, size_t *order)
+{
+    size_t i, k = 0, d, maxd = 0;
+    int det;
+    for (i = 0; i < count; i++)
+        if (aniso_sampler_dim(s[i]) > maxd)
+            maxd = aniso_sampler_dim(s[i]);
+    for (d = maxd + 1; d-- > 0;)
+        for (det = 0; det < 2; det++)
+            for (i = 0; i < count; i++)
+                if (aniso_sampler_dim(s[i]) == d && !!aniso_sampler_is_deterministic(s[i]) == det)
+                    order[k++] = i;
+    return k;
+}
+
 /* Under MPI: every sampler an item on some rank, its packed result
  * gathered on every rank and unpacked.  The items go costliest first (the
  * 4-D samplers, then within a dimension the random before the
@@ -1889,8 +1910,8 @@ samplers_over_ranks(aniso_sampler *const *s, size_t count, const aniso_verify_op
 {
     void **bufs = calloc(count, sizeof *bufs);
     size_t *lens = calloc(count, sizeof *lens), *order = malloc(count * sizeof *order);
-    size_t i, k = 0, d, maxd = 0, item;
-    int det, st = ANISO_SUCCESS, fst;
+    size_t i, k, item;
+    int st = ANISO_SUCCESS, fst;
     samplers_ctx c;
 
     /* A rank short of these few bytes returns before the collectives; its
@@ -1901,14 +1922,7 @@ samplers_over_ranks(aniso_sampler *const *s, size_t count, const aniso_verify_op
         free(order);
         return aniso_error(ANISO_ENOMEM, "out of memory");
     }
-    for (i = 0; i < count; i++)
-        if (aniso_sampler_dim(s[i]) > maxd)
-            maxd = aniso_sampler_dim(s[i]);
-    for (d = maxd + 1; d-- > 0;)
-        for (det = 0; det < 2; det++)
-            for (i = 0; i < count; i++)
-                if (aniso_sampler_dim(s[i]) == d && !!aniso_sampler_is_deterministic(s[i]) == det)
-                    order[k++] = i;
+    k = costliest_first(s, count, order);
     c.s = s;
     c.order = order;
     c.o = o;
@@ -1942,7 +1956,7 @@ verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_option
                 aniso_verify_result **out)
 {
     sampler_block *blocks;
-    size_t *order, i, k = 0, d;
+    size_t *order, i;
     samplers_ctx c;
     int st = ANISO_SUCCESS;
 
@@ -1971,15 +1985,9 @@ verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_option
         return aniso_error(ANISO_ENOMEM, "out of memory");
     }
     /* The threads take whole samplers (their own items then run serially
-     * on the thread), the 4-D ones first: they cost the most, and a long
-     * item last would leave the other threads idle. */
-    for (i = 0, d = 0; i < count; i++)
-        if (aniso_sampler_dim(s[i]) > d)
-            d = aniso_sampler_dim(s[i]);
-    for (d++; d-- > 0;)
-        for (i = 0; i < count; i++)
-            if (aniso_sampler_dim(s[i]) == d)
-                order[k++] = i;
+     * on the thread), the costliest first: a long item last would leave
+     * the other threads idle. */
+    costliest_first(s, count, order);
     c.s = s;
     c.order = order;
     c.o = o;
