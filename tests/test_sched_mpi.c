@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -256,6 +257,17 @@ bytes_ok(void **bufs, const size_t *lens, size_t count, int *who)
     return ok;
 }
 
+/* Costs 1, 2, .., n (the dynamic deal takes them costliest first). */
+static const double *
+cost_ramp(double *cost, size_t n)
+{
+    size_t k;
+
+    for (k = 0; k < n; k++)
+        cost[k] = (double) (k + 1);
+    return cost;
+}
+
 static void
 test_bytes(void)
 {
@@ -265,6 +277,25 @@ test_bytes(void)
     double cost[N], load[2] = { 0, 0 };
     int who[N], t;
 
+    /* the dynamic deal (the default): the same bytes, each item from some rank */
+    for (t = 1; t <= 2; t++) {
+#ifdef _OPENMP
+        omp_set_num_threads(t);
+#endif
+        CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "run: %s",
+              aniso_error_message());
+        CHECK(bytes_ok(bufs, lens, N, who), "bytes differ (dynamic deal, threads %d)", t);
+        for (k = 1; k < N; k++)
+            CHECK(who[k] >= 0 && who[k] < (int) K, "item %zu ran on rank %d", k, who[k]);
+        for (k = 0; k < N; k++)
+            free(bufs[k]);
+        CHECK(aniso_sched_run_bytes(10, bytes_item, NULL, cost_ramp(cost, 10), bufs, lens) == 0,
+              "run: %s", aniso_error_message());
+        CHECK(bytes_ok(bufs, lens, 10, who), "bytes differ (dynamic deal, costs, threads %d)", t);
+        for (k = 0; k < 10; k++)
+            free(bufs[k]);
+    }
+    setenv("ANISO_SCHED_DEAL", "static", 1);
     for (t = 1; t <= 2; t++) {
 #ifdef _OPENMP
         omp_set_num_threads(t);
@@ -300,7 +331,49 @@ test_bytes(void)
           aniso_error_message());
     CHECK(bytes_ok(bufs, lens, N, who), "bytes differ when sent in pieces");
     unsetenv("ANISO_SCHED_PIECE");
+    unsetenv("ANISO_SCHED_DEAL");
     for (k = 0; k < N; k++)
+        free(bufs[k]);
+}
+
+/* Item 0 sleeps 1 s, items 1..9 take 10 ms: under the dynamic deal the
+ * rank that runs item 0 is still busy with it when the others have taken
+ * every short item, so with 2 ranks of one thread the other rank runs at
+ * least 5 of the 9 (it needs 90 ms for all of them; the margin is ten
+ * times that).  The static deal would give each rank its half whatever
+ * the costs. */
+static int
+sleepy_item(void *ctx, size_t item, void **buf, size_t *len)
+{
+    struct timespec ts;
+
+    ts.tv_sec = item == 0 ? 1 : 0;
+    ts.tv_nsec = item == 0 ? 0 : 10000000L;
+    nanosleep(&ts, NULL);
+    return bytes_item(ctx, item + 1, buf, len);
+}
+
+static void
+test_bytes_dynamic(void)
+{
+    void *bufs[10];
+    size_t lens[10], k, other = 0;
+    int r0 = -1;
+
+#ifdef _OPENMP
+    omp_set_num_threads(1);
+#endif
+    CHECK(aniso_sched_run_bytes(10, sleepy_item, NULL, NULL, bufs, lens) == 0, "run: %s",
+          aniso_error_message());
+    for (k = 0; k < 10; k++)
+        CHECK(lens[k] == 3 * (k + 1) + (k + 1) % 5 && bufs[k], "item %zu: %zu bytes", k, lens[k]);
+    if (aniso_sched_size() == 2 && bufs[0]) {
+        r0 = ((unsigned char *) bufs[0])[0];
+        for (k = 1; k < 10; k++)
+            other += bufs[k] && ((unsigned char *) bufs[k])[0] != r0;
+        CHECK(other >= 5, "the rank without the long item ran %zu of the 9 short ones", other);
+    }
+    for (k = 0; k < 10; k++)
         free(bufs[k]);
 }
 
@@ -325,8 +398,19 @@ test_bytes_failure(void)
     char want[80];
     int st, none = 1;
 
+    /* the dynamic deal: whichever rank ran item 5 */
+    st = aniso_sched_run_bytes(12, bytes_fail_item, NULL, NULL, bufs, lens);
+    CHECK(st == ANISO_EINVAL, "status %d, not EINVAL", st);
+    CHECK(strncmp(aniso_error_message(), "item 5 failed on rank ", 22) == 0,
+          "message '%s'", aniso_error_message());
+    for (k = 0; k < 12; k++)
+        none &= bufs[k] == NULL && lens[k] == 0;
+    CHECK(none, "buffers returned after a failure (dynamic deal)");
+    /* the static deal: item 5 on rank 1 */
+    setenv("ANISO_SCHED_DEAL", "static", 1);
     snprintf(want, sizeof want, "item 5 failed on rank %d", aniso_sched_size() > 1 ? 1 : 0);
     st = aniso_sched_run_bytes(12, bytes_fail_item, NULL, NULL, bufs, lens);
+    unsetenv("ANISO_SCHED_DEAL");
     CHECK(st == ANISO_EINVAL, "status %d, not EINVAL", st);
     CHECK(strcmp(aniso_error_message(), want) == 0, "message '%s', not '%s'",
           aniso_error_message(), want);
@@ -384,6 +468,7 @@ main(int argc, char **argv)
     test_parallel_region();
     test_bytes();
     test_bytes_failure();
+    test_bytes_dynamic();
     if (argc > 1)
         test_root_writes(argv[1]);
     if (aniso_sched_is_root())

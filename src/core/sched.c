@@ -15,11 +15,13 @@
  * failures outside aniso_sched_run can leave one rank behind while the
  * others wait in a collective; aniso_sched_finalize aborts the run then.
  *
- * aniso_sched_run_bytes (results of any size) follows the same pattern:
- * the deal (snake, or greedy by the caller's cost estimates), the
- * agreement on allocations and statuses, then an MPI_Allreduce of the
- * 64-bit lengths and MPI_Allgatherv of the bytes, in rounds of at most
- * INT_MAX / K bytes per rank when they exceed MPI's int counts. */
+ * aniso_sched_run_bytes (results of any size, usually whole samplers of
+ * very different costs) follows the same pattern: the deal (dynamic, from
+ * a counter every rank reads, or static: snake, or greedy by the caller's
+ * cost estimates), the agreement on who ran what and on allocations and
+ * statuses, then an MPI_Allreduce of the 64-bit lengths and
+ * MPI_Allgatherv of the bytes, in rounds of at most INT_MAX / K bytes per
+ * rank when they exceed MPI's int counts. */
 #include <config.h>
 
 #include <stdio.h>
@@ -54,6 +56,8 @@ static int world_rank, world_size = 1;
 /* 1 when aniso_sched_init called MPI_Init_thread, so finalize is ours;
  * a program that started MPI itself also ends it. */
 static int we_started;
+/* The thread support MPI gave (MPI_Init_thread's `provided`). */
+static int thread_level = MPI_THREAD_SINGLE;
 
 /* Whether a process manager started this process: mpirun/mpiexec of
  * Open MPI (OMPI_COMM_WORLD_SIZE), MPICH's and Intel's Hydra (PMI_SIZE),
@@ -102,14 +106,18 @@ aniso_sched_init(int *argc, char ***argv)
     if (!initialized) {
         if (!launched_by_mpi())
             return ANISO_SUCCESS;
-        /* Only the thread that called init makes MPI calls (aniso_sched_run
-         * distributes only outside parallel regions): FUNNELED suffices. */
-        if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+        /* aniso_sched_run distributes only outside parallel regions, from
+         * the thread that called init, for which FUNNELED suffices; the
+         * shared counter of aniso_sched_run_bytes's dynamic deal is read by
+         * a rank's threads one at a time, which needs SERIALIZED (without
+         * it that deal is static when a rank has several threads). */
+        if (MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
             return aniso_error(ANISO_ENOTSUP, "aniso_sched_init: MPI_Init_thread failed");
         we_started = 1;
     } else {
         MPI_Query_thread(&provided);
     }
+    thread_level = provided;
 #ifdef _OPENMP
     /* An MPI that cannot live with other threads at all: items run on one
      * thread (the same bits, more slowly). */
@@ -386,10 +394,38 @@ done:
 
 /* ---- results of any size ------------------------------------------------------------- */
 
-/* The items of items[0..n-1] (0..n-1 when items is NULL) on the threads,
- * each buffer into bufs[item], lens[item]; a failing item's buffer is
- * freed and its status and message kept as run_local does.  An empty
- * result is (NULL, 0) on every rank, whatever pointer the item set. */
+/* Item `item` of a bytes run, its buffer into bufs[item], lens[item]; a
+ * failing item's buffer is freed and its status and message kept as
+ * run_local does.  An empty result is (NULL, 0), whatever pointer the item
+ * set. */
+static void
+run_one_bytes(size_t item, aniso_sched_bytes_fn fn, void *ctx, void **bufs, size_t *lens,
+              int *status, char **msg)
+{
+    size_t len = 0;
+    void *buf = NULL;
+    int outer = in_item, st;
+
+    in_item = 1;
+    st = fn(ctx, item, &buf, &len);
+    in_item = outer;
+    if (!st && len && !buf)
+        st = aniso_error(ANISO_EINTERNAL, "aniso_sched_run_bytes: item %zu gave %zu bytes "
+                         "and no buffer", item, len);
+    if (st || !len) {
+        free(buf);
+        buf = NULL;
+        len = 0;
+    }
+    if (st) {
+        status[item] = st;
+        msg[item] = strdup(aniso_error_message());
+    }
+    bufs[item] = buf;
+    lens[item] = len;
+}
+
+/* The items of items[0..n-1] (0..n-1 when items is NULL) on the threads. */
 static void
 run_bytes_local(const size_t *items, size_t n, aniso_sched_bytes_fn fn, void *ctx, void **bufs,
                 size_t *lens, int *status, char **msg, int parallel)
@@ -398,29 +434,8 @@ run_bytes_local(const size_t *items, size_t n, aniso_sched_bytes_fn fn, void *ct
 
     (void) parallel;
 #pragma omp parallel for schedule(dynamic, 1) if (parallel && n > 1)
-    for (j = 0; j < (long) n; j++) {
-        size_t item = items ? items[j] : (size_t) j, len = 0;
-        void *buf = NULL;
-        int outer = in_item, st;
-
-        in_item = 1;
-        st = fn(ctx, item, &buf, &len);
-        in_item = outer;
-        if (!st && len && !buf)
-            st = aniso_error(ANISO_EINTERNAL, "aniso_sched_run_bytes: item %zu gave %zu bytes "
-                             "and no buffer", item, len);
-        if (st || !len) {
-            free(buf);
-            buf = NULL;
-            len = 0;
-        }
-        if (st) {
-            status[item] = st;
-            msg[item] = strdup(aniso_error_message());
-        }
-        bufs[item] = buf;
-        lens[item] = len;
-    }
+    for (j = 0; j < (long) n; j++)
+        run_one_bytes(items ? items[j] : (size_t) j, fn, ctx, bufs, lens, status, msg);
 }
 
 static void
@@ -554,6 +569,79 @@ gather_bytes(const char *send, char *all, char *stage, const size_t *total, cons
     }
 }
 
+/* Whether the ranks deal themselves their items from a shared counter
+ * (run_bytes_dynamic): the default, unless ANISO_SCHED_DEAL=static on
+ * some rank, or a rank has several threads and MPI does not let them call
+ * it one at a time.  Agreed on by every rank, since the window is made
+ * collectively. */
+static int
+dynamic_deal(void)
+{
+    const char *env = getenv("ANISO_SCHED_DEAL");
+    int ok = !(env && strcmp(env, "static") == 0);
+
+#ifdef _OPENMP
+    if (thread_level < MPI_THREAD_SERIALIZED && omp_get_max_threads() > 1)
+        ok = 0;
+#endif
+    MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm);
+    return ok;
+}
+
+/* The next ticket of the counter on rank 0 (atomic fetch-and-add), taken
+ * by this rank's threads one at a time. */
+static long long
+next_ticket(MPI_Win win)
+{
+    long long one = 1, t = 0;
+
+#pragma omp critical(aniso_sched_ticket)
+    {
+        MPI_Fetch_and_op(&one, &t, MPI_LONG_LONG, 0, 0, MPI_SUM, win);
+        MPI_Win_flush(0, win);
+    }
+    return t;
+}
+
+/* The dynamic deal: every thread of every rank takes the next ticket t
+ * from one counter and runs the t-th item of the order (order[t].item, or
+ * t when order is NULL), until the tickets run out, so that a rank that
+ * finishes early takes more instead of waiting for a static share to end.
+ * Static deals cannot see what an item costs on this machine now (a
+ * shared node, a user's sampler of unknown cost); the counter needs none
+ * of it.  owner[item] gets this rank for the items it ran (the caller
+ * merges them).  The bytes are the same whoever runs an item. */
+static void
+run_bytes_dynamic(const costed *order, size_t count, aniso_sched_bytes_fn fn, void *ctx,
+                  void **bufs, size_t *lens, int *status, char **msg, int *owner)
+{
+    long long *slot = NULL;
+    MPI_Win win;
+
+    MPI_Win_allocate(world_rank == 0 ? (MPI_Aint) sizeof *slot : 0, (int) sizeof *slot,
+                     MPI_INFO_NULL, comm, &slot, &win);
+    if (world_rank == 0) {
+        MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win);
+        *slot = 0;
+        MPI_Win_unlock(0, win);
+    }
+    MPI_Barrier(comm);
+    MPI_Win_lock_all(0, win);
+#pragma omp parallel if (count > 1)
+    for (;;) {
+        long long t = next_ticket(win);
+        size_t item;
+
+        if (t < 0 || (unsigned long long) t >= count)
+            break;
+        item = order ? order[t].item : (size_t) t;
+        owner[item] = world_rank;
+        run_one_bytes(item, fn, ctx, bufs, lens, status, msg);
+    }
+    MPI_Win_unlock_all(win);
+    MPI_Win_free(&win);
+}
+
 /* The distributed aniso_sched_run_bytes: deal, run this rank's share,
  * agree on the statuses, then all-gather the lengths (64-bit) and the
  * bytes, and copy every other rank's buffers out.  Every allocation is
@@ -584,13 +672,24 @@ run_bytes_distributed(size_t count, aniso_sched_bytes_fn fn, void *ctx, const do
         goto done;
     }
     deal_items(count, cost, K, owner, scratch, load, nitems);
-    /* With estimates, this rank's threads take its items costliest first. */
-    for (k = 0; k < count; k++) {
-        size_t item = cost ? scratch[k].item : k;
-        if (owner[item] == world_rank)
-            mine[nmine++] = item;
+    if (dynamic_deal()) {
+        for (k = 0; k < count; k++)
+            owner[k] = -1;
+        run_bytes_dynamic(cost ? scratch : NULL, count, fn, ctx, bufs, lens, status, msg,
+                          owner);
+        MPI_Allreduce(MPI_IN_PLACE, owner, (int) count, MPI_INT, MPI_MAX, comm);
+        for (k = 0; k < count; k++)
+            if (owner[k] == world_rank)
+                mine[nmine++] = k;
+    } else {
+        /* With estimates, this rank's threads take its items costliest first. */
+        for (k = 0; k < count; k++) {
+            size_t item = cost ? scratch[k].item : k;
+            if (owner[item] == world_rank)
+                mine[nmine++] = item;
+        }
+        run_bytes_local(mine, nmine, fn, ctx, bufs, lens, status, msg, 1);
     }
-    run_bytes_local(mine, nmine, fn, ctx, bufs, lens, status, msg, 1);
     MPI_Allreduce(MPI_IN_PLACE, status, (int) count, MPI_INT, MPI_MAX, comm);
     if ((ret = share_failure(count, status, msg, owner)))
         goto done;
