@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/bytes.h"
 #include "../core/error.h"
 #include "verify.h"
 
@@ -31,78 +32,22 @@
 
 /* ---- writing ------------------------------------------------------------------------- */
 
-typedef struct {
-    unsigned char *p;
-    size_t len, cap;
-    int oom;
-} wbuf;
-
 static void
-put(wbuf *w, const void *x, size_t n)
-{
-    if (w->oom || n == 0)
-        return;
-    if (n > w->cap - w->len) {
-        size_t cap = w->cap ? w->cap : 4096;
-        unsigned char *np;
-        while (cap - w->len < n) {
-            if (cap > SIZE_MAX / 2) {
-                w->oom = 1;
-                return;
-            }
-            cap *= 2;
-        }
-        if (!(np = realloc(w->p, cap))) {
-            w->oom = 1;
-            return;
-        }
-        w->p = np;
-        w->cap = cap;
-    }
-    memcpy(w->p + w->len, x, n);
-    w->len += n;
-}
-
-static void
-put_u64(wbuf *w, uint64_t v)
-{
-    put(w, &v, sizeof v);
-}
-
-/* An array of n elements of size bytes, or its absence (NULL): a flag,
- * the count, the bytes. */
-static void
-put_array(wbuf *w, const void *x, size_t n, size_t size)
-{
-    put_u64(w, x != NULL);
-    if (!x)
-        return;
-    put_u64(w, n);
-    put(w, x, n * size);
-}
-
-static void
-put_text(wbuf *w, const char *s)
-{
-    put_array(w, s, s ? strlen(s) : 0, 1);
-}
-
-static void
-put_variance(wbuf *w, const aniso_variance_result *v)
+put_variance(aniso_bytes_out *w, const aniso_variance_result *v)
 {
     aniso_variance_result copy;
 
-    put_u64(w, v != NULL);
+    aniso_bytes_put_u64(w, v != NULL);
     if (!v)
         return;
     copy = *v;
     copy.points = NULL;
-    put(w, &copy, sizeof copy);
-    put_array(w, v->points, v->points ? v->count : 0, sizeof *v->points);
+    aniso_bytes_put(w, &copy, sizeof copy);
+    aniso_bytes_put_array(w, v->points, v->points ? v->count : 0, sizeof *v->points);
 }
 
 static void
-put_direction(wbuf *w, const aniso_verify_direction *d)
+put_direction(aniso_bytes_out *w, const aniso_verify_direction *d)
 {
     aniso_verify_direction copy = *d;
     double **arr[3];
@@ -111,20 +56,20 @@ put_direction(wbuf *w, const aniso_verify_direction *d)
     copy.dir = NULL;
     copy.n = copy.nbins = copy.jmax = NULL;
     copy.rho = copy.mean = copy.line = NULL;
-    put(w, &copy, sizeof copy);
-    put_array(w, d->dir, d->dir ? d->dir_len : 0, sizeof *d->dir);
-    put_array(w, d->n, d->n ? d->nalloc : 0, sizeof *d->n);
-    put_array(w, d->nbins, d->nbins ? d->nalloc : 0, sizeof *d->nbins);
-    put_array(w, d->jmax, d->jmax ? d->nalloc : 0, sizeof *d->jmax);
+    aniso_bytes_put(w, &copy, sizeof copy);
+    aniso_bytes_put_array(w, d->dir, d->dir ? d->dir_len : 0, sizeof *d->dir);
+    aniso_bytes_put_array(w, d->n, d->n ? d->nalloc : 0, sizeof *d->n);
+    aniso_bytes_put_array(w, d->nbins, d->nbins ? d->nalloc : 0, sizeof *d->nbins);
+    aniso_bytes_put_array(w, d->jmax, d->jmax ? d->nalloc : 0, sizeof *d->jmax);
     arr[0] = d->rho;
     arr[1] = d->mean;
     arr[2] = d->line;
     for (a = 0; a < 3; a++) {
-        put_u64(w, arr[a] != NULL);
+        aniso_bytes_put_u64(w, arr[a] != NULL);
         for (k = 0; arr[a] && k < d->nalloc; k++) {
             /* rho[k] and mean[k] hold nbins[k] values, line[k] jmax[k] + 1 */
             size_t n = a < 2 ? (d->nbins ? d->nbins[k] : 0) : (d->jmax ? d->jmax[k] + 1 : 0);
-            put_array(w, arr[a][k], arr[a][k] ? n : 0, sizeof(double));
+            aniso_bytes_put_array(w, arr[a][k], arr[a][k] ? n : 0, sizeof(double));
         }
     }
 }
@@ -133,7 +78,7 @@ int
 aniso_verify_result_pack(const aniso_verify_result *r, void **buf, size_t *len)
 {
     aniso_verify_result copy;
-    wbuf w = { NULL, 0, 0, 0 };
+    aniso_bytes_out w = { NULL, 0, 0, 0 };
     uint32_t head[6];
     size_t i;
 
@@ -147,25 +92,26 @@ aniso_verify_result_pack(const aniso_verify_result *r, void **buf, size_t *len)
     head[3] = (uint32_t) sizeof(aniso_verify_claim);
     head[4] = (uint32_t) sizeof(aniso_variance_result);
     head[5] = (uint32_t) sizeof(aniso_variance_point);
-    put(&w, PACK_MAGIC, 8);
-    put(&w, head, sizeof head);
+    aniso_bytes_put(&w, PACK_MAGIC, 8);
+    aniso_bytes_put(&w, head, sizeof head);
     copy = *r;
     copy.directions = NULL;
     copy.claims = NULL;
     copy.sweeps = NULL;
     copy.sweep_label = NULL;
-    put(&w, &copy, sizeof copy);
+    aniso_bytes_put(&w, &copy, sizeof copy);
     for (i = 0; i < r->ndirections; i++)
         put_direction(&w, &r->directions[i]);
     for (i = 0; i < r->nclaims; i++) {
         aniso_verify_claim c = r->claims[i];
         c.rate.regime = NULL;
-        put(&w, &c, sizeof c);
-        put_text(&w, r->claims[i].rate.regime);
+        aniso_bytes_put(&w, &c, sizeof c);
+        aniso_bytes_put_text(&w, r->claims[i].rate.regime);
     }
     for (i = 0; i < r->nsweeps; i++)
         put_variance(&w, r->sweeps[i]);
-    put_array(&w, r->sweep_label, r->sweep_label ? r->nsweeps : 0, sizeof *r->sweep_label);
+    aniso_bytes_put_array(&w, r->sweep_label, r->sweep_label ? r->nsweeps : 0,
+                          sizeof *r->sweep_label);
     if (w.oom) {
         free(w.p);
         return aniso_error(ANISO_ENOMEM, "aniso_verify_result_pack: out of memory (%zu bytes "
@@ -178,78 +124,11 @@ aniso_verify_result_pack(const aniso_verify_result *r, void **buf, size_t *len)
 
 /* ---- reading ------------------------------------------------------------------------- */
 
-typedef struct {
-    const unsigned char *p;
-    size_t len, pos;
-    int st;                      /* the first error, or 0 */
-} rbuf;
-
-static int
-bad(rbuf *b, int status, const char *what)
-{
-    if (!b->st)
-        b->st = aniso_error(status, "aniso_verify_result_unpack: %s at byte %zu of %zu", what,
-                            b->pos, b->len);
-    return b->st;
-}
-
-static int
-get(rbuf *b, void *x, size_t n, const char *what)
-{
-    if (b->st)
-        return b->st;
-    if (n > b->len - b->pos) {
-        memset(x, 0, n);
-        return bad(b, ANISO_EFORMAT, what);
-    }
-    memcpy(x, b->p + b->pos, n);
-    b->pos += n;
-    return ANISO_SUCCESS;
-}
-
-static uint64_t
-get_u64(rbuf *b, const char *what)
-{
-    uint64_t v = 0;
-    get(b, &v, sizeof v, what);
-    return v;
-}
-
-/* An array written by put_array into *out (malloc'ed, room for at least
- * one element, so that a present empty array is not NULL; NULL when
- * absent), its count into *n, or, with n NULL, a count that must equal
- * want.  The count is checked against the bytes left before allocating;
- * extra: bytes allocated beyond the data (a text's NUL). */
-static int
-get_array(rbuf *b, void **out, size_t *n, size_t want, size_t size, size_t extra,
-          const char *what)
-{
-    uint64_t present = get_u64(b, what), count;
-
-    *out = NULL;
-    if (n)
-        *n = 0;
-    if (b->st || present == 0)
-        return b->st;
-    count = get_u64(b, what);
-    if (b->st)
-        return b->st;
-    if (present != 1 || count > (uint64_t) ((b->len - b->pos) / size)
-        || (!n && count != (uint64_t) want))
-        return bad(b, ANISO_EFORMAT, what);
-    if (!(*out = malloc((count ? (size_t) count * size : size) + extra)))
-        return bad(b, ANISO_ENOMEM, "out of memory");
-    get(b, *out, (size_t) count * size, what);
-    if (n)
-        *n = (size_t) count;
-    return b->st;
-}
-
 /* A text field of a copied structure must end within its array. */
 #define TEXT_OK(b, field, what)                                                               \
     do {                                                                                      \
         if (!(b)->st && !memchr((field), '\0', sizeof(field)))                                \
-            bad((b), ANISO_EFORMAT, what);                                                    \
+            aniso_bytes_bad((b), ANISO_EFORMAT, what);                                        \
     } while (0)
 
 /* The regime texts a rate can point at, as static strings: the unpacked
@@ -285,67 +164,67 @@ intern_regime(const char *s)
 
 /* A rate's regime: absent (NULL) or a text without NUL inside. */
 static const char *
-get_regime(rbuf *b)
+get_regime(aniso_bytes_in *b)
 {
     void *p;
     size_t n;
     char *s;
     const char *r = NULL;
 
-    if (get_array(b, &p, &n, 0, 1, 1, "claim's regime") || !p)
+    if (aniso_bytes_get_array(b, &p, &n, 0, 1, 1, "claim's regime") || !p)
         return NULL;
     s = p;
     s[n] = '\0';
     if (strlen(s) != n)
-        bad(b, ANISO_EFORMAT, "claim's regime");
+        aniso_bytes_bad(b, ANISO_EFORMAT, "claim's regime");
     else if (!(r = intern_regime(s)))
-        bad(b, ANISO_ENOMEM, "out of memory");
+        aniso_bytes_bad(b, ANISO_ENOMEM, "out of memory");
     free(s);
     return r;
 }
 
 static int
-get_variance(rbuf *b, aniso_variance_result **out)
+get_variance(aniso_bytes_in *b, aniso_variance_result **out)
 {
     aniso_variance_result *v;
     size_t n;
     void *pts;
-    uint64_t present = get_u64(b, "sweep flag");
+    uint64_t present = aniso_bytes_get_u64(b, "sweep flag");
 
     *out = NULL;
     if (b->st)
         return b->st;
     if (present > 1)
-        return bad(b, ANISO_EFORMAT, "sweep flag");
+        return aniso_bytes_bad(b, ANISO_EFORMAT, "sweep flag");
     if (!present)
         return ANISO_SUCCESS;
     if (!(v = calloc(1, sizeof *v)))
-        return bad(b, ANISO_ENOMEM, "out of memory");
-    get(b, v, sizeof *v, "sweep");
+        return aniso_bytes_bad(b, ANISO_ENOMEM, "out of memory");
+    aniso_bytes_get(b, v, sizeof *v, "sweep");
     v->points = NULL;
     *out = v;
     TEXT_OK(b, v->sampler, "sweep's sampler name");
     TEXT_OK(b, v->integrand, "sweep's integrand name");
     TEXT_OK(b, v->integrand_description, "sweep's integrand description");
     TEXT_OK(b, v->prediction_note, "sweep's prediction note");
-    if (get_array(b, &pts, &n, 0, sizeof *v->points, 0, "sweep's points"))
+    if (aniso_bytes_get_array(b, &pts, &n, 0, sizeof *v->points, 0, "sweep's points"))
         return b->st;
     v->points = pts;
     if (n != v->count || (v->count && !pts))
-        return bad(b, ANISO_EFORMAT, "sweep's point count");
+        return aniso_bytes_bad(b, ANISO_EFORMAT, "sweep's point count");
     return ANISO_SUCCESS;
 }
 
 /* One direction into d, whose pointer arrays are then NULL or nalloc long
  * (what aniso_verify_result_free expects, also after an error). */
 static int
-get_direction(rbuf *b, aniso_verify_direction *d)
+get_direction(aniso_bytes_in *b, aniso_verify_direction *d)
 {
     double ***arr[3];
     void *p;
     size_t k, a, cnt;
 
-    get(b, d, sizeof *d, "direction");
+    aniso_bytes_get(b, d, sizeof *d, "direction");
     d->dir = NULL;
     d->n = d->nbins = d->jmax = NULL;
     d->rho = d->mean = d->line = NULL;
@@ -354,31 +233,31 @@ get_direction(rbuf *b, aniso_verify_direction *d)
     if (b->st)
         return b->st;
     if (cnt > (b->len - b->pos) / sizeof(uint64_t) || d->nsweep > cnt)
-        return bad(b, ANISO_EFORMAT, "direction's sweep size");
-    if (!get_array(b, &p, NULL, d->dir_len, sizeof *d->dir, 0, "direction vector"))
+        return aniso_bytes_bad(b, ANISO_EFORMAT, "direction's sweep size");
+    if (!aniso_bytes_get_array(b, &p, NULL, d->dir_len, sizeof *d->dir, 0, "direction vector"))
         d->dir = p;
-    if (!get_array(b, &p, NULL, cnt, sizeof *d->n, 0, "profile N"))
+    if (!aniso_bytes_get_array(b, &p, NULL, cnt, sizeof *d->n, 0, "profile N"))
         d->n = p;
-    if (!get_array(b, &p, NULL, cnt, sizeof *d->nbins, 0, "profile bin counts"))
+    if (!aniso_bytes_get_array(b, &p, NULL, cnt, sizeof *d->nbins, 0, "profile bin counts"))
         d->nbins = p;
-    if (!get_array(b, &p, NULL, cnt, sizeof *d->jmax, 0, "line lengths"))
+    if (!aniso_bytes_get_array(b, &p, NULL, cnt, sizeof *d->jmax, 0, "line lengths"))
         d->jmax = p;
     if (!b->st && ((d->dir_len && !d->dir) || (cnt && (!d->n || !d->nbins || !d->jmax))))
-        return bad(b, ANISO_EFORMAT, "direction arrays missing");
+        return aniso_bytes_bad(b, ANISO_EFORMAT, "direction arrays missing");
     arr[0] = &d->rho;
     arr[1] = &d->mean;
     arr[2] = &d->line;
     for (a = 0; a < 3 && !b->st; a++) {
-        uint64_t present = get_u64(b, "profile arrays");
+        uint64_t present = aniso_bytes_get_u64(b, "profile arrays");
         if (b->st || !present)
             continue;
         if (present > 1 || !cnt)
-            return bad(b, ANISO_EFORMAT, "profile arrays");
+            return aniso_bytes_bad(b, ANISO_EFORMAT, "profile arrays");
         if (!(*arr[a] = calloc(cnt, sizeof **arr[a])))
-            return bad(b, ANISO_ENOMEM, "out of memory");
+            return aniso_bytes_bad(b, ANISO_ENOMEM, "out of memory");
         for (k = 0; k < cnt && !b->st; k++) {
             size_t want = a < 2 ? d->nbins[k] : d->jmax[k] + 1;
-            if (!get_array(b, &p, NULL, want, sizeof(double), 0, "profile values"))
+            if (!aniso_bytes_get_array(b, &p, NULL, want, sizeof(double), 0, "profile values"))
                 (*arr[a])[k] = p;
         }
     }
@@ -386,14 +265,14 @@ get_direction(rbuf *b, aniso_verify_direction *d)
     for (k = 0; k < d->nsweep && !b->st; k++)
         if (!d->rho || !d->mean || !d->rho[k] || !d->mean[k]
             || (d->lattice && (!d->line || !d->line[k])))
-            bad(b, ANISO_EFORMAT, "direction's profiles missing");
+            aniso_bytes_bad(b, ANISO_EFORMAT, "direction's profiles missing");
     return b->st;
 }
 
 int
 aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **out)
 {
-    rbuf b;
+    aniso_bytes_in b;
     aniso_verify_result *r;
     uint32_t head[6];
     char magic[8];
@@ -403,23 +282,20 @@ aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **ou
     if (!buf || !out)
         return aniso_error(ANISO_EINVAL, "aniso_verify_result_unpack: missing argument");
     *out = NULL;
-    b.p = buf;
-    b.len = len;
-    b.pos = 0;
-    b.st = 0;
-    get(&b, magic, sizeof magic, "header");
-    get(&b, head, sizeof head, "header");
+    aniso_bytes_in_init(&b, buf, len, "aniso_verify_result_unpack");
+    aniso_bytes_get(&b, magic, sizeof magic, "header");
+    aniso_bytes_get(&b, head, sizeof head, "header");
     if (b.st)
         return b.st;
     if (memcmp(magic, PACK_MAGIC, 8))
-        return bad(&b, ANISO_EFORMAT, "not a packed verify result (bad magic)");
+        return aniso_bytes_bad(&b, ANISO_EFORMAT, "not a packed verify result (bad magic)");
     if (head[0] != PACK_VERSION || head[1] != sizeof(aniso_verify_result)
         || head[2] != sizeof(aniso_verify_direction) || head[3] != sizeof(aniso_verify_claim)
         || head[4] != sizeof(aniso_variance_result) || head[5] != sizeof(aniso_variance_point))
-        return bad(&b, ANISO_EFORMAT, "packed by another version or build of aniso");
+        return aniso_bytes_bad(&b, ANISO_EFORMAT, "packed by another version or build of aniso");
     if (!(r = calloc(1, sizeof *r)))
         return aniso_error(ANISO_ENOMEM, "out of memory");
-    get(&b, r, sizeof *r, "result");
+    aniso_bytes_get(&b, r, sizeof *r, "result");
     nd = r->ndirections;
     nc = r->nclaims;
     ns = r->nsweeps;
@@ -433,19 +309,19 @@ aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **ou
     if (!b.st && (nd > (b.len - b.pos) / sizeof(aniso_verify_direction)
                   || nc > (b.len - b.pos) / sizeof(aniso_verify_claim)
                   || ns > (b.len - b.pos) / sizeof(uint64_t)))
-        bad(&b, ANISO_EFORMAT, "counts beyond the buffer");
+        aniso_bytes_bad(&b, ANISO_EFORMAT, "counts beyond the buffer");
     if (!b.st && nd && !(r->directions = calloc(nd, sizeof *r->directions)))
-        bad(&b, ANISO_ENOMEM, "out of memory");
+        aniso_bytes_bad(&b, ANISO_ENOMEM, "out of memory");
     for (i = 0; i < nd && !b.st; i++) {
         r->ndirections = i + 1;
         get_direction(&b, &r->directions[i]);
     }
     if (!b.st && nc && !(r->claims = calloc(nc, sizeof *r->claims)))
-        bad(&b, ANISO_ENOMEM, "out of memory");
+        aniso_bytes_bad(&b, ANISO_ENOMEM, "out of memory");
     for (i = 0; i < nc && !b.st; i++) {
         aniso_verify_claim *c = &r->claims[i];
         r->nclaims = i + 1;
-        get(&b, c, sizeof *c, "claim");
+        aniso_bytes_get(&b, c, sizeof *c, "claim");
         c->rate.regime = NULL;
         TEXT_OK(&b, c->integrand, "claim's integrand");
         TEXT_OK(&b, c->label, "claim's label");
@@ -458,24 +334,25 @@ aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **ou
         TEXT_OK(&b, c->model_applies_note, "claim's model note");
         TEXT_OK(&b, c->reason, "claim's reason");
         if (!b.st && (c->sweep < 0 || (size_t) c->sweep >= ns))
-            bad(&b, ANISO_EFORMAT, "claim's sweep index");
+            aniso_bytes_bad(&b, ANISO_EFORMAT, "claim's sweep index");
         c->rate.regime = get_regime(&b);
     }
     if (!b.st && ns && !(r->sweeps = calloc(ns, sizeof *r->sweeps)))
-        bad(&b, ANISO_ENOMEM, "out of memory");
+        aniso_bytes_bad(&b, ANISO_ENOMEM, "out of memory");
     for (i = 0; i < ns && !b.st; i++) {
         r->nsweeps = i + 1;
         get_variance(&b, &r->sweeps[i]);
     }
-    if (!b.st && !get_array(&b, &p, NULL, ns, sizeof *r->sweep_label, 0, "sweep labels")) {
+    if (!b.st
+        && !aniso_bytes_get_array(&b, &p, NULL, ns, sizeof *r->sweep_label, 0, "sweep labels")) {
         r->sweep_label = p;
         for (i = 0; i < ns && r->sweep_label && !b.st; i++)
             TEXT_OK(&b, r->sweep_label[i], "sweep label");
         if (!b.st && ns && !r->sweep_label)
-            bad(&b, ANISO_EFORMAT, "sweep labels");
+            aniso_bytes_bad(&b, ANISO_EFORMAT, "sweep labels");
     }
     if (!b.st && b.pos != b.len)
-        bad(&b, ANISO_EFORMAT, "bytes left over after the result");
+        aniso_bytes_bad(&b, ANISO_EFORMAT, "bytes left over after the result");
     if (b.st) {
         aniso_verify_result_free(r);
         return b.st;

@@ -1878,7 +1878,7 @@ sampler_bytes_item(void *ctx, size_t item, void **buf, size_t *len)
 /* order[0..count-1]: the samplers, costliest first as far as their types
  * tell: higher dimensions first, and within one the random samplers before
  * the deterministic ones (which have one set per N).  Both the threads'
- * dynamic schedule and the ranks' snake deal want the long items early.
+ * dynamic schedule and the ranks' dynamic deal want the long items early.
  * Returns count. */
 static size_t
 costliest_first(aniso_sampler *const *s, size_t count, size_t *order)
@@ -1899,11 +1899,11 @@ costliest_first(aniso_sampler *const *s, size_t count, size_t *order)
 /* Under MPI: every sampler an item on some rank, its packed result
  * gathered on every rank and unpacked.  The items go costliest first (the
  * 4-D samplers, then within a dimension the random before the
- * deterministic ones, which have one set per N) for the scheduler's snake
- * deal: over `verify --all` at 2 ranks that deal came within 2 % of the
- * best split of the measured per-sampler times, where the cyclic one was
- * 8 % and a greedy deal by an estimate of the points measured 11 % off
- * (doc/scaling.md). */
+ * deterministic ones, which have one set per N), the order in which the
+ * scheduler's dynamic deal hands them out: a rank that finishes early
+ * takes the next, so no estimate of a sampler's cost is needed (a greedy
+ * deal by an estimate of the points measured 11 % off the best split,
+ * doc/scaling.md). */
 static int
 samplers_over_ranks(aniso_sampler *const *s, size_t count, const aniso_verify_options *const *o,
                     aniso_verify_result **out)
