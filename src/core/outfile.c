@@ -154,7 +154,7 @@ aniso_outfile_open(const char *path, aniso_outfile **out)
      * same bytes and drop them, touching nothing on disk, so that a rank
      * killed by another's failure leaves no temporary file behind and no
      * rank races the root to rename. */
-    if (!aniso_sched_is_root()) {
+    if (!aniso_sched_writes()) {
         f->fp = fopen("/dev/null", "w");
         if (!f->fp) {
             status = aniso_error(ANISO_EIO, "/dev/null: cannot open for writing: %s",

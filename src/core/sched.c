@@ -192,6 +192,21 @@ aniso_sched_is_root(void)
     return aniso_sched_rank() == 0;
 }
 
+/* Set by aniso_sched_write_private: this thread's files are its own. */
+static _Thread_local int private_writes;
+
+void
+aniso_sched_write_private(int on)
+{
+    private_writes = on != 0;
+}
+
+int
+aniso_sched_writes(void)
+{
+    return private_writes || aniso_sched_is_root();
+}
+
 /* Items first..count-1 with stride `stride` (this rank's share), on the
  * threads.  Each failing item's status goes to status[k] and its message
  * to msg[k] (malloc'ed), so that the lowest failing item can be chosen

@@ -107,6 +107,18 @@ int aniso_sched_size(void);
 /* 1 on the rank that writes output (rank 0), 0 elsewhere. */
 int aniso_sched_is_root(void);
 
+/* 1 when the calling thread writes files: on the root rank, or on any
+ * rank while aniso_sched_write_private is on.  aniso_outfile and the
+ * report's figures write only then, and send other ranks' bytes nowhere. */
+int aniso_sched_writes(void);
+
+/* on = 1: the calling thread writes its files whatever its rank, because
+ * they go to a private folder of its own (under $TMPDIR) that it packs
+ * and removes, as a report built on one rank for the root to write does
+ * (aniso_report_many under MPI); 0: back to the root-only rule.  The
+ * setting is the thread's own. */
+void aniso_sched_write_private(int on);
+
 /* 1 when aniso was built with MPI support. */
 int aniso_sched_have_mpi(void);
 

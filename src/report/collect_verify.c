@@ -478,14 +478,12 @@ aniso_rpt_verify_options(const rctx *c, aniso_verify_options *vo)
 }
 
 /* Variance sweeps, predicted rates and verdicts of a sampler from
- * aniso_verify_sampler(), or the result aniso_report_many computed for it
- * beforehand with the same options (c->verify_pre): the verdict table is
- * verify's. */
+ * aniso_verify_sampler(): the verdict table is verify's. */
 static int
 section_variance_verify(rctx *c)
 {
     aniso_verify_options vo;
-    aniso_verify_result *r = c->verify_pre;
+    aniso_verify_result *r = NULL;
     json_t *arr, *ver, *dirs;
     size_t k, i;
     int st;
@@ -496,14 +494,12 @@ section_variance_verify(rctx *c)
         return ANISO_EINVAL;
     }
     aniso_rpt_progress(c, "verify", 0.40);
-    if (!r) {
-        aniso_rpt_verify_options(c, &vo);
-        vo.progress = verify_progress;
-        vo.progress_ctx = c;
-        if ((st = aniso_verify_sampler(s, &vo, &r))) {
-            aniso_rpt_problem_lib(c, "verdicts", "aniso verify", st);
-            return st;
-        }
+    aniso_rpt_verify_options(c, &vo);
+    vo.progress = verify_progress;
+    vo.progress_ctx = c;
+    if ((st = aniso_verify_sampler(s, &vo, &r))) {
+        aniso_rpt_problem_lib(c, "verdicts", "aniso verify", st);
+        return st;
     }
     arr = json_array();
     ver = json_array();
@@ -521,8 +517,7 @@ section_variance_verify(rctx *c)
         verdict_json_add(ver, &v);
         count_verdict(c, v.verdict);
     }
-    if (r != c->verify_pre)
-        aniso_verify_result_free(r);
+    aniso_verify_result_free(r);
     return ANISO_SUCCESS;
 }
 

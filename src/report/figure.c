@@ -101,9 +101,10 @@ aniso_rpt_draw_figures(rctx *c)
     int *ok = calloc(c->nfig ? c->nfig : 1, sizeof *ok);
     char **msgs = calloc(c->nfig ? c->nfig : 1, sizeof *msgs);
     size_t i, failed = 0;
-    /* Under MPI only the root draws: another rank's files went nowhere
+    /* Under MPI only the root draws (or a rank building a report in its
+     * private folder for the root): another rank's files went nowhere
      * (core/outfile.h), and its pages are dropped. */
-    if (!aniso_sched_is_root()) {
+    if (!aniso_sched_writes()) {
         free(ok);
         free(msgs);
         return;

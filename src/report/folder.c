@@ -163,6 +163,29 @@ remove_stale_temps(const char *parent, const char *base)
     free(prefix);
 }
 
+int
+aniso_rpt_make_private_dir(char **tmp)
+{
+    const char *td = getenv("TMPDIR");
+    size_t n;
+    char *t;
+
+    if (!td || !*td)
+        td = "/tmp";
+    n = strlen(td) + 32;
+    if (!(t = malloc(n)))
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    snprintf(t, n, "%s/aniso-rank%d-XXXXXX", td, aniso_sched_rank());
+    if (!mkdtemp(t)) {
+        int e = errno;
+        free(t);
+        return aniso_error(ANISO_EIO, "cannot create a temporary folder in %s: %s", td,
+                           strerror(e));
+    }
+    *tmp = t;
+    return ANISO_SUCCESS;
+}
+
 /* A new temporary folder beside dir for building it, locked (*lock: its
  * descriptor, or -1) while this run lives. */
 int
@@ -176,20 +199,8 @@ aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock)
     /* Under MPI only the root writes (core/sched.h): another rank builds
      * in a private folder under $TMPDIR, never beside dir, and drops it. */
     if (!aniso_sched_is_root()) {
-        const char *td = getenv("TMPDIR");
-        n = strlen(td && *td ? td : "/tmp") + 32;
-        if (!(t = malloc(n)))
-            return aniso_error(ANISO_ENOMEM, "out of memory");
-        snprintf(t, n, "%s/aniso-rank%d-XXXXXX", td && *td ? td : "/tmp", aniso_sched_rank());
-        if (!mkdtemp(t)) {
-            int e = errno;
-            free(t);
-            return aniso_error(ANISO_EIO, "cannot create a temporary folder in %s: %s",
-                               td && *td ? td : "/tmp", strerror(e));
-        }
         *lock = -1;
-        *tmp = t;
-        return ANISO_SUCCESS;
+        return aniso_rpt_make_private_dir(tmp);
     }
     if ((st = aniso_rpt_split_dir(dir, &parent, &base)))
         return st;

@@ -75,10 +75,10 @@ typedef struct {
     const json_t *prove;
     aniso_sampler *vsmp;          /* point files as a sampler, for verify (owns copies) */
     int tmp_lock;                 /* lock on tmp (see make_temp_dir), -1 or 0: none */
-    /* verify's result computed before the report (aniso_report_many under
-     * MPI, with aniso_rpt_verify_options), or NULL: the report runs
-     * verify itself.  Owned by the caller of the report. */
-    aniso_verify_result *verify_pre;
+    /* 1: built in a private folder (aniso_rpt_make_private_dir) that the
+     * caller packs and rank 0 writes into place (report/ship.c), not
+     * installed at dir by this report. */
+    int ship;
     /* profile sweep */
     size_t pn[MAX_N], npn, ispec;  /* N values, index of the spectrum N */
     direction dirs[MAX_DIRS];
@@ -194,6 +194,12 @@ aniso_rpt_split_dir(const char *dir, char **parent, char **base);
 int
 aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock);
 
+/* A new private folder under $TMPDIR (or /tmp), *tmp malloc'ed: where a
+ * report is built that some other process writes into place (under MPI,
+ * report/ship.c). */
+int
+aniso_rpt_make_private_dir(char **tmp);
+
 /* Move the finished folder tmp to dir, replacing an older dir. */
 int
 aniso_rpt_install_dir(const char *tmp, const char *dir);
@@ -204,6 +210,25 @@ aniso_rpt_write_json_file(const char *dir, const char *name, const json_t *doc);
 int
 aniso_rpt_write_html_file(const char *dir, const char *name, void (*fn)(FILE *, const json_t *),
                 const json_t *doc);
+
+/* ---- ship.c ---- */
+
+/* A report as bytes: its status and message (status non-zero: the
+ * sampler could not be reported, and nothing else travels), or its result
+ * r and every plain file of its built folder.  *buf is malloc'ed. */
+int
+aniso_rpt_ship_pack(int status, const char *msg, const char *folder,
+                    const aniso_report_result *r, void **buf, size_t *len);
+
+/* A report packed by aniso_rpt_ship_pack: a failed one gives *status and
+ * *msg (malloc'ed); a finished one is written into place at dir on the
+ * root rank (built beside it and renamed, as report folders are) and
+ * checked without writing elsewhere, and gives *out (dir and index set,
+ * the caller frees it).  Returns 0, or an error (a damaged buffer,
+ * ANISO_EFORMAT; the root's disk, ANISO_EIO) with nothing left behind. */
+int
+aniso_rpt_ship_unpack(const void *buf, size_t len, const char *dir, int *status, char **msg,
+                      aniso_report_result **out);
 
 /* ---- figure.c ---- */
 

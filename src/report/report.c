@@ -178,7 +178,8 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     c->problems = json_array();
     if (!c->doc || !c->figures || !c->problems)
         return aniso_error(ANISO_ENOMEM, "out of memory");
-    if ((st = aniso_rpt_make_temp_dir(c->dir, &c->tmp, &c->tmp_lock)))
+    if ((st = c->ship ? aniso_rpt_make_private_dir(&c->tmp)
+                      : aniso_rpt_make_temp_dir(c->dir, &c->tmp, &c->tmp_lock)))
         return st;
     aniso_rpt_progress(c, "starting", 0.0);
 
@@ -222,6 +223,10 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     if ((st = aniso_rpt_write_json_file(c->tmp, "report.json", c->doc))
         || (st = aniso_rpt_write_html_file(c->tmp, "index.html", aniso_rpt_html_sampler, c->doc)))
         return st;
+    if (c->ship) { /* the folder is the caller's now (report_sampler) */
+        c->res->seconds = wall_time() - t0;
+        return ANISO_SUCCESS;
+    }
     if ((st = aniso_rpt_install_dir(c->tmp, c->dir)))
         return st;
     free(c->tmp);
@@ -243,13 +248,13 @@ new_result(rctx *c, const char *name)
     return ANISO_SUCCESS;
 }
 
-/* One sampler's report with the given gnuplot state and prove status;
- * pre: verify's result for it computed beforehand (kept by the caller), or
- * NULL. */
+/* One sampler's report with the given gnuplot state and prove status,
+ * installed at dir; or, with built, left in a private folder whose path
+ * goes to *built (malloc'ed; the caller packs and removes it). */
 static int
 report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
                const rctx *shared, const json_t *prove, int in_collection, double base,
-               double span, aniso_verify_result *pre, aniso_report_result **out)
+               double span, char **built, aniso_report_result **out)
 {
     rctx *c = calloc(1, sizeof *c);
     int st;
@@ -261,7 +266,7 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
     resolve(&c->o);
     c->base = base;
     c->span = span;
-    c->verify_pre = pre;
+    c->ship = built != NULL;
     c->gnuplot_ok = shared->gnuplot_ok;
     snprintf(c->gnuplot_msg, sizeof c->gnuplot_msg, "%s", shared->gnuplot_msg);
     snprintf(c->gnuplot_version, sizeof c->gnuplot_version, "%s", shared->gnuplot_version);
@@ -281,6 +286,10 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
         goto fail;
     }
     st = run_report(c, prove, in_collection);
+    if (!st && built) {
+        *built = c->tmp;
+        c->tmp = NULL;
+    }
 fail:
     if (st) {
         aniso_error_prefix(st, "report of %s", spec);
@@ -459,7 +468,6 @@ typedef struct {
     const json_t *prove;
     size_t n;
     aniso_report_result **res;
-    aniso_verify_result **pre;         /* verify's results computed first, or NULL */
     aniso_report_progress_fn progress; /* the caller's, called one at a time */
     void *progress_ctx;
 } many_ctx;
@@ -497,7 +505,7 @@ sampler_item(void *ctx, size_t i, void *result)
     else
         b->status = report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
                                    (double) i / (double) m->n, 1.0 / (double) m->n,
-                                   m->pre ? m->pre[i] : NULL, &m->res[i]);
+                                   NULL, &m->res[i]);
     if (b->status)
         snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
     free(sub);
@@ -505,59 +513,107 @@ sampler_item(void *ctx, size_t i, void *result)
     return ANISO_SUCCESS;
 }
 
-/* Under MPI: verify every sampler first, whole samplers over the ranks
- * (aniso_verify_samplers_each), with the options each report would give
- * its verify; m->pre[i] gets sampler i's result.  The reports then run
- * one after another with their own items distributed and take their
- * verdicts from m->pre, instead of each running verify with too few items
- * per call to keep the ranks busy.  The same bits as verify inside the
- * report: the same sampler, options and seed.  When anything fails here
- * nothing is precomputed: each report runs its verify and says why it
- * failed, as without MPI. */
-static void
-precompute_verify(many_ctx *m)
+/* Under MPI, sampler i's whole report as one item of
+ * aniso_sched_run_bytes: built by whichever rank takes it in a private
+ * folder, packed with its result (report/ship.c) and the folder removed.
+ * A sampler that cannot be reported travels as its status and message,
+ * as sampler_item's block does. */
+static int
+report_bytes_item(void *ctx, size_t i, void **buf, size_t *len)
 {
-    aniso_sampler **smps = calloc(m->n, sizeof *smps);
-    aniso_verify_options *vos = calloc(m->n, sizeof *vos);
-    const aniso_verify_options **vp = calloc(m->n, sizeof *vp);
-    aniso_verify_result **res = calloc(m->n, sizeof *res);
-    size_t *which = calloc(m->n, sizeof *which), i, k = 0;
-    rctx *c = calloc(1, sizeof *c);
+    const many_ctx *m = ctx;
+    aniso_report_options o = *m->o;
+    aniso_report_result *res = NULL;
+    char *built = NULL, *sub = aniso_rpt_path_join(m->dir, aniso_report_folder_name(m->names[i]));
+    int st, rst;
 
-    if (smps && vos && vp && res && which && c && (m->pre = calloc(m->n, sizeof *m->pre))) {
-        for (i = 0; i < m->n; i++) {
-            /* the report's own resolution of the options and of the sampler */
-            c->o = *m->o;
-            resolve(&c->o);
-            if (aniso_sampler_alloc(m->names[i], c->o.dim, &c->smp))
-                continue; /* its report says why */
-            c->type = aniso_sampler_get_type(c->smp);
-            if (!c->type)
-                aniso_sampler_set_timeout(c->smp, c->o.exec_timeout);
-            aniso_rpt_verify_options(c, &vos[k]);
-            vp[k] = &vos[k];
-            which[k] = i;
-            smps[k++] = c->smp;
-        }
-        if (m->o->progress)
-            m->o->progress(m->o->progress_ctx, "all samplers", "verify", 0.0);
-        if (k && !aniso_verify_samplers_each(smps, k, vp, res))
-            for (i = 0; i < k; i++)
-                m->pre[which[i]] = res[i];
-        else {
-            free(m->pre);
-            m->pre = NULL;
-        }
+    if (o.progress) {
+        o.progress = serial_progress;
+        o.progress_ctx = (void *) m;
     }
+    /* sub: where the folder lands, which its page's provenance names */
+    aniso_sched_write_private(1);
+    rst = !sub ? aniso_error(ANISO_ENOMEM, "out of memory")
+               : report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
+                                (double) i / (double) m->n, 1.0 / (double) m->n, &built, &res);
+    aniso_sched_write_private(0);
+    free(sub);
+    st = aniso_rpt_ship_pack(rst, rst ? aniso_error_message() : NULL, built, res, buf, len);
+    if (built) {
+        aniso_rpt_remove_tree(built);
+        free(built);
+    }
+    aniso_report_result_free(res);
+    return st;
+}
+
+/* Estimated costs of the reports for the scheduler, which hands the
+ * costliest out first: higher dimensions first, then the random samplers
+ * (several realisations per N) before the deterministic ones, as verify
+ * orders whole samplers.  A sampler that cannot be made costs nothing
+ * (its report fails at once). */
+static double *
+report_costs(const many_ctx *m)
+{
+    double *cost = calloc(m->n, sizeof *cost);
+    aniso_report_options o = *m->o;
+    aniso_sampler *s;
+    size_t i;
+
+    if (!cost)
+        return NULL;
+    resolve(&o);
+    for (i = 0; i < m->n; i++)
+        if (!aniso_sampler_alloc(m->names[i], o.dim, &s)) {
+            cost[i] = 2.0 * (double) aniso_sampler_dim(s) + !aniso_sampler_is_deterministic(s);
+            aniso_sampler_free(s);
+        }
     aniso_error_clear();
-    for (i = 0; i < k; i++)
-        aniso_sampler_free(smps[i]);
-    free(smps);
-    free(vos);
-    free(vp);
-    free(res);
-    free(which);
-    free(c);
+    return cost;
+}
+
+/* The reports over the ranks (report_bytes_item), then each written into
+ * place by rank 0 and its result unpacked on every rank, in order.  The
+ * same bits as one process: each report is the one its own item makes,
+ * whoever runs it. */
+static int
+run_samplers_over_ranks(many_ctx *m, int *status, char **msgs)
+{
+    void **bufs = calloc(m->n, sizeof *bufs);
+    size_t *lens = calloc(m->n, sizeof *lens), i;
+    double *cost = report_costs(m);
+    int st, rst;
+
+    /* A rank short of these few bytes returns before the collectives; its
+     * ENOMEM is its own, and aniso_sched_finalize ends the others. */
+    if (!bufs || !lens || !cost) {
+        free(bufs);
+        free(lens);
+        free(cost);
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    }
+    st = aniso_sched_run_bytes(m->n, report_bytes_item, m, cost, bufs, lens);
+    for (i = 0; i < m->n && !st; i++) {
+        char *sub = aniso_rpt_path_join(m->dir, aniso_report_folder_name(m->names[i]));
+        if (!sub)
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+        else if ((rst = aniso_rpt_ship_unpack(bufs[i], lens[i], sub, &status[i], &msgs[i],
+                                              &m->res[i]))) {
+            /* the root's disk: said on the summary page, as a report of
+             * one process that cannot write its folder */
+            aniso_error_prefix(rst, "report of %s", m->names[i]);
+            status[i] = rst;
+            if (!(msgs[i] = strdup(aniso_error_message())))
+                st = aniso_error(ANISO_ENOMEM, "out of memory");
+        }
+        free(sub);
+    }
+    for (i = 0; i < m->n; i++)
+        free(bufs[i]);
+    free(bufs);
+    free(lens);
+    free(cost);
+    return st;
 }
 
 /* Report every sampler, each in its own folder; (*status)[i] and
@@ -594,7 +650,7 @@ run_samplers(many_ctx *m, int **status, char ***msgs)
         return st;
     }
     if (m->n > 1 && aniso_sched_size() > 1 && !aniso_sched_in_item())
-        precompute_verify(m);
+        return run_samplers_over_ranks(m, *status, *msgs);
     for (i = 0; i < m->n && !st; i++) {
         sampler_status b;
         memset(&b, 0, sizeof b);
@@ -752,9 +808,6 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     if (!st)
         st = aniso_rpt_write_html_file(dir, "index.html", aniso_rpt_html_index, sum);
 fail:
-    for (i = 0; many.pre && i < n; i++)
-        aniso_verify_result_free(many.pre[i]);
-    free(many.pre);
     json_decref(sum);
     json_decref(prove);
     if (msgs)
