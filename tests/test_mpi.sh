@@ -142,28 +142,41 @@ if command -v jq >/dev/null 2>&1; then
     [ -s "$tmp/rep.json" ] && cmp -s "$tmp/rep.json" "$tmp/rep1.json" && ok \
         || { bad "report.json under -np 2 differs from one process"; diff "$tmp/rep.json" "$tmp/rep1.json" | head -10; }
 fi
-# report of two samplers: verify runs first, one whole sampler per rank,
-# and each report takes its result; every report.json (without provenance
-# and timing) and every CSV file equal one process's.
+# report of several samplers: each whole report is an item, built by the
+# rank that takes it in a private folder and written by the root; every
+# report.json (without provenance and timing), every CSV and gnuplot
+# script and the list of files equal one process's, and so do a sampler
+# program that fails (its problems travel with its report), the exit
+# status and the summary; no rank leaves its private folder in TMPDIR.
 if command -v jq >/dev/null 2>&1; then
-    two="--sampler jitter --sampler stratified2d --tiny --no-prove -q"
+    two="--sampler jitter --sampler stratified2d --sampler exec:false --tiny --no-prove -q"
     # shellcheck disable=SC2086
-    "$ANISO" report $two -o "$tmp/two1" >/dev/null 2>&1
+    "$ANISO" report $two -o "$tmp/two1" >"$tmp/two1.out" 2>"$tmp/two1.err"; st1=$?
     # shellcheck disable=SC2086
-    mpi 2 "$ANISO" report $two -o "$tmp/two2" >/dev/null 2>"$tmp/two.err"
+    TMPDIR="$tmp/tmpdir" mpi 2 "$ANISO" report $two -o "$tmp/two2" >"$tmp/two2.out" \
+        2>"$tmp/two.err"; st2=$?
     same=1
-    for s in jitter stratified2d; do
+    [ "$st1" -eq "$st2" ] || { same=0; echo "  exit $st1 in one process, $st2 under -np 2"; }
+    sed 's/two2/two1/' "$tmp/two2.out" | cmp -s "$tmp/two1.out" - \
+        || { same=0; diff "$tmp/two1.out" "$tmp/two2.out" | head -6; }
+    # a report's problems are no rank's own failure: no abort, no rank's log
+    if grep -q 'MPI_ABORT\|aniso: rank' "$tmp/two.err"; then
+        same=0; echo "  the ranks were aborted over the report's problems"; fi
+    [ "$(cd "$tmp/two1" && find . -type f | sort)" = "$(cd "$tmp/two2" && find . -type f | sort)" ] \
+        || { same=0; echo "  the report folders hold different files"; }
+    for s in jitter stratified2d exec-false; do
         for d in two1 two2; do
             jq -S 'del(.provenance) | walk(if type == "object" then del(.seconds) else . end)' \
                 "$tmp/$d/$s/report.json" >"$tmp/$d.$s.json" 2>/dev/null || same=0
         done
         [ -s "$tmp/two1.$s.json" ] && cmp -s "$tmp/two1.$s.json" "$tmp/two2.$s.json" || {
             same=0; diff "$tmp/two1.$s.json" "$tmp/two2.$s.json" | head -10; }
-        for c in "$tmp/two1/$s"/*.csv; do
+        for c in "$tmp/two1/$s"/*.csv "$tmp/two1/$s"/*.gp; do
+            [ -f "$c" ] || continue
             cmp -s "$c" "$tmp/two2/$s/${c##*/}" || { same=0; echo "  $s: ${c##*/} differs"; }
         done
     done
-    [ "$same" -eq 1 ] && ok || { bad "report of two samplers under -np 2 differs from one process"; head -5 "$tmp/two.err"; }
+    [ "$same" -eq 1 ] && ok || { bad "report of several samplers under -np 2 differs from one process"; head -5 "$tmp/two.err"; }
 fi
 
 stray=$(ls -A "$tmp/rep" | grep -c 'tmp')

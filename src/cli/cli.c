@@ -223,6 +223,20 @@ aniso_cli_stderr_is_tty(void)
     return isatty(STDERR_FILENO);
 }
 
+static int outcome_agreed;
+
+void
+aniso_cli_outcome_agreed(void)
+{
+    outcome_agreed = 1;
+}
+
+int
+aniso_cli_outcome_is_agreed(void)
+{
+    return outcome_agreed;
+}
+
 json_t *
 aniso_cli_json_number(double x)
 {

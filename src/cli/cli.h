@@ -59,6 +59,15 @@ json_t *aniso_cli_json_pair(const double v[2]);
 /* 1 when standard error is a terminal (progress bars only then). */
 int aniso_cli_stderr_is_tty(void);
 
+/* A command says that it reached its failing exit code after its last
+ * MPI collective (e.g. report's count of problems, taken from the results
+ * every rank holds), so no rank is left waiting for this one: main then
+ * ends the run normally, each rank with its code (mpirun exits with the
+ * first non-zero one), instead of aborting the ranks as for a failure
+ * that may strand the others in a collective. */
+void aniso_cli_outcome_agreed(void);
+int aniso_cli_outcome_is_agreed(void);
+
 /* ---- option groups: one table-driven parser ------------------------------
  *
  * A command describes its own options as a table of aniso_cli_opt (each

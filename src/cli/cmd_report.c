@@ -226,6 +226,8 @@ aniso_cmd_report(int argc, char **argv)
             printf("aniso report: %zu problem%s (listed above and on the pages)\n", problems,
                    problems == 1 ? "" : "s");
         printf("aniso report: open %s/index.html\n", outdir);
+        /* the problems are counted from the results every rank holds */
+        aniso_cli_outcome_agreed();
         return problems ? ANISO_EXIT_RUNTIME : ANISO_EXIT_OK;
     }
 
@@ -254,6 +256,7 @@ aniso_cmd_report(int argc, char **argv)
             printf("aniso report: %zu problem%s (listed above and on the page)\n", r->problems,
                    r->problems == 1 ? "" : "s");
             code = ANISO_EXIT_RUNTIME;
+            aniso_cli_outcome_agreed();
         }
         printf("aniso report: open %s\n", r->index);
         aniso_report_result_free(r);

@@ -219,9 +219,11 @@ main(int argc, char **argv)
      * Any other failure may be this rank's alone (its input file, its
      * disk, a sampler program it ran), with the others waiting in a
      * collective it will never reach: aniso_sched_finalize aborts them all
-     * (MPI_Abort), after this rank has said why.  Every exit from a command
+     * (MPI_Abort), after this rank has said why; unless the command says
+     * the code was agreed on (aniso_cli_outcome_agreed).  Every exit from a command
      * comes back here, so no failure path skips this. */
-    alone = code != ANISO_EXIT_OK && code != ANISO_EXIT_FAIL && code != ANISO_EXIT_USAGE;
+    alone = code != ANISO_EXIT_OK && code != ANISO_EXIT_FAIL && code != ANISO_EXIT_USAGE
+            && !aniso_cli_outcome_is_agreed();
     unquiet_rank(alone);
     aniso_sched_finalize(alone ? code : 0);
     return code;
