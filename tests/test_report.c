@@ -23,6 +23,7 @@
 #include "report/plot.h"
 #include "core/pointset.h"
 #include "report/report.h"
+#include "report/internal.h"
 #include "samplers/sampler.h"
 
 #ifndef TEST_SRCDIR
@@ -786,6 +787,135 @@ START_TEST(test_folder_name)
 }
 END_TEST
 
+
+/* ---- a report as bytes (report/ship.c, used under MPI) ----------------------------- */
+
+static void
+put_file(const char *dir, const char *name, const char *text, size_t n)
+{
+    char p[8192];
+    FILE *f;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    ck_assert_ptr_nonnull(f = fopen(p, "wb"));
+    ck_assert_uint_eq(fwrite(text, 1, n, f), n);
+    ck_assert_int_eq(fclose(f), 0);
+}
+
+/* Entries of dir (0 when it does not exist). */
+static size_t
+count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    size_t n = 0;
+    if (!d)
+        return 0;
+    while ((e = readdir(d)))
+        n += strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+    closedir(d);
+    return n;
+}
+
+START_TEST(test_ship)
+{
+    char *t = tmpdir(), src[600], dst[600], *msg = NULL, *page;
+    static const char bin[] = { 'P', 'N', 'G', 0, 1, 2, (char) 255 };
+    aniso_report_result r, *out = NULL;
+    char *messages[2] = { "first problem", "second" };
+    void *buf = NULL;
+    size_t len = 0, cut;
+    int status = 1, st;
+
+    snprintf(src, sizeof src, "%s/built", t);
+    snprintf(dst, sizeof dst, "%s/out/jitter", t);
+    ck_assert_int_eq(mkdir(src, 0777), 0);
+    put_file(src, "index.html", "<html>page</html>\n", 18);
+    put_file(src, "fig.png", bin, sizeof bin);
+    put_file(src, "empty.csv", "", 0);
+    memset(&r, 0, sizeof r);
+    snprintf(r.name, sizeof r.name, "jitter");
+    r.problems = 2;
+    r.messages = messages;
+    r.verdicts = 7;
+    r.pass = 4;
+    r.fail = 1;
+    r.inconclusive = 2;
+    r.seconds = 1.25;
+    ck_assert_int_eq(aniso_rpt_ship_pack(0, NULL, src, &r, &buf, &len), 0);
+
+    /* every truncation is refused, and leaves nothing at dst or beside it */
+    for (cut = 0; cut < len; cut++) {
+        st = aniso_rpt_ship_unpack(buf, cut, dst, &status, &msg, &out);
+        ck_assert_msg(st == ANISO_EFORMAT, "cut at %zu of %zu: status %d", cut, len, st);
+        ck_assert_ptr_null(out);
+        ck_assert_ptr_null(msg);
+    }
+    ck_assert_uint_eq(count_entries(dst), 0);
+    {
+        char parent[700];
+        snprintf(parent, sizeof parent, "%s/out", t);
+        ck_assert_uint_eq(count_entries(parent), 0);
+    }
+    /* a name that is not a plain file name: "fig.png" becomes "fig/png" */
+    {
+        unsigned char *bad = malloc(len);
+        size_t at;
+        memcpy(bad, buf, len);
+        for (at = 0; at + 7 <= len && memcmp(bad + at, "fig.png", 7); at++)
+            ;
+        ck_assert_uint_lt(at + 7, len + 1);
+        bad[at + 3] = '/';
+        st = aniso_rpt_ship_unpack(bad, len, dst, &status, &msg, &out);
+        ck_assert_int_eq(st, ANISO_EFORMAT);
+        ck_assert_ptr_nonnull(strstr(aniso_error_message(), "plain name"));
+        ck_assert_uint_eq(count_entries(dst), 0);
+        free(bad);
+    }
+    /* the whole buffer: the same files, bytes and result */
+    ck_assert_int_eq(aniso_rpt_ship_unpack(buf, len, dst, &status, &msg, &out), 0);
+    ck_assert_int_eq(status, 0);
+    ck_assert_ptr_nonnull(out);
+    ck_assert_str_eq(out->name, "jitter");
+    ck_assert_str_eq(out->dir, dst);
+    ck_assert_uint_eq(out->problems, 2);
+    ck_assert_str_eq(out->messages[0], "first problem");
+    ck_assert_str_eq(out->messages[1], "second");
+    ck_assert_uint_eq(out->verdicts, 7);
+    ck_assert_uint_eq(out->pass, 4);
+    ck_assert_uint_eq(out->fail, 1);
+    ck_assert_uint_eq(out->inconclusive, 2);
+    ck_assert(out->seconds == 1.25);
+    ck_assert_uint_eq(count_entries(dst), 3);
+    page = slurp(dst, "index.html");
+    ck_assert_str_eq(page, "<html>page</html>\n");
+    free(page);
+    {
+        char p[800], got[16];
+        FILE *f;
+        snprintf(p, sizeof p, "%s/fig.png", dst);
+        ck_assert_ptr_nonnull(f = fopen(p, "rb"));
+        ck_assert_uint_eq(fread(got, 1, sizeof got, f), sizeof bin);
+        fclose(f);
+        ck_assert(memcmp(got, bin, sizeof bin) == 0);
+    }
+    aniso_report_result_free(out);
+    out = NULL;
+    free(buf);
+
+    /* a report that failed travels as its status and message alone */
+    ck_assert_int_eq(aniso_rpt_ship_pack(ANISO_ECHILD, "exec:x: exited with status 3", NULL, NULL,
+                                         &buf, &len), 0);
+    ck_assert_int_eq(aniso_rpt_ship_unpack(buf, len, dst, &status, &msg, &out), 0);
+    ck_assert_int_eq(status, ANISO_ECHILD);
+    ck_assert_str_eq(msg, "exec:x: exited with status 3");
+    ck_assert_ptr_null(out);
+    free(msg);
+    free(buf);
+    rm_rf(t);
+    free(t);
+}
+END_TEST
+
 static Suite *
 report_suite(void)
 {
@@ -797,6 +927,7 @@ report_suite(void)
     tcase_add_test(tp, test_plot_batch_failure);
     tcase_add_test(tp, test_plot_no_gnuplot);
     tcase_add_test(tr, test_folder_name);
+    tcase_add_test(tr, test_ship);
     tcase_add_test(tr, test_report_sampler);
     tcase_add_test(tr, test_report_4d);
     tcase_add_test(tr, test_report_input);

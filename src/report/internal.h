@@ -157,6 +157,26 @@ get_ci(const json_t *o, const char *key, int i)
     return json_is_number(e) ? json_number_value(e) : NAN;
 }
 
+/* ---- ship.c ---- (outside the hidden block: tests/test_report.c checks
+ * the packing of damaged buffers directly) */
+
+/* A report as bytes: its status and message (status non-zero: the
+ * sampler could not be reported, and nothing else travels), or its result
+ * r and every plain file of its built folder.  *buf is malloc'ed. */
+int
+aniso_rpt_ship_pack(int status, const char *msg, const char *folder,
+                    const aniso_report_result *r, void **buf, size_t *len);
+
+/* A report packed by aniso_rpt_ship_pack: a failed one gives *status and
+ * *msg (malloc'ed); a finished one is written into place at dir on the
+ * root rank (built beside it and renamed, as report folders are) and
+ * checked without writing elsewhere, and gives *out (dir and index set,
+ * the caller frees it).  Returns 0, or an error (a damaged buffer,
+ * ANISO_EFORMAT; the root's disk, ANISO_EIO) with nothing left behind. */
+int
+aniso_rpt_ship_unpack(const void *buf, size_t len, const char *dir, int *status, char **msg,
+                      aniso_report_result **out);
+
 /* Not part of libaniso's interface. */
 #pragma GCC visibility push(hidden)
 
@@ -210,25 +230,6 @@ aniso_rpt_write_json_file(const char *dir, const char *name, const json_t *doc);
 int
 aniso_rpt_write_html_file(const char *dir, const char *name, void (*fn)(FILE *, const json_t *),
                 const json_t *doc);
-
-/* ---- ship.c ---- */
-
-/* A report as bytes: its status and message (status non-zero: the
- * sampler could not be reported, and nothing else travels), or its result
- * r and every plain file of its built folder.  *buf is malloc'ed. */
-int
-aniso_rpt_ship_pack(int status, const char *msg, const char *folder,
-                    const aniso_report_result *r, void **buf, size_t *len);
-
-/* A report packed by aniso_rpt_ship_pack: a failed one gives *status and
- * *msg (malloc'ed); a finished one is written into place at dir on the
- * root rank (built beside it and renamed, as report folders are) and
- * checked without writing elsewhere, and gives *out (dir and index set,
- * the caller frees it).  Returns 0, or an error (a damaged buffer,
- * ANISO_EFORMAT; the root's disk, ANISO_EIO) with nothing left behind. */
-int
-aniso_rpt_ship_unpack(const void *buf, size_t len, const char *dir, int *status, char **msg,
-                      aniso_report_result **out);
 
 /* ---- figure.c ---- */
 
