@@ -33,9 +33,17 @@ bench_sched_mpi_SOURCES = bench_sched_mpi.c
 bench_mpi: $(srcdir)/bench_mpi.sh
 	cp $(srcdir)/bench_mpi.sh $@ && chmod +x $@
 
+# The per-item times of doc/scaling.md's model (any build): a script, copied
+# like bench_mpi.
+SCRIPT_BENCHES = bench_items
+EXTRA_DIST += bench_items.sh
+CLEANFILES += bench_items
+bench_items: $(srcdir)/bench_items.sh
+	cp $(srcdir)/bench_items.sh $@ && chmod +x $@
+
 # BENCH names the benchmarks to run (default all); each one's section of
 # doc/benchmarks.md is replaced, the rest of the file is kept.
-BENCH = $(EXTRA_PROGRAMS) $(MPI_BENCHES)
+BENCH = $(EXTRA_PROGRAMS) $(SCRIPT_BENCHES) $(MPI_BENCHES)
 bench: $(BENCH) $(noinst_PROGRAMS)
 	MPIRUN='$(MPIRUN)'; export MPIRUN; \
 	SHELL="$(SHELL)" $(SHELL) $(srcdir)/run-bench.sh "$(abs_top_srcdir)/doc/benchmarks.md" $(BENCH)

@@ -27,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -372,9 +373,8 @@ free_slots(size_t count, int *status, char **msg)
     free(status);
 }
 
-int
-aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
-                void *results)
+static int
+sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx, void *results)
 {
     int *status;
     char **msg;
@@ -785,9 +785,9 @@ done:
 }
 #endif
 
-int
-aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
-                      void **bufs, size_t *lens)
+static int
+sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
+                void **bufs, size_t *lens)
 {
     int *status, ret = ANISO_SUCCESS;
     char **msg;
@@ -826,4 +826,123 @@ done:
 #endif
     free_slots(count, status, msg);
     return ret;
+}
+
+/* ---- the trace (ANISO_SCHED_TRACE) ---------------------------------------------------- */
+
+/* ANISO_SCHED_TRACE=FILE appends one line per top-level call to FILE: the
+ * numbers doc/scaling.md's model rests on (bench/bench_items.sh sums
+ * them).  Items are timed by wrapping the caller's function, so the
+ * scheduler itself runs as without the trace. */
+typedef struct {
+    aniso_sched_item_fn fn;
+    aniso_sched_bytes_fn bfn;
+    void *ctx;
+    double *times;
+} trace_ctx;
+
+static double
+now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
+}
+
+static int
+traced_item(void *c, size_t item, void *result)
+{
+    trace_ctx *t = c;
+    double t0 = now();
+    int st = t->fn(t->ctx, item, result);
+    t->times[item] = now() - t0;
+    return st;
+}
+
+static int
+traced_bytes(void *c, size_t item, void **buf, size_t *len)
+{
+    trace_ctx *t = c;
+    double t0 = now();
+    int st = t->bfn(t->ctx, item, buf, len);
+    t->times[item] = now() - t0;
+    return st;
+}
+
+/* The trace's times array for a call of count items, or NULL: no trace
+ * asked for, a nested call (its time is its item's), a call from inside a
+ * parallel region, or no memory (the call then runs untraced). */
+static double *
+trace_start(size_t count)
+{
+    const char *path = getenv("ANISO_SCHED_TRACE");
+
+    if (!path || !*path || in_item)
+        return NULL;
+#ifdef _OPENMP
+    if (omp_in_parallel())
+        return NULL;
+#endif
+    return calloc(count, sizeof(double));
+}
+
+/* One line: rank, kind, items, bytes (blocks or buffers, in all), the sum
+ * and the largest of this rank's item times, and the call's wall time. */
+static void
+trace_end(const char *kind, size_t count, size_t bytes, double *times, double wall)
+{
+    FILE *f = fopen(getenv("ANISO_SCHED_TRACE"), "a");
+    double sum = 0.0, max = 0.0;
+    size_t k;
+
+    for (k = 0; k < count; k++) {
+        sum += times[k];
+        if (times[k] > max)
+            max = times[k];
+    }
+    if (f) {
+        fprintf(f, "%d\t%s\t%zu\t%zu\t%.6f\t%.6f\t%.6f\n", aniso_sched_rank(), kind, count,
+                bytes, sum, max, wall);
+        fclose(f);
+    }
+    free(times);
+}
+
+int
+aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *ctx,
+                void *results)
+{
+    trace_ctx t;
+    double t0;
+    int st;
+
+    if (count == 0 || !fn || !(t.times = trace_start(count)))
+        return sched_run(count, result_size, fn, ctx, results);
+    t.fn = fn;
+    t.ctx = ctx;
+    t0 = now();
+    st = sched_run(count, result_size, traced_item, &t, results);
+    trace_end("run", count, count * result_size, t.times, now() - t0);
+    return st;
+}
+
+int
+aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const double *cost,
+                      void **bufs, size_t *lens)
+{
+    trace_ctx t;
+    double t0;
+    size_t k, bytes = 0;
+    int st;
+
+    if (count == 0 || !fn || !bufs || !lens || !(t.times = trace_start(count)))
+        return sched_run_bytes(count, fn, ctx, cost, bufs, lens);
+    t.bfn = fn;
+    t.ctx = ctx;
+    t0 = now();
+    st = sched_run_bytes(count, traced_bytes, &t, cost, bufs, lens);
+    for (k = 0; !st && k < count; k++)
+        bytes += lens[k];
+    trace_end("bytes", count, bytes, t.times, now() - t0);
+    return st;
 }
