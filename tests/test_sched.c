@@ -12,6 +12,7 @@
 #endif
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/sched.h"
@@ -215,6 +216,43 @@ outer_bytes_item(void *ctx, size_t item, void *result)
     return 0;
 }
 
+/* ANISO_SCHED_TRACE: one line per top-level call (the nested calls of an
+ * item are in its time), with the call's items and bytes, and the same
+ * results as without it. */
+START_TEST(test_trace)
+{
+    char path[] = "/tmp/aniso-trace-XXXXXX", kind[16], line[256];
+    double sums[8], want[8], sum, max, wall;
+    size_t items, bytes, n = 0, k;
+    int fd = mkstemp(path), rank;
+    FILE *f;
+
+    ck_assert_int_ge(fd, 0);
+    close(fd);
+    omp_set_num_threads(2);
+    ck_assert_int_eq(aniso_sched_run(8, sizeof(double), testutil_outer_item, NULL, want), 0);
+    setenv("ANISO_SCHED_TRACE", path, 1);
+    ck_assert_int_eq(aniso_sched_run(8, sizeof(double), testutil_outer_item, NULL, sums), 0);
+    unsetenv("ANISO_SCHED_TRACE");
+    for (k = 0; k < 8; k++)
+        ck_assert(sums[k] == want[k]);
+    ck_assert_ptr_nonnull(f = fopen(path, "r"));
+    while (fgets(line, sizeof line, f)) {
+        n++;
+        ck_assert_int_eq(sscanf(line, "%d\t%15s\t%zu\t%zu\t%lf\t%lf\t%lf", &rank, kind, &items,
+                                &bytes, &sum, &max, &wall), 7);
+        ck_assert_int_eq(rank, 0);
+        ck_assert_str_eq(kind, "run");
+        ck_assert_uint_eq(items, 8);
+        ck_assert_uint_eq(bytes, 8 * sizeof(double));
+        ck_assert(sum >= max && max >= 0.0 && wall >= max);
+    }
+    fclose(f);
+    unlink(path);
+    ck_assert_uint_eq(n, 1);
+}
+END_TEST
+
 START_TEST(test_bytes_nested)
 {
     size_t totals[4], want = 0, k;
@@ -245,6 +283,7 @@ main(void)
     tcase_add_test(tc, test_bytes_any_threads);
     tcase_add_test(tc, test_bytes_lowest_failure);
     tcase_add_test(tc, test_bytes_nested);
+    tcase_add_test(tc, test_trace);
     suite_add_tcase(s, tc);
     return aniso_test_run(s);
 }
