@@ -268,72 +268,67 @@ cost_ramp(double *cost, size_t n)
     return cost;
 }
 
+/* Run n <= 32 bytes_item items (with costs or NULL) and check that every
+ * rank holds their bytes; who[k] gets the rank that made item k.  The
+ * buffers are freed. */
+static void
+run_checked(size_t n, const double *cost, int *who, const char *what, int threads)
+{
+    void *bufs[32];
+    size_t lens[32], k;
+    int st;
+
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#endif
+    st = aniso_sched_run_bytes(n, bytes_item, NULL, cost, bufs, lens);
+    CHECK(st == 0, "%s, threads %d: %s", what, threads, aniso_error_message());
+    if (st)
+        return;
+    CHECK(bytes_ok(bufs, lens, n, who), "bytes differ (%s, threads %d)", what, threads);
+    for (k = 0; k < n; k++)
+        free(bufs[k]);
+}
+
 static void
 test_bytes(void)
 {
     enum { N = 23 };
-    void *bufs[N];
-    size_t lens[N], k, K = (size_t) aniso_sched_size();
+    size_t k, K = (size_t) aniso_sched_size();
     double cost[N], load[2] = { 0, 0 };
     int who[N], t;
 
     /* the dynamic deal (the default): the same bytes, each item from some rank */
     for (t = 1; t <= 2; t++) {
-#ifdef _OPENMP
-        omp_set_num_threads(t);
-#endif
-        CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "run: %s",
-              aniso_error_message());
-        CHECK(bytes_ok(bufs, lens, N, who), "bytes differ (dynamic deal, threads %d)", t);
+        run_checked(N, NULL, who, "dynamic deal", t);
         for (k = 1; k < N; k++)
             CHECK(who[k] >= 0 && who[k] < (int) K, "item %zu ran on rank %d", k, who[k]);
-        for (k = 0; k < N; k++)
-            free(bufs[k]);
-        CHECK(aniso_sched_run_bytes(10, bytes_item, NULL, cost_ramp(cost, 10), bufs, lens) == 0,
-              "run: %s", aniso_error_message());
-        CHECK(bytes_ok(bufs, lens, 10, who), "bytes differ (dynamic deal, costs, threads %d)", t);
-        for (k = 0; k < 10; k++)
-            free(bufs[k]);
+        run_checked(10, cost_ramp(cost, 10), who, "dynamic deal, costs", t);
     }
     setenv("ANISO_SCHED_DEAL", "static", 1);
     for (t = 1; t <= 2; t++) {
-#ifdef _OPENMP
-        omp_set_num_threads(t);
-#endif
-        CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "run: %s",
-              aniso_error_message());
-        CHECK(bytes_ok(bufs, lens, N, who), "bytes differ (threads %d)", t);
+        run_checked(N, NULL, who, "snake deal", t);
         /* the snake deal: 0, 1, .., K-1, K-1, .., 0, ... */
         for (k = 1; k < N; k++) {
             size_t want = (k / K) % 2 ? K - 1 - k % K : k % K;
             CHECK(who[k] == (int) want, "item %zu ran on rank %d, not %zu", k, who[k], want);
         }
-        for (k = 0; k < N; k++)
-            free(bufs[k]);
     }
     /* a cost hint: with 2 ranks, item 0 (cost 10) alone on rank 0 and the
      * nine others (cost 1 each) on rank 1 */
     for (k = 0; k < N; k++)
         cost[k] = k == 0 ? 10.0 : k < 10 ? 1.0 : 0.0;
-    CHECK(aniso_sched_run_bytes(10, bytes_item, NULL, cost, bufs, lens) == 0, "run: %s",
-          aniso_error_message());
-    CHECK(bytes_ok(bufs, lens, 10, who), "bytes differ with a cost hint");
+    run_checked(10, cost, who, "cost hint", 2);
     for (k = 1; k < 10; k++)
         if (who[k] >= 0 && who[k] < 2)
             load[who[k]] += cost[k];
     if (K == 2)
         CHECK(load[0] == 0.0 && load[1] == 9.0, "cost hint: loads %g and %g", load[0], load[1]);
-    for (k = 0; k < 10; k++)
-        free(bufs[k]);
     /* in pieces: a gather of at most 50 bytes per rank at a time */
     setenv("ANISO_SCHED_PIECE", "50", 1);
-    CHECK(aniso_sched_run_bytes(N, bytes_item, NULL, NULL, bufs, lens) == 0, "pieces: %s",
-          aniso_error_message());
-    CHECK(bytes_ok(bufs, lens, N, who), "bytes differ when sent in pieces");
+    run_checked(N, NULL, who, "in pieces", 2);
     unsetenv("ANISO_SCHED_PIECE");
     unsetenv("ANISO_SCHED_DEAL");
-    for (k = 0; k < N; k++)
-        free(bufs[k]);
 }
 
 /* Item 0 sleeps 1 s, items 1..9 take 10 ms: under the dynamic deal the
