@@ -621,9 +621,9 @@ run_samplers_over_ranks(many_ctx *m, int *status, char **msgs)
  * samplers run side by side on the threads, each report's own work
  * serially inside it: a whole report is the natural unit (its verify,
  * spectra and figures), and the reports do not share state.  Under MPI
- * they run one after another, each distributing its own items (a report
- * result holds pointers and its files are the root's), with verify's
- * results computed first over the ranks (precompute_verify). */
+ * the whole reports are the ranks' items too (run_samplers_over_ranks):
+ * a report's result holds pointers and its files are the root's, so each
+ * travels packed as bytes. */
 static int
 run_samplers(many_ctx *m, int **status, char ***msgs)
 {
