@@ -152,6 +152,8 @@ if command -v jq >/dev/null 2>&1; then
     two="--sampler jitter --sampler stratified2d --sampler exec:false --tiny --no-prove -q"
     # shellcheck disable=SC2086
     "$ANISO" report $two -o "$tmp/two1" >"$tmp/two1.out" 2>"$tmp/two1.err"; st1=$?
+    # a private folder an aborted run left (unlocked): removed by this run
+    mkdir -p "$tmp/tmpdir/aniso-rank1-Ab3dEf" && : >"$tmp/tmpdir/aniso-rank1-Ab3dEf/report.json"
     # shellcheck disable=SC2086
     TMPDIR="$tmp/tmpdir" mpi 2 "$ANISO" report $two -o "$tmp/two2" >"$tmp/two2.out" \
         2>"$tmp/two.err"; st2=$?

@@ -122,49 +122,73 @@ aniso_rpt_split_dir(const char *dir, char **parent, char **base)
     return ANISO_SUCCESS;
 }
 
-/* A fresh hidden folder beside dir: PARENT/.BASE.tmp-XXXXXX. */
-/* Remove the temporary folders of earlier runs for parent/base that were
- * interrupted (".BASE.tmp-XXXXXX" and its ".old"): a folder is stale when
- * no process holds its lock (see make_temp_dir). */
+/* Whether name is a temporary folder of an earlier run for base
+ * (".BASE.tmp-XXXXXX" or its ".old"), or with base NULL a private folder
+ * of a rank ("aniso-rankR-XXXXXX", aniso_rpt_make_private_dir). */
+static int
+temp_name(const char *name, const char *base)
+{
+    size_t nb, n = strlen(name);
+
+    if (!base) {
+        const char *p = name + 10;
+        if (strncmp(name, "aniso-rank", 10) != 0 || !*p)
+            return 0;
+        while (*p >= '0' && *p <= '9')
+            p++;
+        return p > name + 10 && *p == '-' && strlen(p + 1) == 6;
+    }
+    nb = strlen(base);
+    if (n < nb + 6 + 6 || name[0] != '.' || strncmp(name + 1, base, nb) != 0
+        || strncmp(name + 1 + nb, ".tmp-", 5) != 0)
+        return 0;
+    n -= nb + 6;
+    return n == 6 || (n == 10 && strcmp(name + nb + 12, ".old") == 0);
+}
+
+/* Remove the temporary folders of earlier runs in parent (temp_name with
+ * base) that were interrupted: a folder is stale when no process holds
+ * its lock (see make_temp_dir).  Only this user's folders are touched. */
 static void
 remove_stale_temps(const char *parent, const char *base)
 {
     DIR *d = opendir(parent);
     struct dirent *e;
-    size_t np = strlen(base) + 6;
-    char *prefix = malloc(np + 1);
-    if (!d || !prefix) {
-        if (d)
-            closedir(d);
-        free(prefix);
+    struct stat sb;
+
+    if (!d)
         return;
-    }
-    snprintf(prefix, np + 1, ".%s.tmp-", base);
     while ((e = readdir(d))) {
-        const char *rest;
         char *p;
         int fd;
-        if (strncmp(e->d_name, prefix, np) != 0)
-            continue;
-        rest = e->d_name + np;
-        if (strlen(rest) != 6 && !(strlen(rest) == 10 && strcmp(rest + 6, ".old") == 0))
-            continue;
-        if (!(p = aniso_rpt_path_join(parent, e->d_name)))
+        if (!temp_name(e->d_name, base) || !(p = aniso_rpt_path_join(parent, e->d_name)))
             continue;
         fd = open(p, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
         if (fd >= 0) {
-            if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+            if (fstat(fd, &sb) == 0 && sb.st_uid == geteuid() && flock(fd, LOCK_EX | LOCK_NB) == 0)
                 aniso_rpt_remove_tree(p);
             close(fd);
         }
         free(p);
     }
     closedir(d);
-    free(prefix);
+}
+
+/* Lock folder t while this process lives (the kernel drops the lock if it
+ * dies), so that a later run can tell a live temporary folder from a stale
+ * one; *lock: the descriptor, or -1 when the lock could not be taken. */
+static void
+lock_dir(const char *t, int *lock)
+{
+    *lock = open(t, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (*lock >= 0 && flock(*lock, LOCK_EX | LOCK_NB) != 0) {
+        close(*lock);
+        *lock = -1;
+    }
 }
 
 int
-aniso_rpt_make_private_dir(char **tmp)
+aniso_rpt_make_private_dir(char **tmp, int *lock)
 {
     const char *td = getenv("TMPDIR");
     size_t n;
@@ -175,6 +199,8 @@ aniso_rpt_make_private_dir(char **tmp)
     n = strlen(td) + 32;
     if (!(t = malloc(n)))
         return aniso_error(ANISO_ENOMEM, "out of memory");
+    /* the private folders a rank killed by another's failure left */
+    remove_stale_temps(td, NULL);
     snprintf(t, n, "%s/aniso-rank%d-XXXXXX", td, aniso_sched_rank());
     if (!mkdtemp(t)) {
         int e = errno;
@@ -182,6 +208,7 @@ aniso_rpt_make_private_dir(char **tmp)
         return aniso_error(ANISO_EIO, "cannot create a temporary folder in %s: %s", td,
                            strerror(e));
     }
+    lock_dir(t, lock);
     *tmp = t;
     return ANISO_SUCCESS;
 }
@@ -198,10 +225,8 @@ aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock)
 
     /* Under MPI only the root writes (core/sched.h): another rank builds
      * in a private folder under $TMPDIR, never beside dir, and drops it. */
-    if (!aniso_sched_is_root()) {
-        *lock = -1;
-        return aniso_rpt_make_private_dir(tmp);
-    }
+    if (!aniso_sched_is_root())
+        return aniso_rpt_make_private_dir(tmp, lock);
     if ((st = aniso_rpt_split_dir(dir, &parent, &base)))
         return st;
     if ((st = aniso_rpt_make_dirs(parent))) {
@@ -229,13 +254,7 @@ aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock)
     um = umask(0);
     umask(um);
     chmod(t, 0777 & ~um);
-    /* Held until the run ends (the kernel drops it if the process dies), so
-     * that a later run can tell a live temporary folder from a stale one. */
-    *lock = open(t, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (*lock >= 0 && flock(*lock, LOCK_EX | LOCK_NB) != 0) {
-        close(*lock);
-        *lock = -1;
-    }
+    lock_dir(t, lock);
     *tmp = t;
     return ANISO_SUCCESS;
 }

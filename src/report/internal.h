@@ -214,11 +214,12 @@ aniso_rpt_split_dir(const char *dir, char **parent, char **base);
 int
 aniso_rpt_make_temp_dir(const char *dir, char **tmp, int *lock);
 
-/* A new private folder under $TMPDIR (or /tmp), *tmp malloc'ed: where a
- * report is built that some other process writes into place (under MPI,
- * report/ship.c). */
+/* A new private folder under $TMPDIR (or /tmp), *tmp malloc'ed, locked
+ * as aniso_rpt_make_temp_dir's (*lock): where a report is built that
+ * rank 0 writes into place (under MPI, report/ship.c).  Unlocked private
+ * folders of this user that killed runs left there are removed first. */
 int
-aniso_rpt_make_private_dir(char **tmp);
+aniso_rpt_make_private_dir(char **tmp, int *lock);
 
 /* Move the finished folder tmp to dir, replacing an older dir. */
 int

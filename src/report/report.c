@@ -178,7 +178,7 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     c->problems = json_array();
     if (!c->doc || !c->figures || !c->problems)
         return aniso_error(ANISO_ENOMEM, "out of memory");
-    if ((st = c->ship ? aniso_rpt_make_private_dir(&c->tmp)
+    if ((st = c->ship ? aniso_rpt_make_private_dir(&c->tmp, &c->tmp_lock)
                       : aniso_rpt_make_temp_dir(c->dir, &c->tmp, &c->tmp_lock)))
         return st;
     aniso_rpt_progress(c, "starting", 0.0);
@@ -223,7 +223,7 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     if ((st = aniso_rpt_write_json_file(c->tmp, "report.json", c->doc))
         || (st = aniso_rpt_write_html_file(c->tmp, "index.html", aniso_rpt_html_sampler, c->doc)))
         return st;
-    if (c->ship) { /* the folder is the caller's now (report_sampler) */
+    if (c->ship) { /* packed by report_sampler, then removed with c */
         c->res->seconds = wall_time() - t0;
         return ANISO_SUCCESS;
     }
@@ -249,16 +249,19 @@ new_result(rctx *c, const char *name)
 }
 
 /* One sampler's report with the given gnuplot state and prove status,
- * installed at dir; or, with built, left in a private folder whose path
- * goes to *built (malloc'ed; the caller packs and removes it). */
+ * installed at dir, its result to *out; or, with packed, built in a
+ * private folder (locked while it lives) and packed with its result into
+ * *packed, *packed_len (report/ship.c) for rank 0 to install at dir, and
+ * the folder removed (out unused). */
 static int
 report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
                const rctx *shared, const json_t *prove, int in_collection, double base,
-               double span, char **built, aniso_report_result **out)
+               double span, void **packed, size_t *packed_len, aniso_report_result **out)
 {
     rctx *c = calloc(1, sizeof *c);
     int st;
-    *out = NULL;
+    if (out)
+        *out = NULL;
     if (!c)
         return aniso_error(ANISO_ENOMEM, "out of memory");
     c->o = *o;
@@ -266,7 +269,7 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
     resolve(&c->o);
     c->base = base;
     c->span = span;
-    c->ship = built != NULL;
+    c->ship = packed != NULL;
     c->gnuplot_ok = shared->gnuplot_ok;
     snprintf(c->gnuplot_msg, sizeof c->gnuplot_msg, "%s", shared->gnuplot_msg);
     snprintf(c->gnuplot_version, sizeof c->gnuplot_version, "%s", shared->gnuplot_version);
@@ -286,13 +289,12 @@ report_sampler(const char *spec, const char *dir, const aniso_report_options *o,
         goto fail;
     }
     st = run_report(c, prove, in_collection);
-    if (!st && built) {
-        *built = c->tmp;
-        c->tmp = NULL;
-    }
+    if (!st && packed)
+        st = aniso_rpt_ship_pack(0, NULL, c->tmp, c->res, packed, packed_len);
 fail:
-    if (st) {
-        aniso_error_prefix(st, "report of %s", spec);
+    if (st || packed) {
+        if (st)
+            aniso_error_prefix(st, "report of %s", spec);
         aniso_report_result_free(c->res);
         c->res = NULL;
     } else {
@@ -331,7 +333,7 @@ aniso_report_sampler(const char *spec, const char *dir, const aniso_report_optio
     if (o->progress)
         o->progress(o->progress_ctx, spec, "proofs", 0.0);
     prove = maybe_prove(o);
-    st = report_sampler(spec, dir, o, &shared, prove, 0, 0.0, 1.0, NULL, out);
+    st = report_sampler(spec, dir, o, &shared, prove, 0, 0.0, 1.0, NULL, NULL, out);
     json_decref(prove);
     return st;
 }
@@ -504,7 +506,7 @@ sampler_item(void *ctx, size_t i, void *result)
         b->status = aniso_error(ANISO_ENOMEM, "out of memory");
     else
         b->status = report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
-                                   (double) i / (double) m->n, 1.0 / (double) m->n,
+                                   (double) i / (double) m->n, 1.0 / (double) m->n, NULL,
                                    NULL, &m->res[i]);
     if (b->status)
         snprintf(b->msg, sizeof b->msg, "%s", aniso_error_message());
@@ -523,9 +525,8 @@ report_bytes_item(void *ctx, size_t i, void **buf, size_t *len)
 {
     const many_ctx *m = ctx;
     aniso_report_options o = *m->o;
-    aniso_report_result *res = NULL;
-    char *built = NULL, *sub = aniso_rpt_path_join(m->dir, aniso_report_folder_name(m->names[i]));
-    int st, rst;
+    char *sub = aniso_rpt_path_join(m->dir, aniso_report_folder_name(m->names[i]));
+    int st;
 
     if (o.progress) {
         o.progress = serial_progress;
@@ -533,18 +534,13 @@ report_bytes_item(void *ctx, size_t i, void **buf, size_t *len)
     }
     /* sub: where the folder lands, which its page's provenance names */
     aniso_sched_write_private(1);
-    rst = !sub ? aniso_error(ANISO_ENOMEM, "out of memory")
-               : report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
-                                (double) i / (double) m->n, 1.0 / (double) m->n, &built, &res);
+    st = !sub ? aniso_error(ANISO_ENOMEM, "out of memory")
+              : report_sampler(m->names[i], sub, &o, m->shared, m->prove, 1,
+                               (double) i / (double) m->n, 1.0 / (double) m->n, buf, len, NULL);
     aniso_sched_write_private(0);
     free(sub);
-    st = aniso_rpt_ship_pack(rst, rst ? aniso_error_message() : NULL, built, res, buf, len);
-    if (built) {
-        aniso_rpt_remove_tree(built);
-        free(built);
-    }
-    aniso_report_result_free(res);
-    return st;
+    return st ? aniso_rpt_ship_pack(st, aniso_error_message(), NULL, NULL, buf, len)
+              : ANISO_SUCCESS;
 }
 
 /* Estimated costs of the reports for the scheduler, which hands the
