@@ -8,6 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <gsl/gsl_errno.h>
+
 #include "../core/error.h"
 #include "../core/sched.h"
 #include "cli.h"
@@ -210,6 +212,11 @@ main(int argc, char **argv)
         return ANISO_EXIT_RUNTIME;
     }
     quiet_rank();
+    /* GSL's default handler aborts the process on any error it reports
+     * (an allocation, an underflow in a special function); libaniso checks
+     * the status GSL returns, so the program turns the abort off and a
+     * GSL failure reaches the user as aniso's message and exit code. */
+    gsl_set_error_handler_off();
     aniso_cli_set_command_line(argc, argv);
     aniso_memory_set_notice(memory_notice);
     code = finish_stdout(run(argc, argv));
