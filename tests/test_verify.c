@@ -600,6 +600,45 @@ START_TEST(test_verify_user_claims)
 }
 END_TEST
 
+/* aniso_verify_samplers_each: sampler i verified with its own options
+ * o[i], the same numbers as aniso_verify_sampler(s[i], o[i]) alone (the
+ * samplers run side by side on the threads, their items serially inside
+ * them).  Two seeds for one sampler give different sweeps: the options
+ * are not mixed up. */
+START_TEST(test_verify_samplers_each)
+{
+    aniso_verify_options o[2];
+    const aniso_verify_options *op[2];
+    aniso_sampler *s[2];
+    aniso_verify_result *each[2] = { NULL, NULL }, *alone = NULL;
+    size_t i, k;
+
+    for (i = 0; i < 2; i++) {
+        small_options(&o[i]);
+        o[i].realizations = 64;
+        o[i].seed = 11 + 6 * i;
+        op[i] = &o[i];
+        ck_assert_int_eq(aniso_sampler_alloc("random", 2, &s[i]), 0);
+    }
+    ck_assert_msg(aniso_verify_samplers_each(s, 2, op, each) == 0, "%s", aniso_error_message());
+    for (i = 0; i < 2; i++) {
+        ck_assert_msg(aniso_verify_sampler(s[i], &o[i], &alone) == 0, "%s",
+                      aniso_error_message());
+        ck_assert_uint_eq(each[i]->nclaims, alone->nclaims);
+        for (k = 0; k < alone->nclaims; k++) {
+            ck_assert(each[i]->claims[k].slope == alone->claims[k].slope);
+            ck_assert_int_eq(each[i]->claims[k].verdict, alone->claims[k].verdict);
+        }
+        aniso_verify_result_free(alone);
+    }
+    ck_assert(each[0]->claims[0].slope != each[1]->claims[0].slope);
+    for (i = 0; i < 2; i++) {
+        aniso_verify_result_free(each[i]);
+        aniso_sampler_free(s[i]);
+    }
+}
+END_TEST
+
 START_TEST(test_verify_jitter_and_nrooks)
 {
     /* Small sweeps keep the suite fast; the claims are the paper's
@@ -680,6 +719,7 @@ main(void)
     tcase_set_timeout(tc, 120);
     tcase_set_timeout(tr, 600);
     tcase_add_test(tr, test_verify_user_claims);
+    tcase_add_test(tr, test_verify_samplers_each);
     /* The full verify of two samplers is the long statistical test of this
      * suite (over a minute on two cores): the expensive tier only. */
     aniso_test_add_expensive(tr, test_verify_jitter_and_nrooks);
