@@ -258,8 +258,8 @@ int aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o,
  * (the same bits as one call each).  Without MPI the samplers are work
  * items on the threads (whole samplers, the 4-D ones first).  Under MPI,
  * with at least one sampler per rank, whole samplers are the items of
- * aniso_sched_run_bytes, the costliest first (4-D, then random before
- * deterministic samplers) in the scheduler's snake deal; each result is packed
+ * aniso_sched_run_bytes, handed out costliest first (4-D, then random
+ * before deterministic samplers) by its dynamic deal; each result is packed
  * (aniso_verify_result_pack), gathered and unpacked on every rank, so
  * every rank returns every result.  With fewer samplers (or inside an
  * item) they run in turn and their own items are distributed.  On
