@@ -332,11 +332,11 @@ test_bytes(void)
 }
 
 /* Item 0 sleeps 1 s, items 1..9 take 10 ms: under the dynamic deal the
- * rank that runs item 0 is still busy with it when the others have taken
- * every short item, so with 2 ranks of one thread the other rank runs at
- * least 5 of the 9 (it needs 90 ms for all of them; the margin is ten
- * times that).  The static deal would give each rank its half whatever
- * the costs. */
+ * rank that runs item 0 is still busy with it when the other has taken
+ * every short item, so with 2 ranks of one thread the other rank runs all
+ * 9 (it needs 90 ms for them); the test asks for at least 7, which fails
+ * only if that rank is held up for some 800 ms.  The static (snake) deal
+ * gives it 5 of the 9 whatever the costs, and fails the test. */
 static int
 sleepy_item(void *ctx, size_t item, void **buf, size_t *len)
 {
@@ -348,28 +348,38 @@ sleepy_item(void *ctx, size_t item, void **buf, size_t *len)
     return bytes_item(ctx, item + 1, buf, len);
 }
 
+/* The dynamic deal, by default (the ranks of a test share one machine)
+ * and when asked for (ANISO_SCHED_DEAL=dynamic, as on a cluster). */
 static void
 test_bytes_dynamic(void)
 {
+    static const char *const deal[2] = { NULL, "dynamic" };
     void *bufs[10];
-    size_t lens[10], k, other = 0;
-    int r0 = -1;
+    size_t lens[10], k, other;
+    int r0, d;
 
 #ifdef _OPENMP
     omp_set_num_threads(1);
 #endif
-    CHECK(aniso_sched_run_bytes(10, sleepy_item, NULL, NULL, bufs, lens) == 0, "run: %s",
-          aniso_error_message());
-    for (k = 0; k < 10; k++)
-        CHECK(lens[k] == 3 * (k + 1) + (k + 1) % 5 && bufs[k], "item %zu: %zu bytes", k, lens[k]);
-    if (aniso_sched_size() == 2 && bufs[0]) {
-        r0 = ((unsigned char *) bufs[0])[0];
-        for (k = 1; k < 10; k++)
-            other += bufs[k] && ((unsigned char *) bufs[k])[0] != r0;
-        CHECK(other >= 5, "the rank without the long item ran %zu of the 9 short ones", other);
+    for (d = 0; d < 2; d++) {
+        if (deal[d])
+            setenv("ANISO_SCHED_DEAL", deal[d], 1);
+        CHECK(aniso_sched_run_bytes(10, sleepy_item, NULL, NULL, bufs, lens) == 0, "run: %s",
+              aniso_error_message());
+        unsetenv("ANISO_SCHED_DEAL");
+        for (k = 0; k < 10; k++)
+            CHECK(lens[k] == 3 * (k + 1) + (k + 1) % 5 && bufs[k], "item %zu: %zu bytes", k,
+                  lens[k]);
+        if (aniso_sched_size() == 2 && bufs[0]) {
+            r0 = ((unsigned char *) bufs[0])[0];
+            for (k = 1, other = 0; k < 10; k++)
+                other += bufs[k] && ((unsigned char *) bufs[k])[0] != r0;
+            CHECK(other >= 7, "%s deal: the rank without the long item ran %zu of the 9 short "
+                  "ones", deal[d] ? deal[d] : "default", other);
+        }
+        for (k = 0; k < 10; k++)
+            free(bufs[k]);
     }
-    for (k = 0; k < 10; k++)
-        free(bufs[k]);
 }
 
 /* Items 5 (rank 1 of 2 in the snake deal) and 8 (rank 0) fail. */

@@ -59,6 +59,10 @@ static int world_rank, world_size = 1;
 static int we_started;
 /* The thread support MPI gave (MPI_Init_thread's `provided`). */
 static int thread_level = MPI_THREAD_SINGLE;
+/* 1 when every rank shares this machine's memory (MPI_COMM_TYPE_SHARED):
+ * one-sided operations then work in shared memory, without the target's
+ * help. */
+static int one_node = 1;
 
 /* Whether a process manager started this process: mpirun/mpiexec of
  * Open MPI (OMPI_COMM_WORLD_SIZE), MPICH's and Intel's Hydra (PMI_SIZE),
@@ -128,6 +132,14 @@ aniso_sched_init(int *argc, char ***argv)
     MPI_Comm_dup(MPI_COMM_WORLD, &comm);
     MPI_Comm_rank(comm, &world_rank);
     MPI_Comm_size(comm, &world_size);
+    {
+        MPI_Comm node;
+        int node_size = 0;
+        MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+        MPI_Comm_size(node, &node_size);
+        MPI_Comm_free(&node);
+        one_node = node_size == world_size;
+    }
 #else
     (void) argc;
     (void) argv;
@@ -585,15 +597,19 @@ gather_bytes(const char *send, char *all, char *stage, const size_t *total, cons
 }
 
 /* Whether the ranks deal themselves their items from a shared counter
- * (run_bytes_dynamic): the default, unless ANISO_SCHED_DEAL=static on
- * some rank, or a rank has several threads and MPI does not let them call
- * it one at a time.  Agreed on by every rank, since the window is made
- * collectively. */
+ * (run_bytes_dynamic): ANISO_SCHED_DEAL=dynamic or static says; by
+ * default, when every rank is on one machine, where the counter lives in
+ * shared memory.  Across machines an MPI without hardware one-sided
+ * operations (TCP) serves the counter only when rank 0 enters MPI, which
+ * it does not while it runs an item: the others would wait for its items,
+ * so the static deal is the default there.  Never when a rank has several
+ * threads and MPI does not let them call it one at a time.  Agreed on by
+ * every rank, since the window is made collectively. */
 static int
 dynamic_deal(void)
 {
     const char *env = getenv("ANISO_SCHED_DEAL");
-    int ok = !(env && strcmp(env, "static") == 0);
+    int ok = env && !strcmp(env, "dynamic") ? 1 : env && !strcmp(env, "static") ? 0 : one_node;
 
 #ifdef _OPENMP
     if (thread_level < MPI_THREAD_SERIALIZED && omp_get_max_threads() > 1)

@@ -55,20 +55,22 @@ typedef int (*aniso_sched_bytes_fn)(void *ctx, size_t item, void **buf, size_t *
  * by the caller, who frees each with free()) and lens[k] its length.
  * Under MPI the ranks agree on the statuses, then all-gather the lengths
  * and the bytes; beyond what MPI's int counts hold the bytes travel in
- * pieces.  The deal over the ranks is dynamic by default: every thread
- * of every rank takes the next item from one shared counter (an MPI
- * window on rank 0, fetch-and-add) until none is left, in the order
- * 0, 1, .., count-1 with cost NULL, or costliest first by cost (count
- * non-negative estimates of the items' run times, any unit, the same on
- * every rank).  Callers therefore order their items costliest first.
- * ANISO_SCHED_DEAL=static (or an MPI without MPI_THREAD_SERIALIZED when
- * a rank has several threads) deals statically instead: with cost NULL,
+ * pieces.  When every rank is on one machine the deal is dynamic: every
+ * thread of every rank takes the next item from one shared counter (an
+ * MPI window on rank 0, fetch-and-add, in shared memory) until none is
+ * left, in the order 0, 1, .., count-1 with cost NULL, or costliest first
+ * by cost (count non-negative estimates of the items' run times, any
+ * unit, the same on every rank).  Callers therefore order their items
+ * costliest first.  Across machines the deal is static: with cost NULL,
  * "snake" order (items 0, 1, .., K-1 to ranks 0, 1, .., K-1, the next K
  * to ranks K-1, .., 0, and so on); with cost, greedily, the costliest
  * first, each to the rank with the least estimated work so far (then the
  * fewest items, then the lowest rank).  The static deal needs no
- * one-sided communication (on a network whose MPI serves the counter only
- * when rank 0 enters MPI, the dynamic deal waits on rank 0's items).  The
+ * one-sided communication: on a network whose MPI serves the counter
+ * only when rank 0 enters MPI, the dynamic deal would wait on rank 0's
+ * items.  ANISO_SCHED_DEAL=dynamic or static chooses either (dynamic for
+ * a cluster with RDMA); an MPI without MPI_THREAD_SERIALIZED, when a rank
+ * has several threads, is always dealt statically.  The
  * deal changes where an item runs, never its bytes.  On failure the status
  * and message are those of the lowest-numbered failing item, on every
  * rank, and every bufs[k] is NULL (lens[k] 0): no buffer is returned. */
