@@ -66,7 +66,6 @@ static const claim claims[] = {
 };
 #define NCLAIM (sizeof claims / sizeof claims[0])
 
-#define now bench_now
 #define fail(what) bench_fail("bench_calibration", what)
 
 int
@@ -78,7 +77,7 @@ main(int argc, char **argv)
     aniso_sampler *smp[NSWEEP];
     aniso_integrand *fn[NSWEEP];
     size_t nfail[NCLAIM] = { 0 }, npass[NCLAIM] = { 0 }, fam_false = 0, i, k;
-    double halfw[NSWEEP] = { 0 }, t0 = now(), cpu0 = (double) clock() / CLOCKS_PER_SEC;
+    double halfw[NSWEEP] = { 0 }, t0 = aniso_numeric_seconds(), cpu0 = (double) clock() / CLOCKS_PER_SEC;
     aniso_verify_options vdef;
     const double margin = 0.1, alpha = 0.05, conf = 0.95;
     uint64_t seed;
@@ -141,7 +140,7 @@ main(int argc, char **argv)
         fam_false += any_false;
         if (seed % 20 == 0)
             fprintf(stderr, "bench_calibration: %llu/%zu seeds, %.0f s\n",
-                    (unsigned long long) seed, seeds, now() - t0);
+                    (unsigned long long) seed, seeds, aniso_numeric_seconds() - t0);
     }
 
     printf("## Calibration of the verdicts\n\n");
@@ -153,7 +152,7 @@ main(int argc, char **argv)
            "(1,0).  The spectrum part of verify (profiles, snapping) is not rerun: the\n"
            "claims are fixed exponents.  %.0f s wall-clock, %.0f s CPU.\n\n",
            seeds, R, nmax, seeds, seeds, alpha, margin, 100 * conf, vdef.n_min, nmax, R,
-           now() - t0, (double) clock() / CLOCKS_PER_SEC - cpu0);
+           aniso_numeric_seconds() - t0, (double) clock() / CLOCKS_PER_SEC - cpu0);
     printf("| claim | true? | FAIL rate | PASS rate | mean half-width |\n");
     printf("| --- | --- | ---: | ---: | ---: |\n");
     for (k = 0; k < NCLAIM; k++)

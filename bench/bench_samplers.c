@@ -17,16 +17,8 @@
 #include <time.h>
 
 #include "core/error.h"
+#include "core/numeric.h"
 #include "samplers/sampler.h"
-
-static double
-now(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
 
 int
 main(int argc, char **argv)
@@ -64,12 +56,12 @@ main(int argc, char **argv)
         }
         /* One untimed run touches the output pages. */
         status = t->generate(n, d, 1, 0, out);
-        t0 = now();
+        t0 = aniso_numeric_seconds();
         do {
             if (!status)
                 status = t->generate(n, d, 1, 0, out);
             reps++;
-            elapsed = now() - t0;
+            elapsed = aniso_numeric_seconds() - t0;
         } while (!status && elapsed < min_seconds);
         if (status) {
             fprintf(stderr, "bench_samplers: %s: %s\n", t->name, aniso_error_message());

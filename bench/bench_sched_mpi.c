@@ -14,15 +14,8 @@
 #include <time.h>
 
 #include "core/error.h"
+#include "core/numeric.h"
 #include "core/sched.h"
-
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
 
 static int
 fill_item(void *ctx, size_t item, void *result)
@@ -57,14 +50,14 @@ main(int argc, char **argv)
             reps = (int) ((256u << 20) / (n * b));
             reps = reps < 3 ? 3 : reps > 40 ? 40 : reps;
             aniso_sched_run(n, b, fill_item, &b, buf); /* warm up */
-            t0 = now();
+            t0 = aniso_numeric_seconds();
             for (rep = 0; rep < reps; rep++)
                 if (aniso_sched_run(n, b, fill_item, &b, buf)) {
                     fprintf(stderr, "bench_sched_mpi: %s\n", aniso_error_message());
                     aniso_sched_finalize(4);
                     return 4;
                 }
-            t = (now() - t0) / reps;
+            t = (aniso_numeric_seconds() - t0) / reps;
             if (aniso_sched_is_root())
                 printf("| %d | %zu | %zu | %.0f |\n", aniso_sched_size(), n, b, 1e6 * t);
             free(buf);

@@ -15,20 +15,13 @@
 #include <mpfr.h>
 
 #include "core/error.h"
+#include "core/numeric.h"
 #include "theory/prove.h"
 #include "theory/quad.h"
 
 #ifndef PROOFS_DIR
 #define PROOFS_DIR "proofs"
 #endif
-
-static double
-wall(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double) t.tv_sec + 1e-9 * (double) t.tv_nsec;
-}
 
 static int
 cmp_str(const void *a, const void *b)
@@ -73,12 +66,12 @@ main(void)
         char path[4096];
         aniso_prove_table *t = aniso_prove_table_alloc();
         clock_t c0 = clock();
-        double w0 = wall(), cs, ws;
+        double w0 = aniso_numeric_seconds(), cs, ws;
         int st;
         snprintf(path, sizeof path, "%s/%s", PROOFS_DIR, names[i]);
         st = aniso_prove_file(t, path);
         cs = (double) (clock() - c0) / CLOCKS_PER_SEC;
-        ws = wall() - w0;
+        ws = aniso_numeric_seconds() - w0;
         cpu_total += cs;
         wall_total += ws;
         if (st) {

@@ -27,7 +27,6 @@
 #include "samplers/sampler.h"
 #include "verify/variance.h"
 
-#define now bench_now
 #define fail(what) bench_fail("bench_variance", what)
 
 int
@@ -58,10 +57,10 @@ main(int argc, char **argv)
            "per N, Cranley-Patterson shifted, %g OpenMP threads; measurement only (no\n"
            "O(N^2) prediction).  Goal: under 30 s wall-clock.\n\n", sname, R, threads);
     bench_sweep_options(&o, R);
-    t0 = now();
+    t0 = aniso_numeric_seconds();
     if (aniso_variance_sweep(s, f, &o, &r))
         return fail("sweep");
-    t = now() - t0;
+    t = aniso_numeric_seconds() - t0;
     printf("| N | variance | seconds |\n| ---: | ---: | ---: |\n");
     for (i = 0; i < r->count; i++)
         printf("| %zu | %.4e | %.3f |\n", r->points[i].n, r->points[i].variance,
@@ -95,12 +94,12 @@ main(int argc, char **argv)
             size_t reps = 0;
             if (aniso_sampler_generate(j, pn[i], 1, 1, &ps))
                 return fail("generate");
-            t0 = now();
+            t0 = aniso_numeric_seconds();
             do {
                 if (aniso_variance_dual_form(aniso_pointset_const_data(ps, 0), pn[i], g, &v))
                     return fail("dual form");
                 reps++;
-                t = now() - t0;
+                t = aniso_numeric_seconds() - t0;
             } while (t < 0.5);
             printf("| %s | %zu | %.4f | %.1f |\n", inames[k], pn[i], t / (double) reps,
                    pairs * (double) reps / t / 1e6);
@@ -112,10 +111,10 @@ main(int argc, char **argv)
 
     aniso_variance_options_default(&o);
     o.realizations = R;
-    t0 = now();
+    t0 = aniso_numeric_seconds();
     if (aniso_variance_sweep(s, f, &o, &r))
         return fail("sweep");
-    t = now() - t0;
+    t = aniso_numeric_seconds() - t0;
     {
         double tp = 0.0;
         for (i = 0; i < r->count; i++)

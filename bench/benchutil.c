@@ -14,14 +14,6 @@
 #include "core/error.h"
 #include "benchutil.h"
 
-double
-bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
 int
 bench_fail(const char *prog, const char *what)
 {
@@ -53,7 +45,7 @@ int
 bench_run(char *const *argv, int threads, const char *out, double *wall, double *cpu)
 {
     char nt[16];
-    double t0 = bench_now(), c0 = child_cpu();
+    double t0 = aniso_numeric_seconds(), c0 = child_cpu();
     int status;
     pid_t pid;
 
@@ -74,7 +66,7 @@ bench_run(char *const *argv, int threads, const char *out, double *wall, double 
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR)
             return -1;
-    *wall = bench_now() - t0;
+    *wall = aniso_numeric_seconds() - t0;
     *cpu = child_cpu() - c0;
     return WIFEXITED(status) && WEXITSTATUS(status) <= 1 ? 0 : -1;
 }

@@ -8,10 +8,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/numeric.h"
 #include "verify/variance.h"
-
-/* Monotonic wall-clock seconds. */
-double bench_now(void);
 
 /* Print "PROG: WHAT: <the library's error message>" on standard error and
  * return EXIT_FAILURE (main's status). */

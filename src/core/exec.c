@@ -22,6 +22,7 @@
 
 #include "error.h"
 #include "exec.h"
+#include "numeric.h"
 #include "pointset.h"
 
 extern char **environ;
@@ -178,14 +179,6 @@ substitute(const char *w, size_t n, size_t d, uint64_t seed, size_t realization)
     return out;
 }
 
-static double
-now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
 /* Milliseconds to poll for, `left` seconds clamped to [0, max_ms]: the
  * conversion never sees a value outside int. */
 static int
@@ -283,7 +276,7 @@ check_child(pipe_reader *c)
 {
     if (!c->exited && waitpid(c->pid, &c->wstatus, WNOHANG) == c->pid) {
         c->exited = 1;
-        c->grace_end = now_seconds() + ANISO_EXEC_GRACE;
+        c->grace_end = aniso_numeric_seconds() + ANISO_EXEC_GRACE;
     }
 }
 
@@ -294,7 +287,7 @@ pipe_read(void *cookie, char *buf, size_t size)
 
     for (;;) {
         struct pollfd p = { c->fd, POLLIN, 0 };
-        double now = now_seconds(), until;
+        double now = aniso_numeric_seconds(), until;
         int rc;
 
         check_child(c);
@@ -411,7 +404,7 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
     memset(&c, 0, sizeof c);
     c.fd = pfd[0];
     c.pid = pid;
-    c.deadline = now_seconds() + e->timeout;
+    c.deadline = aniso_numeric_seconds() + e->timeout;
     c.cap = output_cap(n, d);
     snprintf(name, sizeof name, "exec:%.200s (realisation %zu) output", e->cmd, realization);
     fp = fopencookie(&c, "r", io);
@@ -437,8 +430,8 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
     }
     {
         double patience = c.deadline;
-        if (parse_status && now_seconds() + ANISO_EXEC_GRACE < patience)
-            patience = now_seconds() + ANISO_EXEC_GRACE;
+        if (parse_status && aniso_numeric_seconds() + ANISO_EXEC_GRACE < patience)
+            patience = aniso_numeric_seconds() + ANISO_EXEC_GRACE;
         while (!c.exited) {
             check_child(&c);
             if (c.exited)
@@ -449,14 +442,14 @@ aniso_exec_run(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t realizat
                 c.exited = 1;
                 break;
             }
-            if (now_seconds() >= patience) {
+            if (aniso_numeric_seconds() >= patience) {
                 if (!parse_status)
                     c.timed_out = 1;
                 kill(-pid, SIGKILL);
                 killed = 1;
                 continue;
             }
-            poll(NULL, 0, poll_ms(patience - now_seconds(), 20));
+            poll(NULL, 0, poll_ms(patience - aniso_numeric_seconds(), 20));
         }
     }
     /* Whatever the sampler left behind in its group goes with it. */

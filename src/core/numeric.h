@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <time.h>
 
 /* Neumaier's compensated sum: deterministic (the order of the additions
  * fixes the bits) and accurate to a few ulps whatever the magnitudes.
@@ -61,5 +62,15 @@ typedef struct {
  * to it, so they share its bits. */
 void aniso_numeric_line_fit(const double *x, const double *y, const double *w, size_t n,
                             aniso_numeric_line *out);
+
+/* Seconds on the monotonic clock (for durations: timings, timeouts,
+ * progress), one definition for every module that measures time. */
+static inline double
+aniso_numeric_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
+}
 
 #endif /* ANISO_NUMERIC_H */

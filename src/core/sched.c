@@ -27,7 +27,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -41,6 +40,7 @@
 #endif
 
 #include "error.h"
+#include "numeric.h"
 #include "sched.h"
 
 /* Nested calls run serially: an item that itself cuts work into items
@@ -857,21 +857,13 @@ typedef struct {
     double *times;
 } trace_ctx;
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
 static int
 traced_item(void *c, size_t item, void *result)
 {
     trace_ctx *t = c;
-    double t0 = now();
+    double t0 = aniso_numeric_seconds();
     int st = t->fn(t->ctx, item, result);
-    t->times[item] = now() - t0;
+    t->times[item] = aniso_numeric_seconds() - t0;
     return st;
 }
 
@@ -879,9 +871,9 @@ static int
 traced_bytes(void *c, size_t item, void **buf, size_t *len)
 {
     trace_ctx *t = c;
-    double t0 = now();
+    double t0 = aniso_numeric_seconds();
     int st = t->bfn(t->ctx, item, buf, len);
-    t->times[item] = now() - t0;
+    t->times[item] = aniso_numeric_seconds() - t0;
     return st;
 }
 
@@ -936,9 +928,9 @@ aniso_sched_run(size_t count, size_t result_size, aniso_sched_item_fn fn, void *
         return sched_run(count, result_size, fn, ctx, results);
     t.fn = fn;
     t.ctx = ctx;
-    t0 = now();
+    t0 = aniso_numeric_seconds();
     st = sched_run(count, result_size, traced_item, &t, results);
-    trace_end("run", count, count * result_size, t.times, now() - t0);
+    trace_end("run", count, count * result_size, t.times, aniso_numeric_seconds() - t0);
     return st;
 }
 
@@ -955,10 +947,10 @@ aniso_sched_run_bytes(size_t count, aniso_sched_bytes_fn fn, void *ctx, const do
         return sched_run_bytes(count, fn, ctx, cost, bufs, lens);
     t.bfn = fn;
     t.ctx = ctx;
-    t0 = now();
+    t0 = aniso_numeric_seconds();
     st = sched_run_bytes(count, traced_bytes, &t, cost, bufs, lens);
     for (k = 0; !st && k < count; k++)
         bytes += lens[k];
-    trace_end("bytes", count, bytes, t.times, now() - t0);
+    trace_end("bytes", count, bytes, t.times, aniso_numeric_seconds() - t0);
     return st;
 }

@@ -16,6 +16,7 @@
 #include <jansson.h>
 
 #include "../core/error.h"
+#include "../core/numeric.h"
 #include "../spectrum/fit.h"
 #include "../core/outfile.h"
 #include "plot.h"
@@ -86,14 +87,6 @@ typedef struct {
 } rctx;
 
 /* ---- small helpers ---- */
-
-static inline double
-wall_time(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static inline json_t *
 jnum(double x)

@@ -762,14 +762,6 @@ aniso_plot_gnuplot_program(void)
 #endif
 }
 
-static double
-now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* The last non-empty line of text (at most size - 1 characters) into out. */
 static void
 last_lines(const char *text, char *out, size_t size)
@@ -841,10 +833,10 @@ run_program(char *const argv[], double timeout, char *msg, size_t msgsize, int *
         return aniso_error(ANISO_ECHILD, "cannot run gnuplot ('%s'): %s", argv[0],
                            strerror(rc));
     }
-    deadline = now_seconds() + timeout;
+    deadline = aniso_numeric_seconds() + timeout;
     for (;;) {
         struct pollfd pf = { pfd[0], POLLIN, 0 };
-        double left = deadline - now_seconds();
+        double left = deadline - aniso_numeric_seconds();
         ssize_t got;
         if (left <= 0) {
             timed_out = 1;
@@ -891,7 +883,7 @@ run_program(char *const argv[], double timeout, char *msg, size_t msgsize, int *
         if (w < 0 && errno != EINTR)
             break;
         if (w == 0) {
-            if (now_seconds() > deadline) {
+            if (aniso_numeric_seconds() > deadline) {
                 kill(pid, SIGKILL);
                 timed_out = 1;
             } else {

@@ -39,7 +39,7 @@ aniso_rpt_prove_status(const char *dir)
     char **files = NULL;
     size_t nf = 0, cap = 0, i, steps = 0, failed = 0, errors = 0;
     aniso_prove_table *t = NULL;
-    double t0 = wall_time();
+    double t0 = aniso_numeric_seconds();
 
     json_object_set_new(o, "dir", jstr(dir));
     json_object_set_new(o, "results", rows);
@@ -111,7 +111,7 @@ aniso_rpt_prove_status(const char *dir)
     json_object_set_new(o, "steps", json_integer((json_int_t) steps));
     json_object_set_new(o, "failed", json_integer((json_int_t) failed));
     json_object_set_new(o, "errors", json_integer((json_int_t) errors));
-    json_object_set_new(o, "seconds", jnum(wall_time() - t0));
+    json_object_set_new(o, "seconds", jnum(aniso_numeric_seconds() - t0));
     if (!nf) {
         json_object_set_new(o, "status", json_string("unavailable"));
         json_object_set_new(o, "message", json_string("no .claim files in the proofs folder"));

@@ -169,7 +169,7 @@ rctx_free(rctx *c)
 static int
 run_report(rctx *c, const json_t *prove, int in_collection)
 {
-    double t0 = wall_time();
+    double t0 = aniso_numeric_seconds();
     size_t i;
     int st;
 
@@ -218,13 +218,13 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     if (c->res->problems)
         json_object_set_new(c->doc, "status", json_string("incomplete"));
     json_object_set_new(json_object_get(c->doc, "provenance"), "seconds",
-                        jnum(wall_time() - t0));
+                        jnum(aniso_numeric_seconds() - t0));
     aniso_rpt_progress(c, "page", 0.98);
     if ((st = aniso_rpt_write_json_file(c->tmp, "report.json", c->doc))
         || (st = aniso_rpt_write_html_file(c->tmp, "index.html", aniso_rpt_html_sampler, c->doc)))
         return st;
     if (c->ship) { /* packed by report_sampler, then removed with c */
-        c->res->seconds = wall_time() - t0;
+        c->res->seconds = aniso_numeric_seconds() - t0;
         return ANISO_SUCCESS;
     }
     if ((st = aniso_rpt_install_dir(c->tmp, c->dir)))
@@ -233,7 +233,7 @@ run_report(rctx *c, const json_t *prove, int in_collection)
     c->tmp = NULL;
     c->res->dir = strdup(c->dir);
     c->res->index = aniso_rpt_path_join(c->dir, "index.html");
-    c->res->seconds = wall_time() - t0;
+    c->res->seconds = aniso_numeric_seconds() - t0;
     aniso_rpt_progress(c, "done", 1.0);
     return ANISO_SUCCESS;
 }
@@ -748,7 +748,7 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
     rctx shared;
     json_t *prove, *sum, *rows;
     aniso_report_result **res;
-    double t0 = wall_time();
+    double t0 = aniso_numeric_seconds();
     int st, all = specs == NULL, *status = NULL;
     const aniso_sampler_type *const *types = aniso_sampler_types();
     const char **names = NULL;
@@ -800,7 +800,7 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
         goto fail;
     for (i = 0; i < n && !st; i++)
         st = summary_row(rows, dir, names[i], status[i], msgs[i], &res[i]);
-    json_object_set_new(sum, "seconds", jnum(wall_time() - t0));
+    json_object_set_new(sum, "seconds", jnum(aniso_numeric_seconds() - t0));
     if (!st)
         st = aniso_rpt_write_html_file(dir, "index.html", aniso_rpt_html_index, sum);
 fail:

@@ -76,14 +76,6 @@ aniso_variance_options_sizes(aniso_variance_options *o, aniso_sizes s, size_t di
     }
 }
 
-static double
-wall_time(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double) ts.tv_sec + 1e-9 * (double) ts.tv_nsec;
-}
-
 /* Neumaier's compensated sum (core/numeric.h), under its short local name. */
 typedef aniso_numeric_sum ksum;
 #define ksum_add aniso_numeric_sum_add
@@ -743,7 +735,7 @@ finish_result(aniso_variance_result *r, double t0)
         aniso_error_clear();
     if (refit_points(r->points, r->count, 1, 0.0, INFINITY, r->confidence, &r->predicted_fit))
         aniso_error_clear();
-    r->seconds = wall_time() - t0;
+    r->seconds = aniso_numeric_seconds() - t0;
 }
 
 /* One N of a sweep over m integrands, cut into independent work items
@@ -793,7 +785,7 @@ sweep_item(void *ctx, size_t k, void *result)
 {
     const sweep_ctx *c = ctx;
     double *blk = result, *est = blk + 2, *pv = blk + 2 + c->B * c->m;
-    double ta = wall_time(), tb;
+    double ta = aniso_numeric_seconds(), tb;
     aniso_pointset *ps = NULL;
     size_t first, count, take, j, i;
     int st = ANISO_SUCCESS;
@@ -815,7 +807,7 @@ sweep_item(void *ctx, size_t k, void *result)
         for (i = 0; i < c->m; i++)
             est[j * c->m + i] = estimate_one(x, c->n, c->d, first + j, c->f[i], &c->o[i]);
     }
-    tb = wall_time();
+    tb = aniso_numeric_seconds();
     if (!st && take && !c->det_set) {
         double *vals = malloc(take * sizeof *vals);
         if (!vals)
@@ -830,7 +822,7 @@ sweep_item(void *ctx, size_t k, void *result)
         free(vals);
     }
     blk[0] = tb - ta;
-    blk[1] = wall_time() - tb;
+    blk[1] = aniso_numeric_seconds() - tb;
     aniso_pointset_free(ps);
     return st;
 }
@@ -850,7 +842,7 @@ sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
     size_t cap = o0->batch_values ? o0->batch_values : ((size_t) 1 << 22);
     size_t nitems, k, j, i, bd;
     aniso_pointset *ps = NULL;
-    double t0 = wall_time(), *blocks = NULL, *est = NULL, *pv = NULL, tm = 0.0, tp = 0.0, wall;
+    double t0 = aniso_numeric_seconds(), *blocks = NULL, *est = NULL, *pv = NULL, tm = 0.0, tp = 0.0, wall;
     int predict[64], any_predict = 0, st = ANISO_SUCCESS;
     sweep_ctx c;
 
@@ -917,18 +909,18 @@ sweep_one_multi(aniso_sampler *s, size_t n, const aniso_integrand *const *f,
     }
     if (deterministic && P) {
         /* One dual form per integrand, on the unshifted set. */
-        double t1 = wall_time();
+        double t1 = aniso_numeric_seconds();
         for (i = 0; i < m && !st; i++)
             if (predict[i]) {
                 st = predict_sets(ps, 1, f[i], &o[i], !aniso_sched_in_item(), pv);
                 if (!st)
                     finish_prediction(pts[i], pv, 1, 1);
             }
-        tp += wall_time() - t1;
+        tp += aniso_numeric_seconds() - t1;
         if (st)
             goto out;
     }
-    wall = wall_time() - t0;
+    wall = aniso_numeric_seconds() - t0;
     for (i = 0; i < m && !st; i++) {
         aniso_variance_point *pt = pts[i];
         double pr, pse;
@@ -1007,7 +999,7 @@ aniso_variance_sweep_multi(aniso_sampler *s, const aniso_integrand *const *f,
     aniso_variance_result *r[64];
     aniso_variance_point *pts[64];
     int predict_ok[64];
-    double t0 = wall_time();
+    double t0 = aniso_numeric_seconds();
     int st = ANISO_SUCCESS, deterministic = aniso_sampler_is_deterministic(s);
 
     if (m == 0 || m > 64)
@@ -1105,7 +1097,7 @@ aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
 {
     size_t i, d = aniso_integrand_dim(f), maxR = 0;
     aniso_variance_result *r;
-    double t0 = wall_time(), *est, *pv = NULL;
+    double t0 = aniso_numeric_seconds(), *est, *pv = NULL;
     int st, predict, all_single = 1;
 
     if (count == 0 || count > ANISO_VARIANCE_MAX_POINTS)
@@ -1154,7 +1146,7 @@ aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
         const aniso_pointset *ps = sets[i];
         size_t n = aniso_pointset_n(ps), R = aniso_pointset_realizations(ps), k;
         aniso_variance_point *pt = &r->points[i];
-        double tm = wall_time();
+        double tm = aniso_numeric_seconds();
         int single = R == 1;
 
         if (!single && o->realizations && o->realizations < R)
@@ -1183,15 +1175,15 @@ aniso_variance_sweep_pointsets(const aniso_pointset *const *sets, size_t count,
         if (R > r->realizations)
             r->realizations = R;
         pt->n = n;
-        pt->seconds_measure = wall_time() - tm;
+        pt->seconds_measure = aniso_numeric_seconds() - tm;
         pt->predicted = pt->predicted_se = NAN;
         if (!st && predict && n <= o->predict_max_n) {
             size_t P = single ? 1 : predict_count(o, n, R);
-            tm = wall_time();
+            tm = aniso_numeric_seconds();
             st = predict_sets(ps, P, f, o, 1, pv);
             if (!st)
                 finish_prediction(pt, pv, P, single);
-            pt->seconds_predict = wall_time() - tm;
+            pt->seconds_predict = aniso_numeric_seconds() - tm;
         }
         if (st)
             st = aniso_error_prefix(st, "point set %zu (N = %zu)", i + 1, n);
