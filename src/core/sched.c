@@ -493,6 +493,21 @@ cmp_costed(const void *a, const void *b)
     return x->item < y->item ? -1 : x->item > y->item;
 }
 
+/* scratch: the items by decreasing cost estimate (a NaN or negative
+ * estimate counts 0; ties by item number), the order in which both the
+ * greedy static deal and the dynamic deal hand them out. */
+static void
+costliest_order(size_t count, const double *cost, costed *scratch)
+{
+    size_t k;
+
+    for (k = 0; k < count; k++) {
+        scratch[k].cost = isfinite(cost[k]) && cost[k] > 0.0 ? cost[k] : 0.0;
+        scratch[k].item = k;
+    }
+    qsort(scratch, count, sizeof *scratch, cmp_costed);
+}
+
 /* owner[k], the rank that runs item k: the snake deal, or with estimates
  * the greedy longest-first deal (each item, costliest first, to the rank with
  * the least estimated work, then the fewest items, then the lowest
@@ -512,11 +527,7 @@ deal_items(size_t count, const double *cost, size_t K, int *owner, costed *scrat
             owner[k] = (int) ((k / K) % 2 ? K - 1 - k % K : k % K);
         return;
     }
-    for (k = 0; k < count; k++) {
-        scratch[k].cost = isfinite(cost[k]) && cost[k] > 0.0 ? cost[k] : 0.0;
-        scratch[k].item = k;
-    }
-    qsort(scratch, count, sizeof *scratch, cmp_costed);
+    costliest_order(count, cost, scratch);
     for (q = 0; q < K; q++) {
         load[q] = 0.0;
         nitems[q] = 0;
@@ -702,8 +713,9 @@ run_bytes_distributed(size_t count, aniso_sched_bytes_fn fn, void *ctx, const do
                                         "could not be allocated on every rank", count);
         goto done;
     }
-    deal_items(count, cost, K, owner, scratch, load, nitems);
     if (dynamic_deal()) {
+        if (cost)
+            costliest_order(count, cost, scratch);
         for (k = 0; k < count; k++)
             owner[k] = -1;
         run_bytes_dynamic(cost ? scratch : NULL, count, fn, ctx, bufs, lens, status, msg,
@@ -713,6 +725,7 @@ run_bytes_distributed(size_t count, aniso_sched_bytes_fn fn, void *ctx, const do
             if (owner[k] == world_rank)
                 mine[nmine++] = k;
     } else {
+        deal_items(count, cost, K, owner, scratch, load, nitems);
         /* With estimates, this rank's threads take its items costliest first. */
         for (k = 0; k < count; k++) {
             size_t item = cost ? scratch[k].item : k;
