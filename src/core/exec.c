@@ -41,6 +41,7 @@ struct aniso_exec {
     size_t nwords;
     double timeout;
     int batched;        /* a word holds {count} */
+    int cancelled;      /* aniso_exec_cancel: runs stop (atomic access) */
 };
 
 static int
@@ -147,6 +148,18 @@ int
 aniso_exec_batched(const aniso_exec *e)
 {
     return e->batched;
+}
+
+void
+aniso_exec_cancel(aniso_exec *e)
+{
+    __atomic_store_n(&e->cancelled, 1, __ATOMIC_SEQ_CST);
+}
+
+static int
+cancelled(const aniso_exec *e)
+{
+    return __atomic_load_n(&e->cancelled, __ATOMIC_SEQ_CST);
 }
 
 void
@@ -550,8 +563,9 @@ typedef struct {
     double grace_end;    /* after the child exited: when to stop waiting for EOF */
     size_t cap, total;
     size_t sets_done;    /* complete sets of a batch so far */
+    const aniso_exec *e; /* its cancel flag (aniso_exec_cancel) */
     int exited, wstatus;
-    int eof, timed_out, too_big, abandoned;
+    int eof, timed_out, too_big, abandoned, cancelled;
 } pipe_reader;
 
 /* Poll the child; on its exit, start the grace period. */
@@ -580,6 +594,11 @@ pipe_read(void *cookie, char *buf, size_t size)
              * pipe: what was printed is the output. */
             c->abandoned = 1;
             return 0;
+        }
+        if (cancelled(c->e)) {
+            c->cancelled = 1;
+            errno = ECANCELED;
+            return -1;
         }
         if (!c->exited && now >= c->deadline) {
             c->timed_out = 1;
@@ -813,7 +832,8 @@ finish_child(pipe_reader *c, int status, int parse_status)
 {
     double patience = c->deadline;
     int killed = 0;
-    if (status || c->timed_out || c->too_big || (parse_status && !c->eof && !c->exited)) {
+    if (status || c->timed_out || c->too_big || c->cancelled
+        || (parse_status && !c->eof && !c->exited)) {
         kill(-c->pid, SIGKILL);
         killed = 1;
     }
@@ -846,6 +866,9 @@ static int
 run_status(const aniso_exec *e, const pipe_reader *c, int killed, int parse_status,
            const char *what, size_t n, size_t d)
 {
+    if (c->cancelled)
+        return aniso_error(ANISO_ECHILD, "exec:%s: stopped: its output is no longer needed "
+                           "(%s)", e->cmd, what);
     if (c->timed_out) {
         if (e->batched)
             return aniso_error(ANISO_ECHILD, "exec:%s: timed out: no complete set within "
@@ -939,12 +962,18 @@ run_once(aniso_exec *e, size_t n, size_t d, uint64_t seed, size_t first, size_t 
         snprintf(where, sizeof where, "exec:%.200s (realisation %zu) output", e->cmd, first);
     }
     memset(&sp, 0, sizeof sp);
+    if (cancelled(e)) {
+        status = aniso_error(ANISO_ECHILD, "exec:%s: not started: its output is no longer "
+                             "needed (%s)", e->cmd, what);
+        goto done;
+    }
     if ((status = spawn_watched(e, argv, &sp)))
         goto done;
     slot = register_group(sp.pid);
     memset(&c, 0, sizeof c);
     c.fd = sp.out_fd;
     c.pid = sp.pid;
+    c.e = e;
     c.deadline = aniso_numeric_seconds() + e->timeout;
     c.cap = output_cap(n, d, count);
     c.sets_done = first;

@@ -74,6 +74,13 @@ int aniso_exec_batched(const aniso_exec *e);
  * (default 60; at most ANISO_EXEC_MAX_TIMEOUT). */
 void aniso_exec_set_timeout(aniso_exec *e, double seconds);
 
+/* Stop every run of e, now and later: a running program's group is killed
+ * within 100 ms and its run fails (ANISO_ECHILD, "no longer needed"); no
+ * new program starts.  Safe from any thread while others run e (the
+ * sampler's planned batches call it when the sampler is freed before
+ * their output was used). */
+void aniso_exec_cancel(aniso_exec *e);
+
 /* Run for one realisation and store its n x d points in out.  Errors: the
  * program cannot start, exits non-zero, times out, prints bad points or a
  * number of points or dimension other than asked. */

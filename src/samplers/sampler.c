@@ -74,8 +74,14 @@ struct aniso_sampler {
     pthread_mutex_t cache_lock;
     int cache_ready;
     unsigned long cache_clock;      /* request counter: the oldest N goes first */
-    struct exec_chunk *chunks;
+    struct exec_chunk **chunks;     /* each allocated alone: workers hold pointers */
     size_t nchunks;
+    /* aniso_sampler_plan: batches made ahead by worker threads */
+    pthread_cond_t cache_cond;      /* a batch changed state, or was read */
+    pthread_t *workers;
+    size_t nworkers, workers_alive;
+    unsigned long plan_seq;         /* order of planned batches */
+    int plan_stop, plan_failed;
     aniso_sampler_callback_fn callback; /* a caller's generator (or NULL) */
     void *callback_data;
 };
@@ -273,6 +279,7 @@ aniso_sampler_alloc(const char *spec, size_t d, aniso_sampler **out)
             return status;
         }
         pthread_mutex_init(&s->cache_lock, NULL);
+        pthread_cond_init(&s->cache_cond, NULL);
         s->cache_ready = 1;
     }
     *out = s;
@@ -384,21 +391,34 @@ set_for_n(const aniso_sampler *s, size_t n)
 
 /* ---- exec: batches -------------------------------------------------------- */
 
+/* A batch's state: made (data holds it), planned and not started, being
+ * made by a worker, or failed (status and msg say why). */
+enum { CHUNK_READY, CHUNK_PENDING, CHUNK_RUNNING, CHUNK_FAILED };
+
 /* One batch of an exec: sampler with {count}: realisations first ..
- * first+count-1 at (n, seed), last used at request `used`. */
+ * first+count-1 at (n, seed), last used at request `used`.  A planned
+ * batch (aniso_sampler_plan) also counts the realisations its plan will
+ * still read (`unread`): until they are read it is not evicted. */
 struct exec_chunk {
-    size_t n, first, count;
+    size_t n, first, count, unread;
     uint64_t seed;
-    unsigned long used;
+    unsigned long used, seq;
+    int state, status, wanted;
+    char *msg;
     double *data;
 };
+
+static void stop_workers(aniso_sampler *s);
 
 static void
 drop_chunks(aniso_sampler *s)
 {
     size_t i;
-    for (i = 0; i < s->nchunks; i++)
-        free(s->chunks[i].data);
+    for (i = 0; i < s->nchunks; i++) {
+        free(s->chunks[i]->data);
+        free(s->chunks[i]->msg);
+        free(s->chunks[i]);
+    }
     free(s->chunks);
     s->chunks = NULL;
     s->nchunks = 0;
@@ -415,11 +435,13 @@ aniso_sampler_free(aniso_sampler *s)
             aniso_pointset_free(s->sets[i]);
         free(s->sets);
     }
-    aniso_exec_free(s->exec);
     if (s->cache_ready) {
+        stop_workers(s);
         drop_chunks(s);
+        pthread_cond_destroy(&s->cache_cond);
         pthread_mutex_destroy(&s->cache_lock);
     }
+    aniso_exec_free(s->exec);
     free(s->n_list);
     free(s->spec);
     free(s);
@@ -500,7 +522,7 @@ find_chunk(const aniso_sampler *s, size_t n, uint64_t seed, size_t r)
 {
     size_t i;
     for (i = 0; i < s->nchunks; i++) {
-        struct exec_chunk *ch = &s->chunks[i];
+        struct exec_chunk *ch = s->chunks[i];
         if (ch->n == n && ch->seed == seed && r >= ch->first && r - ch->first < ch->count)
             return ch;
     }
@@ -513,7 +535,7 @@ holds_n(const aniso_sampler *s, size_t n, uint64_t seed)
 {
     size_t i;
     for (i = 0; i < s->nchunks; i++)
-        if (s->chunks[i].n == n && s->chunks[i].seed == seed)
+        if (s->chunks[i]->n == n && s->chunks[i]->seed == seed)
             return 1;
     return 0;
 }
@@ -523,38 +545,63 @@ holds_n(const aniso_sampler *s, size_t n, uint64_t seed)
 static int
 evict_before(const aniso_sampler *s, size_t k, size_t v, size_t n, uint64_t seed)
 {
-    const struct exec_chunk *a = &s->chunks[k], *b = &s->chunks[v];
+    const struct exec_chunk *a = s->chunks[k], *b = s->chunks[v];
     int a_other = a->n != n || a->seed != seed, b_other = b->n != n || b->seed != seed;
     if (a_other != b_other)
         return a_other;
     return a->used < b->used;
 }
 
-/* Keep the cache within a quarter of the memory limit before `need` more
- * values: batches of other N go first, least recently used first, then
- * those of this N that [lo, hi) does not touch. */
-static void
-trim_cache(aniso_sampler *s, size_t n, uint64_t seed, size_t lo, size_t hi, size_t need)
+/* Values the cache holds: made batches and those being made. */
+static size_t
+held_values(const aniso_sampler *s)
 {
-    const size_t cap = aniso_memory_limit() / 4 / sizeof(double);
     size_t held = 0, i;
     for (i = 0; i < s->nchunks; i++)
-        held += s->chunks[i].count * s->chunks[i].n * s->d;
+        if (s->chunks[i]->state == CHUNK_READY || s->chunks[i]->state == CHUNK_RUNNING)
+            held += s->chunks[i]->count * s->chunks[i]->n * s->d;
+    return held;
+}
+
+/* The cache's share of the memory limit, in values: a quarter. */
+static size_t
+cache_cap(void)
+{
+    return aniso_memory_limit() / 4 / sizeof(double);
+}
+
+/* Keep the cache within cache_cap() before `need` more values: batches
+ * of other N go first, least recently used first, then those of this N
+ * that [lo, hi) does not touch.  Only made batches whose plan has read
+ * them go (a planned batch not yet read is work that would be redone).
+ * 1 when it fits. */
+static int
+trim_cache(aniso_sampler *s, size_t n, uint64_t seed, size_t lo, size_t hi, size_t need)
+{
+    const size_t cap = cache_cap();
+    size_t held = held_values(s);
     while (held + need > cap) {
         size_t victim = s->nchunks, k;
+        struct exec_chunk *ch;
         for (k = 0; k < s->nchunks; k++) {
-            const struct exec_chunk *ch = &s->chunks[k];
+            ch = s->chunks[k];
+            if (ch->state != CHUNK_READY || ch->unread)
+                continue;
             if (ch->n == n && ch->seed == seed && ch->first < hi && ch->first + ch->count > lo)
                 continue; /* this request needs it */
             if (victim == s->nchunks || evict_before(s, k, victim, n, seed))
                 victim = k;
         }
         if (victim == s->nchunks)
-            break;
-        held -= s->chunks[victim].count * s->chunks[victim].n * s->d;
-        free(s->chunks[victim].data);
+            return 0;
+        ch = s->chunks[victim];
+        held -= ch->count * ch->n * s->d;
+        free(ch->data);
+        free(ch->msg);
+        free(ch);
         s->chunks[victim] = s->chunks[--s->nchunks];
     }
+    return 1;
 }
 
 /* Add job [first, first+count) unless empty; *want counts the jobs. */
@@ -619,10 +666,10 @@ fetch_chunks(aniso_sampler *s, size_t n, uint64_t seed, size_t C, size_t first, 
              int whole)
 {
     size_t jobs = aniso_sampler_jobs(s), want = 0, cap = 0, b, i, vals = n * s->d, need = 0;
+    size_t made = 0;
     size_t b0 = first / C, b1 = (first + count - 1) / C;
     int prefetch = !whole && s->hint_r && (holds_n(s, n, seed) || 2 * count < C);
     aniso_exec_job *job = NULL;
-    struct exec_chunk *grown;
     int st = ANISO_SUCCESS;
 
     for (b = b0; !st && (b <= b1 || (prefetch && want < jobs && b * C < s->hint_r)); b++) {
@@ -644,20 +691,26 @@ fetch_chunks(aniso_sampler *s, size_t n, uint64_t seed, size_t C, size_t first, 
         st = aniso_exec_run_jobs(s->exec, n, s->d, seed, job, want, jobs);
     }
     if (!st && want) {
-        grown = realloc(s->chunks, (s->nchunks + want) * sizeof *grown);
+        struct exec_chunk **grown = realloc(s->chunks, (s->nchunks + want) * sizeof *grown);
         if (!grown)
             st = aniso_error(ANISO_ENOMEM, "out of memory");
         else
             s->chunks = grown;
     }
+    for (made = 0; made < want && !st; made++)
+        if (!(s->chunks[s->nchunks + made] = calloc(1, sizeof **s->chunks)))
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
     if (st) {
         for (i = 0; i < want; i++)
             free(job[i].out);
+        for (i = 0; i + 1 < made; i++)
+            free(s->chunks[s->nchunks + i]);
         free(job);
         return st;
     }
     for (i = 0; i < want; i++) {
-        struct exec_chunk *ch = &s->chunks[s->nchunks++];
+        struct exec_chunk *ch = s->chunks[s->nchunks++];
+        ch->state = CHUNK_READY;
         ch->n = n;
         ch->seed = seed;
         ch->first = job[i].first;
@@ -667,6 +720,262 @@ fetch_chunks(aniso_sampler *s, size_t n, uint64_t seed, size_t C, size_t first, 
     }
     free(job);
     return ANISO_SUCCESS;
+}
+
+/* ---- planned batches (aniso_sampler_plan) ------------------------------ */
+
+/* Make planned batch ch (PENDING) with the cache lock held; the lock is
+ * released while the program runs.  Its outcome is recorded in ch and
+ * every waiter woken. */
+static void
+run_planned(aniso_sampler *s, struct exec_chunk *ch)
+{
+    size_t vals = ch->count * ch->n * s->d;
+    aniso_exec_job job;
+    double *data;
+    int st;
+    char msg[1024] = "";
+
+    ch->state = CHUNK_RUNNING;
+    pthread_mutex_unlock(&s->cache_lock);
+    data = malloc(vals * sizeof *data);
+    memset(&job, 0, sizeof job);
+    job.first = ch->first;
+    job.count = ch->count;
+    job.out = data;
+    st = data ? aniso_exec_run_jobs(s->exec, ch->n, s->d, ch->seed, &job, 1, 1)
+              : aniso_error(ANISO_ENOMEM, "out of memory");
+    if (st)
+        snprintf(msg, sizeof msg, "%s", aniso_error_message());
+    pthread_mutex_lock(&s->cache_lock);
+    if (st) {
+        free(data);
+        ch->state = CHUNK_FAILED;
+        ch->status = st;
+        ch->msg = strdup(msg);
+        s->plan_failed = 1; /* no batch nobody waits for is started after a failure */
+    } else {
+        ch->data = data;
+        ch->state = CHUNK_READY;
+        ch->used = s->cache_clock;
+    }
+    pthread_cond_broadcast(&s->cache_cond);
+}
+
+/* Wait until the batch holding realisation r at (n, seed) is made (*ch:
+ * it), asking the workers for it first; with no worker left (none could
+ * be started) the caller makes it.  Its error if it failed. */
+static int
+await_chunk(aniso_sampler *s, size_t n, uint64_t seed, size_t r, struct exec_chunk **chp)
+{
+    struct exec_chunk *ch = *chp;
+    while (ch->state == CHUNK_PENDING || ch->state == CHUNK_RUNNING) {
+        if (ch->state == CHUNK_PENDING && s->workers_alive == 0) {
+            run_planned(s, ch);
+            continue;
+        }
+        if (!ch->wanted) {
+            ch->wanted = 1;
+            pthread_cond_broadcast(&s->cache_cond);
+        }
+        pthread_cond_wait(&s->cache_cond, &s->cache_lock);
+    }
+    if (ch->state == CHUNK_FAILED)
+        return aniso_error(ch->status, "%s", ch->msg ? ch->msg : "exec: batch failed");
+    *chp = find_chunk(s, n, seed, r);
+    return ANISO_SUCCESS;
+}
+
+/* The planned batch a worker makes next, or NULL: one a caller waits for
+ * first (whatever the memory: the caller would make it anyway), else the
+ * earliest planned that fits in the cache's share of memory (made batches
+ * the plan has read make room), none after a failure. */
+static struct exec_chunk *
+next_planned(aniso_sampler *s, int *pending)
+{
+    struct exec_chunk *best = NULL, *wanted = NULL;
+    size_t i;
+    *pending = 0;
+    for (i = 0; i < s->nchunks; i++) {
+        struct exec_chunk *ch = s->chunks[i];
+        if (ch->state != CHUNK_PENDING)
+            continue;
+        *pending = 1;
+        if (ch->wanted && (!wanted || ch->seq < wanted->seq))
+            wanted = ch;
+        if (!best || ch->seq < best->seq)
+            best = ch;
+    }
+    if (wanted)
+        return wanted;
+    if (!best || s->plan_failed)
+        return NULL;
+    if (!trim_cache(s, best->n, best->seed, best->first, best->first + best->count,
+                    best->count * best->n * s->d))
+        return NULL;
+    return best;
+}
+
+static void *
+plan_worker(void *arg)
+{
+    aniso_sampler *s = arg;
+    pthread_mutex_lock(&s->cache_lock);
+    for (;;) {
+        int pending;
+        struct exec_chunk *ch = s->plan_stop ? NULL : next_planned(s, &pending);
+        if (ch) {
+            run_planned(s, ch);
+            continue;
+        }
+        if (s->plan_stop || !pending)
+            break;
+        pthread_cond_wait(&s->cache_cond, &s->cache_lock);
+    }
+    s->workers_alive--;
+    pthread_cond_broadcast(&s->cache_cond);
+    pthread_mutex_unlock(&s->cache_lock);
+    return NULL;
+}
+
+/* End the workers: those making a batch see their program stopped
+ * (aniso_exec_cancel), as nothing will read it. */
+static void
+stop_workers(aniso_sampler *s)
+{
+    size_t i;
+    if (!s->nworkers)
+        return;
+    pthread_mutex_lock(&s->cache_lock);
+    s->plan_stop = 1;
+    pthread_cond_broadcast(&s->cache_cond);
+    if (s->workers_alive)
+        aniso_exec_cancel(s->exec);
+    pthread_mutex_unlock(&s->cache_lock);
+    for (i = 0; i < s->nworkers; i++)
+        pthread_join(s->workers[i], NULL);
+    free(s->workers);
+    s->workers = NULL;
+    s->nworkers = 0;
+}
+
+/* Realisations per planned batch at n: as many as an eighth of the memory
+ * limit (at most EXEC_CHUNK_MAX_BYTES) holds.  It depends on n, d and the
+ * limit only, never on --jobs. */
+static size_t
+plan_batch(const aniso_sampler *s, size_t n)
+{
+    size_t bytes = aniso_memory_limit() / 8, per = n * s->d * sizeof(double);
+    if (bytes > EXEC_CHUNK_MAX_BYTES)
+        bytes = EXEC_CHUNK_MAX_BYTES;
+    return bytes / per ? bytes / per : 1;
+}
+
+/* New PENDING batches for what [0, hi) at (n, seed) lacks, each at most
+ * plan_batch(n) realisations; *runs counts them. */
+static int
+plan_n(aniso_sampler *s, size_t n, uint64_t seed, size_t hi, size_t *runs)
+{
+    size_t C = plan_batch(s, n), r = 0;
+    while (r < hi) {
+        const struct exec_chunk *have;
+        size_t start, end;
+        struct exec_chunk **grown, *ch;
+        while (r < hi && (have = find_chunk(s, n, seed, r)))
+            r = have->first + have->count;
+        for (start = r; r < hi && r - start < C && !find_chunk(s, n, seed, r); r++)
+            ;
+        end = r;
+        if (end == start)
+            continue;
+        if (!(grown = realloc(s->chunks, (s->nchunks + 1) * sizeof *grown)))
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        s->chunks = grown;
+        if (!(ch = calloc(1, sizeof *ch)))
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        ch->n = n;
+        ch->seed = seed;
+        ch->first = start;
+        ch->count = end - start;
+        ch->state = CHUNK_PENDING;
+        ch->seq = ++s->plan_seq;
+        s->chunks[s->nchunks++] = ch;
+        (*runs)++;
+    }
+    return ANISO_SUCCESS;
+}
+
+/* The plan's requests [0, count) at n mark the batches they will read. */
+static void
+plan_mark(aniso_sampler *s, size_t n, uint64_t seed, size_t count)
+{
+    size_t i;
+    for (i = 0; i < s->nchunks; i++) {
+        struct exec_chunk *ch = s->chunks[i];
+        size_t hi = ch->first + ch->count < count ? ch->first + ch->count : count;
+        if (ch->n == n && ch->seed == seed && ch->state != CHUNK_FAILED && ch->first < hi)
+            ch->unread += hi - ch->first;
+    }
+}
+
+/* Workers up to the jobs count, while batches are pending. */
+static void
+plan_start_workers(aniso_sampler *s, size_t pending)
+{
+    size_t want = aniso_sampler_jobs(s);
+    if (want > pending)
+        want = pending;
+    if (s->workers_alive == 0 && s->nworkers) {
+        /* the previous plan's, all finished */
+        size_t i;
+        pthread_mutex_unlock(&s->cache_lock);
+        for (i = 0; i < s->nworkers; i++)
+            pthread_join(s->workers[i], NULL);
+        pthread_mutex_lock(&s->cache_lock);
+        s->nworkers = 0;
+    }
+    while (s->workers_alive < want) {
+        pthread_t *grown = realloc(s->workers, (s->nworkers + 1) * sizeof *grown);
+        if (!grown)
+            break;
+        s->workers = grown;
+        if (pthread_create(&s->workers[s->nworkers], NULL, plan_worker, s) != 0)
+            break; /* fewer workers: callers make what is left (await_chunk) */
+        s->nworkers++;
+        s->workers_alive++;
+    }
+}
+
+int
+aniso_sampler_plan(aniso_sampler *s, uint64_t seed, const size_t *n, const size_t *count,
+                   size_t k, size_t *runs)
+{
+    size_t i, planned = 0;
+    int st = ANISO_SUCCESS;
+    if (runs)
+        *runs = 0;
+    if (!s->exec || !aniso_exec_batched(s->exec) || !k)
+        return ANISO_SUCCESS;
+    pthread_mutex_lock(&s->cache_lock);
+    /* Request by request: a request's sets are there as early as its
+     * place allows, and a later, larger one at the same N adds a run for
+     * the rest (the profile sweep's few sets at an N come before the
+     * variance sweep's many). */
+    for (i = 0; i < k && !st; i++) {
+        if (aniso_sampler_check_n(s, n[i]) != ANISO_SUCCESS) {
+            aniso_error_clear(); /* an N the caller's own request will report */
+            continue;
+        }
+        st = plan_n(s, n[i], seed, count[i], &planned);
+    }
+    for (i = 0; i < k && !st; i++)
+        plan_mark(s, n[i], seed, count[i]);
+    if (!st && planned)
+        plan_start_workers(s, planned);
+    pthread_mutex_unlock(&s->cache_lock);
+    if (runs)
+        *runs = planned;
+    return st;
 }
 
 /* Realisations first..first+count-1 of an exec: sampler into ps.  Without
@@ -702,12 +1011,22 @@ exec_range(aniso_sampler *s, size_t n, uint64_t seed, size_t first, size_t count
     C = chunk_size(s, n, count);
     pthread_mutex_lock(&s->cache_lock);
     s->cache_clock++;
-    st = fetch_chunks(s, n, seed, C, first, count, whole);
+    /* What no batch (made, planned or being made) covers is made here. */
+    for (r = first; r < first + count && find_chunk(s, n, seed, r); r++)
+        ;
+    if (r < first + count)
+        st = fetch_chunks(s, n, seed, C, first, count, whole);
     for (r = first; r < first + count && !st; r++) {
         struct exec_chunk *ch = find_chunk(s, n, seed, r);
+        /* A planned batch: wait for its worker (or make it, see
+         * await_chunk); its failure is this request's. */
+        if (ch->state != CHUNK_READY && (st = await_chunk(s, n, seed, r, &ch)))
+            break;
         ch->used = s->cache_clock;
         memcpy(aniso_pointset_data(ps, r - first), ch->data + (r - ch->first) * vals,
                vals * sizeof(double));
+        if (ch->unread && --ch->unread == 0)
+            pthread_cond_broadcast(&s->cache_cond); /* evictable now: room for a worker */
     }
     pthread_mutex_unlock(&s->cache_lock);
     return st;

@@ -194,6 +194,25 @@ size_t aniso_sampler_jobs(const aniso_sampler *s);
  * only on the seed and r anyway. */
 void aniso_sampler_set_realizations_hint(aniso_sampler *s, size_t realizations);
 
+/* The requests a caller is about to make, all at once: realisations 0 ..
+ * count[i]-1 at n[i] and `seed`, for i < k (verify gives its profile and
+ * variance sweeps' before running them).  For an exec: sampler with
+ * {count} every N gets the fewest runs the memory limit allows: one run
+ * of [0, max count at that N) unless an eighth of the limit (at most
+ * 256 MiB) cannot hold it, minus what is already made.  Up to the jobs
+ * count of them run at once, in the order given, in the background, so
+ * that the programs' start-up overlaps with each other and with the
+ * caller's work; a later request waits for its run.  The runs in flight
+ * and the batches not yet read stay within a quarter of the memory limit
+ * (a request the plan has not reached yet is made at once).  *runs (if
+ * not NULL) gets the number of runs planned.  Other samplers: nothing
+ * (0 runs).  The batches depend on the requests and the memory limit
+ * only, never on the jobs or thread count, and realisation r is the same
+ * set however it is batched.  Errors: out of memory; a run's failure is
+ * reported by the request that needs it. */
+int aniso_sampler_plan(aniso_sampler *s, uint64_t seed, const size_t *n, const size_t *count,
+                       size_t k, size_t *runs);
+
 /* Generate realisations first .. first+count-1 of n points into a new point
  * set (its realisation i is realisation first+i of the sampler). */
 /* The caller frees *out with aniso_pointset_free. */

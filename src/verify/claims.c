@@ -388,13 +388,13 @@ check_user_claims(const claims_ctx *x)
     return ANISO_SUCCESS;
 }
 
-static void
-claim_variance_options(const claims_ctx *x, const claimspec *cs, aniso_variance_options *vo)
+void
+vfy_variance_sets_options(const aniso_sampler *s, const aniso_verify_options *o,
+                          aniso_variance_options *vo)
 {
-    const aniso_verify_options *o = x->o;
     aniso_variance_options_default(vo);
     vo->n_min = o->n_min;
-    vo->n_max = aniso_sampler_dim(x->s) >= 4 && o->n_max_4d ? o->n_max_4d : o->n_max;
+    vo->n_max = aniso_sampler_dim(s) >= 4 && o->n_max_4d ? o->n_max_4d : o->n_max;
     vo->n_ratio = o->n_ratio;
     if (o->n_list && o->n_count) {
         vo->n_list = o->n_list;
@@ -402,6 +402,13 @@ claim_variance_options(const claims_ctx *x, const claimspec *cs, aniso_variance_
     }
     vo->realizations = o->realizations;
     vo->seed = o->seed;
+}
+
+static void
+claim_variance_options(const claims_ctx *x, const claimspec *cs, aniso_variance_options *vo)
+{
+    const aniso_verify_options *o = x->o;
+    vfy_variance_sets_options(x->s, o, vo);
     vo->predict_max_n = o->predict_max_n;
     /* The prediction is shown beside the measurement, not used for the
      * verdict: a smaller pair budget keeps --all quick. */

@@ -152,9 +152,9 @@ dup_array(const double *x, size_t n)
 
 /* The N of the profile sweep into nv (room for PROFILE_SWEEP_MAX + 1, so
  * that a sweep too long is seen as such) and their count into *nsweep. */
-static int
-profile_sweep_n(aniso_sampler *s, const aniso_verify_options *o, const char *name, size_t *nv,
-                size_t *nsweep)
+int
+vfy_profile_sweep_n(aniso_sampler *s, const aniso_verify_options *o, const char *name,
+                    size_t *nv, size_t *nsweep)
 {
     /* In 4-D the knees sit at N^(1/4): a line profile needs larger N before
      * its low band holds enough frequencies to fit (lines are cheap). */
@@ -369,7 +369,7 @@ vfy_measure_directions(aniso_sampler *s, const aniso_verify_options *o, dirset *
     /* A user's point files have what they have. */
     if (Rmax && R > Rmax)
         R = Rmax;
-    if ((st = profile_sweep_n(s, o, name, nv, &nsweep)))
+    if ((st = vfy_profile_sweep_n(s, o, name, nv, &nsweep)))
         return st;
     profile_sweep_options(o, det, ds, &so);
     for (k = 0; k < nsweep; k++)

@@ -22,6 +22,7 @@
 #include "../core/sched.h"
 #include "../core/transform.h"
 #include "variance.h"
+#include "verify_impl.h"
 
 void
 aniso_variance_options_default(aniso_variance_options *o)
@@ -1224,6 +1225,36 @@ out:
     return st;
 }
 
+int
+vfy_variance_ns(const aniso_sampler *s, const aniso_variance_options *o, size_t *ns,
+                size_t *count)
+{
+    size_t i;
+    int st;
+    if (o->n_list) {
+        if (o->n_count == 0 || o->n_count > ANISO_VARIANCE_MAX_POINTS)
+            return aniso_error(ANISO_EINVAL, "give 1 to %d values of N",
+                               ANISO_VARIANCE_MAX_POINTS);
+        for (i = 0; i < o->n_count; i++) {
+            if ((st = aniso_sampler_check_n(s, o->n_list[i])))
+                return st;
+            if (i && o->n_list[i] <= o->n_list[i - 1])
+                return aniso_error(ANISO_EINVAL, "N values must increase");
+            ns[i] = o->n_list[i];
+        }
+        *count = o->n_count;
+        return ANISO_SUCCESS;
+    }
+    if (o->n_min < 1 || o->n_min > o->n_max)
+        return aniso_error(ANISO_EINVAL, "bad N range %zu:%zu", o->n_min, o->n_max);
+    *count = aniso_sampler_n_sweep(s, o->n_min, o->n_max, o->n_ratio, ns,
+                                   ANISO_VARIANCE_MAX_POINTS);
+    if (*count == 0)
+        return aniso_error(ANISO_EINVAL, "sampler '%s' can make no N in %zu:%zu",
+                           aniso_sampler_name(s), o->n_min, o->n_max);
+    return ANISO_SUCCESS;
+}
+
 /* Whether two integrands' options let them share one sweep's sets. */
 static int
 options_share_sets(const aniso_variance_options *a, const aniso_variance_options *b)
@@ -1276,27 +1307,8 @@ aniso_variance_sweep_multi(aniso_sampler *s, const aniso_integrand *const *f,
                            "realisations, not %zu", o->realizations);
     if (o->realizations > ((size_t) 1 << 26))
         return aniso_error(ANISO_EINVAL, "%zu realisations is too many", o->realizations);
-    if (o->n_list) {
-        if (o->n_count == 0 || o->n_count > ANISO_VARIANCE_MAX_POINTS)
-            return aniso_error(ANISO_EINVAL, "give 1 to %d values of N",
-                               ANISO_VARIANCE_MAX_POINTS);
-        for (i = 0; i < o->n_count; i++) {
-            if ((st = aniso_sampler_check_n(s, o->n_list[i])))
-                return st;
-            if (i && o->n_list[i] <= o->n_list[i - 1])
-                return aniso_error(ANISO_EINVAL, "N values must increase");
-            ns[i] = o->n_list[i];
-        }
-        count = o->n_count;
-    } else {
-        if (o->n_min < 1 || o->n_min > o->n_max)
-            return aniso_error(ANISO_EINVAL, "bad N range %zu:%zu", o->n_min, o->n_max);
-        count = aniso_sampler_n_sweep(s, o->n_min, o->n_max, o->n_ratio, ns,
-                                      ANISO_VARIANCE_MAX_POINTS);
-        if (count == 0)
-            return aniso_error(ANISO_EINVAL, "sampler '%s' can make no N in %zu:%zu",
-                               aniso_sampler_name(s), o->n_min, o->n_max);
-    }
+    if ((st = vfy_variance_ns(s, o, ns, &count)))
+        return st;
     for (c = 0; c < m; c++) {
         r[c] = result_alloc(count, deterministic && o->no_shift ? 1 : o->realizations, f[c],
                             &o[c]);

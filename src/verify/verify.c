@@ -238,6 +238,9 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
 
     if ((st = vfy_build_specs(d, &o, &ds, specs, &nspec)))
         goto fail;
+    /* Before the sweeps: an exec: sampler makes their sets ahead. */
+    if ((st = vfy_plan_sets(s, &o, specs, nspec)))
+        goto fail;
     if ((st = vfy_measure_directions(s, &o, &ds, r->sampler)))
         goto fail;
     r->directions = ds.dirs;

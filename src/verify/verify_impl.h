@@ -92,6 +92,12 @@ void vfy_direction_clear(aniso_verify_direction *d);
 int vfy_measure_directions(aniso_sampler *s, const aniso_verify_options *o,
                                     dirset *ds, const char *name);
 
+/* The N of the profile sweep into nv (room for PROFILE_SWEEP_MAX + 1) and
+ * their count into *nsweep; an error names `name` when the sweep is too
+ * long or too short. */
+int vfy_profile_sweep_n(aniso_sampler *s, const aniso_verify_options *o, const char *name,
+                        size_t *nv, size_t *nsweep);
+
 /* catalog.c */
 
 /* The claims of a d-dimensional verify into specs[0..*nspec-1] (room for
@@ -101,9 +107,31 @@ int vfy_build_specs(size_t d, const aniso_verify_options *o, dirset *ds,
 
 /* claims.c */
 
+/* The part of a claim's variance options that decides its sets: N range
+ * or list, realisations, seed (every claim's sweep shares them). */
+void vfy_variance_sets_options(const aniso_sampler *s, const aniso_verify_options *o,
+                               aniso_variance_options *vo);
+
 /* Every claim of specs[0..nspec-1] on s into r (whose directions are
  * measured): sweeps, model integrals, rates, far-out checks, p-values. */
 int vfy_run_claims(aniso_sampler *s, const aniso_verify_options *o,
                             const claimspec *specs, size_t nspec, aniso_verify_result *r);
+
+/* variance.c */
+
+/* The N of a variance sweep with options o on s into ns (room for
+ * ANISO_VARIANCE_MAX_POINTS) and their count into *count; errors for a bad
+ * list or range. */
+int vfy_variance_ns(const aniso_sampler *s, const aniso_variance_options *o, size_t *ns,
+                    size_t *count);
+
+/* plan.c */
+
+/* Tell s the sets the profile and variance sweeps of a verify with o and
+ * specs will ask for (aniso_sampler_plan), so that an exec: sampler makes
+ * them in few runs, ahead and in parallel.  Only out of memory fails: a
+ * sweep that cannot be planned reports its own error when it runs. */
+int vfy_plan_sets(aniso_sampler *s, const aniso_verify_options *o, const claimspec *specs,
+                  size_t nspec);
 
 #endif
