@@ -68,16 +68,17 @@ expect 0 "verify --jobs 2" $ANISO $v --jobs 2 -s "exec:$count {n} {seed} {realiz
 grep -v '"seconds"\|"sampler"\|"command"' "$tmp/out" >"$tmp/v2.json"
 cmp -s "$tmp/v1.json" "$tmp/v2.json" && ok || bad "verify: --jobs 1 and 2 differ"
 grep -q '"verdict"' "$tmp/v1.json" && ok || bad "verify: no verdicts in the JSON"
-# R = 16 per N in batches of 8 (a half); the profile sweep asks for its 8
-# realisations (quick sizes) at 256, 1024 and 4096 as one batch of exactly
-# 8, and the variance sweep at 256 and 1024 reuses it: so at most 2 runs
-# per N, every batch 8 sets, and no realisation is made twice
-awk '{ runs[$1]++ } END { for (n in runs) if (runs[n] > 2) { print n, runs[n]; bad = 1 }
-     exit bad }' "$tmp/v1" && ok || bad "verify: more than 2 runs at some N: $(sort -n "$tmp/v1" | tr '\n' ';')"
-awk '$3 != 8 { exit 1 }' "$tmp/v1" && ok || bad "verify: a batch not of R/2 = 8 sets"
-[ -z "$(awk '{ print $1, $2 }' "$tmp/v1" | sort | uniq -d)" ] && ok \
-    || bad "verify: a realisation made twice: $(awk '{ print $1, $2 }' "$tmp/v1" | sort | uniq -d | tr '\n' ';')"
-awk '$1 == 4096' "$tmp/v1" | grep -q . && ok || bad "verify: the profile sweep made no batch at 4096"
+# The plan (aniso_sampler_plan, before the sweeps) gives every request at
+# an N one run for what the requests before it there did not cover.  At
+# quick sizes the profile sweep asks for 8 sets at 4096, 1024 and 256
+# (256 x 4^k up to 4096), then the variance sweep for 16 (-r) at each of
+# 16 x 2^k up to 1024: 10 runs, [8,16) at the two N both sweeps visit, and
+# not one more for --jobs 2 (the runs' order may differ, so sorted)
+plan='1024 0 8;1024 8 8;128 0 16;16 0 16;256 0 8;256 8 8;32 0 16;4096 0 8;512 0 16;64 0 16;'
+for j in 1 2; do
+    got=$(LC_ALL=C sort "$tmp/v$j" | tr '\n' ';')
+    [ "$got" = "$plan" ] && ok || bad "verify --jobs $j: the runs are not the plan's: $got"
+done
 
 ## X4 no sampler outlives aniso, whatever signal kills it (the watcher's
 ## pipe; poll up to 30 s, pass as soon as both processes are gone).  A
