@@ -17,6 +17,10 @@
 #                taken in turn, the fastest wall time of each kept
 #                (default 3: on a shared machine one run's wall time says
 #                more about the other jobs than about aniso)
+#   BENCH_EXEC_BASE  another aniso (e.g. the build before a change): its
+#                exec route is run in the same turns, and its runs counted
+#   ANISO_BENCH_STARTUP=cpu  the sampler's 0.3 s start-up is CPU time (as
+#                a real import is) instead of a sleep
 set -u
 ANISO=${ANISO:-../src/aniso}
 # the source folder (the copy `make bench` runs has it filled in)
@@ -52,6 +56,8 @@ keep_min() {
     fi
 }
 reps=${BENCH_EXEC_REPEAT:-3}
+base=${BENCH_EXEC_BASE:-}
+load0=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || uptime)
 v="verify $sizes --n-rule square --json -q"
 run builtin "$tmp/builtin.json" $ANISO verify $sizes --json -q -s jitter
 ANISO_BENCH_LOG="$tmp/log" run exec "$tmp/exec.json" $ANISO $v -s "$cmd"
@@ -73,8 +79,14 @@ while read -r n r; do
         -o "$tmp/sets/n$n.txt" || exit 1
 done
 run files "$tmp/files.json" $ANISO verify $sizes --json -q -i "$tmp/sets"
+[ -n "$base" ] && ANISO_BENCH_LOG="$tmp/blog" run base "$tmp/base.json" $base $v -s "$cmd"
 i=1
 while [ "$i" -lt "$reps" ]; do
+    if [ -n "$base" ]; then
+        cp "$tmp/base.t" "$tmp/base.t2"
+        run base "$tmp/base.json" $base $v -s "$cmd"
+        keep_min base
+    fi
     cp "$tmp/exec.t" "$tmp/exec.t2"
     run exec "$tmp/exec.json" $ANISO $v -s "$cmd"
     keep_min exec
@@ -90,9 +102,11 @@ read -r wb cb <"$tmp/builtin.t"; read -r we ce <"$tmp/exec.t"; read -r w1 c1 <"$
 read -r w2 c2 <"$tmp/exec2.t"; read -r wf cf <"$tmp/files.t"
 echo "### A Python sampler through exec: batches (bench_exec.sh)"
 echo
+load1=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || uptime)
 echo "\`aniso verify ${sizes:+$sizes }--n-rule square --sampler 'exec:python3 bench/jitter_sampler.py {n} {seed} {realization} {count}'\`"
 echo "(pure-Python jitter, standard library only, 0.3 s start-up per run standing in for importing scipy):"
 echo "$runs runs of the program for $nn values of N; exec (--jobs default) and the files the fastest of $reps runs each, in turn."
+echo "Start-up: ${ANISO_BENCH_STARTUP:-sleep} 0.3 s.  Load average (1, 5, 15 min) before: $load0; after: $load1."
 echo
 echo "| route | wall s | CPU s (aniso + sampler) |"
 echo "| --- | ---: | ---: |"
@@ -101,6 +115,10 @@ echo "| exec: {count}, --jobs default ($(nproc) threads) | $we | $ce |"
 echo "| exec: {count}, --jobs 1 | $w1 | $c1 |"
 echo "| exec: {count}, --jobs 2 | $w2 | $c2 |"
 echo "| the same sets as files (--input folder) | $wf | $cf |"
+if [ -n "$base" ]; then
+    read -r wB cB <"$tmp/base.t"
+    echo "| exec: {count}, --jobs default, BENCH_EXEC_BASE ($(wc -l <"$tmp/blog") runs) | $wB | $cB |"
+fi
 echo
 ok=1
 strip "$tmp/exec2.json" >"$tmp/e2"

@@ -10,7 +10,8 @@ it, one set (realisation FIRST).  Realisation r depends only on (SEED, r),
 never on the batch it is printed in.  N must be a square (m x m strata).
 
 Start-up is made realistic on purpose: a few imports and a 0.3 s sleep
-stand in for importing numpy and scipy (bench/bench_exec.sh,
+(0.3 s of CPU with ANISO_BENCH_STARTUP=cpu) stand in for importing numpy
+and scipy (bench/bench_exec.sh,
 doc/benchmarks.md).  ANISO_BENCH_LOG, when set, names a file that gets a
 line "N FIRST COUNT" per run.
 """
@@ -20,7 +21,14 @@ import random
 import sys
 import time
 
-time.sleep(0.3)  # what `from scipy.stats import qmc` costs on a typical machine
+# what `from scipy.stats import qmc` costs on a typical machine: slept, or
+# (ANISO_BENCH_STARTUP=cpu) spent computing, as a real import does
+if os.environ.get("ANISO_BENCH_STARTUP") == "cpu":
+    _end = time.process_time() + 0.3
+    while time.process_time() < _end:
+        pass
+else:
+    time.sleep(0.3)
 
 
 def main():
