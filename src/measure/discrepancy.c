@@ -97,19 +97,33 @@ kernel(const double *a, const double *b, size_t d, aniso_disc_kind kind)
 
 /* sum_{j > i} K(i, j) by Kahan's compensated sum: every kernel value is
  * positive (each factor is), so the branch-free form is as accurate as
- * Neumaier's.  One loop per kind, so the kind is not tested per pair. */
+ * Neumaier's.  Four sums over j mod 4, joined in a fixed order: a single
+ * sum's dependency chain (four adds per pair) and not the kernel was what
+ * bounded the speed.  One loop per kind, so the kind is not tested per
+ * pair. */
 #define ROW_SUM(NAME, K)                                                                      \
     static double NAME(const double *x, size_t i, size_t n, size_t d)                         \
     {                                                                                         \
         const double *a = x + i * d;                                                          \
-        double s = 0.0, c = 0.0;                                                              \
-        size_t j;                                                                             \
-        for (j = i + 1; j < n; j++) {                                                         \
-            double y = K(a, x + j * d, d) - c, t = s + y;                                     \
-            c = (t - s) - y;                                                                  \
-            s = t;                                                                            \
+        double s[4] = { 0.0, 0.0, 0.0, 0.0 }, c[4] = { 0.0, 0.0, 0.0, 0.0 };                  \
+        size_t j = i + 1, l;                                                                  \
+        csum all = { 0.0, 0.0 };                                                              \
+        for (; j + 4 <= n; j += 4)                                                            \
+            for (l = 0; l < 4; l++) {                                                         \
+                double y = K(a, x + (j + l) * d, d) - c[l], t = s[l] + y;                     \
+                c[l] = (t - s[l]) - y;                                                        \
+                s[l] = t;                                                                     \
+            }                                                                                 \
+        for (l = 0; j < n; j++, l++) {                                                        \
+            double y = K(a, x + j * d, d) - c[l], t = s[l] + y;                               \
+            c[l] = (t - s[l]) - y;                                                            \
+            s[l] = t;                                                                         \
         }                                                                                     \
-        return s - c;                                                                         \
+        for (l = 0; l < 4; l++) {                                                             \
+            csum_add(&all, s[l]);                                                             \
+            csum_add(&all, -c[l]);                                                            \
+        }                                                                                     \
+        return all.s + all.c;                                                                 \
     }
 ROW_SUM(row_star, k_star)
 ROW_SUM(row_centered, k_centered)

@@ -655,76 +655,206 @@ cholesky_solve(double *C, size_t m, double *y, size_t nrhs)
     return ANISO_SUCCESS;
 }
 
+/* One cone's model variance to 1e-8 relative, for the sensitivities:
+ * they enter the covariance as changes of a few per cent per sd, so
+ * aniso_model_variance_d's 1e-12 would buy nothing, and 1e-8 keeps MPFR
+ * within one limb (the tolerance plus its 32 guard bits). */
+static int
+sensitivity_variance(const aniso_model_cone *cone, const aniso_model_spectrum *pf, unsigned d,
+                     double N, aniso_quad_workspace *w, double *var)
+{
+    aniso_quad_options opt;
+    aniso_quad_result r;
+    mpfr_t n;
+    int st;
+    aniso_quad_options_default(&opt);
+    opt.epsrel = 1e-8;
+    opt.confirm = 0;
+    aniso_quad_result_init(&r);
+    mpfr_init2(n, 64);
+    mpfr_set_d(n, N, MPFR_RNDN);
+    st = aniso_model_variance(cone, 1, pf, d, n, &opt, w, &r);
+    *var = st ? NAN : aniso_quad_result_get_d(&r);
+    mpfr_clear(n);
+    aniso_quad_result_clear(&r);
+    return st;
+}
+
+/* Direction k's own term of aniso_modelcheck_variance at N (0 when it
+ * does not count): the model is a sum over directions, so a change to one
+ * direction's parameters changes only its term. */
+static int
+direction_part(const aniso_modelcheck_direction *dirs, size_t n, size_t k,
+               const aniso_model_spectrum *pf, unsigned d, double N, aniso_quad_workspace *w,
+               double *part)
+{
+    size_t j, lines = 0;
+    double level = dirs[k].gamma * pow(N, dirs[k].g);
+    int st;
+
+    *part = 0.0;
+    for (j = 0; j < n; j++)
+        lines += !(dirs[j].measure > 0.0);
+    if (dirs[k].measure > 0.0 || lines == n) {
+        aniso_model_profile *prof = NULL;
+        aniso_model_cone cone;
+        st = aniso_model_profile_monomial_n(level, dirs[k].b, ANISO_FIT_ALPHA, dirs[k].a,
+                                            dirs[k].c, log2(N), &prof);
+        if (st)
+            return st;
+        cone.profile = prof;
+        cone.measure = dirs[k].measure > 0.0 ? dirs[k].measure : 1.0;
+        st = sensitivity_variance(&cone, pf, d, N, w, part);
+        aniso_model_profile_free(prof);
+        return st;
+    }
+    if (aniso_modelcheck_counts(dirs, n, k)) {
+        double rho_k = ANISO_FIT_ALPHA * dirs[k].a * pow(N, dirs[k].c);
+        *part = line_sum(level, dirs[k].b, rho_k, dirs[k].norm > 0.0 ? dirs[k].norm : 1.0, pf) /
+                N;
+    }
+    return ANISO_SUCCESS;
+}
+
+/* One sensitivity job: direction k's parameter q (0 b, 1 c, 2 g) one sd
+ * up. */
+typedef struct {
+    size_t k, q;
+    double sd;
+} sens_job;
+
+/* ln of the model's variance at N with job j's parameter moved, into *D
+ * as the change from lm: exp(lm) with direction k's own term base
+ * replaced.  Returns 0 on success. */
+static int
+sensitivity_row(const aniso_verify_direction *const *dirs, size_t ndir,
+                const aniso_modelcheck_direction *md, const aniso_model_spectrum *pf,
+                unsigned d, const sens_job *j, double N, double lm, double base,
+                aniso_quad_workspace *w, double *D)
+{
+    size_t k = j->k;
+    double ntop = dirs[k]->nsweep ? (double) dirs[k]->n[dirs[k]->nsweep - 1] : NAN;
+    double v, sd = j->sd;
+    aniso_modelcheck_direction mp[16];
+
+    if (j->q == 2 && aniso_modelcheck_counts(md, ndir, k)) {
+        /* gamma pivots at the largest profile N, where it was measured:
+         * the term is linear in its level gamma N^g, which moves by
+         * (N / ntop)^sd, so no integral is needed. */
+        v = exp(lm) + base * (pow(ntop > 0.0 ? N / ntop : N, sd) - 1.0);
+    } else {
+        memcpy(mp, md, ndir * sizeof *mp);
+        if (j->q == 0)
+            mp[k].b = fmax(0.05, md[k].b + sd);
+        else if (j->q == 1) {
+            /* The knee pivots at the largest profile N, where N_k was
+             * measured. */
+            mp[k].c = fmax(0.0, md[k].c + sd);
+            if (ntop > 0.0)
+                mp[k].a = md[k].a * pow(ntop, md[k].c - mp[k].c);
+        } else {
+            mp[k].g = md[k].g + sd;
+            if (ntop > 0.0)
+                mp[k].gamma = md[k].gamma * pow(ntop, md[k].g - mp[k].g);
+        }
+        if (direction_part(mp, ndir, k, pf, d, N, w, &v))
+            return -1;
+        v = exp(lm) - base + v;
+    }
+    if (!(v > 0.0))
+        return -1;
+    *D = log(v) - lm;
+    return 0;
+}
+
 /* The fitted parameters' uncertainty pushed through the model: for each
  * direction k and each of b, c and g with a finite interval (at the fits'
  * level `confidence`, so sd = half-width / z), the model's ln variance at
  * every N with that parameter one sd up (b >= 0.05 and c >= 0 kept),
- * D = ln m+ - lm, the change per sd (lm the model's ln variance).  The parameters' errors are
- * taken as independent, so Cov(ln model_i, ln model_j) = sum_p D_pi D_pj.
- * D has room for 3 ndir rows of m values; *np gets the rows used. */
-static void
+ * D = ln m+ - lm, the change per sd (lm the model's ln variance).  The
+ * parameters' errors are taken as independent, so Cov(ln model_i,
+ * ln model_j) = sum_p D_pi D_pj.  The model is a sum over directions, so
+ * m+ is exp(lm) with direction k's own term (direction_part) replaced:
+ * one direction's integral per parameter and N, not all of them.  D has
+ * room for 3 ndir rows of m values; *np gets the rows used. */
+static int
 model_sensitivity(const aniso_verify_direction *const *dirs, size_t ndir,
                   const aniso_modelcheck_direction *md, const aniso_model_spectrum *pf,
                   unsigned d, const double *N, const double *lm, size_t m, double confidence,
                   double *D, size_t *np)
 {
-    double z = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * confidence), sds[48];
-    size_t k, q, jobs = 0, jk[48], jq[48], j;
-    int ok[48];
+    double z = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * confidence);
+    double *base = malloc(ndir * m * sizeof *base);
+    sens_job jobs[48];
+    size_t k, q, njobs = 0, j;
+    int ok[48], used[16] = { 0 }, base_ok[16], oom = 0;
     long t;
 
     *np = 0;
-    for (k = 0; k < ndir; k++)
+    if (!base)
+        return aniso_error(ANISO_ENOMEM, "out of memory");
+    for (k = 0; k < ndir; k++) {
+        base_ok[k] = 1;
         for (q = 0; q < 3; q++) {
             const double *ci = q == 0 ? dirs[k]->b_k_ci : q == 1 ? dirs[k]->c_k_ci
                                                                  : dirs[k]->g_k_ci;
             double sd = 0.5 * (ci[1] - ci[0]) / z;
             if (!(sd > 0.0) || !isfinite(sd))
                 continue;
-            jk[jobs] = k;
-            jq[jobs] = q;
-            sds[jobs] = sd;
-            ok[jobs] = 1;
-            jobs++;
-        }
-    /* Each model integral is independent of the others and lands in its
-     * own slot: the threads (outside a work item) change no bit. */
-#pragma omp parallel for schedule(dynamic, 1) if (!aniso_sched_in_item())
-    for (t = 0; t < (long) (jobs * m); t++) {
-        size_t jj = (size_t) t / m, ii = (size_t) t % m, kk = jk[jj];
-        double ntop = dirs[kk]->nsweep ? (double) dirs[kk]->n[dirs[kk]->nsweep - 1] : NAN;
-        double v, sd = sds[jj];
-        aniso_modelcheck_direction mp[16];
-        memcpy(mp, md, ndir * sizeof *mp);
-        if (jq[jj] == 0)
-            mp[kk].b = fmax(0.05, md[kk].b + sd);
-        else if (jq[jj] == 1) {
-            /* The knee pivots at the largest profile N, where N_k was
-             * measured. */
-            mp[kk].c = fmax(0.0, md[kk].c + sd);
-            if (ntop > 0.0)
-                mp[kk].a = md[kk].a * pow(ntop, md[kk].c - mp[kk].c);
-        } else {
-            /* gamma pivots there too */
-            mp[kk].g = md[kk].g + sd;
-            if (ntop > 0.0)
-                mp[kk].gamma = md[kk].gamma * pow(ntop, md[kk].g - mp[kk].g);
-        }
-        if (!aniso_modelcheck_variance(mp, ndir, pf, d, N[ii], &v) && v > 0.0)
-            D[jj * m + ii] = log(v) - lm[ii];
-        else {
-#pragma omp atomic write
-            ok[jj] = 0;
-            aniso_error_clear();
+            jobs[njobs].k = k;
+            jobs[njobs].q = q;
+            jobs[njobs].sd = sd;
+            ok[njobs] = 1;
+            used[k] = 1;
+            njobs++;
         }
     }
+    /* Each integral is independent of the others and lands in its own
+     * slot: the threads (outside a work item) change no bit.  A workspace
+     * per thread keeps its nodes and Bessel zeros from one integral to the
+     * next; what it caches does not depend on which integral came first. */
+#pragma omp parallel if (!aniso_sched_in_item())
+    {
+        aniso_quad_workspace *w = aniso_quad_alloc();
+        if (!w) {
+#pragma omp atomic write
+            oom = 1;
+        }
+#pragma omp for schedule(dynamic, 1)
+        for (t = 0; t < (long) (ndir * m); t++) {
+            size_t kk = (size_t) t / m, ii = (size_t) t % m;
+            if (w && used[kk] &&
+                direction_part(md, ndir, kk, pf, d, N[ii], w, &base[kk * m + ii])) {
+#pragma omp atomic write
+                base_ok[kk] = 0;
+                aniso_error_clear();
+            }
+        }
+        /* (the omp for's barrier: every base term is in) */
+#pragma omp for schedule(dynamic, 1)
+        for (t = 0; t < (long) (njobs * m); t++) {
+            size_t jj = (size_t) t / m, ii = (size_t) t % m, kk = jobs[jj].k;
+            if (!w || !base_ok[kk] ||
+                sensitivity_row(dirs, ndir, md, pf, d, &jobs[jj], N[ii], lm[ii],
+                                base[kk * m + ii], w, &D[jj * m + ii])) {
+#pragma omp atomic write
+                ok[jj] = 0;
+                aniso_error_clear();
+            }
+        }
+        aniso_quad_free(w);
+    }
+    free(base);
+    if (oom)
+        return aniso_error(ANISO_ENOMEM, "out of memory for a quadrature workspace");
     /* The rows whose integrals all succeeded, in order. */
-    for (j = 0; j < jobs; j++)
+    for (j = 0; j < njobs; j++)
         if (ok[j]) {
             if (*np != j)
                 memmove(D + *np * m, D + j * m, m * sizeof *D);
             (*np)++;
         }
+    return ANISO_SUCCESS;
 }
 
 int
@@ -794,8 +924,9 @@ aniso_modelcheck_verify_shape(const aniso_verify_direction *const *dirs, size_t 
         st = aniso_error(ANISO_ENOMEM, "out of memory");
         goto out;
     }
-    model_sensitivity(dirs, ndir, md, pf, d, Nv, lm, m,
-                      vr->confidence > 0.0 ? vr->confidence : 0.95, D, &np);
+    if ((st = model_sensitivity(dirs, ndir, md, pf, d, Nv, lm, m,
+                                vr->confidence > 0.0 ? vr->confidence : 0.95, D, &np)))
+        goto out;
     /* C = diag(s2) + sum_p D_p D_p^T: the measurement's and the model's
      * own uncertainty, the latter correlated across N. */
     for (i = 0; i < m; i++) {
