@@ -216,6 +216,25 @@ check "no gnuplot: data kept" test -s "$tmp/g/random/spectrum-XY.csv"
 echo "test_report_cli: $pass passed, $fail failed (before the browser)"
 [ "$fail" -eq 0 ] || exit 1
 
+# --budget: the verdicts come from verify's looks, which the page, report.json
+# and the reproduce line carry.  How many looks fit depends on the machine, so
+# only their presence is checked: at least the first look, whose sweep is the
+# tiny one (N 16..256, R 16).
+"$ANISO" report --sampler jitter --tiny --no-prove --budget 5 --claim 'disk: N^-1.5' \
+    -o "$tmp/bud" >/dev/null 2>"$tmp/err"
+check "--budget: exit 0 (a PASS or INCONCLUSIVE, no FAIL)" test $? -eq 0
+check "--budget: report.json has the looks" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+lk = d["verify_looks"]
+assert lk["budget_seconds"] == 5 and 1 <= len(lk["looks"]) <= 4
+assert lk["looks"][0]["n_range"] == [16, 256] and lk["looks"][0]["realizations"] == 16
+assert "--budget 5" in d["provenance"]["reproduce"]
+' "$tmp/bud/jitter/report.json"
+check "--budget: the page says how many looks" grep -q -- "--budget 5 s: [1-4] look" "$tmp/bud/jitter/index.html"
+"$ANISO" report --sampler jitter --tiny --budget -1 -o "$tmp/bud2" >/dev/null 2>&1
+check "--budget -1: usage error" test $? -eq 2
+
 # ---- the page in headless Chromium ----
 browser=""
 for b in chromium chromium-browser google-chrome; do

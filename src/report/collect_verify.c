@@ -478,10 +478,28 @@ aniso_rpt_verify_options(const rctx *c, aniso_verify_options *vo)
     /* the user's claims (their own Holm family, rules.family's default) */
     vo->user_claims = c->o.user_claims;
     vo->nuser_claims = c->o.nuser_claims;
+    vo->budget = c->o.budget;
+}
+
+/* verify --budget's looks: each look's N range, realisations and
+ * seconds (as in verify's JSON), and the budget. */
+static json_t *
+looks_json(const aniso_verify_result *r, double budget)
+{
+    json_t *o = json_object(), *lk = json_array();
+    size_t i;
+    for (i = 0; i < r->looks && i < ANISO_VERIFY_MAX_LOOKS; i++)
+        json_array_append_new(lk, json_pack("{s:[f,f], s:f, s:f}", "n_range", r->look_n[i][0],
+                                            r->look_n[i][1], "realizations", r->look_r[i],
+                                            "seconds", r->look_seconds[i]));
+    json_object_set_new(o, "budget_seconds", json_real(budget));
+    json_object_set_new(o, "looks", lk);
+    return o;
 }
 
 /* Variance sweeps, predicted rates and verdicts of a sampler from
- * aniso_verify_sampler(): the verdict table is verify's. */
+ * aniso_verify_sampler() (aniso_verify_run with a budget): the verdict
+ * table is verify's. */
 static int
 section_variance_verify(rctx *c)
 {
@@ -500,7 +518,10 @@ section_variance_verify(rctx *c)
     aniso_rpt_verify_options(c, &vo);
     vo.progress = verify_progress;
     vo.progress_ctx = c;
-    if ((st = aniso_verify_sampler(s, &vo, &r))) {
+    /* With a budget, verify's looks (one sampler: its own budget); the
+     * verdicts are then the last look's, each at alpha / K. */
+    if ((st = vo.budget > 0.0 ? aniso_verify_run(&s, 1, &vo, &r)
+                              : aniso_verify_sampler(s, &vo, &r))) {
         aniso_rpt_problem_lib(c, "verdicts", "aniso verify", st);
         return st;
     }
@@ -512,6 +533,8 @@ section_variance_verify(rctx *c)
     json_object_set_new(c->doc, "verify_directions", dirs);
     for (i = 0; i < r->ndirections; i++)
         json_array_append_new(dirs, verify_direction_json(&r->directions[i]));
+    if (vo.budget > 0.0)
+        json_object_set_new(c->doc, "verify_looks", looks_json(r, vo.budget));
     for (k = 0; k < r->nsweeps; k++)
         json_array_append_new(arr, sweep_json(c, r, k));
     for (i = 0; i < r->nclaims; i++) {

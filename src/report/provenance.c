@@ -250,6 +250,8 @@ append_run_flags(const rctx *c, char *cmd, size_t size)
         aniso_rpt_shell_quote(q, sizeof q, c->given.user_claims[i].text);
         ADD(" --claim %s", q);
     }
+    if (c->given.budget > 0.0)
+        ADD(" --budget %g", c->given.budget);
     if (c->given.no_prove)
         ADD(" --no-prove");
     else if (c->given.proofs_dir) {

@@ -324,6 +324,25 @@ html_head(FILE *fp, const json_t *doc)
 
 static void put_floor(FILE *fp, const json_t *doc);
 
+/* verify --budget's looks, one line: what the verdicts above rest on. */
+static void
+put_looks(FILE *fp, const json_t *lk)
+{
+    const json_t *looks = json_object_get(lk, "looks"), *x;
+    size_t i;
+    if (!json_array_size(looks))
+        return;
+    fprintf(fp, "<p class=\"muted\">--budget %g s: %zu look%s (", get_d(lk, "budget_seconds"),
+            json_array_size(looks), json_array_size(looks) == 1 ? "" : "s");
+    json_array_foreach(looks, i, x) {
+        const json_t *nr = json_object_get(x, "n_range");
+        fprintf(fp, "%s%zu: N %.0f..%.0f, R %.0f, %.1f s", i ? "; " : "", i + 1,
+                json_real_value(json_array_get(nr, 0)), json_real_value(json_array_get(nr, 1)),
+                get_d(x, "realizations"), get_d(x, "seconds"));
+    }
+    fputs("); each look tested at the level over the number of looks.</p>\n", fp);
+}
+
 /* At a glance: the first pictures and every verdict, with the reason of each one that is not a PASS. */
 static void
 html_glance(FILE *fp, const json_t *doc)
@@ -382,6 +401,7 @@ html_glance(FILE *fp, const json_t *doc)
         if (!json_array_size(ver))
             fputs("<tr><td colspan=\"4\">no claim checked</td></tr>", fp);
         fputs("</table></div>", fp);
+        put_looks(fp, json_object_get(doc, "verify_looks"));
         put_floor(fp, doc);
         fputs("<p class=\"muted\">Slopes of log variance against log N: a "
               "rate N<sup>−p</sup> has slope −p. Details in <a href=\"#verdicts\">Verdicts"

@@ -106,6 +106,10 @@ typedef struct {
      * preset (default: verify's defaults), the variance range and R above
      * overriding it when given. */
     int sizes;
+    /* verify --budget for the verdicts: seconds per sampler in which the
+     * undecided claims' evidence is extended look by look
+     * (aniso_verify_run); 0 (the default): one look. */
+    double budget;
     /* The verdicts' profile sweep outside tiny and thorough: 0 takes
      * verify's (from sizes); the library sets it to profile_n_min/max when
      * those are given, so that report and verify at the same

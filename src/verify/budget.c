@@ -76,7 +76,8 @@ sweep_work(const aniso_verify_options *o, size_t dim)
  * of this order: (1) lack of fit or the transient rule on an open claim:
  * the sweep starts at its upper half's start (the low N are the
  * pre-asymptotic ones the rule saw) and its top doubles, so it keeps its
- * number of N; (2) otherwise the top N is raised 4 times and the
+ * number of N, with twice the realisations when the open claims need
+ * more (aniso_verdict_needed); (2) otherwise the top N is raised 4 times and the
  * realisations to what the open claims need (aniso_verdict_needed), at
  * most 4 times, a power of two times the last.  An explicit N list keeps
  * its N: realisations only. */
@@ -107,6 +108,11 @@ next_look(const aniso_verify_result *r, const aniso_verify_options *cur,
     if (shift && !list && isfinite(lo) && isfinite(hi)) {
         next->n_min = (size_t) floor(sqrt(lo * hi));
         grow = 2;
+        /* A shifted sweep that would still be too wide to decide: twice the
+         * realisations as well (the sweep's cost then about doubles twice,
+         * so no more than that). */
+        if (need > (double) cur->realizations && 2 * cur->realizations <= BUDGET_R_CAP)
+            next->realizations = 2 * cur->realizations;
     } else {
         size_t R = cur->realizations;
         while (R < BUDGET_R_CAP && (double) R < need && R < 4 * cur->realizations)
