@@ -918,6 +918,25 @@ plan_mark(aniso_sampler *s, size_t n, uint64_t seed, size_t count)
     }
 }
 
+/* A new plan replaces the last: what it planned and nobody asked for yet
+ * is dropped, and what it made but nobody read may be evicted, so that an
+ * abandoned plan (a verify that stopped early) holds no memory for ever. */
+static void
+plan_forget(aniso_sampler *s)
+{
+    size_t i = 0;
+    while (i < s->nchunks) {
+        struct exec_chunk *ch = s->chunks[i];
+        ch->unread = 0;
+        if (ch->state == CHUNK_PENDING && !ch->wanted) {
+            free(ch);
+            s->chunks[i] = s->chunks[--s->nchunks];
+            continue;
+        }
+        i++;
+    }
+}
+
 /* Workers up to the jobs count, while batches are pending. */
 static void
 plan_start_workers(aniso_sampler *s, size_t pending)
@@ -957,6 +976,7 @@ aniso_sampler_plan(aniso_sampler *s, uint64_t seed, const size_t *n, const size_
     if (!s->exec || !aniso_exec_batched(s->exec) || !k)
         return ANISO_SUCCESS;
     pthread_mutex_lock(&s->cache_lock);
+    plan_forget(s);
     /* Request by request: a request's sets are there as early as its
      * place allows, and a later, larger one at the same N adds a run for
      * the rest (the profile sweep's few sets at an N come before the
