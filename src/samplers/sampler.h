@@ -191,7 +191,8 @@ size_t aniso_sampler_jobs(const aniso_sampler *s);
  * hint each request is cut into two batches.  The batches depend on R,
  * N, d, the memory limit and the order of requests only, never on the
  * jobs or thread count; the protocol asks that realisation r depend
- * only on the seed and r anyway. */
+ * only on the seed and r anyway.  Requests made known ahead with
+ * aniso_sampler_plan (verify's) are batched by the plan instead. */
 void aniso_sampler_set_realizations_hint(aniso_sampler *s, size_t realizations);
 
 /* The requests a caller is about to make, all at once: realisations 0 ..
