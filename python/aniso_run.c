@@ -735,15 +735,17 @@ aniso_py_variance(PyObject *self, PyObject *args, PyObject *kw)
 static PyObject *
 report_dict(const aniso_report_result *r)
 {
-    PyObject *msgs = PyList_New((Py_ssize_t) r->problems), *doc = Py_None, *res;
+    size_t nprob = aniso_report_result_problems(r);
+    PyObject *msgs = PyList_New((Py_ssize_t) nprob), *doc = Py_None, *res;
     char path[4096];
     FILE *fp;
     size_t i;
     if (!msgs)
         return NULL;
-    for (i = 0; i < r->problems; i++)
-        PyList_SET_ITEM(msgs, (Py_ssize_t) i, PyUnicode_FromString(r->messages[i]));
-    snprintf(path, sizeof path, "%s/report.json", r->dir);
+    for (i = 0; i < nprob; i++)
+        PyList_SET_ITEM(msgs, (Py_ssize_t) i,
+                        PyUnicode_FromString(aniso_report_result_problem(r, i)));
+    snprintf(path, sizeof path, "%s/report.json", aniso_report_result_dir(r));
     Py_INCREF(doc);
     if ((fp = fopen(path, "rb"))) {
         PyObject *mod = PyImport_ImportModule("json"), *txt;
@@ -768,11 +770,15 @@ report_dict(const aniso_report_result *r)
         fclose(fp);
     }
     res = Py_BuildValue("{s:s, s:s, s:s, s:n, s:N, s:n, s:n, s:n, s:n, s:d, s:N}", "name",
-                        r->name, "dir", r->dir, "index", r->index, "problems",
-                        (Py_ssize_t) r->problems, "messages", msgs, "verdicts",
-                        (Py_ssize_t) r->verdicts, "pass", (Py_ssize_t) r->pass, "fail",
-                        (Py_ssize_t) r->fail, "inconclusive", (Py_ssize_t) r->inconclusive,
-                        "seconds", r->seconds, "report", doc);
+                        aniso_report_result_name(r), "dir", aniso_report_result_dir(r),
+                        "index", aniso_report_result_index(r), "problems", (Py_ssize_t) nprob,
+                        "messages", msgs, "verdicts",
+                        (Py_ssize_t) aniso_report_result_verdicts(r), "pass",
+                        (Py_ssize_t) aniso_report_result_count(r, ANISO_VERDICT_PASS), "fail",
+                        (Py_ssize_t) aniso_report_result_count(r, ANISO_VERDICT_FAIL),
+                        "inconclusive",
+                        (Py_ssize_t) aniso_report_result_count(r, ANISO_VERDICT_INCONCLUSIVE),
+                        "seconds", aniso_report_result_seconds(r), "report", doc);
     return res;
 }
 

@@ -536,9 +536,20 @@ START_TEST(test_report_sampler)
     ck_assert_msg(!missing[0], "index.html refers to a missing file: %s", missing);
     ck_assert_uint_gt(nref, 20);
     ck_assert(no_temp_left(base));
-    ck_assert_uint_gt(r->verdicts, 0);
-    ck_assert_uint_eq(r->verdicts, r->pass + r->fail + r->inconclusive + r->findings);
-    ck_assert_uint_eq(r->findings, r->theory + r->nomodel + r->preasymptotic);
+    /* through the accessors, as a program outside libaniso reads it */
+    ck_assert_uint_gt(aniso_report_result_verdicts(r), 0);
+    ck_assert_uint_eq(aniso_report_result_verdicts(r),
+                      aniso_report_result_count(r, ANISO_VERDICT_PASS)
+                          + aniso_report_result_count(r, ANISO_VERDICT_FAIL)
+                          + aniso_report_result_count(r, ANISO_VERDICT_INCONCLUSIVE)
+                          + aniso_report_result_findings(r));
+    ck_assert_uint_eq(aniso_report_result_findings(r),
+                      aniso_report_result_count(r, ANISO_VERDICT_THEORY)
+                          + aniso_report_result_count(r, ANISO_VERDICT_NOMODEL)
+                          + aniso_report_result_count(r, ANISO_VERDICT_PREASYMPTOTIC));
+    ck_assert_str_eq(aniso_report_result_name(r), "jitter");
+    ck_assert_str_eq(aniso_report_result_dir(r), dir);
+    ck_assert_ptr_null(aniso_report_result_problem(r, aniso_report_result_problems(r)));
     /* the numbers are the library's: the spectrum's N and the sweep are there */
     snprintf(path, sizeof path, "%s/report.json", dir);
     doc = json_load_file(path, 0, &je);
@@ -551,11 +562,12 @@ START_TEST(test_report_sampler)
                                                        "command")), "test_report");
     /* one run record: the summary the caller prints is report.json's */
     ck_assert_str_eq(json_string_value(json_object_get(json_object_get(doc, "run"), "summary")),
-                     r->summary);
+                     aniso_report_result_summary(r));
     ck_assert_str_eq(json_string_value(json_object_get(json_object_get(doc, "run"), "sizes")),
                      "tiny");
     if (aniso_plot_gnuplot_check(NULL, 0, 20) == ANISO_SUCCESS) {
-        ck_assert_msg(r->problems == 0, "problems: %s", r->problems ? r->messages[0] : "");
+        ck_assert_msg(aniso_report_result_problems(r) == 0, "problems: %s",
+                      aniso_report_result_problems(r) ? aniso_report_result_problem(r, 0) : "");
         ck_assert_str_eq(json_string_value(json_object_get(doc, "status")), "complete");
         ck_assert(exists(dir, "spectrum-XY.png"));
         ck_assert(exists(dir, "spectrum-XY.svg"));
@@ -708,8 +720,9 @@ START_TEST(test_report_without_gnuplot)
     snprintf(dir, sizeof dir, "%s/random", base);
     ck_assert_int_eq(aniso_report_sampler("random", dir, &o, &r), ANISO_SUCCESS);
     /* said in the result, in the JSON and on the page; everything else written */
-    ck_assert_uint_gt(r->problems, 0);
-    ck_assert_ptr_nonnull(strstr(r->messages[r->problems - 1], "gnuplot"));
+    ck_assert_uint_gt(aniso_report_result_problems(r), 0);
+    ck_assert_ptr_nonnull(
+        strstr(aniso_report_result_problem(r, aniso_report_result_problems(r) - 1), "gnuplot"));
     ck_assert_msg(report_valid(dir), "report.json is not valid: %s", verr);
     snprintf(path, sizeof path, "%s/report.json", dir);
     doc = json_load_file(path, 0, &je);

@@ -38,13 +38,40 @@ aniso_cli_error(const char *cmd, int status)
     }
 }
 
+const char *
+aniso_cli_shown(const char *s)
+{
+    static _Thread_local char *ring[16];
+    static _Thread_local unsigned next;
+    char **slot = &ring[next++ % 16];
+    free(*slot);
+    *slot = aniso_pointset_escape(s ? s : "");
+    return *slot ? *slot : "?";
+}
+
+/* fmt's text formatted and, when it holds a control character (a raw
+ * name), escaped (aniso_cli_shown), so the one line that a usage error or
+ * a note is stays one line whatever it quotes.  A line without one is
+ * printed as it is: the library's messages it may quote are escaped
+ * already, and escaping them again would double their backslashes. */
+static void
+put_escaped(const char *fmt, va_list ap)
+{
+    char line[2048];
+    const unsigned char *p;
+    vsnprintf(line, sizeof line, fmt, ap);
+    for (p = (const unsigned char *) line; *p && *p >= 0x20 && *p != 0x7f; p++)
+        ;
+    fputs(*p ? aniso_cli_shown(line) : line, stderr);
+}
+
 int
 aniso_cli_usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     fprintf(stderr, "aniso %s: ", cmd);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    put_escaped(fmt, ap);
     va_end(ap);
     fprintf(stderr, " (try 'aniso %s --help')\n", cmd);
     return ANISO_EXIT_USAGE;
@@ -364,7 +391,7 @@ aniso_cli_note(const aniso_cli_common *c, const char *cmd, const char *fmt, ...)
         return;
     fprintf(stderr, "aniso %s: ", cmd);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    put_escaped(fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
 }
@@ -893,7 +920,8 @@ concat_sets(const char *cmd, char *const *names, aniso_pointset **sets, const si
     for (i = 0; i < k; i++) {
         if (aniso_pointset_dim(sets[i]) != d) {
             fprintf(stderr, "aniso %s: %s has %zu-D points but %s has %zu-D\n", cmd,
-                    names[files[i]], aniso_pointset_dim(sets[i]), names[files[0]], d);
+                    aniso_cli_shown(names[files[i]]), aniso_pointset_dim(sets[i]),
+                    aniso_cli_shown(names[files[0]]), d);
             return ANISO_EXIT_DATA;
         }
         R += aniso_pointset_realizations(sets[i]);
@@ -982,7 +1010,8 @@ add_folder(const char *cmd, const char *dir, char ***names, size_t *count, size_
     size_t start = *count;
     int st = 0;
     if (!dp) {
-        fprintf(stderr, "aniso %s: %s: cannot open the folder: %s\n", cmd, dir, strerror(errno));
+        fprintf(stderr, "aniso %s: %s: cannot open the folder: %s\n", cmd, aniso_cli_shown(dir),
+                strerror(errno));
         return ANISO_EXIT_RUNTIME;
     }
     while (!st && (de = readdir(dp))) {
@@ -1002,7 +1031,7 @@ add_folder(const char *cmd, const char *dir, char ***names, size_t *count, size_
     }
     closedir(dp);
     if (!st && *count == start) {
-        fprintf(stderr, "aniso %s: %s: the folder holds no files\n", cmd, dir);
+        fprintf(stderr, "aniso %s: %s: the folder holds no files\n", cmd, aniso_cli_shown(dir));
         return ANISO_EXIT_DATA;
     }
     if (!st)
@@ -1029,10 +1058,12 @@ aniso_cli_expand_inputs(const char *cmd, const aniso_cli_common *c, char ***name
             size_t k, start = *count;
             int gr = glob(in, GLOB_ERR, NULL, &g);
             if (gr == GLOB_NOMATCH) {
-                fprintf(stderr, "aniso %s: --input %s: no file matches\n", cmd, in);
+                fprintf(stderr, "aniso %s: --input %s: no file matches\n", cmd,
+                        aniso_cli_shown(in));
                 st = ANISO_EXIT_DATA;
             } else if (gr != 0) {
-                fprintf(stderr, "aniso %s: --input %s: cannot expand the pattern\n", cmd, in);
+                fprintf(stderr, "aniso %s: --input %s: cannot expand the pattern\n", cmd,
+                        aniso_cli_shown(in));
                 st = ANISO_EXIT_RUNTIME;
             }
             for (k = 0; !st && k < g.gl_pathc; k++)

@@ -267,6 +267,13 @@ void aniso_cli_free_sets(aniso_pointset **sets, size_t count);
 /* The inputs joined by commas for provenance lines (static storage). */
 const char *aniso_cli_inputs_text(const aniso_cli_common *c);
 
+/* s as it may be shown on standard output or error: escaped by
+ * aniso_pointset_escape (a newline in a sampler, input, claim or folder
+ * name never starts a line of aniso's own).  The text lives in a
+ * per-thread ring of 16 (so up to 16 in one printf); "?" when out of
+ * memory. */
+const char *aniso_cli_shown(const char *s);
+
 /* The sampler, or the inputs joined by commas, escaped for one line of a
  * '#' header (aniso_pointset_escape: a newline in a name never starts a
  * data row).  Malloc'ed; NULL when out of memory. */

@@ -393,7 +393,7 @@ static void
 print_text(const job *j)
 {
     write_fits(stdout, j);
-    printf("\nwrote %s, %s\n", j->f_prof, j->f_fit);
+    printf("\nwrote %s, %s\n", aniso_cli_shown(j->f_prof), aniso_cli_shown(j->f_fit));
 }
 
 int

@@ -62,7 +62,8 @@ draw_bar(void *ctx, const char *sampler, const char *step, double fraction)
     if (fraction > 1)
         fraction = 1;
     fill = (int) (fraction * 30 + 0.5);
-    snprintf(text, sizeof text, "%s: %s", sampler ? sampler : "", step ? step : "");
+    snprintf(text, sizeof text, "%s: %s", aniso_cli_shown(sampler ? sampler : ""),
+             aniso_cli_shown(step ? step : ""));
     if (strlen(text) > 44) {
         text[41] = text[42] = text[43] = '.';
         text[44] = '\0';
@@ -88,8 +89,10 @@ static void
 print_result(const aniso_report_result *r)
 {
     size_t k;
-    for (k = 0; k < r->problems; k++)
-        fprintf(stderr, "aniso report: %s: %s\n", r->name, r->messages[k]);
+    for (k = 0; k < aniso_report_result_problems(r); k++)
+        /* the problems are library messages, escaped already (aniso_error) */
+        fprintf(stderr, "aniso report: %s: %s\n", aniso_cli_shown(aniso_report_result_name(r)),
+                aniso_report_result_problem(r, k));
 }
 
 /* What `aniso report` parses beyond the shared groups and the options. */
@@ -361,13 +364,13 @@ run_report(const aniso_cli_common *cc, aniso_report_options *o, int all, char *c
             if (!res[i])
                 continue;
             print_result(res[i]);
-            pass += res[i]->pass;
-            fail += res[i]->fail;
-            inc += res[i]->inconclusive;
-            theory += res[i]->theory;
-            nomodel += res[i]->nomodel;
-            pre += res[i]->preasymptotic;
-            problems += res[i]->problems;
+            pass += aniso_report_result_count(res[i], ANISO_VERDICT_PASS);
+            fail += aniso_report_result_count(res[i], ANISO_VERDICT_FAIL);
+            inc += aniso_report_result_count(res[i], ANISO_VERDICT_INCONCLUSIVE);
+            theory += aniso_report_result_count(res[i], ANISO_VERDICT_THEORY);
+            nomodel += aniso_report_result_count(res[i], ANISO_VERDICT_NOMODEL);
+            pre += aniso_report_result_count(res[i], ANISO_VERDICT_PREASYMPTOTIC);
+            problems += aniso_report_result_problems(res[i]);
             aniso_report_result_free(res[i]);
         }
         free(res);
@@ -383,7 +386,7 @@ run_report(const aniso_cli_common *cc, aniso_report_options *o, int all, char *c
         if (problems)
             printf("aniso report: %zu problem%s (listed above and on the pages)\n", problems,
                    problems == 1 ? "" : "s");
-        printf("aniso report: open %s/index.html\n", outdir);
+        printf("aniso report: open %s/index.html\n", aniso_cli_shown(outdir));
         /* the problems are counted from the results every rank holds */
         aniso_cli_outcome_agreed();
         return problems ? ANISO_EXIT_RUNTIME : ANISO_EXIT_OK;
@@ -407,15 +410,16 @@ run_report(const aniso_cli_common *cc, aniso_report_options *o, int all, char *c
             return aniso_cli_error(cmd, st);
         print_result(r);
         /* the summary of the run record: the page's header says the same */
-        printf("aniso report: %s: %s%s\n", r->name, r->summary,
-               r->problems ? "" : "; report complete");
-        if (r->problems) {
-            printf("aniso report: %zu problem%s (listed above and on the page)\n", r->problems,
-                   r->problems == 1 ? "" : "s");
+        size_t nprob = aniso_report_result_problems(r);
+        printf("aniso report: %s: %s%s\n", aniso_cli_shown(aniso_report_result_name(r)),
+               aniso_report_result_summary(r), nprob ? "" : "; report complete");
+        if (nprob) {
+            printf("aniso report: %zu problem%s (listed above and on the page)\n", nprob,
+                   nprob == 1 ? "" : "s");
             code = ANISO_EXIT_RUNTIME;
             aniso_cli_outcome_agreed();
         }
-        printf("aniso report: open %s\n", r->index);
+        printf("aniso report: open %s\n", aniso_cli_shown(aniso_report_result_index(r)));
         aniso_report_result_free(r);
     }
     return code;

@@ -378,8 +378,9 @@ aniso_cmd_spectrum(int argc, char **argv)
         printf("spectrum: n = %zu, d = %zu, R = %zu, dims %zu,%zu, K = %zu, path %s, "
                "%.3f s CPU\n", pv.n, pv.d, pv.R, dims[0], dims[1], pv.K,
                aniso_spectrum_path_name(aniso_spectrum_path_used(s)), t1 - t0);
-        printf("wrote %s%s%s%s%s\n", f_csv, f_rad ? ", " : "", f_rad ? f_rad : "",
-               f_png ? ", " : "", f_png ? f_png : "");
+        printf("wrote %s%s%s%s%s\n", aniso_cli_shown(f_csv), f_rad ? ", " : "",
+               f_rad ? aniso_cli_shown(f_rad) : "", f_png ? ", " : "",
+               f_png ? aniso_cli_shown(f_png) : "");
     }
 done:
     free(f_csv);

@@ -64,7 +64,7 @@ write_header(FILE *fp, const aniso_variance_result *r, const aniso_integrand *f,
         fprintf(fp, "# shift: Cranley-Patterson rotation per realisation; variance = sample "
                     "variance; lower, upper: %g chi-square interval (kurtosis-adjusted "
                     "degrees of freedom)\n", r->confidence);
-    fprintf(fp, "# predicted: %s\n", r->prediction_note);
+    fprintf(fp, "# predicted: %s\n", aniso_cli_shown(r->prediction_note));
     if (!aniso_integrand_is_periodic(f))
         fprintf(fp, "# warning: the integrand is not 1-periodic (non-integer light-field "
                     "shear); the shifted estimator is unbiased but the spectral theory does "
@@ -456,13 +456,14 @@ print_result(const char *cmd, const variance_args *a, const aniso_variance_resul
         return code;
     }
     printf("%s on %s: slope %.4f [%.4f, %.4f] (%g interval, %zu N from %zu to %zu)\n",
-           res->sampler, aniso_integrand_name(f), res->fit.slope, res->fit.slope_lo,
+           aniso_cli_shown(res->sampler), aniso_cli_shown(aniso_integrand_name(f)),
+           res->fit.slope, res->fit.slope_lo,
            res->fit.slope_hi, res->confidence, res->count, res->points[0].n,
            res->points[res->count - 1].n);
-    printf("predicted: %s\n", res->prediction_note);
+    printf("predicted: %s\n", aniso_cli_shown(res->prediction_note));
     if (res->identity_points || res->fit.lack_of_fit)
         aniso_variance_identity_print(res, "  ", stdout);
-    printf("wrote %s.csv\n", a->c.output);
+    printf("wrote %s.csv\n", aniso_cli_shown(a->c.output));
     return ANISO_EXIT_OK;
 }
 

@@ -19,11 +19,11 @@ static void
 print_result(const aniso_verify_result *r)
 {
     size_t i;
-    char *name = aniso_pointset_escape(r->sampler); /* one line, whatever the name holds */
-    printf("== %s (%zu-D%s), %.1f s\n", name ? name : "?", r->dim,
+    /* every text below is escaped (aniso_cli_shown): a sampler's, input's
+     * or claim's name is one line, whatever it holds */
+    printf("== %s (%zu-D%s), %.1f s\n", aniso_cli_shown(r->sampler), r->dim,
            r->deterministic ? ", deterministic: one set per N, randomised by a shift" : "",
            r->seconds);
-    free(name);
     printf("  %-30s %-14s %-7s %-20s %s\n", "direction", "b_k [95%]", "N_k", "c_k [95%]",
            "used b, c (s: snapped, f: fitted)");
     for (i = 0; i < r->ndirections; i++) {
@@ -34,7 +34,8 @@ print_result(const aniso_verify_result *r)
             snprintf(c, sizeof c, "%.3f [%.2f,%.2f]", d->c_k, d->c_k_ci[0], d->c_k_ci[1]);
         else
             snprintf(c, sizeof c, "-");
-        printf("  %-30s %-14s %-7.1f %-20s %.3g%s, %.3g%s%s\n", d->label, b, d->N_k, c,
+        printf("  %-30s %-14s %-7.1f %-20s %.3g%s, %.3g%s%s\n", aniso_cli_shown(d->label), b,
+               d->N_k, c,
                d->b_used, d->b_snapped ? "s" : "f", d->c_used,
                d->c_undetermined ? " (undetermined)" : d->c_snapped ? "s" : "f",
                d->flat ? " flat" : "");
@@ -49,11 +50,12 @@ print_result(const aniso_verify_result *r)
             snprintf(model, sizeof model, "%.3f", c->model_slope);
         else
             snprintf(model, sizeof model, "-");
-        printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", c->label, c->source,
+        printf("  %-38s %-8s %-12s %-7.3f %-7s %-22s %s\n", aniso_cli_shown(c->label),
+               aniso_cli_shown(c->source),
                c->upper_bound ? (snprintf(bnd, sizeof bnd, "O(%s)", c->rate_text), bnd)
-                              : c->rate_text,
+                              : aniso_cli_shown(c->rate_text),
                c->expected_slope, model, m, aniso_verify_verdict_name(c->verdict));
-        printf("      %s; %s%s\n", c->rule, c->reason,
+        printf("      %s; %s%s\n", aniso_cli_shown(c->rule), aniso_cli_shown(c->reason),
                r->looks > 1 ? (c->look == 1 ? " [look 1]" : c->look == 2 ? " [look 2]"
                                : c->look == 3 ? " [look 3]" : " [look 4+]") : "");
         if (isfinite(c->need_realizations) && c->realizations)
@@ -61,9 +63,9 @@ print_result(const aniso_verify_result *r)
                    "speed\n", c->need_realizations, c->need_n[0], c->need_n[1],
                    r->seconds * c->need_realizations / (double) c->realizations);
         if (isfinite(c->asymptotic_slope))   /* issue 11 (model) */
-            printf("      model far out: %s\n", c->asymptotic_note);
+            printf("      model far out: %s\n", aniso_cli_shown(c->asymptotic_note));
         if (c->model_applies >= 0)
-            printf("      %s\n", c->model_applies_note);
+            printf("      %s\n", aniso_cli_shown(c->model_applies_note));
     }
     if (r->looks > 1 || (r->looks == 1 && r->look_r[0] > 0)) {
         size_t k;
@@ -75,7 +77,7 @@ print_result(const aniso_verify_result *r)
     }
     /* issue 11 (model): per N, the measurement beside the exact identity. */
     for (i = 0; i < r->nsweeps; i++) {
-        printf("  variance sweep: %s\n", r->sweep_label[i]);
+        printf("  variance sweep: %s\n", aniso_cli_shown(r->sweep_label[i]));
         aniso_variance_identity_print(r->sweeps[i], "    ", stdout);
     }
 }
@@ -84,7 +86,8 @@ static void
 progress(void *ctx, const char *sampler, const char *step, double fraction)
 {
     (void) ctx;
-    fprintf(stderr, "\r\033[K[%3.0f%%] %s: %s", 100.0 * fraction, sampler, step);
+    fprintf(stderr, "\r\033[K[%3.0f%%] %s: %s", 100.0 * fraction, aniso_cli_shown(sampler),
+            aniso_cli_shown(step));
     if (fraction >= 1.0)
         fputc('\n', stderr);
     fflush(stderr);
@@ -366,10 +369,10 @@ print_text(aniso_verify_result *const *results, size_t nres, const aniso_verify_
     /* Without claims of the user's: what each sampler achieves per integrand. */
     for (i = 0; i < nres && !nuser; i++) {
         char line[512];
-        printf("\n%s achieves:\n", results[i]->sampler);
+        printf("\n%s achieves:\n", aniso_cli_shown(results[i]->sampler));
         for (k = 0; k < results[i]->nclaims; k++)
             if (aniso_verify_achievement(results[i], k, line, sizeof line))
-                printf("  %s\n", line);
+                printf("  %s\n", aniso_cli_shown(line));
     }
     if (vo->rules.family == ANISO_VERDICT_FAMILY_USER && nuser)
         snprintf(fam, sizeof fam, "in two families, your %zu claim%s and the other %zu", nuser,
@@ -380,10 +383,15 @@ print_text(aniso_verify_result *const *results, size_t nres, const aniso_verify_
            "%zu PREASYMPTOTIC; family-wise error controlled at %.3g by Holm-Bonferroni "
            "%s; equivalence margin %.2g.\n", m, n->pass, n->fail, n->inconclusive,
            n->theory, n->nomodel, n->preasymptotic, vo->rules.alpha, fam, vo->rules.margin);
-    if (n->hidden)
+    if (n->hidden) {
+        char first[400] = "";
+        for (i = 0; i < nres && !first[0]; i++)
+            if (aniso_verify_hidden_discrepancies(results[i], first, sizeof first) == 0)
+                first[0] = '\0';
         printf("%zu claim%s differ from the prediction by more than twice the half-width "
                "and 0.25 without a FAIL or finding, first: %s\n", n->hidden,
-               n->hidden == 1 ? "" : "s", n->hidden_text);
+               n->hidden == 1 ? "" : "s", aniso_cli_shown(first));
+    }
 }
 
 /* The variance realisations against the samplers: an exec: sampler is

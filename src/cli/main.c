@@ -77,9 +77,11 @@ unknown_command(const char *name)
         names[k++] = c->name;
     hint = aniso_cli_suggest(name, names, k);
     if (hint)
-        fprintf(stderr, "aniso: unknown command '%s' (did you mean '%s'?)\n", name, hint);
+        fprintf(stderr, "aniso: unknown command '%s' (did you mean '%s'?)\n",
+                aniso_cli_shown(name), hint);
     else
-        fprintf(stderr, "aniso: unknown command '%s' (try 'aniso --help')\n", name);
+        fprintf(stderr, "aniso: unknown command '%s' (try 'aniso --help')\n",
+                aniso_cli_shown(name));
     return ANISO_EXIT_USAGE;
 }
 

@@ -24,10 +24,45 @@
  * messages. */
 static _Thread_local char last_message[MSG_SIZE];
 
+size_t
+aniso_numeric_escape(const char *s, char *dst, size_t size, int keep_backslash)
+{
+    size_t i, o = 0;
+    for (i = 0; s[i]; i++) {
+        unsigned char c = (unsigned char) s[i];
+        const char *esc = c == '\n' ? "\\n" : c == '\r' ? "\\r" : c == '\t' ? "\\t"
+                          : c == '\\' && !keep_backslash ? "\\\\" : NULL;
+        char hex[5];
+        size_t w = 1;
+        if (esc)
+            w = 2;
+        else if (c < 0x20 || c == 0x7f) {
+            snprintf(hex, sizeof hex, "\\x%02x", c);
+            esc = hex;
+            w = 4;
+        }
+        if (dst && o + w < size)
+            memcpy(dst + o, esc ? esc : (const char *) &s[i], w);
+        else if (dst && o < size) {
+            dst[o] = '\0';
+            dst = NULL; /* full: only count from here */
+        }
+        o += w;
+    }
+    if (dst)
+        dst[o < size ? o : size - 1] = '\0';
+    return o;
+}
+
+/* A message is one line whatever it quotes: a file name or an exec:
+ * string with a newline cannot add a line to standard error, a log or a
+ * report (issue 23).  Formatted, then escaped into last_message. */
 int
 aniso_verror(int status, const char *fmt, va_list ap)
 {
-    vsnprintf(last_message, sizeof last_message, fmt, ap);
+    char raw[MSG_SIZE];
+    vsnprintf(raw, sizeof raw, fmt, ap);
+    aniso_numeric_escape(raw, last_message, sizeof last_message, 1);
     return status;
 }
 
@@ -48,9 +83,11 @@ aniso_error_prefix(int status, const char *fmt, ...)
     char old[MSG_SIZE];
     va_list ap;
 
+    char raw[MSG_SIZE];
     va_start(ap, fmt);
-    vsnprintf(prefix, sizeof prefix, fmt, ap);
+    vsnprintf(raw, sizeof raw, fmt, ap);
     va_end(ap);
+    aniso_numeric_escape(raw, prefix, sizeof prefix, 1); /* the old message is escaped */
     memcpy(old, last_message, sizeof old);
     {
         /* Joined in a buffer large enough for both, then cut to size. */

@@ -89,4 +89,17 @@ int aniso_numeric_thread_cap(void);
  * Returns the count now in force (1 without OpenMP). */
 int aniso_numeric_clamp_threads(void);
 
+/* The one escaping of user strings (aniso_pointset_escape's rule: a
+ * newline becomes \n, a carriage return \r, a tab \t, a backslash \\,
+ * any other control byte or DEL \xHH; other bytes stay): s escaped into
+ * dst of size bytes (size > 0), cut before an escape that would not fit,
+ * always terminated.  Returns the length of the whole escaped text, so
+ * dst = NULL, size = 0 measures it.  Error messages (aniso_error) and
+ * every header writer use it, so no name can start a line.  With
+ * keep_backslash a backslash stays as it is: messages quote messages
+ * (aniso_error(st, "...: %s", aniso_error_message())), and each wrapping
+ * would double the backslashes of the escapes already made; a message is
+ * read, never parsed back, so it needs no reversible escape. */
+size_t aniso_numeric_escape(const char *s, char *dst, size_t size, int keep_backslash);
+
 #endif /* ANISO_NUMERIC_H */

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "error.h"
+#include "numeric.h"
 #include "pointset.h"
 
 struct aniso_pointset {
@@ -649,33 +650,16 @@ aniso_pointset_read(const char *path, const aniso_read_options *opt, aniso_point
 char *
 aniso_pointset_escape(const char *s)
 {
-    size_t len = 0, i, o = 0;
+    size_t len;
     char *out;
     if (!s)
         s = "unknown";
-    for (i = 0; s[i]; i++) {
-        unsigned char c = (unsigned char) s[i];
-        len += (c == '\n' || c == '\r' || c == '\t' || c == '\\') ? 2
-               : (c < 0x20 || c == 0x7f) ? 4 : 1;
-    }
+    len = aniso_numeric_escape(s, NULL, 0, 0);
     if (!(out = malloc(len + 1))) {
         aniso_error(ANISO_ENOMEM, "out of memory");
         return NULL;
     }
-    for (i = 0; s[i]; i++) {
-        unsigned char c = (unsigned char) s[i];
-        const char *esc = c == '\n' ? "\\n" : c == '\r' ? "\\r" : c == '\t' ? "\\t"
-                          : c == '\\' ? "\\\\" : NULL;
-        if (esc) {
-            memcpy(out + o, esc, 2);
-            o += 2;
-        } else if (c < 0x20 || c == 0x7f) {
-            snprintf(out + o, 5, "\\x%02x", c);
-            o += 4;
-        } else
-            out[o++] = (char) c;
-    }
-    out[o] = '\0';
+    aniso_numeric_escape(s, out, len + 1, 0);
     return out;
 }
 

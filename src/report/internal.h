@@ -37,6 +37,45 @@
 
 #define ANISO_RPT_PRINTF(a, b) __attribute__((format(printf, a, b)))
 
+/* The body of report.h's opaque aniso_report_result (read through its
+ * accessors outside this layer). */
+struct aniso_report_result {
+    char name[256];           /* sampler spec or input name */
+    char *dir;                /* the report folder written */
+    char *index;              /* its index.html */
+    size_t problems;          /* pieces that failed (described in messages) */
+    char **messages;          /* problems messages */
+    /* The verdict counts, from the same record as the page's header:
+     * inconclusive counts INCONCLUSIVE alone, findings THEORY, NOMODEL and
+     * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
+    size_t verdicts, pass, fail, inconclusive, findings;
+    size_t theory, nomodel, preasymptotic;
+    char summary[160];        /* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page */
+    double seconds;
+};
+
+/* One claim and its verdict: the row of the verdict table.  This is what
+ * the verify module's result is converted to (collect_verify.c). */
+typedef struct {
+    char claim[256];          /* e.g. "Var[disk] = O(N^-3/2)" */
+    char integrand[64];       /* integrand name */
+    char integrand_class[16]; /* best, worst, line */
+    int sheared;
+    double shear;             /* NaN without shear */
+    double expected_slope;    /* -p of the predicted rate N^-p (log N)^q */
+    double log_power;         /* q */
+    char expected_text[64];   /* "N^-3/2 log N" */
+    char basis[768];          /* what the prediction used (directions, b_k, c_k) */
+    double measured_slope, measured_ci[2];
+    double n_min, n_max;      /* N range of the measured slope */
+    double tolerance;         /* model tolerance added to the interval */
+    double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
+    aniso_verdict verdict;
+    char reason[640];
+    char source[64];          /* who decided: "verify: spectrum" or "verify: theory" (the
+                               * rate published for the sampler) */
+} aniso_report_verdict;
+
 typedef struct {
     long vec[ANISO_MAX_DIM];
     char label[64];       /* "0° (x axis)" */

@@ -215,6 +215,78 @@ aniso_report_result_free(aniso_report_result *r)
     free(r);
 }
 
+/* The accessors of the opaque result (report.h): a NULL r reads as an
+ * empty result, so a caller's error path needs no test. */
+const char *
+aniso_report_result_name(const aniso_report_result *r)
+{
+    return r ? r->name : "";
+}
+
+const char *
+aniso_report_result_dir(const aniso_report_result *r)
+{
+    return r && r->dir ? r->dir : "";
+}
+
+const char *
+aniso_report_result_index(const aniso_report_result *r)
+{
+    return r && r->index ? r->index : "";
+}
+
+size_t
+aniso_report_result_problems(const aniso_report_result *r)
+{
+    return r ? r->problems : 0;
+}
+
+const char *
+aniso_report_result_problem(const aniso_report_result *r, size_t i)
+{
+    return r && i < r->problems ? r->messages[i] : NULL;
+}
+
+size_t
+aniso_report_result_count(const aniso_report_result *r, aniso_verdict v)
+{
+    if (!r)
+        return 0;
+    switch (v) {
+    case ANISO_VERDICT_PASS: return r->pass;
+    case ANISO_VERDICT_FAIL: return r->fail;
+    case ANISO_VERDICT_INCONCLUSIVE: return r->inconclusive;
+    case ANISO_VERDICT_THEORY: return r->theory;
+    case ANISO_VERDICT_NOMODEL: return r->nomodel;
+    case ANISO_VERDICT_PREASYMPTOTIC: return r->preasymptotic;
+    }
+    return 0;
+}
+
+size_t
+aniso_report_result_verdicts(const aniso_report_result *r)
+{
+    return r ? r->verdicts : 0;
+}
+
+size_t
+aniso_report_result_findings(const aniso_report_result *r)
+{
+    return r ? r->findings : 0;
+}
+
+const char *
+aniso_report_result_summary(const aniso_report_result *r)
+{
+    return r ? r->summary : "";
+}
+
+double
+aniso_report_result_seconds(const aniso_report_result *r)
+{
+    return r ? r->seconds : 0.0;
+}
+
 static void
 rctx_free(rctx *c)
 {

@@ -48,30 +48,6 @@ extern "C" {
 typedef void (*aniso_report_progress_fn)(void *ctx, const char *sampler, const char *step,
                                          double fraction);
 
-/* ---- verdicts -------------------------------------------------------------- */
-
-/* One claim and its verdict: the row of the verdict table.  This is what
- * the verify module's result is converted to. */
-typedef struct {
-    char claim[256];          /* e.g. "Var[disk] = O(N^-3/2)" */
-    char integrand[64];       /* integrand name */
-    char integrand_class[16]; /* best, worst, line */
-    int sheared;
-    double shear;             /* NaN without shear */
-    double expected_slope;    /* -p of the predicted rate N^-p (log N)^q */
-    double log_power;         /* q */
-    char expected_text[64];   /* "N^-3/2 log N" */
-    char basis[768];          /* what the prediction used (directions, b_k, c_k) */
-    double measured_slope, measured_ci[2];
-    double n_min, n_max;      /* N range of the measured slope */
-    double tolerance;         /* model tolerance added to the interval */
-    double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
-    aniso_verdict verdict;
-    char reason[640];
-    char source[64];          /* who decided: "verify: spectrum" or "verify: theory" (the
-                               * rate published for the sampler) */
-} aniso_report_verdict;
-
 /* ---- options ----------------------------------------------------------------- */
 
 typedef struct {
@@ -135,20 +111,29 @@ void aniso_report_options_default(aniso_report_options *o);
 
 /* ---- results ------------------------------------------------------------------ */
 
-typedef struct {
-    char name[256];           /* sampler spec or input name */
-    char *dir;                /* the report folder written */
-    char *index;              /* its index.html */
-    size_t problems;          /* pieces that failed (described in messages) */
-    char **messages;          /* problems messages */
-    /* The verdict counts, from the same record as the page's header:
-     * inconclusive counts INCONCLUSIVE alone, findings THEORY, NOMODEL and
-     * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
-    size_t verdicts, pass, fail, inconclusive, findings;
-    size_t theory, nomodel, preasymptotic;
-    char summary[160];        /* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page */
-    double seconds;
-} aniso_report_result;
+/* A report's outcome, opaque (doc/api.md, "ABI"): read it with the
+ * accessors below; the strings they return live as long as r. */
+typedef struct aniso_report_result aniso_report_result;
+
+/* The report's title: the sampler spec, input name or the name asked for. */
+const char *aniso_report_result_name(const aniso_report_result *r);
+/* The report folder written, and its index.html. */
+const char *aniso_report_result_dir(const aniso_report_result *r);
+const char *aniso_report_result_index(const aniso_report_result *r);
+/* The pieces that failed (0: the report is complete) and the message of
+ * problem i (i < aniso_report_result_problems(r); NULL beyond). */
+size_t aniso_report_result_problems(const aniso_report_result *r);
+const char *aniso_report_result_problem(const aniso_report_result *r, size_t i);
+/* The claims with verdict v, from the same record as the page's header. */
+size_t aniso_report_result_count(const aniso_report_result *r, aniso_verdict v);
+/* All claims with a verdict, and of them the findings: THEORY, NOMODEL and
+ * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
+size_t aniso_report_result_verdicts(const aniso_report_result *r);
+size_t aniso_report_result_findings(const aniso_report_result *r);
+/* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page. */
+const char *aniso_report_result_summary(const aniso_report_result *r);
+/* Wall seconds the report took. */
+double aniso_report_result_seconds(const aniso_report_result *r);
 
 void aniso_report_result_free(aniso_report_result *r);
 

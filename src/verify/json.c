@@ -226,9 +226,7 @@ aniso_verify_count(aniso_verify_result *const *results, size_t nres, aniso_verif
         }
         /* issue 11: a discrepancy beyond twice the half-width and 0.25
          * must read FAIL or a finding, never PASS or INCONCLUSIVE. */
-        n->hidden += aniso_verify_hidden_discrepancies(results[i],
-                                                       n->hidden ? NULL : n->hidden_text,
-                                                       sizeof n->hidden_text);
+        n->hidden += aniso_verify_hidden_discrepancies(results[i], NULL, 0);
     }
 }
 

@@ -322,11 +322,11 @@ int aniso_verify_result_pack(const aniso_verify_result *r, void **buf, size_t *l
  * another version or build of aniso. */
 int aniso_verify_result_unpack(const void *buf, size_t len, aniso_verify_result **out);
 
-/* How the claims of a run came out. */
+/* How the claims of a run came out (numbers only: the first hidden
+ * discrepancy's text is aniso_verify_hidden_discrepancies'). */
 typedef struct {
     size_t claims, pass, fail, inconclusive, theory, nomodel, preasymptotic;
     size_t hidden;               /* aniso_verify_hidden_discrepancies over the run */
-    char hidden_text[400];       /* the first hidden discrepancy */
 } aniso_verify_counts;
 
 /* The verdicts of results[0..nres-1] counted into *n. */
