@@ -50,6 +50,10 @@ EXTRA_DIST += test_exec_batch.sh sleeping-sampler.sh
 # issue 23: the exported symbols against the headers; outputs, signals, limits
 TESTS += test_symbols.sh test_outputs.sh
 EXTRA_DIST += test_symbols.sh test_outputs.sh calibrate.sh
+# issue 23: public structs keep the ABI policy (opaque, or a versioned
+# layout); no name printed by any command can add a line (test_names.sh)
+TESTS += check-abi.sh test_names.sh
+EXTRA_DIST += check-abi.sh test_names.sh
 
 # The Python module (python/, doc/python.md): skipped (77), naming the
 # missing packages, when configure did not build it.

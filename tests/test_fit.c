@@ -495,9 +495,12 @@ START_TEST(test_floor_rule_rates)
                             .gamma = 1.0, .c = 0.5, .n0 = 1024.0, .d = 2 };
     aniso_floor_prediction pr;
     double fp, pp;
+    char text[48];
     ck_assert_int_eq(aniso_floor_predict(ANISO_RATE_WORST, &m, &pr), 0);
-    ck_assert_str_eq(pr.asymptotic_text, "N^-1");
-    ck_assert_str_eq(pr.pre_text, "N^-3/2");
+    aniso_floor_rate_text(&pr.asymptotic, text, sizeof text);
+    ck_assert_str_eq(text, "N^-1");
+    aniso_floor_rate_text(&pr.pre, text, sizeof text);
+    ck_assert_str_eq(text, "N^-3/2");
     ck_assert(pr.n_cross > 1.0 && isfinite(pr.n_cross));
     ck_assert_int_eq(aniso_floor_parts(ANISO_RATE_WORST, &m, pr.n_cross, &fp, &pp), 0);
     ck_assert_double_eq_tol(fp / pp, 1.0, 1e-6);
@@ -508,7 +511,8 @@ START_TEST(test_floor_rule_rates)
     ck_assert(pr.share_n0 > 0.5); /* n0 = 1024 lies beyond the cross-over */
     m.level_growth = -1.0;
     ck_assert_int_eq(aniso_floor_predict(ANISO_RATE_WORST, &m, &pr), 0);
-    ck_assert_str_eq(pr.asymptotic_text, "N^-3/2");
+    aniso_floor_rate_text(&pr.asymptotic, text, sizeof text);
+    ck_assert_str_eq(text, "N^-3/2");
     ck_assert(isinf(pr.n_cross));
     m.level_growth = 0.0;
     m.gamma = 0.1; /* a "floor" at the high level is no floor */

@@ -198,6 +198,7 @@ START_TEST(test_confirm)
                       cf.p_fit[r.q], r.p, cf.q_fit, r.q);
         ck_assert(cf.log2n_lo >= 100 && cf.log2n_hi > cf.log2n_lo);
         ck_assert(strstr(cf.model, "N = 2^") != NULL);
+        aniso_rate_confirmation_clear(&cf);
     }
     /* the transient near b = 1 pushes the sweep further out */
     {
@@ -206,6 +207,7 @@ START_TEST(test_confirm)
         aniso_rate_predict(ANISO_RATE_WORST, 1.05, 2, 0.5, &r);
         aniso_rate_confirm(ANISO_RATE_WORST, 1.05, 2, 0.5, &r, NULL, &cf);
         ck_assert(cf.log2n_lo >= 799);   /* 20 / (c |b - 1|) = 800 */
+        aniso_rate_confirmation_clear(&cf);
     }
 }
 END_TEST

@@ -60,7 +60,7 @@ print_json(const prediction *pr)
                                       "rms_by_q", cf.rms[0], cf.rms[1], cf.rms[2],
                                       "log2_n_lo", cf.log2n_lo, "log2_n_hi", cf.log2n_hi,
                                       "points", (json_int_t) cf.npoints,
-                                      "model", cf.model));
+                                      "model", cf.model ? cf.model : ""));
     text = json_dumps(o, JSON_INDENT(2));
     json_decref(o);
     if (!text)
@@ -104,7 +104,7 @@ print_text(const prediction *pr)
                cf.rms[0], cf.rms[1], cf.rms[2]);
         printf("  N range: 2^%.6g .. 2^%.6g (%zu points)\n", cf.log2n_lo, cf.log2n_hi,
                cf.npoints);
-        printf("  model: %s\n", cf.model);
+        printf("  model: %s\n", cf.model ? cf.model : "");
     }
 }
 
@@ -187,6 +187,7 @@ aniso_cmd_predict(int argc, char **argv)
     memset(&cf, 0, sizeof cf);
     if (confirm) {
         if ((st = aniso_rate_confirm(cls, b, (unsigned) d, cc, &rate, NULL, &cf))) {
+            aniso_rate_confirmation_clear(&cf);
             mpfr_free_cache();
             return aniso_cli_error("predict", st);
         }
@@ -203,6 +204,7 @@ aniso_cmd_predict(int argc, char **argv)
             print_text(&pr);
         }
     }
+    aniso_rate_confirmation_clear(&cf);
     mpfr_free_cache();
     return exit_code;
 }

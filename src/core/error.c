@@ -130,6 +130,17 @@ aniso_strerror(int status)
     }
 }
 
+int
+aniso_layout_check(uint64_t stamp, uint64_t own, const char *header, const char *where)
+{
+    if (stamp == own)
+        return ANISO_SUCCESS;
+    return aniso_error(ANISO_EINVAL, "%s: options for another layout of %s (stamp %016llx, this "
+                       "libaniso's %016llx): rebuild the program against the installed "
+                       "headers, and fill the options with its options_default",
+                       where, header, (unsigned long long) stamp, (unsigned long long) own);
+}
+
 /* ---- initialisation -------------------------------------------------------- */
 
 static pthread_once_t init_once = PTHREAD_ONCE_INIT;

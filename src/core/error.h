@@ -13,6 +13,7 @@
 
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -125,6 +126,33 @@ size_t aniso_output_limit(void);
  * ANISO_ENOMEM with "WHAT would be up to N GiB, more than the output limit
  * of M GiB (raise it with --max-output)". */
 int aniso_output_check(double bytes, const char *what);
+
+/* ---- layout stamps (doc/api.md, "ABI") -----------------------------------
+ *
+ * A public struct whose body a caller sees and that holds a fixed-size
+ * text buffer belongs to a versioned layout: its module's header defines
+ * ANISO_<MODULE>_LAYOUT (bumped by hand whenever one of those structs
+ * changes in a way their sizes might not show) and a static inline
+ * aniso_<module>_layout() that mixes it with the sizes of the structs, as
+ * the caller's compiler sees them.  The module's options_default (static
+ * inline too) stores the caller's stamp in the options' `layout` field and
+ * every function taking those options compares it with the library's own:
+ * another layout is refused with ANISO_EINVAL before anything is read or
+ * written, so a program built against other headers gets a message, not
+ * a corrupted result.  aniso_layout_mix is one step of that mixing
+ * (FNV-1a over the sizes). */
+static inline uint64_t
+aniso_layout_mix(uint64_t h, uint64_t v)
+{
+    return (h ^ v) * UINT64_C(1099511628211);
+}
+
+/* ANISO_SUCCESS when stamp (from the caller's options) is the library's
+ * own, else ANISO_EINVAL with "WHERE: options for another layout of
+ * HEADER (stamp ..., this libaniso's ...): rebuild the program against
+ * the installed headers, and fill the options with
+ * aniso_MODULE_options_default". */
+int aniso_layout_check(uint64_t stamp, uint64_t own, const char *header, const char *where);
 
 /* Install a function that receives one-line notices ("WHAT will use about
  * N GiB of memory"); the library itself never prints.  NULL removes it. */

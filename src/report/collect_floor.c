@@ -94,7 +94,7 @@ prediction_json(aniso_rate_class cls, const aniso_floor_model *m, char *words, s
 {
     aniso_floor_prediction pr;
     json_t *o = json_object();
-    char nt[32];
+    char nt[32], at[48], pt[48];
     json_object_set_new(o, "class", json_string(aniso_rate_class_name(cls)));
     if (aniso_floor_predict(cls, m, &pr) != ANISO_SUCCESS) {
         json_object_set_new(o, "error", json_string(aniso_error_message()));
@@ -102,21 +102,22 @@ prediction_json(aniso_rate_class cls, const aniso_floor_model *m, char *words, s
         snprintf(words, size, "no prediction");
         return o;
     }
-    json_object_set_new(o, "asymptotic", json_string(pr.asymptotic_text));
+    aniso_floor_rate_text(&pr.asymptotic, at, sizeof at);
+    aniso_floor_rate_text(&pr.pre, pt, sizeof pt);
+    json_object_set_new(o, "asymptotic", json_string(at));
     json_object_set_new(o, "asymptotic_slope", jnum(-pr.asymptotic.p));
-    json_object_set_new(o, "pre_asymptotic", json_string(pr.pre_text));
+    json_object_set_new(o, "pre_asymptotic", json_string(pt));
     json_object_set_new(o, "pre_asymptotic_slope", jnum(-pr.pre.p));
     json_object_set_new(o, "n_cross", jnum(pr.n_cross));
     json_object_set_new(o, "floor_share_n0", jnum(pr.share_n0));
     n_text(nt, sizeof nt, pr.n_cross);
     if (pr.n_cross <= 1.0)
         snprintf(words, size, "%s at every N (the floor's part dominates already at N = 1)",
-                 pr.asymptotic_text);
+                 at);
     else if (isinf(pr.n_cross))
-        snprintf(words, size, "%s, the floor taking over only %s", pr.pre_text, nt);
+        snprintf(words, size, "%s, the floor taking over only %s", pt, nt);
     else
-        snprintf(words, size, "%s asymptotically, %s before N ~ %s", pr.asymptotic_text,
-                 pr.pre_text, nt);
+        snprintf(words, size, "%s asymptotically, %s before N ~ %s", at, pt, nt);
     json_object_set_new(o, "text", json_string(words));
     return o;
 }

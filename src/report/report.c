@@ -132,9 +132,10 @@ aniso_rpt_record_run(rctx *c)
 }
 
 void
-aniso_report_options_default(aniso_report_options *o)
+aniso_report_options_init(aniso_report_options *o, uint64_t layout)
 {
     memset(o, 0, sizeof *o);
+    o->layout = layout;
     o->seed = 1;
 }
 
@@ -500,6 +501,8 @@ aniso_report_sampler(const char *spec, const char *dir, const aniso_report_optio
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!spec || !dir || !out)
         return aniso_error(ANISO_EINVAL, "report: missing argument");
     if (!aniso_report_folder_free_for(dir, spec, owner, sizeof owner))
@@ -563,6 +566,8 @@ aniso_report_input(const char *const *files, size_t count, const char *dir,
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!files || !count || !dir || !out)
         return aniso_error(ANISO_EINVAL, "report: give at least one point file");
     *out = NULL;
@@ -1018,6 +1023,8 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!dir || !results || !count)
         return aniso_error(ANISO_EINVAL, "report: missing argument");
     *results = NULL;

@@ -51,6 +51,8 @@ typedef void (*aniso_report_progress_fn)(void *ctx, const char *sampler, const c
 /* ---- options ----------------------------------------------------------------- */
 
 typedef struct {
+    uint64_t layout;             /* the caller's aniso_report_layout(): set by
+                                  * aniso_report_options_default, checked */
     uint64_t seed;               /* default 1 */
     int thorough;                /* the larger sizes a paper needs (see below) */
     int tiny;                    /* very small sizes for testing the pipeline: seconds per
@@ -107,7 +109,25 @@ typedef struct {
     void *progress_ctx;
 } aniso_report_options;
 
-void aniso_report_options_default(aniso_report_options *o);
+/* The versioned layout of the options (core/error.h, "layout stamps"):
+ * they carry the user's claims (verify.h's layout) by pointer.  Bump
+ * ANISO_REPORT_LAYOUT with any change to aniso_report_options. */
+#define ANISO_REPORT_LAYOUT 1
+static inline uint64_t
+aniso_report_layout(void)
+{
+    return aniso_layout_mix(aniso_layout_mix(aniso_verify_layout(), ANISO_REPORT_LAYOUT),
+                            sizeof(aniso_report_options));
+}
+
+/* Fill o with the defaults and the caller's layout stamp, which every
+ * report function checks (call it through aniso_report_options_default). */
+void aniso_report_options_init(aniso_report_options *o, uint64_t layout);
+static inline void
+aniso_report_options_default(aniso_report_options *o)
+{
+    aniso_report_options_init(o, aniso_report_layout());
+}
 
 /* ---- results ------------------------------------------------------------------ */
 

@@ -72,8 +72,8 @@ weighted(aniso_rate_class cls, unsigned d, double a, double lo, double hi)
 
 /* A rate as text: exact ones as aniso_rate_format writes them ("N^-3/2"),
  * inexact ones (a fitted b) at three digits ("N^-1.57"). */
-static void
-rate_text(const aniso_rate *r, char *buf, size_t size)
+void
+aniso_floor_rate_text(const aniso_rate *r, char *buf, size_t size)
 {
     if (r->exact) {
         aniso_rate_format(r, buf, size);
@@ -153,7 +153,6 @@ aniso_floor_predict(aniso_rate_class cls, const aniso_floor_model *m,
         return st;
     if ((st = aniso_rate_predict(cls, m->b, m->d, m->c, &out->pre)))
         return st;
-    rate_text(&out->pre, out->pre_text, sizeof out->pre_text);
     /* the floor's rate N^-(1 - g); the slower of the two rates wins */
     if (fabs(m->level_growth) < 1e-12 || 1.0 - m->level_growth >= out->pre.p) {
         if (fabs(m->level_growth) < 1e-12) {
@@ -176,7 +175,6 @@ aniso_floor_predict(aniso_rate_class cls, const aniso_floor_model *m,
         out->asymptotic.q = 0;
         out->asymptotic.regime = "floor";
     }
-    rate_text(&out->asymptotic, out->asymptotic_text, sizeof out->asymptotic_text);
     if ((st = aniso_floor_parts(cls, m, m->n0, &fp, &pp)))
         return st;
     out->share_n0 = fp + pp > 0.0 ? fp / (fp + pp) : NAN;

@@ -47,8 +47,6 @@ typedef struct {
 typedef struct {
     aniso_rate asymptotic;     /* the slower of N^-(1 - g) and the power law's rate */
     aniso_rate pre;            /* the power law's rate, aniso_rate_predict(cls, b, d, c) */
-    char asymptotic_text[48];  /* "N^-1" */
-    char pre_text[48];         /* "N^-3/2" */
     double n_cross;            /* N where the floor's part equals the power law's:
                                 * 1 when the floor dominates from the start, INFINITY
                                 * when not below 2^60 (or never: its rate is the faster) */
@@ -61,9 +59,15 @@ typedef struct {
 int aniso_floor_parts(aniso_rate_class cls, const aniso_floor_model *m, double n,
                       double *floor_part, double *power_part);
 
-/* The rates and the cross-over N of model m for integrands of class cls. */
+/* The rates and the cross-over N of model m for integrands of class cls
+ * (in words: aniso_floor_rate_text of out->asymptotic and out->pre). */
 int aniso_floor_predict(aniso_rate_class cls, const aniso_floor_model *m,
                         aniso_floor_prediction *out);
+
+/* A rate of a prediction as text into buf of size bytes: exact ones as
+ * aniso_rate_format writes them ("N^-3/2"), inexact ones (from a fitted b
+ * or level growth) at three digits ("N^-1.57"). */
+void aniso_floor_rate_text(const aniso_rate *r, char *buf, size_t size);
 
 #ifdef __cplusplus
 }

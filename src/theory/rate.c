@@ -438,6 +438,15 @@ aniso_rate_fit_best(const double *t, const double *y, size_t n, aniso_rate_fit_r
 
 /* ---- Numeric confirmation ---------------------------------------------------------- */
 
+void
+aniso_rate_confirmation_clear(aniso_rate_confirmation *cf)
+{
+    if (!cf)
+        return;
+    free(cf->model);
+    cf->model = NULL;
+}
+
 int
 aniso_rate_confirm(aniso_rate_class cls, double b, unsigned d, double c,
                    const aniso_rate *rate, const aniso_rate_confirm_options *opt_in,
@@ -547,10 +556,15 @@ aniso_rate_confirm(aniso_rate_class cls, double b, unsigned d, double c,
     if (ps)
         aniso_model_profile_describe(ps, pdesc, sizeof pdesc);
     aniso_model_spectrum_describe(pf, sdesc, sizeof sdesc);
-    snprintf(out->model, sizeof out->model,
-             "monomial profile gamma=1 b=%g rho_k=N^%g x %s over S^%u, N = 2^%.6g .. 2^%.6g "
-             "(%zu points), fit C N^-p (ln N + c0)^q, q = 0, 1, 2", b, c, sdesc, d - 1, lo, hi,
-             opt.npoints);
+    {
+        char model[1024];
+        snprintf(model, sizeof model,
+                 "monomial profile gamma=1 b=%g rho_k=N^%g x %s over S^%u, N = 2^%.6g .. "
+                 "2^%.6g (%zu points), fit C N^-p (ln N + c0)^q, q = 0, 1, 2", b, c, sdesc,
+                 d - 1, lo, hi, opt.npoints);
+        if (!(out->model = strdup(model)))
+            st = aniso_error(ANISO_ENOMEM, "out of memory");
+    }
 out:
     aniso_model_profile_free(ps);
     aniso_model_spectrum_free(pf);

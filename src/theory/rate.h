@@ -124,15 +124,20 @@ typedef struct {
     int pass;                   /* q_fit == q and p_err <= 0.01 */
     double log2n_lo, log2n_hi;
     size_t npoints;
-    char model[400];            /* what was integrated */
+    char *model;                /* what was integrated (aniso_rate_confirmation_clear frees it) */
 } aniso_rate_confirmation;
 
 /* Confirm rate (from aniso_rate_predict for the same inputs) numerically.
  * opt may be NULL.  Returns ANISO_SUCCESS whether or not it passed (see
- * out->pass), or the error of an integral that failed. */
+ * out->pass), or the error of an integral that failed.  The caller
+ * releases *out's text with aniso_rate_confirmation_clear, on failure
+ * too. */
 int aniso_rate_confirm(aniso_rate_class cls, double b, unsigned d, double c,
                        const aniso_rate *rate, const aniso_rate_confirm_options *opt,
                        aniso_rate_confirmation *out);
+
+/* Frees cf's model text (cf itself is the caller's); cf may be NULL. */
+void aniso_rate_confirmation_clear(aniso_rate_confirmation *cf);
 
 #ifdef __cplusplus
 }

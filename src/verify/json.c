@@ -261,6 +261,12 @@ aniso_verify_json(aniso_verify_result *const *results, size_t nres,
     size_t i;
 
     *text = NULL;
+    if (vo && aniso_layout_check(vo->layout, aniso_verify_layout(), "verify/verify.h",
+                                 "verify JSON")) {
+        json_decref(o);
+        json_decref(arr);
+        return ANISO_EINVAL;
+    }
     aniso_verify_count(results, nres, &n);
     for (i = 0; i < nres; i++)
         json_array_append_new(arr, result_json(results[i]));

@@ -274,6 +274,7 @@ aniso_modelcheck_asymptotic_free(aniso_modelcheck_asymptotic_result *r)
         return;
     free(r->n);
     free(r->slope);
+    free(r->text);
     free(r);
 }
 
@@ -445,18 +446,26 @@ asymptotic_judge(const ladder_model *m, const ladder_point *table, double expect
     }
     r->holds = fabs(r->slope_far - expected) <= tolerance;
     r->pre_asymptotic = r->holds && !(fabs(r->slope_measured_end - expected) <= tolerance);
-    if (r->pre_asymptotic)
-        snprintf(r->text, sizeof r->text, "holds asymptotically in the model (local slope "
-                 "%.3f at N = 2^%.0f); the measured range is pre-asymptotic (local slope "
-                 "%.3f at N = %.0f)", r->slope_far, log2(n_far), r->slope_measured_end, n_hi);
-    else if (r->holds)
-        snprintf(r->text, sizeof r->text, "holds in the model from the measured range on "
-                 "(local slope %.3f at N = %.0f, %.3f at N = 2^%.0f)", r->slope_measured_end,
-                 n_hi, r->slope_far, log2(n_far));
-    else
-        snprintf(r->text, sizeof r->text, "does not hold in the model: local slope %.3f at "
-                 "N = 2^%.0f, %.3f from the claimed %.3f (tolerance %.3g)", r->slope_far,
-                 log2(n_far), r->slope_far - expected, expected, tolerance);
+    {
+        char text[320];
+        if (r->pre_asymptotic)
+            snprintf(text, sizeof text, "holds asymptotically in the model (local slope "
+                     "%.3f at N = 2^%.0f); the measured range is pre-asymptotic (local slope "
+                     "%.3f at N = %.0f)", r->slope_far, log2(n_far), r->slope_measured_end,
+                     n_hi);
+        else if (r->holds)
+            snprintf(text, sizeof text, "holds in the model from the measured range on "
+                     "(local slope %.3f at N = %.0f, %.3f at N = 2^%.0f)", r->slope_measured_end,
+                     n_hi, r->slope_far, log2(n_far));
+        else
+            snprintf(text, sizeof text, "does not hold in the model: local slope %.3f at "
+                     "N = 2^%.0f, %.3f from the claimed %.3f (tolerance %.3g)", r->slope_far,
+                     log2(n_far), r->slope_far - expected, expected, tolerance);
+        if (!(r->text = strdup(text))) {
+            aniso_modelcheck_asymptotic_free(r);
+            return aniso_error(ANISO_ENOMEM, "out of memory");
+        }
+    }
     *out = r;
     return ANISO_SUCCESS;
 }

@@ -107,7 +107,7 @@ typedef struct {
     double *n, *slope;
     int holds;                /* |slope_far - expected| <= tolerance */
     int pre_asymptotic;       /* holds, but not yet at the measured range */
-    char text[320];           /* the sentence for the verdict's reason */
+    char *text;               /* the sentence for the verdict's reason (freed with r) */
 } aniso_modelcheck_asymptotic_result;
 
 /* Check the claim N^-p (expected = -p) on the model far out: local slopes

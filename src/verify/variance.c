@@ -24,9 +24,10 @@
 #include "variance.h"
 
 void
-aniso_variance_options_default(aniso_variance_options *o)
+aniso_variance_options_init(aniso_variance_options *o, uint64_t layout)
 {
     memset(o, 0, sizeof *o);
+    o->layout = layout;
     o->n_min = 16;
     o->n_max = 65536;
     o->n_ratio = 2.0;
@@ -88,6 +89,10 @@ typedef aniso_numeric_sum ksum;
 static int
 check_options(const aniso_variance_options *o, size_t d)
 {
+    int st = aniso_layout_check(o->layout, aniso_variance_layout(), "verify/variance.h",
+                                "variance");
+    if (st)
+        return st;
     if (!(o->confidence > 0.0 && o->confidence < 1.0))
         return aniso_error(ANISO_EINVAL, "confidence must be in (0, 1), not %g", o->confidence);
     if (o->shear_set) {

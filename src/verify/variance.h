@@ -82,6 +82,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "../core/error.h"
 #include "integrand.h"
 #include "../core/pointset.h"
 #include "../samplers/sampler.h"
@@ -104,6 +105,8 @@ extern "C" {
 #define ANISO_VARIANCE_IDENTITY_ALPHA 1e-6
 
 typedef struct {
+    uint64_t layout;              /* the caller's aniso_variance_layout(): set by
+                                   * aniso_variance_options_default, checked */
     size_t n_min, n_max;          /* N range (default 16 .. 65536) */
     double n_ratio;               /* spacing of the sweep (default 2) */
     const size_t *n_list;         /* explicit N values instead of the range (or NULL) */
@@ -123,7 +126,8 @@ typedef struct {
     void *progress_ctx;
 } aniso_variance_options;
 
-void aniso_variance_options_default(aniso_variance_options *o);
+/* aniso_variance_options_default(o) is below, after the structs its
+ * layout stamp covers. */
 
 /* Named sweep sizes (`--sizes`): DEFAULT is each command's own defaults,
  * QUICK a smoke test of seconds, PAPER the sizes of the supplementary's
@@ -221,6 +225,31 @@ typedef struct {
     size_t identity_worst;         /* index of the point with the smallest identity_p */
     double seconds;                /* total wall-clock time */
 } aniso_variance_result;
+
+/* The versioned layout of this header's structs (core/error.h, "layout
+ * stamps"): aniso_variance_result's text buffers (sampler, integrand,
+ * integrand_description, prediction_note) are part of it.  Bump
+ * ANISO_VARIANCE_LAYOUT with any change to aniso_variance_options,
+ * _point, _fit or _result. */
+#define ANISO_VARIANCE_LAYOUT 1
+static inline uint64_t
+aniso_variance_layout(void)
+{
+    uint64_t h = aniso_layout_mix(UINT64_C(14695981039346656037), ANISO_VARIANCE_LAYOUT);
+    h = aniso_layout_mix(h, sizeof(aniso_variance_options));
+    h = aniso_layout_mix(h, sizeof(aniso_variance_point));
+    h = aniso_layout_mix(h, sizeof(aniso_variance_fit));
+    return aniso_layout_mix(h, sizeof(aniso_variance_result));
+}
+
+/* Fill o with the defaults and the caller's layout stamp (the stamp the
+ * library checks, so call it through aniso_variance_options_default). */
+void aniso_variance_options_init(aniso_variance_options *o, uint64_t layout);
+static inline void
+aniso_variance_options_default(aniso_variance_options *o)
+{
+    aniso_variance_options_init(o, aniso_variance_layout());
+}
 
 /* Sweep N for a sampler (its dimension must be the integrand's).  N values
  * are o->n_list, or aniso_sampler_n_sweep(s, n_min, n_max, n_ratio). */

@@ -20,9 +20,10 @@
 #include "verify_impl.h"
 
 void
-aniso_verify_options_default(aniso_verify_options *o)
+aniso_verify_options_init(aniso_verify_options *o, uint64_t layout)
 {
     memset(o, 0, sizeof *o);
+    o->layout = layout;
     o->n_min = 16;
     o->n_max = 4096;
     o->n_ratio = 2.0;
@@ -221,6 +222,9 @@ aniso_verify_sampler(aniso_sampler *s, const aniso_verify_options *o_in,
     int st = ANISO_SUCCESS;
     struct timespec t0, t1;
 
+    if (o_in && (st = aniso_layout_check(o_in->layout, aniso_verify_layout(),
+                                         "verify/verify.h", "verify")))
+        return st;
     if (o_in)
         o = *o_in;
     else
@@ -416,6 +420,10 @@ verify_samplers(aniso_sampler *const *s, size_t count, const aniso_verify_option
 
     for (i = 0; i < count; i++)
         out[i] = NULL;
+    for (i = 0; i < count; i++)
+        if ((st = aniso_layout_check(o[i]->layout, aniso_verify_layout(), "verify/verify.h",
+                                     "verify")))
+            return st;
     if (count == 0)
         return ANISO_SUCCESS;
     if (count > 1 && count >= (size_t) aniso_sched_size() && aniso_sched_size() > 1
@@ -615,12 +623,14 @@ aniso_verify_result_free(aniso_verify_result *r)
 /* ---- the user's claims ------------------------------------------------------ */
 
 int
-aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c)
+aniso_verify_claim_parse_checked(const char *text, aniso_verify_user_claim *c, uint64_t layout)
 {
     char buf[128], *p, *colon, *e, num[48];
     size_t len, i;
     int bound = 0, paren = 0;
 
+    if (aniso_layout_check(layout, aniso_verify_layout(), "verify/verify.h", "claim"))
+        return ANISO_EINVAL;
     memset(c, 0, sizeof *c);
     if (strlen(text) >= sizeof buf || strlen(text) >= sizeof c->text)
         return aniso_error(ANISO_EINVAL, "claim '%.40s...': too long", text);

@@ -95,6 +95,8 @@ extern "C" {
 #define ANISO_VERIFY_MAX_LOOKS 8
 
 typedef struct {
+    uint64_t layout;             /* the caller's aniso_verify_layout(): set by
+                                  * aniso_verify_options_default, checked */
     size_t n_min, n_max;         /* variance sweep (default 16 .. 4096) */
     size_t n_max_4d;             /* its upper end for 4-D samplers (0: n_max) */
     double n_ratio;              /* its spacing (default 2) */
@@ -126,7 +128,8 @@ typedef struct {
     void *progress_ctx;
 } aniso_verify_options;
 
-void aniso_verify_options_default(aniso_verify_options *o);
+/* aniso_verify_options_default(o) is at the end of this header, after the
+ * structs its layout stamp covers. */
 
 /* Set o's sizes (both sweeps' N, realisations, prediction range) to a
  * preset: QUICK (variance N 16..1024, R 64; profiles 256..4096, 8 sets;
@@ -425,9 +428,50 @@ typedef struct aniso_verify_user_claim {
     char text[96];               /* as the user wrote it */
 } aniso_verify_user_claim;
 
+/* The versioned layout of this header's structs (core/error.h, "layout
+ * stamps"; doc/api.md, "ABI"): the result tree a caller reads field by
+ * field (aniso_verify_result, its claims and directions, the variance
+ * sweeps under it) and the user's claims, with their text buffers
+ * (sampler[256], label[96], reason[640], ...), which are part of the
+ * layout: a longer buffer is a new layout.  Bump ANISO_VERIFY_LAYOUT with
+ * any change to aniso_verify_options, _direction, _claim, _result, _counts
+ * or _user_claim (or to aniso_verdict_rules, which the options hold). */
+#define ANISO_VERIFY_LAYOUT 1
+static inline uint64_t
+aniso_verify_layout(void)
+{
+    uint64_t h = aniso_layout_mix(aniso_variance_layout(), ANISO_VERIFY_LAYOUT);
+    h = aniso_layout_mix(h, sizeof(aniso_verify_options));
+    h = aniso_layout_mix(h, sizeof(aniso_verdict_rules));
+    h = aniso_layout_mix(h, sizeof(aniso_verify_direction));
+    h = aniso_layout_mix(h, sizeof(aniso_verify_claim));
+    h = aniso_layout_mix(h, sizeof(aniso_verify_result));
+    h = aniso_layout_mix(h, sizeof(aniso_verify_counts));
+    return aniso_layout_mix(h, sizeof(aniso_verify_user_claim));
+}
+
+/* Fill o with the defaults and the caller's layout stamp, which every
+ * function taking the options checks (call it through
+ * aniso_verify_options_default). */
+void aniso_verify_options_init(aniso_verify_options *o, uint64_t layout);
+static inline void
+aniso_verify_options_default(aniso_verify_options *o)
+{
+    aniso_verify_options_init(o, aniso_verify_layout());
+}
+
+/* aniso_verify_claim_parse with the caller's layout stamp: ANISO_EINVAL,
+ * c untouched, for another layout (c's size is the caller's). */
+int aniso_verify_claim_parse_checked(const char *text, aniso_verify_user_claim *c,
+                                     uint64_t layout);
+
 /* Parse one `--claim` string into c.  ANISO_EINVAL with a message naming
  * the problem. */
-int aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c);
+static inline int
+aniso_verify_claim_parse(const char *text, aniso_verify_user_claim *c)
+{
+    return aniso_verify_claim_parse_checked(text, c, aniso_verify_layout());
+}
 
 /* Snapping (exposed for tests).  x is the fitted value, ci its unwidened
  * interval; *snapped (may be NULL) says whether a simple value was taken.
