@@ -25,7 +25,13 @@ dnl fields were added inside public structs: aniso_verify_claim,
 dnl aniso_report_options, aniso_report_result), so CURRENT+1 and AGE=0;
 dnl added ones (aniso_plot_set_gnuplot_program, aniso_report_default_name,
 dnl ...) do not count for AGE after an incompatible change.
-ANISO_LT_CURRENT=3
+dnl 4:0:0 (issue 23, the ABI policy): aniso_report_result became opaque,
+dnl text fields left aniso_floor_prediction, aniso_verify_counts and the
+dnl model check's result, aniso_rate_confirmation's model became a pointer,
+dnl the verify, variance and report options gained their layout stamp and
+dnl their options_default became static inline (rules 2 and 4: CURRENT+1,
+dnl AGE=0).
+ANISO_LT_CURRENT=4
 ANISO_LT_REVISION=0
 ANISO_LT_AGE=0
 AC_SUBST([ANISO_LT_CURRENT])

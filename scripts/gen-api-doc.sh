@@ -144,7 +144,9 @@ state == "decl" {
     if (tmp ~ /\/\*/) { incomment = 1; sub(/\/\*.*/, "", tmp) }
     if (isdefine) { if (line !~ /\\$/) { state = "body"; dname[ndecl] = declname(decl[ndecl]) } ; next }
     depth += gsub(/\{/, "{", tmp) - gsub(/\}/, "}", tmp)
-    if (depth == 0 && tmp ~ /;/ && !incomment) { state = "body"; dname[ndecl] = declname(decl[ndecl]) }
+    if (depth > 0) opened = 1
+    # a declaration ends at its ";", a static inline function at its "}"
+    if (depth == 0 && (tmp ~ /;/ || opened) && !incomment) { state = "body"; dname[ndecl] = declname(decl[ndecl]) }
     next
 }
 state == "incomment" {
@@ -166,7 +168,7 @@ state == "incomment" {
 {
     ndecl++
     decl[ndecl] = $0
-    depth = 0; incomment = 0
+    depth = 0; incomment = 0; opened = 0
     isdefine = ($0 ~ /^#[ \t]*define/)
     tmp = $0
     gsub(/\/\*[^*]*\*+([^\/*][^*]*\*+)*\//, "", tmp)
@@ -216,6 +218,23 @@ Conventions, as in GSL, MPFR and FFTW:
   Each entry says which applies.
 - **Defaults.**  Option structures are filled with their defaults by
   `aniso_MODULE_options_default()` before the caller changes fields.
+- **ABI.**  Every public struct is one of three kinds (doc/architecture.md,
+  "The ABI"; `tests/check-abi.sh` keeps the headers to it).  *Opaque*: a
+  result that is mostly text (`aniso_report_result`) is declared
+  `typedef struct aniso_X aniso_X;` and read with `aniso_X_*` accessors.
+  *Numbers only*: a visible value struct holds numbers, its fixed arrays
+  of a length the mathematics fixes ([2], [3], `ANISO_MAX_DIM`); a text
+  it needs is a `char *` it owns (freed by its `_clear` or `_free`) or
+  written on demand into the caller's buffer.  *Versioned layout*: the
+  verify result tree (`aniso_verify_result`, its claims, directions and
+  `aniso_variance_result` sweeps, `aniso_verify_user_claim`) keeps its
+  visible body and text buffers as part of a layout stamped by
+  `ANISO_VERIFY_LAYOUT` (`ANISO_VARIANCE_LAYOUT`, `ANISO_REPORT_LAYOUT`)
+  and the structs' sizes: the static inline `options_default` hands the
+  caller's stamp to the library, which refuses another layout with
+  `ANISO_EINVAL`.  So options must be filled by `options_default`.
+  The library's version is libtool's `-version-info` by the rule in
+  doc/architecture.md (4:0:0, `libaniso.so.4`).
 - **Determinism.**  Results depend on the inputs and the seed only, never
   on the number of threads.
 - **Environment.**  Every environment variable that configures the

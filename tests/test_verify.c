@@ -161,6 +161,51 @@ START_TEST(test_snap)
 }
 END_TEST
 
+/* The layout stamp (doc/api.md, ABI): options filled by options_default
+ * carry the caller's stamp, which equals the library's when both were
+ * built from the same headers; options with any other stamp (a program
+ * built against another layout, or options never filled by
+ * options_default) are refused with ANISO_EINVAL and a message before
+ * anything is run or written, and claim parsing leaves the struct alone. */
+START_TEST(test_layout_stamp)
+{
+    aniso_verify_options o;
+    aniso_variance_options vo;
+    aniso_verify_user_claim c;
+    aniso_verify_result *r = NULL;
+    aniso_variance_result *vr = NULL;
+    aniso_sampler *s = NULL;
+    aniso_integrand *f = NULL;
+    aniso_verify_options_default(&o);
+    aniso_variance_options_default(&vo);
+    ck_assert(o.layout == aniso_verify_layout());
+    ck_assert(vo.layout == aniso_variance_layout());
+    ck_assert(aniso_verify_layout() != aniso_variance_layout());
+    ck_assert_int_eq(aniso_sampler_alloc("random", 2, &s), 0);
+    o.layout ^= 1;
+    ck_assert_int_eq(aniso_verify_sampler(s, &o, &r), ANISO_EINVAL);
+    ck_assert_ptr_null(r);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "another layout of verify/verify.h"));
+    ck_assert_int_eq(aniso_verify_samplers(&s, 1, &o, &r), ANISO_EINVAL);
+    ck_assert_ptr_null(r);
+    memset(&o, 0, sizeof o);  /* never filled by options_default */
+    ck_assert_int_eq(aniso_verify_run(&s, 1, &o, &r), ANISO_EINVAL);
+    ck_assert_ptr_null(r);
+    vo.layout = 0;
+    ck_assert_int_eq(aniso_integrand_alloc("disk", NULL, &f), 0);
+    ck_assert_int_eq(aniso_variance_sweep(s, f, &vo, &vr), ANISO_EINVAL);
+    ck_assert_ptr_null(vr);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "another layout of verify/variance.h"));
+    memset(&c, 0x5a, sizeof c);
+    ck_assert_int_eq(aniso_verify_claim_parse_checked("disk: N^-1", &c, aniso_verify_layout() + 1),
+                     ANISO_EINVAL);
+    ck_assert_int_eq(((unsigned char *) &c)[0], 0x5a);
+    ck_assert_int_eq(aniso_verify_claim_parse("disk: N^-1", &c), 0);
+    aniso_integrand_free(f);
+    aniso_sampler_free(s);
+}
+END_TEST
+
 START_TEST(test_claim_parse)
 {
     aniso_verify_user_claim c;
@@ -966,6 +1011,7 @@ main(void)
     tcase_add_test(tc, test_starved_sweep_inconclusive);
     tcase_add_test(tc, test_snap);
     tcase_add_test(tc, test_claim_parse);
+    tcase_add_test(tc, test_layout_stamp);
     tcase_add_test(tc, test_theory_demotion);
     tcase_add_test(tc, test_nomodel);
     tcase_add_test(tc, test_preasymptotic);

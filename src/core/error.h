@@ -139,13 +139,16 @@ int aniso_output_check(double bytes, const char *what);
  * every function taking those options compares it with the library's own:
  * another layout is refused with ANISO_EINVAL before anything is read or
  * written, so a program built against other headers gets a message, not
- * a corrupted result.  aniso_layout_mix is one step of that mixing
- * (FNV-1a over the sizes). */
+ * a corrupted result. */
+
+/* One step of the stamp's mixing (FNV-1a over the sizes): h, mixed with v.
+ * Static inline, so a stamp is computed by the caller's compiler. */
 static inline uint64_t
 aniso_layout_mix(uint64_t h, uint64_t v)
 {
     return (h ^ v) * UINT64_C(1099511628211);
 }
+
 
 /* ANISO_SUCCESS when stamp (from the caller's options) is the library's
  * own, else ANISO_EINVAL with "WHERE: options for another layout of

@@ -135,13 +135,14 @@ aniso_report_options_default(aniso_report_options *o)
  * accessors below; the strings they return live as long as r. */
 typedef struct aniso_report_result aniso_report_result;
 
-/* The report's title: the sampler spec, input name or the name asked for. */
+/* The report's title: the sampler spec, input name or the name asked for
+ * (owned by r, as every string below: never freed by the caller). */
 const char *aniso_report_result_name(const aniso_report_result *r);
-/* The report folder written, and its index.html. */
+/* The report folder written, and its index.html (owned by r). */
 const char *aniso_report_result_dir(const aniso_report_result *r);
 const char *aniso_report_result_index(const aniso_report_result *r);
 /* The pieces that failed (0: the report is complete) and the message of
- * problem i (i < aniso_report_result_problems(r); NULL beyond). */
+ * problem i (i < aniso_report_result_problems(r); NULL beyond; owned by r). */
 size_t aniso_report_result_problems(const aniso_report_result *r);
 const char *aniso_report_result_problem(const aniso_report_result *r, size_t i);
 /* The claims with verdict v, from the same record as the page's header. */
@@ -150,7 +151,7 @@ size_t aniso_report_result_count(const aniso_report_result *r, aniso_verdict v);
  * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
 size_t aniso_report_result_verdicts(const aniso_report_result *r);
 size_t aniso_report_result_findings(const aniso_report_result *r);
-/* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page. */
+/* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page (owned by r). */
 const char *aniso_report_result_summary(const aniso_report_result *r);
 /* Wall seconds the report took. */
 double aniso_report_result_seconds(const aniso_report_result *r);

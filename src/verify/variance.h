@@ -242,9 +242,12 @@ aniso_variance_layout(void)
     return aniso_layout_mix(h, sizeof(aniso_variance_result));
 }
 
-/* Fill o with the defaults and the caller's layout stamp (the stamp the
- * library checks, so call it through aniso_variance_options_default). */
+/* Fill o (the caller's; nothing to free) with the defaults and the
+ * caller's layout stamp (the stamp the library checks, so call it through
+ * aniso_variance_options_default). */
 void aniso_variance_options_init(aniso_variance_options *o, uint64_t layout);
+/* The defaults with the caller's own stamp (o is the caller's: nothing to
+ * free). */
 static inline void
 aniso_variance_options_default(aniso_variance_options *o)
 {
