@@ -914,6 +914,31 @@ count_entries(const char *dir)
     return n;
 }
 
+/* Report options with another layout stamp (doc/api.md, ABI) are refused
+ * before anything is made: no folder, no result. */
+START_TEST(test_report_layout_stamp)
+{
+    aniso_report_options o;
+    aniso_report_result *r = NULL, **all = NULL;
+    size_t n = 0;
+    char *base = tmpdir(), dir[1024];
+    const char *files[1] = { "none.txt" };
+    aniso_report_options_default(&o);
+    ck_assert(o.layout == aniso_report_layout());
+    o.layout ^= 2;
+    snprintf(dir, sizeof dir, "%s/refused", base);
+    ck_assert_int_eq(aniso_report_sampler("jitter", dir, &o, &r), ANISO_EINVAL);
+    ck_assert_ptr_nonnull(strstr(aniso_error_message(), "another layout of report/report.h"));
+    ck_assert_int_eq(aniso_report_input(files, 1, dir, &o, &r), ANISO_EINVAL);
+    ck_assert_int_eq(aniso_report_all(dir, &o, &all, &n), ANISO_EINVAL);
+    ck_assert_ptr_null(r);
+    ck_assert_ptr_null(all);
+    ck_assert_uint_eq(count_entries(base), 0);
+    rm_rf(base);
+    free(base);
+}
+END_TEST
+
 START_TEST(test_ship)
 {
     char *t = tmpdir(), src[600], dst[600], *msg = NULL, *page;
@@ -1028,6 +1053,7 @@ report_suite(void)
     tcase_add_test(tr, test_folder_name);
     tcase_add_test(tr, test_default_name);
     tcase_add_test(tr, test_ship);
+    tcase_add_test(tr, test_report_layout_stamp);
     tcase_add_test(tr, test_report_sampler);
     tcase_add_test(tr, test_report_4d);
     tcase_add_test(tr, test_report_input);
