@@ -124,11 +124,12 @@ print_table(const aniso_prove_table *t, int verbose)
            "method", wme, "measured", we, "expected", wg, "margin", wk, "kind", "result");
     for (i = 0; i < n; i++) {
         const aniso_prove_row *r = aniso_prove_table_row(t, i);
-        printf("%-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wf, base_name(r->file), ws,
-               r->step, wm, r->method, wme, r->measured, we, r->expected, wg, r->margin, wk,
+        printf("%-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", wf,
+               aniso_cli_shown(base_name(r->file)), ws, aniso_cli_shown(r->step), wm, r->method, wme, r->measured, we, r->expected, wg, r->margin, wk,
                r->kind, aniso_prove_verdict_name(r->verdict));
         if ((verbose || !r->pass) && r->note[0])
-            printf("    %s:%u: %s\n", r->file, r->line, r->note);
+            printf("    %s:%u: %s\n", aniso_cli_shown(r->file), r->line,
+                   aniso_cli_shown(r->note));
     }
 }
 
@@ -192,12 +193,12 @@ default_files(char ***files, size_t *nfiles)
     dir = env && *env ? env : is_dir(installed) ? installed : "proofs";
     if (!is_dir(dir)) {
         fprintf(stderr, "aniso prove: no proofs directory '%s' (set ANISO_PROOFS_DIR or "
-                "name claim files)\n", dir);
+                "name claim files)\n", aniso_cli_shown(dir));
         return ANISO_EXIT_RUNTIME;
     }
     *files = list_claims(dir, nfiles);
     if (*nfiles == 0) {
-        fprintf(stderr, "aniso prove: no *.claim files in '%s'\n", dir);
+        fprintf(stderr, "aniso prove: no *.claim files in '%s'\n", aniso_cli_shown(dir));
         free(*files);
         *files = NULL;
         return ANISO_EXIT_RUNTIME;
@@ -250,7 +251,7 @@ aniso_cmd_prove(int argc, char **argv)
         return st;
     if (require && strcmp(require, "proved") != 0 && strcmp(require, "checked") != 0) {
         fprintf(stderr, "aniso prove: --require takes 'proved' or 'checked', not '%s'\n",
-                require);
+                aniso_cli_shown(require));
         return ANISO_EXIT_USAGE;
     }
     if (c.nargs) {
@@ -283,7 +284,8 @@ aniso_cmd_prove(int argc, char **argv)
     }
     secs = (double) (clock() - c0) / CLOCKS_PER_SEC;
     if (only && aniso_prove_table_size(t) == 0 && exit_code == ANISO_EXIT_OK) {
-        fprintf(stderr, "aniso prove: no step named '%s' in the files checked\n", only);
+        fprintf(stderr, "aniso prove: no step named '%s' in the files checked\n",
+                aniso_cli_shown(only));
         exit_code = ANISO_EXIT_USAGE;
         goto out;
     }
@@ -305,10 +307,11 @@ aniso_cmd_prove(int argc, char **argv)
         size_t n = aniso_prove_table_size(t);
         print_table(t, verbose);
         if (aniso_prove_table_nskipped(t)) {
-            printf("\nskipped (--step %s): %zu step%s\n", only, aniso_prove_table_nskipped(t),
+            printf("\nskipped (--step %s): %zu step%s\n", aniso_cli_shown(only),
+                   aniso_prove_table_nskipped(t),
                    aniso_prove_table_nskipped(t) == 1 ? "" : "s");
             for (i = 0; i < aniso_prove_table_nskipped(t); i++)
-                printf("    %s\n", aniso_prove_table_skipped(t, i));
+                printf("    %s\n", aniso_cli_shown(aniso_prove_table_skipped(t, i)));
         }
         printf("\n%zu step%s in %zu file%s: %zu proved, %zu checked, %zu failed, %zu "
                "undecided; %zu malformed file%s (%.2f s CPU)\n", n, n == 1 ? "" : "s", nfiles,

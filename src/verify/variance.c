@@ -969,8 +969,12 @@ aniso_variance_identity_print(const aniso_variance_result *r, const char *prefix
     if (r->identity_points)
         fprintf(fp, "%sidentity: %zu N compared, Bonferroni p = %.3g (self-check level %g)\n",
                 prefix, r->identity_points, r->identity_p_family, ANISO_VARIANCE_IDENTITY_ALPHA);
-    else
-        fprintf(fp, "%sidentity: %s\n", prefix, r->prediction_note);
+    else {
+        /* the note quotes the integrand's name (a plugin's path): one line */
+        char *note = aniso_pointset_escape(r->prediction_note);
+        fprintf(fp, "%sidentity: %s\n", prefix, note ? note : "?");
+        free(note);
+    }
     if (r->fit.lack_of_fit)
         fprintf(fp, "%slack of fit: ln(variance) is not a line in ln N (chi^2/dof = %.3g, "
                 "p = %.3g < %g): read the sweep per N, not as the slope %.3f\n", prefix,
