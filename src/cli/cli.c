@@ -9,6 +9,7 @@
 #include <getopt.h>
 #include <glob.h>
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -38,12 +39,45 @@ aniso_cli_error(const char *cmd, int status)
     }
 }
 
+/* aniso_cli_shown's per-thread ring, freed when its thread ends (a
+ * progress callback may run on a library thread). */
+typedef struct {
+    char *text[16];
+    unsigned next;
+} shown_ring;
+static pthread_key_t shown_key;
+static pthread_once_t shown_once = PTHREAD_ONCE_INIT;
+
+static void
+shown_ring_free(void *p)
+{
+    shown_ring *r = p;
+    size_t i;
+    for (i = 0; i < 16; i++)
+        free(r->text[i]);
+    free(r);
+}
+
+static void
+shown_key_make(void)
+{
+    if (pthread_key_create(&shown_key, shown_ring_free) != 0)
+        shown_key = (pthread_key_t) -1;
+}
+
 const char *
 aniso_cli_shown(const char *s)
 {
-    static _Thread_local char *ring[16];
-    static _Thread_local unsigned next;
-    char **slot = &ring[next++ % 16];
+    shown_ring *r;
+    char **slot;
+    pthread_once(&shown_once, shown_key_make);
+    if (!(r = pthread_getspecific(shown_key))) {
+        if (!(r = calloc(1, sizeof *r)) || pthread_setspecific(shown_key, r) != 0) {
+            free(r);
+            return "?";
+        }
+    }
+    slot = &r->text[r->next++ % 16];
     free(*slot);
     *slot = aniso_pointset_escape(s ? s : "");
     return *slot ? *slot : "?";
