@@ -226,9 +226,7 @@ aniso_verify_count(aniso_verify_result *const *results, size_t nres, aniso_verif
         }
         /* issue 11: a discrepancy beyond twice the half-width and 0.25
          * must read FAIL or a finding, never PASS or INCONCLUSIVE. */
-        n->hidden += aniso_verify_hidden_discrepancies(results[i],
-                                                       n->hidden ? NULL : n->hidden_text,
-                                                       sizeof n->hidden_text);
+        n->hidden += aniso_verify_hidden_discrepancies(results[i], NULL, 0);
     }
 }
 
@@ -263,6 +261,12 @@ aniso_verify_json(aniso_verify_result *const *results, size_t nres,
     size_t i;
 
     *text = NULL;
+    if (vo && aniso_layout_check(vo->layout, aniso_verify_layout(), "verify/verify.h",
+                                 "verify JSON")) {
+        json_decref(o);
+        json_decref(arr);
+        return ANISO_EINVAL;
+    }
     aniso_verify_count(results, nres, &n);
     for (i = 0; i < nres; i++)
         json_array_append_new(arr, result_json(results[i]));
