@@ -48,33 +48,11 @@ extern "C" {
 typedef void (*aniso_report_progress_fn)(void *ctx, const char *sampler, const char *step,
                                          double fraction);
 
-/* ---- verdicts -------------------------------------------------------------- */
-
-/* One claim and its verdict: the row of the verdict table.  This is what
- * the verify module's result is converted to. */
-typedef struct {
-    char claim[256];          /* e.g. "Var[disk] = O(N^-3/2)" */
-    char integrand[64];       /* integrand name */
-    char integrand_class[16]; /* best, worst, line */
-    int sheared;
-    double shear;             /* NaN without shear */
-    double expected_slope;    /* -p of the predicted rate N^-p (log N)^q */
-    double log_power;         /* q */
-    char expected_text[64];   /* "N^-3/2 log N" */
-    char basis[768];          /* what the prediction used (directions, b_k, c_k) */
-    double measured_slope, measured_ci[2];
-    double n_min, n_max;      /* N range of the measured slope */
-    double tolerance;         /* model tolerance added to the interval */
-    double threshold;         /* half-width above which the verdict is INCONCLUSIVE */
-    aniso_verdict verdict;
-    char reason[640];
-    char source[64];          /* who decided: "verify: spectrum" or "verify: theory" (the
-                               * rate published for the sampler) */
-} aniso_report_verdict;
-
 /* ---- options ----------------------------------------------------------------- */
 
 typedef struct {
+    uint64_t layout;             /* the caller's aniso_report_layout(): set by
+                                  * aniso_report_options_default, checked */
     uint64_t seed;               /* default 1 */
     int thorough;                /* the larger sizes a paper needs (see below) */
     int tiny;                    /* very small sizes for testing the pipeline: seconds per
@@ -135,24 +113,52 @@ typedef struct {
     void *progress_ctx;
 } aniso_report_options;
 
-void aniso_report_options_default(aniso_report_options *o);
+/* The versioned layout of the options (core/error.h, "layout stamps"):
+ * they carry the user's claims (verify.h's layout) by pointer.  Bump
+ * ANISO_REPORT_LAYOUT with any change to aniso_report_options. */
+#define ANISO_REPORT_LAYOUT 1
+static inline uint64_t
+aniso_report_layout(void)
+{
+    return aniso_layout_mix(aniso_layout_mix(aniso_verify_layout(), ANISO_REPORT_LAYOUT),
+                            sizeof(aniso_report_options));
+}
+
+/* Fill o with the defaults and the caller's layout stamp, which every
+ * report function checks (call it through aniso_report_options_default). */
+void aniso_report_options_init(aniso_report_options *o, uint64_t layout);
+static inline void
+aniso_report_options_default(aniso_report_options *o)
+{
+    aniso_report_options_init(o, aniso_report_layout());
+}
 
 /* ---- results ------------------------------------------------------------------ */
 
-typedef struct {
-    char name[256];           /* sampler spec or input name */
-    char *dir;                /* the report folder written */
-    char *index;              /* its index.html */
-    size_t problems;          /* pieces that failed (described in messages) */
-    char **messages;          /* problems messages */
-    /* The verdict counts, from the same record as the page's header:
-     * inconclusive counts INCONCLUSIVE alone, findings THEORY, NOMODEL and
-     * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
-    size_t verdicts, pass, fail, inconclusive, findings;
-    size_t theory, nomodel, preasymptotic;
-    char summary[160];        /* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page */
-    double seconds;
-} aniso_report_result;
+/* A report's outcome, opaque (doc/api.md, "ABI"): read it with the
+ * accessors below; the strings they return live as long as r. */
+typedef struct aniso_report_result aniso_report_result;
+
+/* The report's title: the sampler spec, input name or the name asked for
+ * (owned by r, as every string below: never freed by the caller). */
+const char *aniso_report_result_name(const aniso_report_result *r);
+/* The report folder written, and its index.html (owned by r). */
+const char *aniso_report_result_dir(const aniso_report_result *r);
+const char *aniso_report_result_index(const aniso_report_result *r);
+/* The pieces that failed (0: the report is complete) and the message of
+ * problem i (i < aniso_report_result_problems(r); NULL beyond; owned by r). */
+size_t aniso_report_result_problems(const aniso_report_result *r);
+const char *aniso_report_result_problem(const aniso_report_result *r, size_t i);
+/* The claims with verdict v, from the same record as the page's header. */
+size_t aniso_report_result_count(const aniso_report_result *r, aniso_verdict v);
+/* All claims with a verdict, and of them the findings: THEORY, NOMODEL and
+ * PREASYMPTOTIC (explained discrepancies, neither PASS nor FAIL). */
+size_t aniso_report_result_verdicts(const aniso_report_result *r);
+size_t aniso_report_result_findings(const aniso_report_result *r);
+/* "2 PASS, 0 FAIL, 1 INCONCLUSIVE, 1 NOMODEL": as on the page (owned by r). */
+const char *aniso_report_result_summary(const aniso_report_result *r);
+/* Wall seconds the report took. */
+double aniso_report_result_seconds(const aniso_report_result *r);
 
 void aniso_report_result_free(aniso_report_result *r);
 
