@@ -255,6 +255,66 @@ START_TEST(test_growth_residuals)
 }
 END_TEST
 
+/* A sampler whose only randomisation is a toroidal shift (a rank-1 lattice
+ * or R_2 with a random shift) gives R copies of one spectrum: |S(k)|^2 does
+ * not change under a shift.  Resampling those R sets would give intervals
+ * of zero width; the fit must see it from the data and take the residual
+ * intervals of a deterministic sampler instead.  The same realisations
+ * shifted by nothing but their own jitter keep the bootstrap. */
+START_TEST(test_shift_only_realisations)
+{
+    const size_t n = 1024, R = 16;
+    const long dir[2] = { 1, 0 };
+    aniso_sampler *s;
+    aniso_pointset *one, *ps;
+    aniso_profile_options po = aniso_profile_options_default();
+    aniso_profile *pr;
+    aniso_fit_options fo = aniso_fit_options_default();
+    aniso_profile_fit f;
+    size_t r, i;
+    uint64_t x = 88172645463325252ULL;
+
+    ck_assert_int_eq(aniso_sampler_alloc("jitter", 2, &s), 0);
+    ck_assert_int_eq(aniso_sampler_generate(s, n, 1, 5, &one), 0);
+    aniso_sampler_free(s);
+    ps = aniso_pointset_alloc(n, 2, R);
+    ck_assert_ptr_nonnull(ps);
+    for (r = 0; r < R; r++) {
+        double sh[2], *dst = aniso_pointset_data(ps, r);
+        const double *src = aniso_pointset_const_data(one, 0);
+        for (i = 0; i < 2; i++) {
+            /* xorshift64: any shift in [0,1) will do */
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            sh[i] = (double) (x >> 11) * 0x1.0p-53;
+        }
+        for (i = 0; i < n; i++) {
+            double a = src[2 * i] + sh[0], b = src[2 * i + 1] + sh[1];
+            dst[2 * i] = a - floor(a);
+            dst[2 * i + 1] = b - floor(b);
+        }
+    }
+    po.jmax = 256;
+    ck_assert_int_eq(aniso_profile_line(ps, dir, &po, &pr), 0);
+    fo.bootstrap = 64;
+    ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f), 0);
+    ck_assert_int_eq(f.intervals, ANISO_FIT_CI_RESIDUALS);
+    ck_assert_uint_eq(f.nboot, 0);
+    aniso_profile_fit_clear(&f);
+    aniso_profile_free(pr);
+    aniso_pointset_free(ps);
+    aniso_pointset_free(one);
+
+    pr = line_profile("jitter", n, R, 5, 1, 0, 256);
+    ck_assert_int_eq(aniso_fit_profile(pr, &fo, &f), 0);
+    ck_assert_int_eq(f.intervals, ANISO_FIT_CI_BOOTSTRAP);
+    ck_assert_uint_eq(f.nboot, 64);
+    aniso_profile_fit_clear(&f);
+    aniso_profile_free(pr);
+}
+END_TEST
+
 START_TEST(test_bootstrap_thread_independence)
 {
 #ifdef _OPENMP
@@ -530,6 +590,7 @@ suite(void)
     tcase_add_test(t, test_loglog);
     tcase_add_test(t, test_monomial_exact_model);
     tcase_add_test(t, test_growth_residuals);
+    tcase_add_test(t, test_shift_only_realisations);
     tcase_add_test(t, test_jitter_c_from_small_n);
     tcase_add_test(t, test_outliers);
     tcase_add_test(t, test_outliers_family_wise);

@@ -664,6 +664,27 @@ aniso_profile_fit_copy(aniso_profile_fit *dst, const aniso_profile_fit *src)
     return ANISO_SUCCESS;
 }
 
+/* Whether every realisation's bin means are the same (to 1e-9 relative):
+ * then the sets hold one spectrum R times (a sampler whose only
+ * randomisation is a toroidal shift, which leaves |S(k)|^2 unchanged) and
+ * resampling them gives intervals of zero width, so the fit is treated as
+ * a deterministic sampler's.  Decided from the data, not the sampler. */
+static int
+realizations_identical(const aniso_profile *p)
+{
+    size_t k, b, nb = p->nbins;
+    if (!p->each || p->realizations < 2)
+        return 0;
+    for (k = 1; k < p->realizations; k++)
+        for (b = 0; b < nb; b++) {
+            double a = p->each[b], x = p->each[k * nb + b];
+            if (isfinite(a) != isfinite(x)
+                || (isfinite(a) && fabs(x - a) > 1e-9 * fmax(1.0, fabs(a))))
+                return 0;
+        }
+    return 1;
+}
+
 int
 aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_profile_fit *out)
 {
@@ -680,7 +701,7 @@ aniso_fit_profile(const aniso_profile *p, const aniso_fit_options *opt, aniso_pr
     if (st)
         return st;
     floor_level_interval(p, o.level, out);
-    if (o.deterministic || o.no_bootstrap || R < 2) {
+    if (o.deterministic || o.no_bootstrap || R < 2 || realizations_identical(p)) {
         /* b_k's interval from the band residuals (set by the fit); gamma's
          * from the spread of the high bins */
         double s = 0.0, s2 = 0.0, w = 0.0;
