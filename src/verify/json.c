@@ -175,9 +175,14 @@ aniso_verify_achievement(const aniso_verify_result *r, size_t k, char *buf, size
     else
         snprintf(pred, sizeof pred, "predicted %s (slope %.3f)", c->rate_text,
                  c->expected_slope);
-    snprintf(buf, size, "%s: %s, measured %.3f [%.3f, %.3f] over N = %.0f..%.0f: %s",
-             c->label, pred, c->slope, c->slope_ci[0], c->slope_ci[1], c->n_lo, c->n_hi,
-             aniso_verify_verdict_name(c->verdict));
+    if (!isfinite(c->slope))
+        /* an exact integration (variance 0) or too few positive variances */
+        snprintf(buf, size, "%s: %s, no slope measured (the variance is 0 or positive at too "
+                 "few N): %s", c->label, pred, aniso_verify_verdict_name(c->verdict));
+    else
+        snprintf(buf, size, "%s: %s, measured %.3f [%.3f, %.3f] over N = %.0f..%.0f: %s",
+                 c->label, pred, c->slope, c->slope_ci[0], c->slope_ci[1], c->n_lo, c->n_hi,
+                 aniso_verify_verdict_name(c->verdict));
     return 1;
 }
 

@@ -238,8 +238,13 @@ transient_rule(const aniso_verdict_evidence *e, const aniso_verdict_rules *r, do
     if (!isfinite(e->slope_upper))
         return 0;
     if (isfinite(e->se_upper) && e->se_upper > 0.0) {
-        sd = sqrt(e->se_upper * e->se_upper > se * se ? e->se_upper * e->se_upper - se * se
-                                                      : 0.0);
+        /* The difference of nested slopes has variance se_upper^2 - se^2
+         * only while the whole sweep's slope is the efficient one; a
+         * whole-sweep SE widened by lack of fit (or one above the upper
+         * half's) breaks that and would leave no noise at all: then the
+         * upper half's own SE. */
+        double v = e->se_upper * e->se_upper - se * se;
+        sd = e->lack_of_fit || !(v > 0.0) ? e->se_upper : sqrt(v);
         q = aniso_verdict_quantile(0.5 + r->confidence / 2.0, e->nu_upper);
     } else {
         sd = se;
@@ -321,23 +326,27 @@ pass_or_not(const aniso_verdict_evidence *e, const aniso_verdict_rules *r, const
     double half = (ci[1] - ci[0]) / 2.0, lo = x - m, hi = x + m;
     double lvl = 100.0 * (1.0 - 2.0 * r->tost_level), side = 100.0 * r->tost_level;
     int inside = e->upper_bound ? tci[1] <= hi : (tci[0] >= lo && tci[1] <= hi);
-    char where[200], need[300];
+    char where[200], need[300], test[120];
     where_text(e, where, sizeof where);
     if (e->upper_bound) /* a one-sided test: the one-sided bound at tost_level */
         lvl = 100.0 * (1.0 - r->tost_level);
+    if (e->upper_bound) /* what the PASS rule looks at, named for what it is */
+        snprintf(test, sizeof test, "the one-sided %.3g %% bound %.3f", lvl, tci[1]);
+    else
+        snprintf(test, sizeof test, "the %.3g %% interval [%.3f, %.3f]", lvl, tci[0], tci[1]);
     if (inside && half > r->max_halfwidth) {
         aniso_verdict_needed(e, r, NULL, NULL, need, sizeof need);
-        snprintf(reason, size, "the %.3g %% interval [%.3f, %.3f] meets the PASS rule but the "
-                 "%.0f %% interval has a half-width %.3f above %.3f%s; %s", lvl, tci[0], tci[1],
-                 100.0 * r->confidence, half, r->max_halfwidth, where,
+        snprintf(reason, size, "%s meets the PASS rule but the %.0f %% interval has a "
+                 "half-width %.3f above %.3f%s; %s", test, 100.0 * r->confidence, half,
+                 r->max_halfwidth, where,
                  need[0] ? need : "more realisations or a longer sweep needed");
         return ANISO_VERDICT_INCONCLUSIVE;
     }
     if (inside && transient) {
         aniso_verdict_needed(e, r, NULL, NULL, need, sizeof need);
-        snprintf(reason, size, "the %.3g %% interval [%.3f, %.3f] meets the PASS rule, but the "
-                 "upper half of the sweep gives %.3f (whole %.3f): not yet asymptotic, no "
-                 "PASS%s; %s", lvl, tci[0], tci[1], e->slope_upper, e->slope, where, need);
+        snprintf(reason, size, "%s meets the PASS rule, but the upper half of the sweep gives "
+                 "%.3f (whole %.3f): not yet asymptotic, no PASS%s; %s", test, e->slope_upper,
+                 e->slope, where, need);
         return ANISO_VERDICT_INCONCLUSIVE;
     }
     if (inside) {
@@ -466,6 +475,12 @@ lack_of_fit_rule(const aniso_verdict_evidence *e, aniso_verdict base, char *reas
     if (base == ANISO_VERDICT_FAIL) {
         snprintf(head, sizeof head, "FAIL; lack of fit too (reduced chi^2 %.3g, p %.2g): "
                  "compare per N", e->chi2_red, e->lof_p);
+        reason_prefix(reason, size, head);
+    } else if (base == ANISO_VERDICT_INCONCLUSIVE && isfinite(e->chi2_red)) {
+        /* the interval in the reason is the widened one: say why it is wide */
+        snprintf(head, sizeof head, "lack of fit: ln variance is not a line over the sweep "
+                 "(reduced chi^2 %.3g, p %.2g), which widens the interval by %.2g",
+                 e->chi2_red, e->lof_p, sqrt(e->chi2_red > 1.0 ? e->chi2_red : 1.0));
         reason_prefix(reason, size, head);
     }
     return base;
