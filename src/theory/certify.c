@@ -389,6 +389,29 @@ initial_box(claimfile *cf, step *S, arf_struct *b, double *w0)
     return st;
 }
 
+/* The ball of [lo, hi]: exactly mid (lo + hi)/2, radius (hi - lo)/2 when
+ * both are exact (dyadic ends, the usual case), so that a box [0, h] is
+ * not widened below 0 (x^1.5 there would be NaN); else Arb's outward
+ * rounding. */
+static void
+box_ball(arb_t x, const arf_t lo, const arf_t hi, slong prec)
+{
+    arf_t m, r;
+    arf_init(m);
+    arf_init(r);
+    arf_add(m, lo, hi, ARF_PREC_EXACT, ARF_RND_DOWN);
+    arf_mul_2exp_si(m, m, -1);
+    arf_sub(r, hi, lo, ARF_PREC_EXACT, ARF_RND_DOWN);
+    arf_mul_2exp_si(r, r, -1);
+    if (arf_bits(m) <= prec && arf_bits(r) <= MAG_BITS) {
+        arf_set(arb_midref(x), m);
+        arf_get_mag(arb_radref(x), r);
+    } else
+        arb_set_interval_arf(x, lo, hi, prec);
+    arf_clear(m);
+    arf_clear(r);
+}
+
 /* Split box b in two along dimension sd at its midpoint (mid + sd is
  * overwritten) and append both halves to the queue q[*head, *tail),
  * compacting or growing it as needed.  On failure b is freed. */
@@ -437,11 +460,12 @@ queue_split(const step *S, arf_struct ***qp, size_t *head, size_t *tail, size_t 
  * certified (a ball integral over a box is about as wide as the box: to
  * 1e-30 it would need boxes of width 1e-30); NULL when it may be. */
 static char *
-int_over_real(const step *S)
+int_over_real(const step *S, const arf_struct *b)
 {
     size_t k;
     for (k = 0; k < S->nparams; k++)
         if (S->params[k].mode != R_INT && S->kind != K_INEQUALITY
+            && !arf_equal(b + 2 * k, b + 2 * k + 1)   /* a point range is fine */
             && (aniso_expr_has_int(S->lhs) || aniso_expr_has_int(S->rhs)))
             return prv_fmt("int() with %s over a real range (a ball enclosure over a box is "
                            "as wide as the box)", S->params[k].var);
@@ -476,14 +500,14 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     }
     for (k = 0; k < np; k++)
         nreal += S->params[k].mode != R_INT;
-    if ((r->why = int_over_real(S))) {
-        r->outcome = CERT_NOTSUP;
-        goto done;
-    }
     if ((st = initial_box(cf, S, q[0], w0))) {
         r->outcome = CERT_NOTSUP;
         r->why = strdup(aniso_error_message());
         st = ANISO_SUCCESS;
+        goto done;
+    }
+    if ((r->why = int_over_real(S, q[0]))) {
+        r->outcome = CERT_NOTSUP;
         goto done;
     }
     if (try_monomial(cf, S, q[0], &worst)) {
@@ -503,7 +527,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         head++;
         r->boxes++;
         for (k = 0; k < np; k++)
-            arb_set_interval_arf(balls + k, b + 2 * k, b + 2 * k + 1, (slong) S->prec);
+            box_ball(balls + k, b + 2 * k, b + 2 * k + 1, (slong) S->prec);
         st = enclose_sides(cf, S, balls, &cls, &bw, &excess);
         /* judged on the first box with a finite, undecided enclosure (a
          * box over several integers of a sum bound is split first) */

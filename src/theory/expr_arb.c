@@ -17,30 +17,11 @@
 #include "expr_impl.h"
 #include "certify.h"
 #include "expr_arbcache.h"
+#include "expr_arb_impl.h"
 #include <acb_calc.h>
 #include <acb_hypgeom.h>
 
 /* ---- Ball enclosures (Arb) ------------------------------------------------- */
-
-/* Bindings of the variables of enclosing sum/prod and defined-function
- * calls while enclosing: the slot the MPFR evaluator would read, and the
- * ball that stands for it. */
-typedef struct abind {
-    mpfr_srcptr *slot;
-    arb_srcptr val;
-    const struct abind *up;
-} abind;
-
-typedef struct {
-    const aniso_expr *e;
-    aniso_expr_ball_var var;
-    void *data;
-    slong prec;
-    unsigned tick;
-    aniso_arb_cache *cache;
-    int in_int;         /* an integrand is being enclosed (no nested int()) */
-    int timed_out;      /* the deadline passed inside an integrand */
-} actx;
 
 static int aev(actx *C, const node *n, arb_t out, const abind *b);
 static int aev_int(actx *C, const node *n, arb_t out, const abind *b);
@@ -343,6 +324,12 @@ aev(actx *C, const node *n, arb_t out, const abind *b)
     default:
         return anotsup(n, n->name ? n->name : "the expression");
     }
+}
+
+int
+aniso_arb_eval_node(actx *C, const node *n, arb_t out, const abind *b)
+{
+    return aev(C, n, out, b);
 }
 
 /* ---- Integrals (Arb's rigorous integration) -------------------------------- */
@@ -794,6 +781,73 @@ is_inf_node(const node *n)
     return n->type == N_INF;
 }
 
+/* A branch point at the lower end lo of a piece (r^b at r = 0, b not an
+ * integer): the complex enclosure near lo is not finite, and Arb would
+ * bisect towards lo until its budget ends.  Then [lo, lo + e] is bounded
+ * directly, e times the real enclosure of f on the whole segment (the
+ * integral of f over it lies in e f([lo, lo + e]), rigorously), with e =
+ * (hi - lo) 2^-k for the first k in 16, 32, ... whose bound is within
+ * tol/4, and lo moves to lo + e (*piece gets the bound).  0 when lo is
+ * regular or no k will do. */
+static int
+carve_low(intctx *I, acb_t lo, const acb_t hi, const mag_t tol, arb_t piece, slong p)
+{
+    acb_t z, f;
+    arb_t len, e;
+    mag_t t;
+    slong k;
+    int done = 0;
+    acb_init(z);
+    acb_init(f);
+    arb_init(len);
+    arb_init(e);
+    mag_init(t);
+    arb_sub(len, acb_realref(hi), acb_realref(lo), p);
+    /* the probe: a complex ball about lo, 2^-10 of the piece wide */
+    acb_set(z, lo);
+    arb_get_mag(t, len);
+    mag_mul_2exp_si(t, t, -10);
+    mag_set(arb_radref(acb_realref(z)), t);
+    mag_set(arb_radref(acb_imagref(z)), t);
+    integrand(f, z, I, 1, p);
+    if (!acb_is_finite(f) && !I->err && !I->C->timed_out) {
+        for (k = 16; k <= 4 * p && !done && !I->err; k *= 2) {
+            arb_mul_2exp_si(e, len, -k);
+            arf_t u;
+            arf_init(u);
+            /* e exact (len is the difference of exact ends, rounded: any
+             * e will do), the segment [lo, lo + e] with exact ends */
+            /* a power of two, so that the ball [lo, lo + e] is exactly
+             * mid lo + e/2, radius e/2: its lower end is lo, not below it
+             * (x^1.5 of a ball reaching below 0 is NaN) */
+            arf_set_si_2exp_si(arb_midref(e), 1, arf_abs_bound_lt_2exp_si(arb_midref(e)) - 1);
+            mag_zero(arb_radref(e));
+            arf_mul_2exp_si(u, arb_midref(e), -1);
+            arb_zero(acb_imagref(z));
+            arf_add(arb_midref(acb_realref(z)), arb_midref(acb_realref(lo)), u, ARF_PREC_EXACT,
+                    ARF_RND_DOWN);
+            arf_get_mag(arb_radref(acb_realref(z)), u);
+            arf_clear(u);
+            integrand(f, z, I, 0, p);
+            if (!arb_is_finite(acb_realref(f)))
+                continue;
+            arb_mul(piece, acb_realref(f), e, p);
+            arb_get_mag(t, piece);
+            mag_mul_2exp_si(t, t, 2);
+            if (mag_cmp(t, tol) <= 0) {
+                arb_add(acb_realref(lo), acb_realref(lo), e, p);
+                done = 1;
+            }
+        }
+    }
+    acb_clear(z);
+    acb_clear(f);
+    arb_clear(len);
+    arb_clear(e);
+    mag_clear(t);
+    return done;
+}
+
 /* Enclose the integral over [a, b] (a < b certain) split at the
  * breakpoints pts[0..m) (sorted, strictly inside). */
 static int
@@ -805,7 +859,9 @@ integrate_pieces(actx *C, intctx *I, arb_t out, const arb_t a, const arb_t b, ar
     acb_calc_integrate_opt_t opt;
     size_t i;
     slong p = C->prec;
-    int st = ANISO_SUCCESS;
+    int st = ANISO_SUCCESS, retried = 0;
+    arb_t cut;
+    arb_init(cut);
     acb_init(r);
     acb_init(lo);
     acb_init(hi);
@@ -822,6 +878,9 @@ integrate_pieces(actx *C, intctx *I, arb_t out, const arb_t a, const arb_t b, ar
     for (i = 0; i <= m && !st; i++) {
         acb_set_arb(lo, i == 0 ? a : pts + i - 1);
         acb_set_arb(hi, i == m ? b : pts + i);
+        arb_zero(cut);
+        if (acb_is_exact(lo) && carve_low(I, lo, hi, tol, cut, p))
+            arb_add(out, out, cut, p);
         acb_calc_integrate(r, integrand, I, lo, hi, p, tol, opt, p);
         if (I->err)
             st = I->err == ANISO_ENOTSUP ? ANISO_ENOTSUP : I->err;
@@ -832,11 +891,161 @@ integrate_pieces(actx *C, intctx *I, arb_t out, const arb_t a, const arb_t b, ar
                              "complex", I->n->col);
         else
             arb_add(out, out, acb_realref(r), p);
+        if (!st && i == m && !retried && !arb_contains_zero(out)
+            && arb_rel_accuracy_bits(out) < p - 16) {
+            /* the absolute floor 2^-prec is too coarse for a small
+             * integral (exp(-132) at a = 11.5): once more, relative to it */
+            arb_get_mag_lower(tol, out);
+            mag_mul_2exp_si(tol, tol, -p);
+            retried = 1;
+            arb_zero(out);
+            i = (size_t) -1;
+        }
     }
     acb_clear(r);
     acb_clear(lo);
     acb_clear(hi);
     mag_clear(tol);
+    arb_clear(cut);
+    return st;
+}
+
+/* +1 for inf, -1 for -inf (the parity of the minus signs). */
+static int
+inf_sign(const node *n)
+{
+    int s = 1;
+    while (n->type == N_NEG) {
+        s = -s;
+        n = n->kids[0];
+    }
+    return s;
+}
+
+/* Sort the breakpoints pts[0..k) by midpoint, keep those certainly inside
+ * (lo, hi) and certainly apart: their number. */
+static size_t
+inner_points(arb_ptr pts, size_t k, const arb_t lo, const arb_t hi)
+{
+    size_t i, j, m = 0;
+    for (i = 0; i < k; i++)
+        if (arb_lt(lo, pts + i) && arb_lt(pts + i, hi))
+            arb_swap(pts + m++, pts + i);
+    for (i = 1; i < m; i++)
+        for (j = i; j > 0 && arf_cmp(arb_midref(pts + j - 1), arb_midref(pts + j)) > 0; j--)
+            arb_swap(pts + j - 1, pts + j);
+    for (i = 1, j = m ? 1 : 0; i < m; i++)
+        if (arb_lt(pts + j - 1, pts + i))
+            arb_swap(pts + j++, pts + i);
+    return j;
+}
+
+/* int(f, x, lo, hi) with lo = -inf and/or hi = inf: Arb's integration
+ * over the finite part [lo, T] ([-T, hi], [-T, T]) plus the certified
+ * tails beyond T (aniso_arb_tail), T = 2 max(1, |finite limits and
+ * breakpoints|) doubled until the tails' enclosures are below 2^-prec of
+ * the first tail bound (a Gaussian) or are exact (a power), at most 64
+ * times. */
+static int
+integrate_inf(actx *C, const node *n, const abind *b, arb_t out, arb_ptr lims, size_t nl,
+              int loinf, int hiinf)
+{
+    slong p = C->prec;
+    arb_t T, t, lo, hi, th, tl, first;
+    arf_t m;
+    size_t i, np;
+    int st = ANISO_ENOTSUP, it, have_first = 0;
+    intctx I;
+    arb_init(T);
+    arb_init(t);
+    arb_init(lo);
+    arb_init(hi);
+    arb_init(th);
+    arb_init(tl);
+    arb_init(first);
+    arf_init(m);
+    arf_one(m);
+    for (i = 0; i < nl; i++)
+        if (!((i == 0 && loinf) || (i == 1 && hiinf))) {
+            arb_get_abs_ubound_arf(arb_midref(t), lims + i, 30);
+            arf_max(m, m, arb_midref(t));
+        }
+    arf_mul_2exp_si(m, m, 1);
+    arf_set_round(m, m, 30, ARF_RND_CEIL);
+    arb_set_arf(T, m);
+    for (it = 0; it < 64; it++, arb_mul_2exp_si(T, T, 1)) {
+        int sh = hiinf ? aniso_arb_tail(C, n, b, T, 0, th) : (arb_zero(th), 0);
+        int sl = !sh && loinf ? aniso_arb_tail(C, n, b, T, 1, tl) : (arb_zero(tl), 0);
+        if (C->timed_out)
+            break;
+        if (sh || sl) {
+            st = sh ? sh : sl;
+            if (st != ANISO_ENOTSUP)
+                break;
+            continue;   /* perhaps at a larger T (terms not yet ordered) */
+        }
+        arb_add(t, th, tl, p);
+        st = ANISO_SUCCESS;
+        if (!have_first) {
+            have_first = 1;
+            arb_get_abs_ubound_arf(m, t, p);
+            arb_set_arf(first, m);
+        }
+        /* done when the tails are as narrow as the integral needs */
+        if (mag_cmp_2exp_si(arb_radref(t), -p) <= 0
+            || (arb_is_exact(first) && arf_is_zero(arb_midref(first))))
+            break;
+        {
+            arb_t r;
+            arb_init(r);
+            arf_set_mag(arb_midref(r), arb_radref(t));
+            arb_mul_2exp_si(first, first, -p);
+            st = arb_le(r, first) ? 1 : 0;
+            arb_mul_2exp_si(first, first, p);
+            arb_clear(r);
+            if (st) {
+                st = ANISO_SUCCESS;
+                break;
+            }
+        }
+    }
+    if (C->timed_out)
+        st = aniso_error(ANISO_ENOCONV, "the time limit ran out");
+    if (st == ANISO_SUCCESS) {
+        if (loinf)
+            arb_neg(lo, T);
+        else
+            arb_set(lo, lims);
+        if (hiinf)
+            arb_set(hi, T);
+        else
+            arb_set(hi, lims + 1);
+        if (!arb_lt(lo, hi))
+            st = aniso_error(ANISO_ENOCONV, "column %zu: int() limits overlap", n->col);
+    }
+    if (st == ANISO_SUCCESS) {
+        np = nl > 2 ? inner_points(lims + 2, nl - 2, lo, hi) : 0;
+        I.C = C;
+        I.n = n;
+        I.b = b;
+        I.err = 0;
+        C->in_int = 1;
+        st = integrate_pieces(C, &I, out, lo, hi, lims + 2, np);
+        C->in_int = 0;
+        if (!st) {
+            arb_add(out, out, th, p);
+            arb_add(out, out, tl, p);
+        }
+    } else if (st == ANISO_ENOTSUP && !C->timed_out)
+        st = ANISO_ENOTSUP;  /* the message names what has no tail bound */
+    arb_clear(T);
+    arb_clear(t);
+    arb_clear(lo);
+    arb_clear(hi);
+    arb_clear(th);
+    arb_clear(tl);
+    arb_clear(first);
+    arf_clear(m);
     return st;
 }
 
@@ -845,20 +1054,31 @@ integrate_pieces(actx *C, intctx *I, arb_t out, const arb_t a, const arb_t b, ar
 static int
 aev_int(actx *C, const node *n, arb_t out, const abind *b)
 {
-    size_t nl = n->nkids - 2, i, j, m = 0, next = 0;
+    size_t nl = n->nkids - 2, i, m = 0, next = 0;
     arb_ptr lims = NULL, vals = NULL;
     const node *ext[32];
     sbuf B = { NULL, 0, 0, 0 };
     fslot f;
     int st = ANISO_SUCCESS, sign = 1;
     slong p = C->prec;
+    int loinf = 0, hiinf = 0;
     if (C->in_int)
         return anotsup(n, "int() inside an integrand");
     for (i = 0; i < nl; i++)
-        if (is_inf_node(n->kids[2 + i]))
-            return anotsup(n, "int() over an infinite range (no certified tail bound)");
+        if (is_inf_node(n->kids[2 + i])) {
+            /* -inf as the lower limit, inf as the upper: a certified tail
+             * (expr_tail.c); any other infinite limit has none */
+            if (i == 0 && inf_sign(n->kids[2]) < 0)
+                loinf = 1;
+            else if (i == 1 && inf_sign(n->kids[3]) > 0)
+                hiinf = 1;
+            else
+                return anotsup(n, "int() with this infinite limit");
+        }
     lims = _arb_vec_init((slong) nl);
     for (i = 0; i < nl && !st; i++) {
+        if ((i == 0 && loinf) || (i == 1 && hiinf))
+            continue;   /* lims[i] stays 0; the key says inf */
         st = aev(C, n->kids[2 + i], lims + i, b);
         if (!st && !pointlike(lims + i, p))
             st = arb_is_finite(lims + i)
@@ -905,7 +1125,10 @@ aev_int(actx *C, const node *n, arb_t out, const abind *b)
                 sb_ball(&B, vals + i);
         }
         for (i = 0; i < nl && !st; i++)
-            sb_ball(&B, lims + i);
+            if ((i == 0 && loinf) || (i == 1 && hiinf))
+                sb_add(&B, i ? "|+inf" : "|-inf");
+            else
+                sb_ball(&B, lims + i);
         if (!st && B.oom)
             st = ANISO_ENOMEM;
     }
@@ -920,6 +1143,10 @@ aev_int(actx *C, const node *n, arb_t out, const abind *b)
         arb_srcptr lo = lims, hi = lims + 1;
         arb_ptr pts = lims + 2;
         intctx I;
+        if (loinf || hiinf) {
+            st = integrate_inf(C, n, b, out, lims, nl, loinf, hiinf);
+            goto store;
+        }
         if (arb_equal(lims, lims + 1) && arb_is_exact(lims)) {
             arb_zero(out);
             goto store;
@@ -934,16 +1161,7 @@ aev_int(actx *C, const node *n, arb_t out, const abind *b)
         }
         /* breakpoints certainly inside, sorted by midpoint, overlapping
          * ones dropped (integrating across a kink is still rigorous) */
-        for (i = 0; i + 2 < nl; i++)
-            if (arb_lt(lo, lims + 2 + i) && arb_lt(lims + 2 + i, hi))
-                arb_swap(pts + m++, lims + 2 + i);
-        for (i = 1; i < m; i++)
-            for (j = i; j > 0 && arf_cmp(arb_midref(pts + j - 1), arb_midref(pts + j)) > 0; j--)
-                arb_swap(pts + j - 1, pts + j);
-        for (i = 1, j = m ? 1 : 0; i < m; i++)
-            if (arb_lt(pts + j - 1, pts + i))
-                arb_swap(pts + j++, pts + i);
-        m = j;
+        m = nl > 2 ? inner_points(pts, nl - 2, lo, hi) : 0;
         I.C = C;
         I.n = n;
         I.b = b;
@@ -983,7 +1201,8 @@ enclosable(const node *n, int depth)
     if (n->type == N_CALL && n->body && !enclosable(n->body, depth + 1))
         return 0;
     for (i = 0; i < n->nkids; i++)
-        if (!enclosable(n->kids[i], depth + 1))
+        if (!(n->type == N_INT && (i == 2 || i == 3) && is_inf_node(n->kids[i]))
+            && !enclosable(n->kids[i], depth + 1))
             return 0;
     return 1;
 }
@@ -1026,377 +1245,6 @@ aniso_expr_defs_set_ball(aniso_expr_defs *d, const char *name, aniso_expr_ball_c
             return ANISO_SUCCESS;
         }
     return aniso_error(ANISO_EINVAL, "aniso_expr_defs_set_ball: no C function '%s'", name);
-}
-
-/* ---- Monomial normal form ------------------------------------------------- */
-
-/* c * prod x_i^(e_i): a constant ball and rational exponents of the
- * step's parameters (valid for x_i > 0, which the caller checks). */
-#define MONO_MAX 8
-typedef struct {
-    arb_t c;
-    int nv;
-    long key[MONO_MAX];   /* the parameter (is_param - 1) */
-    fmpq_t ex[MONO_MAX];
-} mono;
-
-typedef struct mbind {
-    mpfr_srcptr *slot;
-    const mono *val;
-    const struct mbind *up;
-} mbind;
-
-typedef struct {
-    actx *C;
-    int (*is_param)(const char *name, void *data);
-} mctx;
-
-static void
-mono_init(mono *m)
-{
-    int i;
-    arb_init(m->c);
-    arb_one(m->c);
-    m->nv = 0;
-    for (i = 0; i < MONO_MAX; i++)
-        fmpq_init(m->ex[i]);
-}
-
-static void
-mono_clear(mono *m)
-{
-    int i;
-    arb_clear(m->c);
-    for (i = 0; i < MONO_MAX; i++)
-        fmpq_clear(m->ex[i]);
-}
-
-static void
-mono_set(mono *d, const mono *s)
-{
-    int i;
-    arb_set(d->c, s->c);
-    d->nv = s->nv;
-    for (i = 0; i < s->nv; i++) {
-        d->key[i] = s->key[i];
-        fmpq_set(d->ex[i], s->ex[i]);
-    }
-}
-
-/* d *= s^k (k = +1 or -1): exponents added; -1 on full table. */
-static int
-mono_mul(mono *d, const mono *s, int k, slong p)
-{
-    int i, j;
-    if (k > 0)
-        arb_mul(d->c, d->c, s->c, p);
-    else
-        arb_div(d->c, d->c, s->c, p);
-    for (i = 0; i < s->nv; i++) {
-        for (j = 0; j < d->nv; j++)
-            if (d->key[j] == s->key[i])
-                break;
-        if (j == d->nv) {
-            if (d->nv == MONO_MAX)
-                return -1;
-            d->key[d->nv] = s->key[i];
-            fmpq_zero(d->ex[d->nv++]);
-        }
-        if (k > 0)
-            fmpq_add(d->ex[j], d->ex[j], s->ex[i]);
-        else
-            fmpq_sub(d->ex[j], d->ex[j], s->ex[i]);
-    }
-    /* drop zero exponents (x^0 = 1 for x > 0) */
-    for (i = j = 0; i < d->nv; i++)
-        if (!fmpq_is_zero(d->ex[i])) {
-            d->key[j] = d->key[i];
-            fmpq_set(d->ex[j++], d->ex[i]);
-        }
-    d->nv = j;
-    return 0;
-}
-
-/* 1 when a and b have the same exponents. */
-static int
-mono_same(const mono *a, const mono *b)
-{
-    int i, j;
-    if (a->nv != b->nv)
-        return 0;
-    for (i = 0; i < a->nv; i++) {
-        for (j = 0; j < b->nv; j++)
-            if (b->key[j] == a->key[i])
-                break;
-        if (j == b->nv || !fmpq_equal(a->ex[i], b->ex[j]))
-            return 0;
-    }
-    return 1;
-}
-
-/* The exact rational an exact ball holds, when its denominator is a
- * power of two below 2^30. */
-static int
-ball_rational(const arb_t x, fmpq_t q)
-{
-    fmpz_t m, e;
-    int ok = 0;
-    if (!arb_is_exact(x) || !arb_is_finite(x))
-        return 0;
-    fmpz_init(m);
-    fmpz_init(e);
-    arf_get_fmpz_2exp(m, e, arb_midref(x));
-    if (fmpz_cmp_si(e, -30) >= 0 && fmpz_cmp_si(e, 30) <= 0 && fmpz_bits(m) < 40) {
-        slong k = fmpz_get_si(e);
-        fmpz_t one;
-        fmpz_init(one);
-        fmpz_one(one);
-        if (k >= 0) {
-            fmpz_mul_2exp(m, m, (ulong) k);
-            fmpq_set_fmpz_frac(q, m, one);
-        } else {
-            fmpz_mul_2exp(one, one, (ulong) -k);
-            fmpq_set_fmpz_frac(q, m, one);
-        }
-        fmpz_clear(one);
-        ok = 1;
-    }
-    fmpz_clear(m);
-    fmpz_clear(e);
-    return ok;
-}
-
-static int mev(mctx *M, const node *n, mono *out, const mbind *mb);
-
-/* out = a^q for a monomial a and a rational q: the constant by Arb (a
- * positive constant unless q is an integer). */
-static int
-mono_pow(mono *out, const mono *a, const fmpq_t q, slong p)
-{
-    int i;
-    mono_set(out, a);
-    if (fmpz_is_one(fmpq_denref(q)) && fmpz_bits(fmpq_numref(q)) < 30)
-        arb_pow_fmpz(out->c, a->c, fmpq_numref(q), p);
-    else if (arb_is_positive(a->c))
-        arb_pow_fmpq(out->c, a->c, q, p);
-    else
-        return -1;
-    for (i = 0; i < out->nv; i++)
-        fmpq_mul(out->ex[i], out->ex[i], q);
-    return 0;
-}
-
-/* A subtree with no parameter: its ball (bindings must all be constant). */
-static int
-mev_const(mctx *M, const node *n, mono *out, const mbind *mb)
-{
-    abind *ab = NULL, *prev = NULL;
-    size_t k = 0, cnt = 0;
-    const mbind *s;
-    int st;
-    for (s = mb; s; s = s->up)
-        cnt++;
-    if (cnt && !(ab = calloc(cnt, sizeof *ab)))
-        return ANISO_ENOMEM;
-    for (s = mb; s; s = s->up) {
-        if (s->val->nv) {
-            free(ab);
-            return ANISO_ENOTSUP;
-        }
-        ab[k].slot = s->slot;
-        ab[k].val = s->val->c;
-        ab[k].up = NULL;
-        if (prev)
-            prev->up = &ab[k];
-        prev = &ab[k++];
-    }
-    out->nv = 0;
-    st = aev(M->C, n, out->c, cnt ? ab : NULL);
-    free(ab);
-    return st;
-}
-
-static int
-uses_param(mctx *M, const node *n, const mbind *mb, int depth)
-{
-    size_t i;
-    if (depth > 400)
-        return 1;
-    if (n->type == N_VAR) {
-        const mbind *s;
-        for (s = mb; s; s = s->up)
-            if (s->slot == n->slot)
-                return s->val->nv > 0;
-        for (i = 0; i < M->C->e->nvars; i++)
-            if (n->slot == &M->C->e->vars[i]->value)
-                return M->is_param(M->C->e->vars[i]->name, M->C->data) > 0;
-        return 0;
-    }
-    if (n->type == N_CALL)
-        return 1;   /* decided by mev through the body */
-    for (i = 0; i < n->nkids; i++)
-        if (uses_param(M, n->kids[i], mb, depth + 1))
-            return 1;
-    return 0;
-}
-
-static int
-mev(mctx *M, const node *n, mono *out, const mbind *mb)
-{
-    slong p = M->C->prec;
-    mono a, c;
-    int st = ANISO_SUCCESS;
-    size_t i;
-    if (n->type != N_CALL && !uses_param(M, n, mb, 0))
-        return mev_const(M, n, out, mb);
-    switch (n->type) {
-    case N_VAR: {
-        const mbind *s;
-        for (s = mb; s; s = s->up)
-            if (s->slot == n->slot) {
-                mono_set(out, s->val);
-                return ANISO_SUCCESS;
-            }
-        for (i = 0; i < M->C->e->nvars; i++)
-            if (n->slot == &M->C->e->vars[i]->value)
-                break;
-        if (i == M->C->e->nvars)
-            return ANISO_ENOTSUP;
-        arb_one(out->c);
-        out->nv = 1;
-        out->key[0] = M->is_param(M->C->e->vars[i]->name, M->C->data) - 1;
-        fmpq_one(out->ex[0]);
-        return ANISO_SUCCESS;
-    }
-    case N_NEG:
-        if ((st = mev(M, n->kids[0], out, mb)))
-            return st;
-        arb_neg(out->c, out->c);
-        return ANISO_SUCCESS;
-    case N_MUL: case N_DIV: case N_ADD: case N_SUB: case N_POW: case N_FUNC: {
-        int ok = 1;
-        if (n->type == N_FUNC && (n->fid != F_SQRT || n->nkids != 1))
-            return ANISO_ENOTSUP;
-        mono_init(&a);
-        mono_init(&c);
-        if ((st = mev(M, n->kids[0], &a, mb))
-            || (n->type != N_FUNC && (st = mev(M, n->kids[1], &c, mb)))) {
-            mono_clear(&a);
-            mono_clear(&c);
-            return st;
-        }
-        if (n->type == N_MUL || n->type == N_DIV) {
-            mono_set(out, &a);
-            ok = !mono_mul(out, &c, n->type == N_MUL ? 1 : -1, p);
-        } else if (n->type == N_ADD || n->type == N_SUB) {
-            /* like terms only */
-            ok = mono_same(&a, &c);
-            if (ok) {
-                mono_set(out, &a);
-                if (n->type == N_ADD)
-                    arb_add(out->c, a.c, c.c, p);
-                else
-                    arb_sub(out->c, a.c, c.c, p);
-            }
-        } else {
-            fmpq_t q;
-            fmpq_init(q);
-            if (n->type == N_FUNC)
-                fmpq_set_si(q, 1, 2);
-            else
-                ok = c.nv == 0 && ball_rational(c.c, q);
-            if (ok)
-                ok = !mono_pow(out, &a, q, p);
-            fmpq_clear(q);
-        }
-        mono_clear(&a);
-        mono_clear(&c);
-        return ok ? ANISO_SUCCESS : ANISO_ENOTSUP;
-    }
-    case N_CALL: {
-        mono *args = calloc(n->nkids ? n->nkids : 1, sizeof *args);
-        mbind *bs = calloc(n->nkids ? n->nkids : 1, sizeof *bs);
-        if (!args || !bs) {
-            free(args);
-            free(bs);
-            return ANISO_ENOMEM;
-        }
-        for (i = 0; i < n->nkids; i++)
-            mono_init(&args[i]);
-        for (i = 0; i < n->nkids && !st; i++) {
-            st = mev(M, n->kids[i], &args[i], mb);
-            bs[i].slot = &n->args[i];
-            bs[i].val = &args[i];
-            bs[i].up = i ? &bs[i - 1] : NULL;
-        }
-        /* the body sees only its parameters and the free variables */
-        if (!st)
-            st = mev(M, n->body, out, n->nkids ? &bs[n->nkids - 1] : NULL);
-        for (i = 0; i < n->nkids; i++)
-            mono_clear(&args[i]);
-        free(args);
-        free(bs);
-        return st;
-    }
-    default:
-        return ANISO_ENOTSUP;
-    }
-}
-
-int
-aniso_expr_monomial_identity(const aniso_expr *l, const aniso_expr *r, slong prec,
-                             aniso_expr_ball_var var, int (*is_param)(const char *, void *),
-                             void *data, double tol, double *relerr)
-{
-    actx C;
-    mctx M;
-    mono a, b;
-    int st, res = 0;
-    memset(&C, 0, sizeof C);
-    C.var = var;
-    C.data = data;
-    C.prec = prec;
-    M.C = &C;
-    M.is_param = is_param;
-    mono_init(&a);
-    mono_init(&b);
-    C.e = l;
-    st = mev(&M, l->root, &a, NULL);
-    C.e = r;
-    if (!st)
-        st = mev(&M, r->root, &b, NULL);
-    if (!st && a.nv > 0 && mono_same(&a, &b) && arb_is_finite(a.c) && arb_is_finite(b.c)) {
-        /* |ca - cb| <= tol max(|ca|, |cb|): the same relative error at
-         * every point, the power of the parameters being common */
-        arb_t d, s, t;
-        arb_init(d);
-        arb_init(s);
-        arb_init(t);
-        arb_sub(d, a.c, b.c, prec);
-        arb_abs(d, d);
-        arb_abs(s, a.c);
-        arb_abs(t, b.c);
-        arb_max(s, s, t, prec);
-        arb_set_d(t, tol);
-        arb_mul(t, t, s, prec);
-        if (arb_is_positive(s) && arb_le(d, t)) {
-            arf_t hi, lo;
-            arf_init(hi);
-            arf_init(lo);
-            arb_get_ubound_arf(hi, d, 53);
-            arb_get_lbound_arf(lo, s, 53);
-            *relerr = arf_get_d(hi, ARF_RND_UP) / arf_get_d(lo, ARF_RND_DOWN);
-            arf_clear(hi);
-            arf_clear(lo);
-            res = 1;
-        }
-        arb_clear(d);
-        arb_clear(s);
-        arb_clear(t);
-    }
-    mono_clear(&a);
-    mono_clear(&b);
-    return res;
 }
 
 int
