@@ -954,7 +954,7 @@ integrate_inf(actx *C, const node *n, const abind *b, arb_t out, arb_ptr lims, s
     arb_t T, t, lo, hi, th, tl, first;
     arf_t m;
     size_t i, np;
-    int st = ANISO_ENOTSUP, it, have_first = 0;
+    int st = ANISO_ENOTSUP, it, have_first = 0, done;
     intctx I;
     arb_init(T);
     arb_init(t);
@@ -995,15 +995,19 @@ integrate_inf(actx *C, const node *n, const abind *b, arb_t out, arb_ptr lims, s
         if (mag_cmp_2exp_si(arb_radref(t), -p) <= 0
             || (arb_is_exact(first) && arf_is_zero(arb_midref(first))))
             break;
+        if (it == 63)
+            /* a tail still wide at 2^64 T0 (x^-1.0001): no use */
+            st = aniso_error(ANISO_ENOTSUP, "column %zu: the tail of int() to inf stays wide "
+                             "(decay too slow)", n->col);
         {
             arb_t r;
             arb_init(r);
             arf_set_mag(arb_midref(r), arb_radref(t));
             arb_mul_2exp_si(first, first, -p);
-            st = arb_le(r, first) ? 1 : 0;
+            done = arb_le(r, first);
             arb_mul_2exp_si(first, first, p);
             arb_clear(r);
-            if (st) {
+            if (done) {
                 st = ANISO_SUCCESS;
                 break;
             }
