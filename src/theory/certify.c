@@ -405,7 +405,9 @@ box_ball(arb_t x, const arf_t lo, const arf_t hi, slong prec)
     arf_mul_2exp_si(r, r, -1);
     if (arf_bits(m) <= prec && arf_bits(r) <= MAG_BITS) {
         arf_set(arb_midref(x), m);
-        arf_get_mag(arb_radref(x), r);
+        /* exact (arf_get_mag would round up by an ulp): r has at most
+         * MAG_BITS bits */
+        arf_get_mag_lower(arb_radref(x), r);
     } else
         arb_set_interval_arf(x, lo, hi, prec);
     arf_clear(m);

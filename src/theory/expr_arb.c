@@ -271,8 +271,14 @@ aev(actx *C, const node *n, arb_t out, const abind *b)
                     arb_set_arf(u, hi);
                     arb_pow(u, u, c, p);
                     arb_get_ubound_arf(hi, u, p);
-                    arb_zero(out);
-                    arb_set_interval_arf(out, arb_midref(out), hi, p);
+                    {
+                        /* [0, hi] (not aliased with out: the midpoint is
+                         * written before the lower end is read) */
+                        arf_t z0;
+                        arf_init(z0);
+                        arb_set_interval_arf(out, z0, hi, p);
+                        arf_clear(z0);
+                    }
                     arb_clear(u);
                     arf_clear(hi);
                 } else
@@ -826,7 +832,7 @@ carve_low(intctx *I, acb_t lo, const acb_t hi, const mag_t tol, arb_t piece, slo
             arb_zero(acb_imagref(z));
             arf_add(arb_midref(acb_realref(z)), arb_midref(acb_realref(lo)), u, ARF_PREC_EXACT,
                     ARF_RND_DOWN);
-            arf_get_mag(arb_radref(acb_realref(z)), u);
+            arf_get_mag_lower(arb_radref(acb_realref(z)), u);  /* exact: a power of 2 */
             arf_clear(u);
             integrand(f, z, I, 0, p);
             if (!arb_is_finite(acb_realref(f)))
