@@ -477,7 +477,18 @@ START_TEST(test_enclose)
                       "int(3u, u, 0, 1) enclosed as %s", arb_get_str(y, 20, 0));
         arb_clear(half);
         aniso_expr_free(e);
+        /* to inf: Arb over [0, T] and the certified tail exp(-T) (issue
+         * 21), so int_0^inf exp(-u) = 1 is enclosed; a growing integrand
+         * has no tail bound */
         ck_assert_int_eq(aniso_expr_parse("int(exp(-u), u, 0, inf)", NULL, &e, &col), 0);
+        ck_assert_int_eq(aniso_expr_enclose(e, y, 64, ball_x, xb), 0);
+        arb_init(half);
+        arb_one(half);
+        ck_assert_msg(arb_contains(y, half) && mag_cmp_2exp_si(arb_radref(y), -50) < 0,
+                      "int(exp(-u), u, 0, inf) enclosed as %s", arb_get_str(y, 20, 0));
+        arb_clear(half);
+        aniso_expr_free(e);
+        ck_assert_int_eq(aniso_expr_parse("int(exp(u), u, 0, inf)", NULL, &e, &col), 0);
         ck_assert_int_eq(aniso_expr_enclose(e, y, 64, ball_x, xb), ANISO_ENOTSUP);
         aniso_expr_free(e);
     }

@@ -287,10 +287,15 @@ START_TEST(test_certified)
                "    for C1 in [1e-6, 1e6] log, C2 in [1e-6, 1e6] log, p in [1e-12, 1e12] log, "
                "q in [1e-12, 1e12] log\n",
                ANISO_PROVE_FAILED, "inequality, certified", "counterexample at C1=1");
-    /* int() has no enclosure: sampled, with the reason */
+    /* int() to inf: certified with its tail (issue 21) */
     expect_row("identity gauss: int(exp(-u^2), u, -inf, inf) = sqrt(pi)\n"
                "    tol 1e-30\n",
-               ANISO_PROVE_CHECKED, "identity", "no ball enclosure");
+               ANISO_PROVE_PROVED, "identity, certified", "certified");
+    /* an integrand with no tail envelope (atan): sampled, with the reason */
+    expect_row("identity gauss-atan: int(exp(-u^2)*atan(u), u, 0, inf) \\\n"
+               "        = int(exp(-u^2)*atan(u), u, 0, inf)\n"
+               "    tol 1e-30\n",
+               ANISO_PROVE_CHECKED, "identity", "tail of int() to inf");
 }
 END_TEST
 

@@ -34,6 +34,31 @@ expect 0 "true tails" "$ANISO" prove --require proved "$tmp/true.claim"
 n=$(grep -c "integral, certified .*PROVED$" "$tmp/out")
 [ "$n" -eq 9 ] && ok || { bad "$n of 9 tails PROVED"; cat "$tmp/out"; }
 
+# a branch point or pole at the lower end (r^b, b real, at r = 0;
+# min(1, x^-3)): the piece [0, e] bounded directly, e f([0, e]), and a
+# box [0, h] enclosed with its lower end at 0 (x^1.5 of a ball reaching
+# below 0 would be NaN); a close false value FAILED
+cat >"$tmp/branch.claim" <<'CLAIM'
+precision 256
+integral branch: int(r^1.5*exp(-r^2), r, 0, inf) = gamma(5/4)/2
+integral branch-b: int(r^(d - 1 + b)*exp(-r^2), r, 0, inf) = gamma((d + b)/2)/2
+    for d in [1, 4] int, b in [0.5, 0.5]
+integral pole: int(min(1, x^-3), x, 0, inf, 1) = 3/2
+integral scaled: int((r/100)^2.5, r, 0, 1.5) = 1.5^3.5/(3.5*100^2.5)
+inequality root: r^1.5 <= 1
+    for r in [0, 0.999]
+inequality root-pole: r^2.5*min(1, (r/1.5)^-3) <= 1
+    for r in [0, 0.001]
+CLAIM
+expect 0 "branch points" "$ANISO" prove --require proved "$tmp/branch.claim"
+n=$(grep -c "certified .*PROVED$" "$tmp/out")
+[ "$n" -eq 6 ] && ok || { bad "$n of 6 branch-point steps PROVED"; cat "$tmp/out"; }
+sed 's|= gamma(5/4)/2|= gamma(5/4)/2*(1 + 1e-35)|; s|= 3/2$|= 3/2 + 1e-36|' "$tmp/branch.claim" \
+    >"$tmp/branch-off.claim"
+"$ANISO" prove "$tmp/branch-off.claim" >"$tmp/out" 2>"$tmp/err"
+n=$(grep -cE "^branch-off.claim  *(branch|pole) .*FAILED$" "$tmp/out")
+[ "$n" -eq 2 ] && ok || { bad "$n of 2 false branch-point values FAILED"; cat "$tmp/out"; }
+
 # no certified tail: sin(x)/x^1.0001 (the envelope |sin| <= 1 leaves
 # x^-1.0001, whose tail to 2^-128 needs T beyond any doubling) and a
 # divergent exp(x^2/4 - x): never PROVED

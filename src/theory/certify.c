@@ -408,8 +408,20 @@ box_ball(arb_t x, const arf_t lo, const arf_t hi, slong prec)
         /* exact (arf_get_mag would round up by an ulp): r has at most
          * MAG_BITS bits */
         arf_get_mag_lower(arb_radref(x), r);
-    } else
-        arb_set_interval_arf(x, lo, hi, prec);
+    } else {
+        /* radius R = (hi - lo)/2 rounded up to a magnitude, midpoint
+         * lo + R exactly: the ball is [lo, lo + 2R], its lower end lo
+         * itself (a superset of [lo, hi] whose ends Arb would round
+         * outward, [0, 0.001] reaching below 0) */
+        mag_t R;
+        mag_init(R);
+        arf_get_mag(R, r);
+        arf_set_mag(m, R);
+        arf_add(arb_midref(x), lo, m, ARF_PREC_EXACT, ARF_RND_DOWN);
+        mag_set(arb_radref(x), R);
+        mag_clear(R);
+        (void) prec;
+    }
     arf_clear(m);
     arf_clear(r);
 }

@@ -52,6 +52,37 @@ aget_long(const node *n, const arb_t x, long lo, long hi, const char *what, long
     return ok ? ANISO_SUCCESS : anotsup(n, what);
 }
 
+/* n is x^c with x >= 0 and c < 0 on the whole ball: then x^c is +inf (at
+ * x = 0, as in MPFR) or finite and at least lb = (upper x)^c; 1 and lb
+ * set, else 0. */
+static int
+pow_lower_bound(actx *C, const node *n, arb_t lb, const abind *b)
+{
+    arb_t x, c;
+    arf_t u;
+    int ok = 0;
+    if (n->type != N_POW)
+        return 0;
+    arb_init(x);
+    arb_init(c);
+    arf_init(u);
+    if (!aev(C, n->kids[0], x, b) && !aev(C, n->kids[1], c, b) && arb_is_finite(x)
+        && arb_is_nonnegative(x) && arb_is_negative(c)) {
+        arb_get_ubound_arf(u, x, C->prec);
+        if (arf_sgn(u) > 0) {
+            arb_set_arf(x, u);
+            arb_pow(x, x, c, C->prec);
+            arb_get_lbound_arf(u, x, C->prec);
+            arb_set_arf(lb, u);
+            ok = arb_is_finite(lb);
+        }
+    }
+    arb_clear(x);
+    arb_clear(c);
+    arf_clear(u);
+    return ok;
+}
+
 static int
 aev_func(actx *C, const node *n, arb_t y, const abind *b)
 {
@@ -63,15 +94,25 @@ aev_func(actx *C, const node *n, arb_t y, const abind *b)
     arb_init(a);
     arb_init(c);
     switch (n->fid) {
-    case F_MIN: case F_MAX:
+    case F_MIN: case F_MAX: {
+        arb_t lb;
+        int big = 0, have = 0;  /* big: a kid known only to be >= lb (x^-3 at 0) */
+        arb_init(lb);
         for (i = 0; i < n->nkids && !st; i++) {
             if ((st = aev(C, n->kids[i], a, b)))
                 break;
+            if (!arb_is_finite(a) && n->fid == F_MIN && !big
+                && pow_lower_bound(C, n->kids[i], lb, b)) {
+                /* x^c, c < 0, x >= 0: +inf or finite and >= lb, never
+                 * NaN; it is left out when the others are below lb */
+                big = 1;
+                continue;
+            }
             /* a ball that may be NaN (non-finite) makes the result
              * unknown: min(1, NaN) is NaN in the evaluator, not 1 */
             if (!arb_is_finite(a))
                 arb_indeterminate(y);
-            else if (i == 0)
+            else if (!have)
                 arb_set(y, a);
             else if (!arb_is_finite(y))
                 continue;
@@ -79,8 +120,14 @@ aev_func(actx *C, const node *n, arb_t y, const abind *b)
                 arb_min(y, y, a, p);
             else
                 arb_max(y, y, a, p);
+            have = 1;
         }
+        /* the kid left out is >= lb >= the min of the others: that min */
+        if (!st && big && !(have && arb_is_finite(y) && arb_le(y, lb)))
+            arb_indeterminate(y);
+        arb_clear(lb);
         break;
+    }
     case F_BESSELJ: case F_BESSELY:
         if ((st = aev(C, n->kids[0], a, b)) || (st = aev(C, n->kids[1], c, b)))
             break;
@@ -250,8 +297,18 @@ aev(actx *C, const node *n, arb_t out, const abind *b)
             switch (n->type) {
             case N_ADD: arb_add(out, a, c, p); break;
             case N_SUB: arb_sub(out, a, c, p); break;
-            case N_MUL: arb_mul(out, a, c, p); break;
-            case N_DIV: arb_div(out, a, c, p); break;
+            case N_MUL: case N_DIV:
+                if (n->type == N_MUL)
+                    arb_mul(out, a, c, p);
+                else
+                    arb_div(out, a, c, p);
+                /* x/100 of a ball [0, e] must stay >= 0 (rounding puts
+                 * its lower end below 0, and (x/100)^2.5 of that is NaN):
+                 * a product or quotient of nonnegative numbers is one */
+                if (arb_is_nonnegative(a) && (n->type == N_MUL ? arb_is_nonnegative(c)
+                                                               : arb_is_positive(c)))
+                    arb_nonnegative_part(out, out);
+                break;
             default:
                 if (arb_is_exact(c) && arb_is_int(c) && arf_cmpabs_2exp_si(arb_midref(c), 30) < 0) {
                     /* an integer power is defined for every base, as in MPFR */
