@@ -647,6 +647,12 @@ aniso_certify_point(claimfile *cf, step *S, mpfr_t *vals, int *cls, double *meas
     int st;
     *cls = 0;
     *measure = S->kind == K_INEQUALITY ? INFINITY : 0;
+    if (S->arb_misses >= 2 && S->arb_hits == 0) {
+        /* two points neither decided: the rest in MPFR (no verdict rests
+         * on this: an undecided point is checked in MPFR anyway) */
+        _arb_vec_clear(balls, (slong) S->nparams + 1);
+        return ANISO_SUCCESS;
+    }
     if (!aniso_expr_enclosable(S->lhs) || !aniso_expr_enclosable(S->rhs)) {
         _arb_vec_clear(balls, (slong) S->nparams + 1);
         return ANISO_SUCCESS;
@@ -659,6 +665,10 @@ aniso_certify_point(claimfile *cf, step *S, mpfr_t *vals, int *cls, double *meas
         arf_set_mpfr(arb_midref(balls + k), vals[k]);
     st = enclose_sides(cf, S, balls, cls, measure, &excess);
     _arb_vec_clear(balls, (slong) S->nparams + 1);
+    if (st == ANISO_SUCCESS && *cls != 0)
+        S->arb_hits++;
+    else
+        S->arb_misses++;
     if (st == ANISO_ENOCONV || st == ANISO_ENOTSUP) {
         *cls = 0;
         return ANISO_SUCCESS;

@@ -56,6 +56,10 @@ typedef struct {
     /* identity / inequality: certification mode and box budget */
     int certify;
     size_t boxes;
+    /* sampled points enclosed in Arb so far: decided, and not (after two
+     * misses and no hit the rest of the points go to MPFR at once: an
+     * integrand Arb cannot integrate costs its whole budget each time) */
+    size_t arb_hits, arb_misses;
     /* mc */
     size_t samples;
     double z;
