@@ -241,9 +241,18 @@ START_TEST(test_certified)
     expect_row("inequality notch: (x - 0.3141)^2 >= 1e-6\n"
                "    for x in [-1, 1]\n",
                ANISO_PROVE_FAILED, "inequality, certified", "counterexample at x=0.31");
-    expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
-               "    for t in [-3, 3]; certify require; boxes 64\n",
+    /* with pi in it there is no rational Taylor series at 0 */
+    expect_row("inequality touching: 1 - (pi*t)^2/3 <= sinc(pi*t)^2\n"
+               "    for t in [-1, 1]; certify require; boxes 64\n",
                ANISO_PROVE_UNDECIDED, "inequality, certified", "neither certified nor refuted");
+    /* rational: the exact expansion at 0 (g = 2 t^4/45 + ...) decides the
+     * boxes touching 0; a coefficient off by 1e-10 is refuted near 0 */
+    expect_row("inequality touching-taylor: 1 - t^2/3 <= sinc(t)^2\n"
+               "    for t in [-3, 3]; certify require; boxes 64\n",
+               ANISO_PROVE_PROVED, "inequality, certified", "exact Taylor expansion");
+    expect_row("inequality touching-off: 1 - t^2/3.0000000001 <= sinc(t)^2\n"
+               "    for t in [-3, 3]\n",
+               ANISO_PROVE_FAILED, "inequality, certified", "counterexample");
     /* the undecided boxes are located: 1/x is infinite at 0, so no
      * enclosure of a box touching 0 decides, and every other box does */
     expect_row("inequality pole: 1/x >= 0\n"
@@ -252,8 +261,8 @@ START_TEST(test_certified)
     /* the same with the default (auto): certification undecided, so the
      * sampled check decides, says so, and the word is CHECKED (a sample
      * is evidence, not a proof) */
-    expect_row("inequality touching: 1 - t^2/3 <= sinc(t)^2\n"
-               "    for t in [-3, 3]; boxes 64\n",
+    expect_row("inequality touching: 1 - (pi*t)^2/3 <= sinc(pi*t)^2\n"
+               "    for t in [-1, 1]; boxes 64\n",
                ANISO_PROVE_CHECKED, "inequality", "sampled, not certified");
     expect_row("identity overflow: log(exp(x)) = x + max(0, x - 1e9)\n"
                "    for x in [0, 2e9]; tol 1e-30\n",

@@ -470,6 +470,177 @@ queue_split(const step *S, arf_struct ***qp, size_t *head, size_t *tail, size_t 
     return ANISO_SUCCESS;
 }
 
+/* ---- Touching inequalities: an exact Taylor expansion ---------------- */
+
+#define TAYLOR_LEN 24
+
+/* g = RHS - LHS (LHS - RHS for >=) as exact series at c: 1 and *valid. */
+static int
+taylor_series(step *S, const fmpq_t c, fmpq_poly_t g, slong *valid)
+{
+    fmpq_poly_t r;
+    slong vl, vr;
+    int ok;
+    fmpq_poly_init(r);
+    ok = aniso_expr_taylor_exact(S->lhs, S->params[0].var, c, TAYLOR_LEN, g, &vl) == 0
+         && aniso_expr_taylor_exact(S->rhs, S->params[0].var, c, TAYLOR_LEN, r, &vr) == 0;
+    if (ok) {
+        if (S->cmp <= CMP_LT)
+            fmpq_poly_sub(g, r, g);
+        else
+            fmpq_poly_sub(g, g, r);
+        *valid = vl < vr ? vl : vr;
+    }
+    fmpq_poly_clear(r);
+    return ok;
+}
+
+/* |g| <= M on the complex ball c +- r (+- r i), g holomorphic there. */
+static int
+taylor_bound(step *S, const arf_t c, const arb_t r, arb_t M)
+{
+    acb_t z, l, q;
+    int ok;
+    acb_init(z);
+    acb_init(l);
+    acb_init(q);
+    arf_set(arb_midref(acb_realref(z)), c);
+    arb_get_mag(arb_radref(acb_realref(z)), r);
+    mag_set(arb_radref(acb_imagref(z)), arb_radref(acb_realref(z)));
+    ok = aniso_expr_taylor_complex(S->lhs, S->params[0].var, z, (slong) S->prec, l) == 0
+         && aniso_expr_taylor_complex(S->rhs, S->params[0].var, z, (slong) S->prec, q) == 0;
+    if (ok) {
+        acb_sub(q, q, l, (slong) S->prec);
+        acb_abs(M, q, (slong) S->prec);
+        ok = arb_is_finite(M);
+    }
+    acb_clear(z);
+    acb_clear(l);
+    acb_clear(q);
+    return ok;
+}
+
+/* 1 when the non-strict one-parameter inequality holds on [lo, hi], shown
+ * at an exact point c (0, then the ends): g(c + h) = q_m h^m + E with
+ * q_0..q_(m-1) exactly 0, q_m h^m >= 0 on the box (m even, or h of one
+ * sign), and |E| <= |h|^m (sum_{m<k<K} |q_k| w^(k-m)
+ * + M w^(K-m) / (r^K (1 - w/r))) by Cauchy's estimate |q_k| <= M/r^k,
+ * M >= |g| on the disk of radius r > w = max |h| (proofs/README.md,
+ * "Touching inequalities").  This decides what no enclosure can: boxes
+ * that touch the equality at c (sinc(t)^2 >= 1 - t^2/3 at t = 0). */
+static int
+taylor_box(step *S, const arf_struct *b)
+{
+    const arf_struct *lo = b, *hi = b + 1;
+    fmpq_poly_t g;
+    fmpq_t c, q;
+    arf_t cc;
+    arb_t w, t, u, r, M, B;
+    slong valid, m, k, K;
+    int tryi, ok = 0, sgn;
+    if (S->kind != K_INEQUALITY || S->nparams != 1 || S->cmp == CMP_LT || S->cmp == CMP_GT)
+        return 0;
+    fmpq_poly_init(g);
+    fmpq_init(c);
+    fmpq_init(q);
+    arf_init(cc);
+    arb_init(w);
+    arb_init(t);
+    arb_init(u);
+    arb_init(r);
+    arb_init(M);
+    arb_init(B);
+    for (tryi = 0; tryi < 3 && !ok; tryi++) {
+        fmpz_t mz;
+        slong e;
+        if (tryi == 0)
+            arf_zero(cc);
+        else
+            arf_set(cc, tryi == 1 ? lo : hi);
+        if (tryi > 0 && arf_is_zero(cc))
+            continue;
+        /* c as a rational (an arf is m 2^e) */
+        fmpz_init(mz);
+        arf_get_fmpz_2exp(mz, &e, cc);
+        fmpq_set_fmpz_frac(c, mz, (fmpz_t) { 1 });
+        if (e >= 0)
+            fmpq_mul_2exp(c, c, (ulong) e);
+        else
+            fmpq_div_2exp(c, c, (ulong) -e);
+        fmpz_clear(mz);
+        if (arf_cmpabs_2exp_si(cc, 64) > 0 || !taylor_series(S, c, g, &valid) || valid < 2)
+            continue;
+        for (m = 0; m < valid; m++) {
+            fmpq_poly_get_coeff_fmpq(q, g, m);
+            if (!fmpq_is_zero(q))
+                break;
+        }
+        if (m >= valid - 1)
+            continue;
+        /* q_m h^m >= 0 on the box */
+        sgn = fmpq_sgn(q);
+        if (m % 2 == 1)
+            sgn *= arf_cmp(lo, cc) >= 0 ? 1 : arf_cmp(hi, cc) <= 0 ? -1 : 0;
+        if (sgn <= 0)
+            continue;
+        /* w = max(|lo - c|, |hi - c|) */
+        arb_set_arf(t, lo);
+        arb_set_arf(u, cc);
+        arb_sub(t, t, u, 53);
+        arb_abs(t, t);
+        arb_set_arf(w, hi);
+        arb_sub(w, w, u, 53);
+        arb_abs(w, w);
+        arb_max(w, w, t, 53);
+        for (k = 0; k < 5 && !ok; k++) {
+            /* r: 1.25 w, 2 w, 4 w, 1, 2 (r > w) */
+            static const double f[] = { 1.25, 2, 4 };
+            K = valid;
+            if (k < 3)
+                arb_mul_2exp_si(r, w, 0), arb_set_d(t, f[k]), arb_mul(r, w, t, 53);
+            else
+                arb_set_si(r, k - 2);
+            if (!arb_is_positive(r) || !arb_gt(r, w) || !taylor_bound(S, cc, r, M))
+                continue;
+            /* B = |q_m| - sum |q_k| w^(k-m) - M w^(K-m) / (r^K (1 - w/r)) */
+            arb_set_fmpq(B, q, (slong) S->prec);
+            arb_abs(B, B);
+            for (e = m + 1; e < K; e++) {
+                fmpq_t a;
+                fmpq_init(a);
+                fmpq_poly_get_coeff_fmpq(a, g, e);
+                arb_set_fmpq(t, a, (slong) S->prec);
+                arb_abs(t, t);
+                arb_pow_ui(u, w, (ulong) (e - m), (slong) S->prec);
+                arb_mul(t, t, u, (slong) S->prec);
+                arb_sub(B, B, t, (slong) S->prec);
+                fmpq_clear(a);
+            }
+            arb_pow_ui(t, w, (ulong) (K - m), (slong) S->prec);
+            arb_mul(t, t, M, (slong) S->prec);
+            arb_pow_ui(u, r, (ulong) K, (slong) S->prec);
+            arb_div(t, t, u, (slong) S->prec);
+            arb_div(u, w, r, (slong) S->prec);
+            arb_sub_si(u, u, 1, (slong) S->prec);
+            arb_neg(u, u);
+            arb_div(t, t, u, (slong) S->prec);
+            arb_sub(B, B, t, (slong) S->prec);
+            ok = arb_is_positive(B);
+        }
+    }
+    fmpq_poly_clear(g);
+    fmpq_clear(c);
+    fmpq_clear(q);
+    arf_clear(cc);
+    arb_clear(w);
+    arb_clear(t);
+    arb_clear(u);
+    arb_clear(r);
+    arb_clear(M);
+    arb_clear(B);
+    return ok;
+}
+
 /* Why an identity or integral with int() over a real range is not
  * certified (a ball integral over a box is about as wide as the box: to
  * 1e-30 it would need boxes of width 1e-30); NULL when it may be. */
@@ -569,6 +740,11 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             goto done;
         }
         st = ANISO_SUCCESS;
+        if (cls == 0 && taylor_box(S, b)) {
+            cls = 1;
+            bw = 0;    /* the equality at the expansion point: slack 0 */
+            r->taylor++;
+        }
         if (cls == 1) {
             if (S->kind == K_INEQUALITY ? bw < worst : bw > worst)
                 worst = bw;

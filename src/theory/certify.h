@@ -9,6 +9,8 @@
 
 #include <arb.h>
 #include <arb_hypgeom.h>
+#include <acb.h>
+#include <flint/fmpq_poly.h>
 
 #include "expr.h"
 #include "prove_impl.h"
@@ -70,6 +72,20 @@ int aniso_expr_monomial_identity(const aniso_expr *l, const aniso_expr *r, slong
                                  int (*is_param)(const char *, void *), void *data,
                                  double tol, double *relerr);
 
+/* The Taylor coefficients of e in the variable var at the rational point
+ * c, exactly, to length len (expr_taylor.c); *valid of them are exact
+ * (sinc's division by its argument loses terms).  ANISO_ENOTSUP when e
+ * has no rational series there (pi, a let, sqrt, sin of a nonzero
+ * argument, ...). */
+int aniso_expr_taylor_exact(const aniso_expr *e, const char *var, const fmpq_t c, slong len,
+                            fmpq_poly_t out, slong *valid);
+
+/* The enclosure of e on the complex ball z (var = z), through operations
+ * holomorphic wherever the result is finite: a bound of |e| there bounds
+ * its Taylor coefficients (Cauchy).  ANISO_ENOTSUP as above. */
+int aniso_expr_taylor_complex(const aniso_expr *e, const char *var, const acb_t z, slong prec,
+                              acb_t out);
+
 enum { CERT_PROVED, CERT_FAILED, CERT_UNDECIDED, CERT_NOTSUP };
 
 /* What a certification attempt found. */
@@ -77,6 +93,7 @@ typedef struct {
     int outcome;        /* CERT_* */
     size_t boxes;       /* boxes evaluated */
     size_t left;        /* boxes neither certified nor refuted (UNDECIDED) */
+    size_t taylor;      /* boxes certified by an exact Taylor expansion */
     double margin;      /* inequality: a lower bound of min slack; identity: digits */
     char *point;        /* FAILED: the counterexample point; UNDECIDED: the hull
                          * of the boxes left ("x in [a, b], ...") */

@@ -1106,10 +1106,13 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
                               "the constants enclosed in Arb (%ld bits)", (long) S->prec);
             v->kind = prv_fmt("certified (monomial identity)");
         } else {
-            v->note = prv_fmt("certified: ball enclosures (Arb, %ld bits) on %zu box%s",
-                              (long) S->prec, cr.boxes, cr.boxes == 1 ? "" : "es");
-            v->kind = prv_fmt("certified (Arb, %zu box%s)", cr.boxes,
-                              cr.boxes == 1 ? "" : "es");
+            v->note = prv_fmt("certified: ball enclosures (Arb, %ld bits) on %zu box%s%s",
+                              (long) S->prec, cr.boxes, cr.boxes == 1 ? "" : "es",
+                              cr.taylor ? ", touching boxes by an exact Taylor expansion" : "");
+            v->kind = cr.taylor ? prv_fmt("certified (Arb, %zu box%s, %zu by Taylor)", cr.boxes,
+                                          cr.boxes == 1 ? "" : "es", cr.taylor)
+                                : prv_fmt("certified (Arb, %zu box%s)", cr.boxes,
+                                          cr.boxes == 1 ? "" : "es");
         }
     } else if (cr.outcome == CERT_FAILED) {
         *done = 1;
