@@ -528,8 +528,22 @@ taylor_bound(step *S, const arf_t c, const arb_t r, arb_t M)
  * M >= |g| on the disk of radius r > w = max |h| (proofs/README.md,
  * "Touching inequalities").  This decides what no enclosure can: boxes
  * that touch the equality at c (sinc(t)^2 >= 1 - t^2/3 at t = 0). */
+static int taylor_try(step *S, const arf_struct *b);
+
+/* taylor_try on box b: 1 with the slack 0 (the equality at the
+ * expansion point) and the box counted in r->taylor. */
 static int
-taylor_box(step *S, const arf_struct *b)
+taylor_box(step *S, const arf_struct *b, double *slack, aniso_certify_result *r)
+{
+    if (!taylor_try(S, b))
+        return 0;
+    *slack = 0;
+    r->taylor++;
+    return 1;
+}
+
+static int
+taylor_try(step *S, const arf_struct *b)
 {
     const arf_struct *lo = b, *hi = b + 1;
     fmpq_poly_t g;
@@ -660,10 +674,9 @@ int_over_real(const step *S, const arf_struct *b)
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
-    size_t np = S->nparams, head = 0, tail = 0, cap = 64, k;
+    size_t np = S->nparams, head = 0, tail = 0, cap = 64, k, nreal = 0;
     arf_struct **q = NULL, *mid = NULL, *hull = NULL;
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0, excess = 0;
-    size_t nreal = 0;
     arb_ptr balls = NULL;
     int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0;
 
@@ -740,11 +753,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             goto done;
         }
         st = ANISO_SUCCESS;
-        if (cls == 0 && taylor_box(S, b)) {
-            cls = 1;
-            bw = 0;    /* the equality at the expansion point: slack 0 */
-            r->taylor++;
-        }
+        if (cls == 0)
+            cls = taylor_box(S, b, &bw, r);
         if (cls == 1) {
             if (S->kind == K_INEQUALITY ? bw < worst : bw > worst)
                 worst = bw;

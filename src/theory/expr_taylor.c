@@ -227,6 +227,42 @@ sfunc(sctx *X, const node *n, void *out, const sbind *sb)
     return st;
 }
 
+/* A defined function's call: its arguments' series bound to its
+ * parameters, then its body. */
+static int
+scall(sctx *X, const node *n, void *out, const sbind *sb)
+{
+    int st = ANISO_SUCCESS;
+    size_t i;
+    size_t m = n->nkids ? n->nkids : 1;
+    void **vals = calloc(m, sizeof *vals);
+    sbind *bs = calloc(m, sizeof *bs);
+    const sbind *top = sb;
+    if (!vals || !bs || !n->body) {
+        st = vals && bs ? snotsup(n, "a call") : ANISO_ENOMEM;
+    } else {
+        for (i = 0; i < n->nkids && !st; i++) {
+            if (!(vals[i] = snew(X))) {
+                st = ANISO_ENOMEM;
+                break;
+            }
+            st = ser(X, n->kids[i], vals[i], sb);
+            bs[i].slot = &n->args[i];
+            bs[i].val = vals[i];
+            bs[i].up = top;
+            top = &bs[i];
+        }
+        if (!st)
+            st = ser(X, n->body, out, top);
+    }
+    if (vals)
+        for (i = 0; i < n->nkids; i++)
+            sfree(X, vals[i]);
+    free(vals);
+    free(bs);
+    return st;
+}
+
 static int
 ser(sctx *X, const node *n, void *out, const sbind *sb)
 {
@@ -357,35 +393,9 @@ ser(sctx *X, const node *n, void *out, const sbind *sb)
     case N_FUNC:
         st = sfunc(X, n, out, sb);
         break;
-    case N_CALL: {
-        size_t m = n->nkids ? n->nkids : 1;
-        void **vals = calloc(m, sizeof *vals);
-        sbind *bs = calloc(m, sizeof *bs);
-        const sbind *top = sb;
-        if (!vals || !bs || !n->body) {
-            st = vals && bs ? snotsup(n, "a call") : ANISO_ENOMEM;
-        } else {
-            for (i = 0; i < n->nkids && !st; i++) {
-                if (!(vals[i] = snew(X))) {
-                    st = ANISO_ENOMEM;
-                    break;
-                }
-                st = ser(X, n->kids[i], vals[i], sb);
-                bs[i].slot = &n->args[i];
-                bs[i].val = vals[i];
-                bs[i].up = top;
-                top = &bs[i];
-            }
-            if (!st)
-                st = ser(X, n->body, out, top);
-        }
-        if (vals)
-            for (i = 0; i < n->nkids; i++)
-                sfree(X, vals[i]);
-        free(vals);
-        free(bs);
+    case N_CALL:
+        st = scall(X, n, out, sb);
         break;
-    }
     default:
         st = snotsup(n, n->name ? n->name : "the expression");
     }
