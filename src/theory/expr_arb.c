@@ -898,7 +898,10 @@ carve_low(intctx *I, acb_t lo, const acb_t hi, const mag_t tol, arb_t piece, slo
             arb_get_mag(t, piece);
             mag_mul_2exp_si(t, t, 2);
             if (mag_cmp(t, tol) <= 0) {
-                arb_add(acb_realref(lo), acb_realref(lo), e, p);
+                /* exactly (e is a power of 2): the next piece starts
+                 * where this one ends, at an exact point */
+                arf_add(arb_midref(acb_realref(lo)), arb_midref(acb_realref(lo)),
+                        arb_midref(e), ARF_PREC_EXACT, ARF_RND_DOWN);
                 done = 1;
             }
         }
