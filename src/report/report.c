@@ -132,9 +132,10 @@ aniso_rpt_record_run(rctx *c)
 }
 
 void
-aniso_report_options_default(aniso_report_options *o)
+aniso_report_options_init(aniso_report_options *o, uint64_t layout)
 {
     memset(o, 0, sizeof *o);
+    o->layout = layout;
     o->seed = 1;
 }
 
@@ -213,6 +214,78 @@ aniso_report_result_free(aniso_report_result *r)
     free(r->dir);
     free(r->index);
     free(r);
+}
+
+/* The accessors of the opaque result (report.h): a NULL r reads as an
+ * empty result, so a caller's error path needs no test. */
+const char *
+aniso_report_result_name(const aniso_report_result *r)
+{
+    return r ? r->name : "";
+}
+
+const char *
+aniso_report_result_dir(const aniso_report_result *r)
+{
+    return r && r->dir ? r->dir : "";
+}
+
+const char *
+aniso_report_result_index(const aniso_report_result *r)
+{
+    return r && r->index ? r->index : "";
+}
+
+size_t
+aniso_report_result_problems(const aniso_report_result *r)
+{
+    return r ? r->problems : 0;
+}
+
+const char *
+aniso_report_result_problem(const aniso_report_result *r, size_t i)
+{
+    return r && i < r->problems ? r->messages[i] : NULL;
+}
+
+size_t
+aniso_report_result_count(const aniso_report_result *r, aniso_verdict v)
+{
+    if (!r)
+        return 0;
+    switch (v) {
+    case ANISO_VERDICT_PASS: return r->pass;
+    case ANISO_VERDICT_FAIL: return r->fail;
+    case ANISO_VERDICT_INCONCLUSIVE: return r->inconclusive;
+    case ANISO_VERDICT_THEORY: return r->theory;
+    case ANISO_VERDICT_NOMODEL: return r->nomodel;
+    case ANISO_VERDICT_PREASYMPTOTIC: return r->preasymptotic;
+    }
+    return 0;
+}
+
+size_t
+aniso_report_result_verdicts(const aniso_report_result *r)
+{
+    return r ? r->verdicts : 0;
+}
+
+size_t
+aniso_report_result_findings(const aniso_report_result *r)
+{
+    return r ? r->findings : 0;
+}
+
+const char *
+aniso_report_result_summary(const aniso_report_result *r)
+{
+    return r ? r->summary : "";
+}
+
+double
+aniso_report_result_seconds(const aniso_report_result *r)
+{
+    return r ? r->seconds : 0.0;
 }
 
 static void
@@ -428,6 +501,8 @@ aniso_report_sampler(const char *spec, const char *dir, const aniso_report_optio
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!spec || !dir || !out)
         return aniso_error(ANISO_EINVAL, "report: missing argument");
     if (!aniso_report_folder_free_for(dir, spec, owner, sizeof owner))
@@ -491,6 +566,8 @@ aniso_report_input(const char *const *files, size_t count, const char *dir,
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!files || !count || !dir || !out)
         return aniso_error(ANISO_EINVAL, "report: give at least one point file");
     *out = NULL;
@@ -946,6 +1023,8 @@ aniso_report_many(const char *dir, const char *const *specs, size_t n,
         aniso_report_options_default(&def);
         o = &def;
     }
+    if (aniso_layout_check(o->layout, aniso_report_layout(), "report/report.h", "report"))
+        return ANISO_EINVAL;
     if (!dir || !results || !count)
         return aniso_error(ANISO_EINVAL, "report: missing argument");
     *results = NULL;
