@@ -838,16 +838,18 @@ aniso_model_variance(const aniso_model_cone *cones, size_t ncones,
 }
 
 int
-aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
-                       const aniso_model_spectrum *pf, unsigned d, double N, double *var,
-                       double *abserr)
+aniso_model_variance_d_eps(const aniso_model_cone *cones, size_t ncones,
+                           const aniso_model_spectrum *pf, unsigned d, double N, double epsrel,
+                           aniso_quad_workspace *w, double *var, double *abserr)
 {
     aniso_quad_options opt;
     aniso_quad_result r;
     mpfr_t n;
     int st;
+    if (!(epsrel > 0.0))
+        return aniso_error(ANISO_EINVAL, "aniso_model_variance_d_eps: epsrel must be > 0");
     aniso_quad_options_default(&opt);
-    opt.epsrel = 1e-12;
+    opt.epsrel = epsrel;
     /* One pass (no confirming pass at 1.5 times the bits): that pass only
      * compares rounding noise, and these integrands have none to speak
      * of.  They are positive (int |f| = |int f|, no cancellation), and
@@ -863,13 +865,21 @@ aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
     mpfr_set_d(n, N, MPFR_RNDN);
     if (!isfinite(N))
         mpfr_set_nan(n);
-    st = aniso_model_variance(cones, ncones, pf, d, n, &opt, NULL, &r);
+    st = aniso_model_variance(cones, ncones, pf, d, n, &opt, w, &r);
     *var = st ? NAN : aniso_quad_result_get_d(&r);
     if (abserr)
         *abserr = st ? NAN : aniso_quad_result_err_d(&r);
     mpfr_clear(n);
     aniso_quad_result_clear(&r);
     return st;
+}
+
+int
+aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
+                       const aniso_model_spectrum *pf, unsigned d, double N, double *var,
+                       double *abserr)
+{
+    return aniso_model_variance_d_eps(cones, ncones, pf, d, N, 1e-12, NULL, var, abserr);
 }
 
 double

@@ -134,6 +134,14 @@ int aniso_model_variance_d(const aniso_model_cone *cones, size_t ncones,
                            const aniso_model_spectrum *pf, unsigned d, double N, double *var,
                            double *abserr);
 
+/* aniso_model_variance_d to relative accuracy epsrel (> 0) instead of
+ * 1e-12, in workspace w (NULL: a temporary one; reusing one for a series
+ * of integrals keeps its nodes and Bessel zeros).  abserr may be NULL. */
+int aniso_model_variance_d_eps(const aniso_model_cone *cones, size_t ncones,
+                               const aniso_model_spectrum *pf, unsigned d, double N,
+                               double epsrel, aniso_quad_workspace *w, double *var,
+                               double *abserr);
+
 /* |S^(d-1)| = 2 pi^(d/2) / Gamma(d/2): 2 for d = 1, 2 pi for d = 2, 4 pi
  * for d = 3. */
 double aniso_model_sphere_area(unsigned d);

@@ -664,31 +664,6 @@ cholesky_solve(double *C, size_t m, double *y, size_t nrhs)
     return ANISO_SUCCESS;
 }
 
-/* One cone's model variance to 1e-8 relative, for the sensitivities:
- * they enter the covariance as changes of a few per cent per sd, so
- * aniso_model_variance_d's 1e-12 would buy nothing, and 1e-8 keeps MPFR
- * within one limb (the tolerance plus its 32 guard bits). */
-static int
-sensitivity_variance(const aniso_model_cone *cone, const aniso_model_spectrum *pf, unsigned d,
-                     double N, aniso_quad_workspace *w, double *var)
-{
-    aniso_quad_options opt;
-    aniso_quad_result r;
-    mpfr_t n;
-    int st;
-    aniso_quad_options_default(&opt);
-    opt.epsrel = 1e-8;
-    opt.confirm = 0;
-    aniso_quad_result_init(&r);
-    mpfr_init2(n, 64);
-    mpfr_set_d(n, N, MPFR_RNDN);
-    st = aniso_model_variance(cone, 1, pf, d, n, &opt, w, &r);
-    *var = st ? NAN : aniso_quad_result_get_d(&r);
-    mpfr_clear(n);
-    aniso_quad_result_clear(&r);
-    return st;
-}
-
 /* Direction k's own term of aniso_modelcheck_variance at N (0 when it
  * does not count): the model is a sum over directions, so a change to one
  * direction's parameters changes only its term. */
@@ -713,7 +688,10 @@ direction_part(const aniso_modelcheck_direction *dirs, size_t n, size_t k,
             return st;
         cone.profile = prof;
         cone.measure = dirs[k].measure > 0.0 ? dirs[k].measure : 1.0;
-        st = sensitivity_variance(&cone, pf, d, N, w, part);
+        /* 1e-8, not 1e-12: the sensitivities enter the covariance as
+         * changes of a few per cent per sd, and 1e-8 keeps MPFR within one
+         * limb (the tolerance plus its 32 guard bits). */
+        st = aniso_model_variance_d_eps(&cone, 1, pf, d, N, 1e-8, w, part, NULL);
         aniso_model_profile_free(prof);
         return st;
     }
