@@ -51,6 +51,12 @@ EXTRA_DIST += bench_nomodel.sh
 CLEANFILES += bench_nomodel
 bench_nomodel: $(srcdir)/bench_nomodel.sh
 	cp $(srcdir)/bench_nomodel.sh $@ && chmod +x $@
+# How often verify --budget and --sizes quick decide (a script, like bench_nomodel).
+SCRIPT_BENCHES += bench_budget
+EXTRA_DIST += bench_budget.sh
+CLEANFILES += bench_budget
+bench_budget: $(srcdir)/bench_budget.sh
+	cp $(srcdir)/bench_budget.sh $@ && chmod +x $@
 
 # The Python module against the CLI (needs the module: configure found
 # Python 3 and NumPy): a script, copied like bench_items.
