@@ -301,9 +301,16 @@ START_TEST(test_nomodel)
     c->model_applies = 0;
     snprintf(c->model_applies_note, sizeof c->model_applies_note, "model does not apply: "
              "variance / model from 0.2 (N = 16) to 9 (N = 4096) over 9 N");
+    c->realizations = 256;
+    c->n_lo = 16;
+    c->n_hi = 4096;
     aniso_verify_holm(&r, 1, 0.05, 0.1);
     ck_assert_int_eq(c->verdict, ANISO_VERDICT_NOMODEL);
     ck_assert_str_eq(aniso_verify_verdict_name(c->verdict), "NOMODEL");
+    /* The slope already rejects with R = 256 (a single test would need
+     * about 13 realisations: (0.059 / (0.45 / 1.645))^2 256), so no "to
+     * decide" of more of the same sweep: the model rule holds it. */
+    ck_assert(isnan(c->need_realizations) && isnan(c->need_n[0]));
     ck_assert(strncmp(c->reason, "model does not apply: variance / model", 38) == 0);
     ck_assert(strstr(c->reason, "REJECTS") != NULL);
     ck_assert(strstr(c->reason, "FAIL rule") != NULL);   /* the rejection is visible */

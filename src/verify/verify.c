@@ -141,6 +141,11 @@ decide_claim(aniso_verify_claim *c, int rejected, const aniso_verdict_rules *rul
     c->need_realizations = c->need_n[0] = c->need_n[1] = NAN;
     if (c->verdict != ANISO_VERDICT_PASS && c->verdict != ANISO_VERDICT_FAIL)
         aniso_verdict_needed(&e, &r, &c->need_realizations, c->need_n, need, sizeof need);
+    if (c->verdict != ANISO_VERDICT_INCONCLUSIVE && isfinite(c->need_realizations)
+        && c->need_realizations <= e.realizations)
+        /* The slope already decides (a NOMODEL, a THEORY): another rule holds
+         * the verdict, which more realisations of this sweep would not move. */
+        c->need_realizations = c->need_n[0] = c->need_n[1] = NAN;
     return c->verdict;
 }
 

@@ -219,7 +219,8 @@ typedef struct aniso_verify_claim {
     size_t realizations;         /* the sweep's realisations per N */
     /* Neither PASS nor FAIL: what would decide it (aniso_verdict_needed):
      * realisations over need_n (NaN: a longer sweep is what is needed; all
-     * NaN when decided or nothing is known). */
+     * NaN when decided, when nothing is known, or when a NOMODEL, THEORY or
+     * PREASYMPTOTIC already has the precision and another rule holds it). */
     double need_realizations, need_n[2];
     int look;                    /* aniso_verify_run: the look whose evidence decided
                                   * the verdict (1-based; 0: not run that way) */
