@@ -5,7 +5,7 @@
  *
  * For each (sampler, integrand) below and each size (quick: N = 16..1024,
  * R = 64; default: N = 16..4096, R = 256, verify's variance sweeps), SEEDS
- * independent seeds (1..SEEDS) each run one variance sweep (measurement
+ * independent seeds (1..SEEDS, see below) each run one variance sweep (measurement
  * only, no dual-form prediction) and the interval [slope_lo, slope_hi] is
  * checked against the true slope over the same N:
  *  - random: -1 exactly (the variance of random sampling is sigma^2 / N
@@ -20,6 +20,7 @@
  *
  * Usage: bench_coverage [SEEDS (200)] [SIZES: quick|default|both (both)]
  *                       [SAMPLER:INTEGRAND (all rows)]
+ * The seeds are FIRST..FIRST+SEEDS-1, FIRST from $COVERAGE_FIRST (1).
  * Prints a Markdown section; progress on standard error.
  */
 #include <math.h>
@@ -63,6 +64,10 @@ int
 main(int argc, char **argv)
 {
     size_t seeds = argc > 1 ? (size_t) strtoul(argv[1], NULL, 10) : 200;
+    /* COVERAGE_FIRST: the first seed, so that more seeds can be added to a
+     * row without rerunning the ones already counted. */
+    const char *first_env = getenv("COVERAGE_FIRST");
+    uint64_t first = first_env && *first_env ? strtoull(first_env, NULL, 10) : 1;
     const char *which = argc > 2 ? argv[2] : "both", *only = argc > 3 ? argv[3] : NULL;
     int qfirst = strcmp(which, "default") ? 1 : 0, qlast = strcmp(which, "quick") ? 0 : 1;
     double cpu0 = (double) clock() / CLOCKS_PER_SEC, t0 = aniso_numeric_seconds();
@@ -72,7 +77,7 @@ main(int argc, char **argv)
 
     bench_loadavg(load, sizeof load);
     printf("## Coverage of the slope interval\n\n");
-    printf("`bench_coverage %zu %s`: %zu independent seeds (1..%zu) per row, one variance\n"
+    printf("`bench_coverage %zu %s`: %zu independent seeds (%llu..%llu) per row, one variance\n"
            "sweep each (measurement only), 95 %% interval slope -+ t_{slope_nu} slope_se\n"
            "(slope_se the jackknife over realisations, src/verify/variance.h).  quick: N =\n"
            "16..1024, R = 64; default: N = 16..4096, R = 256 (verify's variance sweeps).\n"
@@ -80,7 +85,8 @@ main(int argc, char **argv)
            "of one independent reference sweep over the same N with 64 R realisations\n"
            "(seed 1000003).  sd/se: the slopes' sd over the seeds over the mean slope_se\n"
            "(1 when the SE is right); coverage sd = sqrt(0.95 0.05 / seeds).\n\n",
-           seeds, which, seeds, seeds);
+           seeds, which, seeds, (unsigned long long) first,
+           (unsigned long long) (first + seeds - 1));
     printf("| sampler | integrand | sizes | true slope | coverage | sd/se | mean se | "
            "mean nu | lack of fit |\n|---|---|---|---|---|---|---|---|---|\n");
     fflush(stdout);
@@ -117,7 +123,7 @@ main(int argc, char **argv)
                 truth = vr->fit.slope;
                 aniso_variance_result_free(vr);
             }
-            for (seed = 1; seed <= seeds; seed++) {
+            for (seed = first; seed < first + seeds; seed++) {
                 size_options(&vo, quick, R, seed);
                 if (aniso_variance_sweep(s, f, &vo, &vr))
                     return fail("variance sweep");
