@@ -88,5 +88,14 @@ run "$ANISO" report --sampler jitter --name "r${nl}$fake" --claim "disk${nl}$fak
     -o "$tmp/rep2" --tiny
 injected "report --name/--claim"; shown "report --name/--claim"
 
+## prove: a claim file whose name holds a newline; the table's columns are
+## as wide as the escaped name, so the step column starts where its header does
+printf 'identity two: 1 + 1 = 2\n' > "$tmp/x${nl}$fake.claim"
+run "$ANISO" prove "$tmp/x${nl}$fake.claim"
+injected "prove NAME"; shown "prove NAME"
+h=$(head -1 "$tmp/out" | awk '{ print index($0, "step") }')
+r=$(sed -n 2p "$tmp/out" | awk '{ print index($0, "two") }')
+[ "$h" -gt 0 ] && [ "$h" = "$r" ] && ok || bad "prove NAME: step column at $r, header at $h"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -112,8 +112,10 @@ print_table(const aniso_prove_table *t, int verbose)
     for (i = 0; i < n; i++) {
         const aniso_prove_row *r = aniso_prove_table_row(t, i);
         int l;
-        if ((l = (int) strlen(base_name(r->file))) > wf) wf = l;
-        if ((l = (int) strlen(r->step)) > ws) ws = l;
+        /* The widths of what is printed: a name with a control character
+         * is shown escaped, longer than its raw bytes. */
+        if ((l = (int) strlen(aniso_cli_shown(base_name(r->file)))) > wf) wf = l;
+        if ((l = (int) strlen(aniso_cli_shown(r->step))) > ws) ws = l;
         if ((l = (int) strlen(r->method)) > wm) wm = l;
         if ((l = (int) strlen(r->measured)) > wme) wme = l;
         if ((l = (int) strlen(r->expected)) > we) we = l;
