@@ -100,7 +100,7 @@ main(int argc, char **argv)
             aniso_variance_result *vr = NULL;
             long dir[2] = { 1, 0 };
             double truth, sum = 0, sum2 = 0, sse = 0, snu = 0;
-            size_t covered = 0, lof = 0, k;
+            size_t covered = 0, lof = 0, covered_lof = 0, k;
             uint64_t seed;
             char name[64];
 
@@ -133,6 +133,8 @@ main(int argc, char **argv)
                 snu += vr->fit.slope_nu;
                 covered += vr->fit.slope_lo <= truth && truth <= vr->fit.slope_hi;
                 lof += vr->fit.lack_of_fit;
+                covered_lof += vr->fit.lack_of_fit && vr->fit.slope_lo <= truth
+                               && truth <= vr->fit.slope_hi;
                 aniso_variance_result_free(vr);
             }
             k = seeds;
@@ -145,6 +147,11 @@ main(int argc, char **argv)
                        sd / (sse / (double) k), sse / (double) k, snu / (double) k, lof, k);
                 fflush(stdout);
             }
+            /* Where the misses are: the widened intervals of the sweeps whose
+             * lack of fit fired against the others (the widening's effect). */
+            fprintf(stderr, "bench_coverage: %s %s %s: covered %zu/%zu without lack of fit, "
+                    "%zu/%zu with it\n", rows[i].sampler, rows[i].integrand,
+                    quick ? "quick" : "default", covered - covered_lof, k - lof, covered_lof, lof);
             fprintf(stderr, "bench_coverage: %s %s %s done, %.0f s\n", rows[i].sampler,
                     rows[i].integrand, quick ? "quick" : "default", aniso_numeric_seconds() - t0);
             aniso_sampler_free(s);
