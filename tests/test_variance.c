@@ -357,8 +357,10 @@ END_TEST
 START_TEST(test_slope_lack_of_fit_widens)
 {
     /* v = N^-1.5 ln N is not a power law: with weights from nu = 10^5 the
-     * curvature gives chi2_red >> 1 and the interval is widened by its
-     * square root. */
+     * curvature gives chi2_red >> 1.  The fit's own interval is the
+     * slope's (the known weights' 1/sqrt(sxx), not widened); the
+     * conservative one a verdict reads is widened by sqrt(chi2_red), with
+     * n - 2 = 6 dof. */
     double n[8], v[8], dof[8];
     aniso_variance_fit fit;
     int i;
@@ -377,7 +379,24 @@ START_TEST(test_slope_lack_of_fit_widens)
             xbar += log(n[i]) / 8.0;
         for (i = 0; i < 8; i++)
             sxx += 0.5 * dof[i] * (log(n[i]) - xbar) * (log(n[i]) - xbar);
-        ck_assert(fabs(fit.slope_se - sqrt(fit.chi2_red / sxx)) < 1e-9 * fit.slope_se);
+        double se, nu, ci[2];
+        ck_assert(fabs(fit.slope_se - sqrt(1.0 / sxx)) < 1e-9 * fit.slope_se);
+        ck_assert_int_eq(aniso_variance_fit_conservative(&fit, &se, &nu, ci), 1);
+        ck_assert(fabs(se - sqrt(fit.chi2_red / sxx)) < 1e-9 * se);
+        ck_assert(nu == 6.0);
+        /* t_6 at 97.5 % is 2.4469 */
+        ck_assert(fabs((ci[1] - ci[0]) / (2.0 * se) - 2.4469) < 1e-3);
+    }
+    {
+        /* A line (v = N^-1.5 exactly): no lack of fit, the same interval. */
+        double se, nu, ci[2];
+        for (i = 0; i < 8; i++)
+            v[i] = pow(n[i], -1.5);
+        ck_assert_int_eq(aniso_variance_fit_slope(n, v, dof, 8, 0.95, &fit), 0);
+        ck_assert(!fit.lack_of_fit);
+        ck_assert_int_eq(aniso_variance_fit_conservative(&fit, &se, &nu, ci), 0);
+        ck_assert(se == fit.slope_se && nu == fit.slope_nu);
+        ck_assert(ci[0] == fit.slope_lo && ci[1] == fit.slope_hi);
     }
 }
 END_TEST

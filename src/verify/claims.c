@@ -569,17 +569,20 @@ claim_slopes(const aniso_variance_result *vr, aniso_verify_claim *cl)
     double upper_lo = sqrt(vr->fit.n_min * vr->fit.n_max);
     aniso_variance_fit f;
     size_t i, used = 0;
+    double ci[2];
     cl->slope = vr->fit.slope;
-    cl->slope_ci[0] = vr->fit.slope_lo;
-    cl->slope_ci[1] = vr->fit.slope_hi;
-    cl->slope_se = vr->fit.slope_se;
-    cl->slope_nu = fit_nu(&vr->fit);
+    /* The verdicts read the slope as the rate: under lack of fit its
+     * interval is the widened one (variance.h). */
+    aniso_variance_fit_conservative(&vr->fit, &cl->slope_se, &cl->slope_nu, cl->slope_ci);
+    if (!(isfinite(cl->slope_nu) && cl->slope_nu > 0.0))
+        cl->slope_nu = fit_nu(&vr->fit);
     cl->slope_upper = cl->slope_upper_se = cl->slope_upper_nu = NAN;
     cl->upper_n[0] = cl->upper_n[1] = NAN;
     if (aniso_variance_refit(vr, 0, upper_lo, vr->fit.n_max, &f) == 0 && f.points_used >= 3) {
         cl->slope_upper = f.slope;
-        cl->slope_upper_se = f.slope_se;
-        cl->slope_upper_nu = fit_nu(&f);
+        aniso_variance_fit_conservative(&f, &cl->slope_upper_se, &cl->slope_upper_nu, ci);
+        if (!(isfinite(cl->slope_upper_nu) && cl->slope_upper_nu > 0.0))
+            cl->slope_upper_nu = fit_nu(&f);
         cl->upper_n[0] = f.n_min;
         cl->upper_n[1] = f.n_max;
     }
@@ -812,9 +815,9 @@ claim_model(const claims_ctx *x, size_t c, aniso_variance_result *vr, aniso_veri
         cl->common_n[1] = (double) d0->n[k0 + used - 1];
         if (aniso_variance_refit(vr, 0, cl->common_n[0], cl->common_n[1], &common) == 0
             && common.points_used >= 2) {
+            double se, nu;
             cl->slope_common = common.slope;
-            cl->slope_common_ci[0] = common.slope_lo;
-            cl->slope_common_ci[1] = common.slope_hi;
+            aniso_variance_fit_conservative(&common, &se, &nu, cl->slope_common_ci);
         }
     }
     cl->model_disagrees = isfinite(cl->model_slope_common) && isfinite(cl->expected_slope)

@@ -54,8 +54,10 @@
  * slope_nu is the Satterthwaite dof of that variance from the kurtosis of
  * the pseudo-deviations (both directions), and the interval is slope +-
  * t_{slope_nu} slope_se: one quantile family, so a p-value is computed
- * from slope_se and slope_nu alone.  When lack_of_fit is set the error is scaled by sqrt(chi^2/(n - 2))
- * and slope_nu is at most n - 2.  Without estimates (the predicted
+ * from slope_se and slope_nu alone, whatever the lack of fit: the
+ * jackknife's target is the same fit to the true variances, curved or not,
+ * so the interval is not widened (verify decides on a widened one,
+ * aniso_variance_fit_conservative).  Without estimates (the predicted
  * variance, aniso_variance_fit_slope) the weights are taken as known:
  * slope_se = 1/sqrt(sum w (x - xbar)^2), slope_nu by Satterthwaite over
  * the points' dof.  Without intervals (deterministic sampler, no shift)
@@ -322,6 +324,15 @@ int aniso_variance_fit_slope_estimates(const double *n, const double *est, size_
                                        const size_t *R, size_t count, int no_shift,
                                        double reference, double confidence,
                                        aniso_variance_fit *fit);
+
+/* The interval a verdict reads as the rate's: f's own (se, nu, ci =
+ * slope -+ t_nu se at f->confidence) when ln v is a line; under lack of
+ * fit (lack_of_fit and chi2_red > 1) se widened by sqrt(chi2_red) and nu
+ * at most points_used - 2, the scatter about the line counted as error.
+ * Returns 1 when it widened, 0 otherwise; ci is NaN with fewer than 3
+ * points. */
+int aniso_variance_fit_conservative(const aniso_variance_fit *f, double *se, double *nu,
+                                    double ci[2]);
 
 /* Refit the measured (which = 0) or predicted (which = 1) variance of a
  * result over n_min <= N <= n_max (the measured one with the jackknife

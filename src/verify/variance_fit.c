@@ -241,13 +241,10 @@ fit_points(const fit_point *pt, size_t count, double confidence, aniso_variance_
     }
     if (st)
         goto out;
-    if (fit->lack_of_fit && fit->chi2_red > 1.0) {
-        /* ln v is not a line: the slope is still the best line's, but the
-         * interval is widened by the scatter about it, with its dof. */
-        se2 *= fit->chi2_red;
-        if (nu > (double) (m - 2))
-            nu = (double) (m - 2);
-    }
+    /* No widening for lack of fit here: the jackknife is the slope's error
+     * whatever the curve (its target is the same fit to the true
+     * variances), so this interval keeps its 95 %; verify decides on the
+     * conservative one (aniso_variance_fit_conservative). */
     fit->slope_se = sqrt(se2);
     fit->slope_nu = nu;
     if (m >= 3 && isfinite(fit->slope_se)) {
@@ -360,4 +357,28 @@ aniso_variance_refit(const aniso_variance_result *r, int which, double n_min, do
                      aniso_variance_fit *fit)
 {
     return refit_points(r, which, n_min, n_max, fit);
+}
+
+int
+aniso_variance_fit_conservative(const aniso_variance_fit *f, double *se, double *nu,
+                                double ci[2])
+{
+    double s = f->slope_se, n = f->slope_nu;
+    if (f->lack_of_fit && f->chi2_red > 1.0) {
+        /* ln v is not a line: the slope is still the best line's, but a
+         * verdict reads it as the rate, so the scatter about the line is
+         * counted as error, with its dof. */
+        s *= sqrt(f->chi2_red);
+        if (f->points_used >= 2 && n > (double) f->points_used - 2.0)
+            n = (double) f->points_used - 2.0;
+    }
+    *se = s;
+    *nu = n;
+    ci[0] = ci[1] = NAN;
+    if (f->points_used >= 3 && isfinite(s)) {
+        double q = slope_quantile(f->confidence, n);
+        ci[0] = f->slope - q * s;
+        ci[1] = f->slope + q * s;
+    }
+    return f->lack_of_fit && f->chi2_red > 1.0;
 }
