@@ -528,22 +528,72 @@ taylor_bound(step *S, const arf_t c, const arb_t r, arb_t M)
  * M >= |g| on the disk of radius r > w = max |h| (proofs/README.md,
  * "Touching inequalities").  This decides what no enclosure can: boxes
  * that touch the equality at c (sinc(t)^2 >= 1 - t^2/3 at t = 0). */
-static int taylor_try(step *S, const arf_struct *b);
+static int taylor_try(step *S, const arf_struct *b, arf_t badc, int *baddir);
+
+static int enclose_sides(claimfile *cf, step *S, arb_ptr balls, int *cls, double *worst,
+                         double *excess);
+
+/* The exact expansion at c showed a leading term q_m h^m < 0 for h on the
+ * side dir of c inside box b: g < 0 at c + dir h for every small enough
+ * h > 0 (g(c + h) = q_m h^m (1 + O(h))), so a counterexample exists in
+ * the box.  It is looked for at h = w 2^-j (w: the box's extent on that
+ * side) and certified by the point enclosure, as any counterexample: 1
+ * with the point in pt, else 0.  (1 + 1.0000000001 t <= exp(t) fails
+ * only for t < 2e-10: no midpoint of a bisection reaches it.) */
+static int
+taylor_counterexample(claimfile *cf, step *S, const arf_struct *b, const arf_t c, int dir,
+                      arf_struct *pt)
+{
+    arb_t ball;
+    arf_t w;
+    double bw, ex;
+    int cls = 0, j;
+    arb_init(ball);
+    arf_init(w);
+    if (dir > 0)
+        arf_sub(w, b + 1, c, ARF_PREC_EXACT, ARF_RND_DOWN);
+    else
+        arf_sub(w, c, b, ARF_PREC_EXACT, ARF_RND_DOWN);
+    for (j = 1; j <= 4 * (int) S->prec && cls != -1 && arf_sgn(w) > 0; j++) {
+        arf_mul_2exp_si(w, w, -1);
+        if (dir > 0)
+            arf_add(pt, c, w, ARF_PREC_EXACT, ARF_RND_DOWN);
+        else
+            arf_sub(pt, c, w, ARF_PREC_EXACT, ARF_RND_DOWN);
+        arb_set_arf(ball, pt);
+        cls = 0;
+        if (enclose_sides(cf, S, ball, &cls, &bw, &ex))
+            cls = 0;
+    }
+    arb_clear(ball);
+    arf_clear(w);
+    return cls == -1;
+}
 
 /* taylor_try on box b: 1 with the slack 0 (the equality at the
- * expansion point) and the box counted in r->taylor. */
+ * expansion point) and the box counted in r->taylor; -1 with a certified
+ * counterexample in pt when the expansion shows the claim false near its
+ * point (at most 4 such searches per step: each box touching the point
+ * would repeat it). */
 static int
-taylor_box(step *S, const arf_struct *b, double *slack, aniso_certify_result *r)
+taylor_box(claimfile *cf, step *S, const arf_struct *b, double *slack, aniso_certify_result *r,
+           arf_struct *pt, int *searches)
 {
-    if (!taylor_try(S, b))
-        return 0;
-    *slack = 0;
-    r->taylor++;
-    return 1;
+    arf_t badc;
+    int dir = 0, res;
+    arf_init(badc);
+    res = taylor_try(S, b, badc, &dir);
+    if (res) {
+        *slack = 0;
+        r->taylor++;
+    } else if (dir && (*searches)++ < 4 && taylor_counterexample(cf, S, b, badc, dir, pt))
+        res = -1;
+    arf_clear(badc);
+    return res;
 }
 
 static int
-taylor_try(step *S, const arf_struct *b)
+taylor_try(step *S, const arf_struct *b, arf_t badc, int *baddir)
 {
     const arf_struct *lo = b, *hi = b + 1;
     fmpq_poly_t g;
@@ -552,7 +602,8 @@ taylor_try(step *S, const arf_struct *b)
     arb_t w, t, u, r, M, B;
     slong valid, m, k, K;
     int tryi, ok = 0, sgn;
-    if (S->kind != K_INEQUALITY || S->nparams != 1 || S->cmp == CMP_LT || S->cmp == CMP_GT)
+    int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
+    if (S->kind != K_INEQUALITY || S->nparams != 1)
         return 0;
     fmpq_poly_init(g);
     fmpq_init(c);
@@ -591,11 +642,23 @@ taylor_try(step *S, const arf_struct *b)
         }
         if (m >= valid - 1)
             continue;
+        /* q_m h^m < 0 on a side of c inside the box: the claim fails
+         * near c (the caller looks for the counterexample) */
+        if (!*baddir) {
+            int side;
+            for (side = 1; side >= -1; side -= 2)
+                if ((side > 0 ? arf_cmp(hi, cc) > 0 : arf_cmp(lo, cc) < 0)
+                    && fmpq_sgn(q) * (m % 2 == 1 ? side : 1) < 0) {
+                    *baddir = side;
+                    arf_set(badc, cc);
+                    break;
+                }
+        }
         /* q_m h^m >= 0 on the box */
         sgn = fmpq_sgn(q);
         if (m % 2 == 1)
             sgn *= arf_cmp(lo, cc) >= 0 ? 1 : arf_cmp(hi, cc) <= 0 ? -1 : 0;
-        if (sgn <= 0)
+        if (sgn <= 0 || strict)
             continue;
         /* w = max(|lo - c|, |hi - c|) */
         arb_set_arf(t, lo);
@@ -678,7 +741,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     arf_struct **q = NULL, *mid = NULL, *hull = NULL;
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0, excess = 0;
     arb_ptr balls = NULL;
-    int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0;
+    int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0, searches = 0;
 
     memset(r, 0, sizeof *r);
     r->outcome = CERT_UNDECIDED;
@@ -753,8 +816,13 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             goto done;
         }
         st = ANISO_SUCCESS;
-        if (cls == 0)
-            cls = taylor_box(S, b, &bw, r);
+        if (cls == 0 && (cls = taylor_box(cf, S, b, &bw, r, mid, &searches)) == -1) {
+            r->outcome = CERT_FAILED;
+            r->point = point_text(S, mid);
+            r->why = confirm_mpfr(cf, S, mid);
+            box_free(b, np);
+            goto done;
+        }
         if (cls == 1) {
             if (S->kind == K_INEQUALITY ? bw < worst : bw > worst)
                 worst = bw;
