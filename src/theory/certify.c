@@ -22,6 +22,7 @@
 
 #include "../core/error.h"
 #include "certify.h"
+#include "expr_poly.h"
 
 typedef struct {
     claimfile *cf;
@@ -87,6 +88,57 @@ try_monomial(claimfile *cf, step *S, const arf_struct *b, double *relerr)
             return 0;
     return aniso_expr_monomial_identity(S->lhs, S->rhs, (slong) S->prec, lookup, param_index,
                                         &L, S->tol, relerr);
+}
+
+static const aniso_expr *
+let_expr(const char *name, void *data)
+{
+    claimfile *cf = data;
+    size_t k;
+    for (k = 0; k < cf->nlets; k++)
+        if (strcmp(cf->lets[k].name, name) == 0)
+            return cf->lets[k].expr;
+    return NULL;
+}
+
+/* An inequality of polynomials and max / min of parameters, shown by
+ * exact expansion in each ordering of the max / min arguments (the big-O
+ * sum bounds: equality along p = q, where no enclosure decides a box);
+ * b: the initial box, whose lower ends are the parameters' lower bounds.
+ * 1 and *ncases when certified, 0 when not (nothing concluded). */
+static int
+try_polycases(claimfile *cf, step *S, const arf_struct *b, size_t *ncases)
+{
+    const char **names;
+    fmpq *lo;
+    size_t k;
+    int ok = 0;
+    if (S->kind != K_INEQUALITY || S->nparams == 0)
+        return 0;
+    names = malloc(S->nparams * sizeof *names);
+    lo = _fmpq_vec_init((slong) S->nparams);
+    if (names) {
+        for (k = 0; k < S->nparams; k++) {
+            fmpz_t m;
+            slong e;
+            names[k] = S->params[k].var;
+            fmpz_init(m);
+            arf_get_fmpz_2exp(m, &e, b + 2 * k);   /* exact: the lower end is m 2^e */
+            fmpq_set_fmpz_frac(lo + k, m, (fmpz_t) { 1 });
+            if (e >= 0)
+                fmpq_mul_2exp(lo + k, lo + k, (ulong) e);
+            else
+                fmpq_div_2exp(lo + k, lo + k, (ulong) -e);
+            fmpz_clear(m);
+        }
+        ok = aniso_expr_poly_inequality(S->cmp <= CMP_LT ? S->lhs : S->rhs,
+                                        S->cmp <= CMP_LT ? S->rhs : S->lhs,
+                                        S->cmp == CMP_LT || S->cmp == CMP_GT, S->nparams,
+                                        names, lo, let_expr, cf, ncases) == ANISO_SUCCESS;
+    }
+    free(names);
+    _fmpq_vec_clear(lo, (slong) S->nparams);
+    return ok;
 }
 
 /* +1: the step holds for every value in the balls; -1: it fails for every
@@ -774,6 +826,11 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     if (try_monomial(cf, S, q[0], &worst)) {
         r->outcome = CERT_PROVED;
         r->symbolic = 1;
+        goto done;
+    }
+    if (try_polycases(cf, S, q[0], &r->cases)) {
+        r->outcome = CERT_PROVED;
+        worst = 0;   /* a lower bound of the slack: equality may be reached */
         goto done;
     }
     while (head < tail) {

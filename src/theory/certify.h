@@ -99,6 +99,7 @@ typedef struct {
                          * of the boxes left ("x in [a, b], ...") */
     char *why;          /* FAILED / NOTSUP: what was found */
     int symbolic;       /* PROVED by the monomial normal form, no boxes */
+    size_t cases;       /* PROVED by exact polynomials in this many cases (expr_poly.c) */
 } aniso_certify_result;
 
 /* Certify step S of cf (identity or inequality, parameters bound through

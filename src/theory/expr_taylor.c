@@ -23,6 +23,7 @@
 
 #include "../core/error.h"
 #include "expr_arb_impl.h"
+#include "expr_poly.h"
 #include <acb.h>
 #include <flint/fmpq_poly.h>
 
@@ -47,49 +48,6 @@ static int
 snotsup(const node *n, const char *what)
 {
     return aniso_error(ANISO_ENOTSUP, "column %zu: %s has no Taylor series here", n->col, what);
-}
-
-/* The decimal text of a number as a rational: digits, a point, an
- * exponent. */
-static int
-num_fmpq(const char *s, fmpq_t q)
-{
-    fmpz_t m, t;
-    long frac = 0, ex = 0;
-    int seen = 0, dot = 0;
-    fmpz_init(m);
-    fmpz_init(t);
-    for (; *s; s++) {
-        if (isdigit((unsigned char) *s)) {
-            fmpz_mul_ui(m, m, 10);
-            fmpz_add_ui(m, m, (ulong) (*s - '0'));
-            frac += dot;
-            seen = 1;
-        } else if (*s == '.' && !dot)
-            dot = 1;
-        else
-            break;
-    }
-    if (*s == 'e' || *s == 'E') {
-        char *end;
-        ex = strtol(s + 1, &end, 10);
-        s = end;
-    }
-    if (!seen || *s || ex > 4000 || ex < -4000) {
-        fmpz_clear(m);
-        fmpz_clear(t);
-        return 0;
-    }
-    ex -= frac;
-    fmpz_ui_pow_ui(t, 10, (ulong) (ex < 0 ? -ex : ex));
-    if (ex >= 0) {
-        fmpz_mul(m, m, t);
-        fmpz_one(t);
-    }
-    fmpq_set_fmpz_frac(q, m, t);
-    fmpz_clear(m);
-    fmpz_clear(t);
-    return 1;
 }
 
 static int ser(sctx *X, const node *n, void *out, const sbind *sb);
@@ -286,7 +244,7 @@ ser(sctx *X, const node *n, void *out, const sbind *sb)
         } else {
             fmpq_t q;
             fmpq_init(q);
-            if (!num_fmpq(n->name, q))
+            if (!aniso_expr_num_fmpq(n->name, q))
                 st = snotsup(n, "the number");
             else {
                 fmpq_poly_zero(QP(out));

@@ -1105,6 +1105,13 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
                               "the same rational exponents (every parameter > 0 on the box), "
                               "the constants enclosed in Arb (%ld bits)", (long) S->prec);
             v->kind = prv_fmt("certified (monomial identity)");
+        } else if (cr.cases) {
+            v->note = prv_fmt("certified exactly: in each of the %zu orderings of the max / min "
+                              "arguments, RHS - LHS expanded in the parameters' slacks above "
+                              "their lower ends (all >= 0) has no negative coefficient",
+                              cr.cases);
+            v->kind = prv_fmt("certified (exact polynomial, %zu case%s)", cr.cases,
+                              cr.cases == 1 ? "" : "s");
         } else {
             v->note = prv_fmt("certified: ball enclosures (Arb, %ld bits) on %zu box%s%s",
                               (long) S->prec, cr.boxes, cr.boxes == 1 ? "" : "es",
