@@ -18,6 +18,7 @@
 #include "certify.h"
 #include "expr_arbcache.h"
 #include "expr_arb_impl.h"
+#include "expr_bj2int.h"
 #include <acb_calc.h>
 #include <acb_hypgeom.h>
 
@@ -25,6 +26,8 @@
 
 static int aev(actx *C, const node *n, arb_t out, const abind *b);
 static int aev_int(actx *C, const node *n, arb_t out, const abind *b);
+static int is_inf_node(const node *n);
+static int inf_sign(const node *n);
 
 static int
 anotsup(const node *n, const char *what)
@@ -148,7 +151,23 @@ aev_func(actx *C, const node *n, arb_t y, const abind *b)
         } else
             arb_hypgeom_bessel_y(y, a, c, p);
         break;
-    case F_BESSELJZERO: case F_BJ2INT:
+    case F_BJ2INT: {
+        arb_t lo, hi;
+        int binf = is_inf_node(n->kids[3]);
+        arb_init(lo);
+        arb_init(hi);
+        if (!(st = aev(C, n->kids[0], a, b)) && !(st = aev(C, n->kids[1], c, b))
+            && !(st = aev(C, n->kids[2], lo, b)) && !(binf && inf_sign(n->kids[3]) < 0
+                                                      ? (st = anotsup(n, "besselj2int to -inf"))
+                                                      : !binf && (st = aev(C, n->kids[3], hi, b)))
+            && !(st = aget_long(n, a, -ANISO_EXPR_MAX_BESSEL_ORDER, ANISO_EXPR_MAX_BESSEL_ORDER,
+                                "a Bessel function of a non-integer order", &k)))
+            st = aniso_bj2int_enclose(y, k, c, lo, hi, binf, p);
+        arb_clear(lo);
+        arb_clear(hi);
+        break;
+    }
+    case F_BESSELJZERO:
         st = anotsup(n, n->name);
         break;
     default:
@@ -1266,12 +1285,13 @@ enclosable(const node *n, int depth)
     if (depth > 400)
         return 0;
     if (n->type == N_INF || (n->type == N_CFUNC && !(n->cf && n->cf->ballfn))
-        || (n->type == N_FUNC && (n->fid == F_BJ2INT || n->fid == F_BESSELJZERO)))
+        || (n->type == N_FUNC && n->fid == F_BESSELJZERO))
         return 0;
     if (n->type == N_CALL && n->body && !enclosable(n->body, depth + 1))
         return 0;
     for (i = 0; i < n->nkids; i++)
         if (!(n->type == N_INT && (i == 2 || i == 3) && is_inf_node(n->kids[i]))
+            && !(n->type == N_FUNC && n->fid == F_BJ2INT && i == 3 && is_inf_node(n->kids[i]))
             && !enclosable(n->kids[i], depth + 1))
             return 0;
     return 1;
