@@ -23,6 +23,7 @@
 #include "../core/error.h"
 #include "certify.h"
 #include "expr_poly.h"
+#include "certify_search.h"
 
 typedef struct {
     claimfile *cf;
@@ -235,6 +236,30 @@ enclose_sides(claimfile *cf, step *S, arb_ptr balls, int *cls, double *worst, do
         *cls = classify(S, l, r, prec, worst, excess);
     arb_clear(l);
     arb_clear(r);
+    return st;
+}
+
+int
+aniso_certify_slack_at(claimfile *cf, step *S, arf_srcptr pt, arb_t d)
+{
+    arb_ptr balls = _arb_vec_init((slong) S->nparams + 1);
+    lookup_ctx L = { cf, S, balls, 0 };
+    arb_t l;
+    size_t k;
+    int st;
+    arb_init(l);
+    for (k = 0; k < S->nparams; k++)
+        arb_set_arf(balls + k, pt + k);
+    st = aniso_expr_enclose_cached(S->lhs, l, (slong) S->prec, lookup, &L, cf->arbcache);
+    if (!st)
+        st = aniso_expr_enclose_cached(S->rhs, d, (slong) S->prec, lookup, &L, cf->arbcache);
+    if (!st) {
+        arb_sub(d, d, l, (slong) S->prec);
+        if (S->cmp > CMP_LT)
+            arb_neg(d, d);
+    }
+    arb_clear(l);
+    _arb_vec_clear(balls, (slong) S->nparams + 1);
     return st;
 }
 
@@ -921,6 +946,13 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         }
         if ((st = queue_split(S, &q, &head, &tail, &cap, b, mid, sd)))
             goto done;
+    }
+    if (r->outcome == CERT_UNDECIDED && tail > head
+        && aniso_certify_search(cf, S, q + head, tail - head, deadline, mid)) {
+        /* the undecided boxes hold a sliver where the claim fails */
+        r->outcome = CERT_FAILED;
+        r->point = point_text(S, mid);
+        r->why = confirm_mpfr(cf, S, mid);
     }
     if (r->outcome == CERT_UNDECIDED) {
         r->left += tail - head;
