@@ -39,7 +39,7 @@ done
 
 # --- JSON ----------------------------------------------------------------------
 expect 0 "prove --json" "$ANISO" prove --json "$PROOFS/bigO-sum.claim"
-grep -q '"failed": 0' "$tmp/out" && grep -q '"method": "inequality"' "$tmp/out" && ok \
+grep -q '"failed": 0' "$tmp/out" && grep -q '"method": "inequality, certified"' "$tmp/out" && ok \
     || bad "prove --json lacks failed/method fields"
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["steps"]' \
