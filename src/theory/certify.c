@@ -811,6 +811,39 @@ int_over_real(const step *S, const arf_struct *b)
     return NULL;
 }
 
+/* What is decided before any bisection, on the initial box b (set here,
+ * with the widths w0): 1 when r->outcome is final (no enclosure of the
+ * ranges or of int() over a real range: NOTSUP; a monomial identity or
+ * an exact polynomial inequality: PROVED), else 0. */
+static int
+decided_at_once(claimfile *cf, step *S, arf_struct *b, double *w0, aniso_certify_result *r,
+                double *worst)
+{
+    if (initial_box(cf, S, b, w0)) {
+        r->outcome = CERT_NOTSUP;
+        r->why = strdup(aniso_error_message());
+    } else if ((r->why = int_over_real(S, b)))
+        r->outcome = CERT_NOTSUP;
+    else if (try_monomial(cf, S, b, worst)) {
+        r->outcome = CERT_PROVED;
+        r->symbolic = 1;
+    } else if (try_polycases(cf, S, b, &r->cases)) {
+        r->outcome = CERT_PROVED;
+        *worst = 0;   /* a lower bound of the slack: equality may be reached */
+    } else
+        return 0;
+    return 1;
+}
+
+/* A certified counterexample at pt: r says where and what MPFR finds. */
+static void
+set_failed(claimfile *cf, step *S, arf_srcptr pt, aniso_certify_result *r)
+{
+    r->outcome = CERT_FAILED;
+    r->point = point_text(S, pt);
+    r->why = confirm_mpfr(cf, S, pt);
+}
+
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
@@ -838,26 +871,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     }
     for (k = 0; k < np; k++)
         nreal += S->params[k].mode != R_INT;
-    if ((st = initial_box(cf, S, q[0], w0))) {
-        r->outcome = CERT_NOTSUP;
-        r->why = strdup(aniso_error_message());
-        st = ANISO_SUCCESS;
+    if (decided_at_once(cf, S, q[0], w0, r, &worst))
         goto done;
-    }
-    if ((r->why = int_over_real(S, q[0]))) {
-        r->outcome = CERT_NOTSUP;
-        goto done;
-    }
-    if (try_monomial(cf, S, q[0], &worst)) {
-        r->outcome = CERT_PROVED;
-        r->symbolic = 1;
-        goto done;
-    }
-    if (try_polycases(cf, S, q[0], &r->cases)) {
-        r->outcome = CERT_PROVED;
-        worst = 0;   /* a lower bound of the slack: equality may be reached */
-        goto done;
-    }
     while (head < tail) {
         arf_struct *b = q[head];
         int cls = 0;
@@ -899,9 +914,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         }
         st = ANISO_SUCCESS;
         if (cls == 0 && (cls = taylor_box(cf, S, b, &bw, r, mid, &searches)) == -1) {
-            r->outcome = CERT_FAILED;
-            r->point = point_text(S, mid);
-            r->why = confirm_mpfr(cf, S, mid);
+            set_failed(cf, S, mid, r);
             box_free(b, np);
             goto done;
         }
@@ -930,9 +943,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         }
         st = ANISO_SUCCESS;
         if (cls == -1) {
-            r->outcome = CERT_FAILED;
-            r->point = point_text(S, mid);
-            r->why = confirm_mpfr(cf, S, mid);
+            set_failed(cf, S, mid, r);
             box_free(b, np);
             goto done;
         }
@@ -948,12 +959,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             goto done;
     }
     if (r->outcome == CERT_UNDECIDED && tail > head
-        && aniso_certify_search(cf, S, q + head, tail - head, deadline, mid)) {
-        /* the undecided boxes hold a sliver where the claim fails */
-        r->outcome = CERT_FAILED;
-        r->point = point_text(S, mid);
-        r->why = confirm_mpfr(cf, S, mid);
-    }
+        && aniso_certify_search(cf, S, q + head, tail - head, deadline, mid))
+        set_failed(cf, S, mid, r);   /* the undecided boxes hold a sliver where it fails */
     if (r->outcome == CERT_UNDECIDED) {
         r->left += tail - head;
         if (r->left == 0)
