@@ -31,6 +31,7 @@ typedef struct {
     step *S;
     arf_struct *pt;
     double deadline;
+    size_t evals, limit;   /* point enclosures made, and allowed */
     int found;
     arb_t d;
 } sctx;
@@ -45,6 +46,11 @@ slack(sctx *X, arf_t v)
         arf_pos_inf(v);   /* found: X->pt stays at the counterexample */
         return;
     }
+    if (X->evals >= X->limit) {
+        arf_pos_inf(v);   /* out of budget: stopped() ends the loops */
+        return;
+    }
+    X->evals++;
     if (aniso_certify_slack_at(X->cf, X->S, X->pt, X->d) || !arb_is_finite(X->d)) {
         arf_pos_inf(v);
         return;
@@ -95,7 +101,8 @@ coord_at(sctx *X, const arf_struct *b, size_t k, const arf_t u)
 static int
 out_of_time(const sctx *X)
 {
-    return X->deadline > 0 && (double) clock() / CLOCKS_PER_SEC > X->deadline;
+    return X->evals >= X->limit
+           || (X->deadline > 0 && (double) clock() / CLOCKS_PER_SEC > X->deadline);
 }
 
 /* Golden-section search for the minimum of the slack along coordinate k
@@ -202,6 +209,9 @@ aniso_certify_search(claimfile *cf, step *S, arf_struct *const *boxes, size_t n,
     X.pt = pt;
     X.deadline = deadline;
     X.found = 0;
+    /* at most a quarter of the bisection's own budget, which is spent */
+    X.evals = 0;
+    X.limit = S->boxes / 4 + 2 * SEARCH_PROBES;
     arb_init(X.d);
     arf_init(v);
     arf_init(half);

@@ -23,7 +23,9 @@ int aniso_certify_slack_at(claimfile *cf, step *S, arf_srcptr pt, arb_t d);
  * spread over the list), by golden-section search along each real
  * coordinate in turn, its ends included, and return 1 with pt set when
  * a point's enclosure certifies the violation (a counterexample);
- * 0 otherwise.  Nothing is concluded from a point not certified. */
+ * 0 otherwise.  At most boxes / 4 + 128 point enclosures (S->boxes, the
+ * bisection's budget), within the deadline (CPU seconds, 0: none).
+ * Nothing is concluded from a point not certified. */
 int aniso_certify_search(claimfile *cf, step *S, arf_struct *const *boxes, size_t n,
                          double deadline, arf_struct *pt);
 

@@ -93,6 +93,7 @@ typedef struct {
     size_t *parent;           /* union-find over the parameters */
     int *inmax;               /* parameter k is an argument of some max / min */
     const size_t *rank;       /* this case: the position of k in its group's ordering */
+    int inlet;                /* inside a let: its names are lets only (it has no parameters) */
     int depth;
 } pctx;
 
@@ -120,6 +121,7 @@ pvar(pctx *X, const aniso_expr *e, const node *n, fmpq_mpoly_t out, const pbind 
     const pbind *s;
     const aniso_expr *le;
     size_t i, k;
+    int st;
     for (s = pb; s && s->slot != n->slot; s = s->up)
         ;
     if (s) {
@@ -131,7 +133,7 @@ pvar(pctx *X, const aniso_expr *e, const node *n, fmpq_mpoly_t out, const pbind 
             break;
     if (i == e->nvars)
         return pnotsup(n, "a variable");
-    for (k = 0; k < X->np; k++)
+    for (k = 0; k < X->np && !X->inlet; k++)
         if (strcmp(e->vars[i]->name, X->names[k]) == 0) {
             if (X->ident)
                 fmpq_mpoly_gen(out, (slong) k, X->ctx);
@@ -141,7 +143,10 @@ pvar(pctx *X, const aniso_expr *e, const node *n, fmpq_mpoly_t out, const pbind 
         }
     if (!X->let || !(le = X->let(e->vars[i]->name, X->data)) || !le->root)
         return pnotsup(n, e->vars[i]->name);
-    return pev(X, le, le->root, out, NULL);
+    X->inlet++;
+    st = pev(X, le, le->root, out, NULL);
+    X->inlet--;
+    return st;
 }
 
 /* max / min of parameters: the argument ranked last / first in this
