@@ -125,6 +125,11 @@ pvar(pctx *X, const aniso_expr *e, const node *n, fmpq_mpoly_t out, const pbind 
     for (s = pb; s && s->slot != n->slot; s = s->up)
         ;
     if (s) {
+        /* a call's argument is bound to its value in the slacks, which
+         * may look like a parameter (x - 1 at lo = 1 is y): inside max /
+         * min only parameters themselves are taken */
+        if (X->ident)
+            return pnotsup(n, "a defined function's argument inside max or min");
         fmpq_mpoly_set(out, s->val, X->ctx);
         return ANISO_SUCCESS;
     }
