@@ -78,9 +78,14 @@ inequality inside: 1 + (t - 1/3) <= exp(t - 1/3)
     for t in [0, 1]
 inequality inside-2d: 1 + (x - 0.3) <= exp(x - 0.3) + 1e-2*(y - 0.45)^2
     for x in [0, 1], y in [0, 1]
+# true at the integers only ((n - 2.5)^2 >= 1/4), touching at x = 1/3: the
+# search for a counterexample must keep n an integer (n = 2.5 is not one)
+inequality int-touch: (n - 2.5)^2 + exp(x - 1/3) - (x - 1/3) - 1 >= 0.25
+    for n in [0, 5] int, x in [0, 1]
 CLAIM
 expect 0 "touching, true" "$ANISO" prove "$tmp/touch.claim"
 grep -q "at0 .*PROVED$" "$tmp/out" && ok || { bad "1 + t <= exp(t) not PROVED"; cat "$tmp/out"; }
+if grep -q "FAILED$" "$tmp/out"; then bad "a true touching claim FAILED"; cat "$tmp/out"; else ok; fi
 sed 's/1 + t <=/1 + 1.0000000001*t <=/; s/1 + (t - 1\/3)/1 + 1.0000000001*(t - 1\/3)/;
      s/1 + (x - 0.3)/1 + 1.00000001*(x - 0.3)/' "$tmp/touch.claim" >"$tmp/touchf.claim"
 expect 1 "touching, false" "$ANISO" prove "$tmp/touchf.claim"

@@ -62,7 +62,9 @@ slack(sctx *X, arf_t v)
 
 /* Coordinate k at u in [0, 1] of box b: lo + u (hi - lo), or
  * lo (hi/lo)^u on log ranges (any point of the box will do: it is
- * clamped to it). */
+ * clamped to it), the integer below that on integer ranges (whose box
+ * ends are integers): a counterexample must be a point of the claim's
+ * box. */
 static void
 coord_at(sctx *X, const arf_struct *b, size_t k, const arf_t u)
 {
@@ -90,6 +92,8 @@ coord_at(sctx *X, const arf_struct *b, size_t k, const arf_t u)
         arb_add(t, t, w, p);
     }
     arf_set(X->pt + k, arb_midref(t));
+    if (X->S->params[k].mode == R_INT)
+        arf_floor(X->pt + k, X->pt + k);   /* an integer parameter stays an integer */
     if (arf_cmp(X->pt + k, b + 2 * k) < 0)
         arf_set(X->pt + k, b + 2 * k);
     if (arf_cmp(X->pt + k, b + 2 * k + 1) > 0)
