@@ -82,6 +82,10 @@ inequality inside-2d: 1 + (x - 0.3) <= exp(x - 0.3) + 1e-2*(y - 0.45)^2
 # search for a counterexample must keep n an integer (n = 2.5 is not one)
 inequality int-touch: (n - 2.5)^2 + exp(x - 1/3) - (x - 1/3) - 1 >= 0.25
     for n in [0, 5] int, x in [0, 1]
+# false for 0 < n < 2e-10, true at every integer: no counterexample
+# between the integers
+inequality int-slope: 1 + 1.0000000001*n <= exp(n)
+    for n in [0, 5] int
 CLAIM
 expect 0 "touching, true" "$ANISO" prove "$tmp/touch.claim"
 grep -q "at0 .*PROVED$" "$tmp/out" && ok || { bad "1 + t <= exp(t) not PROVED"; cat "$tmp/out"; }

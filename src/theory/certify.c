@@ -663,7 +663,8 @@ taylor_box(claimfile *cf, step *S, const arf_struct *b, double *slack, aniso_cer
     if (res) {
         *slack = 0;
         r->taylor++;
-    } else if (dir && (*searches)++ < 4 && taylor_counterexample(cf, S, b, badc, dir, pt))
+    } else if (dir && S->params[0].mode != R_INT   /* c + h must be a point of the claim */
+               && (*searches)++ < 4 && taylor_counterexample(cf, S, b, badc, dir, pt))
         res = -1;
     arf_clear(badc);
     return res;
