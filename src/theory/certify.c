@@ -812,6 +812,23 @@ int_over_real(const step *S, const arf_struct *b)
     return NULL;
 }
 
+/* 1 when the enclosures over the whole box b already prove the step
+ * (then the bisection does, on one box, with a margin to show). */
+static int
+whole_box_holds(claimfile *cf, step *S, const arf_struct *b)
+{
+    arb_ptr balls = _arb_vec_init((slong) S->nparams + 1);
+    double worst = 0, excess = 0;
+    size_t k;
+    int cls = 0;
+    for (k = 0; k < S->nparams; k++)
+        box_ball(balls + k, b + 2 * k, b + 2 * k + 1, (slong) S->prec);
+    if (enclose_sides(cf, S, balls, &cls, &worst, &excess))
+        cls = 0;
+    _arb_vec_clear(balls, (slong) S->nparams + 1);
+    return cls == 1;
+}
+
 /* What is decided before any bisection, on the initial box b (set here,
  * with the widths w0): 1 when r->outcome is final (no enclosure of the
  * ranges or of int() over a real range: NOTSUP; a monomial identity or
@@ -828,7 +845,7 @@ decided_at_once(claimfile *cf, step *S, arf_struct *b, double *w0, aniso_certify
     else if (try_monomial(cf, S, b, worst)) {
         r->outcome = CERT_PROVED;
         r->symbolic = 1;
-    } else if (try_polycases(cf, S, b, &r->cases)) {
+    } else if (!whole_box_holds(cf, S, b) && try_polycases(cf, S, b, &r->cases)) {
         r->outcome = CERT_PROVED;
         *worst = 0;   /* a lower bound of the slack: equality may be reached */
     } else

@@ -242,7 +242,15 @@ ppow(pctx *X, const node *n, fmpq_mpoly_t out, const fmpq_mpoly_t a, const fmpq_
         goto out;
     }
     if (fmpz_sgn(fmpq_numref(k)) >= 0) {
-        if (!fmpq_mpoly_pow_ui(out, a, fmpz_get_ui(fmpq_numref(k)), X->ctx))
+        /* (m terms)^e has up to C(e + m - 1, m - 1) terms: refuse a large
+         * expansion before computing it */
+        double terms = 1, m = (double) fmpq_mpoly_length(a, X->ctx);
+        ulong e = fmpz_get_ui(fmpq_numref(k)), i;
+        for (i = 1; i <= e && m > 1 && terms <= POLY_MAX_TERMS; i++)
+            terms = terms * (m - 1 + (double) i) / (double) i;
+        if (terms > POLY_MAX_TERMS)
+            st = pnotsup(n, "an expansion this large");
+        else if (!fmpq_mpoly_pow_ui(out, a, e, X->ctx))
             st = pnotsup(n, "the power");
     } else if (fmpq_mpoly_is_fmpq(a, X->ctx)) {
         fmpq_mpoly_get_fmpq(c, a, X->ctx);
@@ -273,7 +281,14 @@ pbinary(pctx *X, const aniso_expr *e, const node *n, fmpq_mpoly_t out, const pbi
         switch (n->type) {
         case N_ADD: fmpq_mpoly_add(out, a, b, X->ctx); break;
         case N_SUB: fmpq_mpoly_sub(out, a, b, X->ctx); break;
-        case N_MUL: fmpq_mpoly_mul(out, a, b, X->ctx); break;
+        case N_MUL:
+            /* a product of la and lb terms has up to la lb */
+            if ((double) fmpq_mpoly_length(a, X->ctx) * (double) fmpq_mpoly_length(b, X->ctx)
+                > 4.0 * POLY_MAX_TERMS)
+                st = pnotsup(n, "an expansion this large");
+            else
+                fmpq_mpoly_mul(out, a, b, X->ctx);
+            break;
         case N_DIV:
             if (!fmpq_mpoly_is_fmpq(b, X->ctx))
                 st = pnotsup(n, "a quotient by a non-constant");

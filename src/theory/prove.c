@@ -1106,10 +1106,10 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
                               "the constants enclosed in Arb (%ld bits)", (long) S->prec);
             v->kind = prv_fmt("certified (monomial identity)");
         } else if (cr.cases) {
-            v->note = prv_fmt("certified exactly: in each of the %zu orderings of the max / min "
-                              "arguments, RHS - LHS expanded in the parameters' slacks above "
-                              "their lower ends (all >= 0) has no negative coefficient",
-                              cr.cases);
+            v->note = prv_fmt("certified exactly: in each of the %zu case%s (the orderings of "
+                              "the max / min arguments), RHS - LHS expanded in the parameters' "
+                              "slacks above their lower ends (all >= 0) has no negative "
+                              "coefficient", cr.cases, cr.cases == 1 ? "" : "s");
             v->kind = prv_fmt("certified (exact polynomial, %zu case%s)", cr.cases,
                               cr.cases == 1 ? "" : "s");
         } else {
