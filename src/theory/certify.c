@@ -22,6 +22,8 @@
 
 #include "../core/error.h"
 #include "certify.h"
+#include "expr_poly.h"
+#include "certify_search.h"
 
 typedef struct {
     claimfile *cf;
@@ -87,6 +89,57 @@ try_monomial(claimfile *cf, step *S, const arf_struct *b, double *relerr)
             return 0;
     return aniso_expr_monomial_identity(S->lhs, S->rhs, (slong) S->prec, lookup, param_index,
                                         &L, S->tol, relerr);
+}
+
+static const aniso_expr *
+let_expr(const char *name, void *data)
+{
+    claimfile *cf = data;
+    size_t k;
+    for (k = 0; k < cf->nlets; k++)
+        if (strcmp(cf->lets[k].name, name) == 0)
+            return cf->lets[k].expr;
+    return NULL;
+}
+
+/* An inequality of polynomials and max / min of parameters, shown by
+ * exact expansion in each ordering of the max / min arguments (the big-O
+ * sum bounds: equality along p = q, where no enclosure decides a box);
+ * b: the initial box, whose lower ends are the parameters' lower bounds.
+ * 1 and *ncases when certified, 0 when not (nothing concluded). */
+static int
+try_polycases(claimfile *cf, step *S, const arf_struct *b, size_t *ncases)
+{
+    const char **names;
+    fmpq *lo;
+    size_t k;
+    int ok = 0;
+    if (S->kind != K_INEQUALITY || S->nparams == 0)
+        return 0;
+    names = malloc(S->nparams * sizeof *names);
+    lo = _fmpq_vec_init((slong) S->nparams);
+    if (names) {
+        for (k = 0; k < S->nparams; k++) {
+            fmpz_t m;
+            slong e;
+            names[k] = S->params[k].var;
+            fmpz_init(m);
+            arf_get_fmpz_2exp(m, &e, b + 2 * k);   /* exact: the lower end is m 2^e */
+            fmpq_set_fmpz_frac(lo + k, m, (fmpz_t) { 1 });
+            if (e >= 0)
+                fmpq_mul_2exp(lo + k, lo + k, (ulong) e);
+            else
+                fmpq_div_2exp(lo + k, lo + k, (ulong) -e);
+            fmpz_clear(m);
+        }
+        ok = aniso_expr_poly_inequality(S->cmp <= CMP_LT ? S->lhs : S->rhs,
+                                        S->cmp <= CMP_LT ? S->rhs : S->lhs,
+                                        S->cmp == CMP_LT || S->cmp == CMP_GT, S->nparams,
+                                        names, lo, let_expr, cf, ncases) == ANISO_SUCCESS;
+    }
+    free(names);
+    _fmpq_vec_clear(lo, (slong) S->nparams);
+    return ok;
 }
 
 /* +1: the step holds for every value in the balls; -1: it fails for every
@@ -183,6 +236,30 @@ enclose_sides(claimfile *cf, step *S, arb_ptr balls, int *cls, double *worst, do
         *cls = classify(S, l, r, prec, worst, excess);
     arb_clear(l);
     arb_clear(r);
+    return st;
+}
+
+int
+aniso_certify_slack_at(claimfile *cf, step *S, arf_srcptr pt, arb_t d)
+{
+    arb_ptr balls = _arb_vec_init((slong) S->nparams + 1);
+    lookup_ctx L = { cf, S, balls, 0 };
+    arb_t l;
+    size_t k;
+    int st;
+    arb_init(l);
+    for (k = 0; k < S->nparams; k++)
+        arb_set_arf(balls + k, pt + k);
+    st = aniso_expr_enclose_cached(S->lhs, l, (slong) S->prec, lookup, &L, cf->arbcache);
+    if (!st)
+        st = aniso_expr_enclose_cached(S->rhs, d, (slong) S->prec, lookup, &L, cf->arbcache);
+    if (!st) {
+        arb_sub(d, d, l, (slong) S->prec);
+        if (S->cmp > CMP_LT)
+            arb_neg(d, d);
+    }
+    arb_clear(l);
+    _arb_vec_clear(balls, (slong) S->nparams + 1);
     return st;
 }
 
@@ -528,22 +605,73 @@ taylor_bound(step *S, const arf_t c, const arb_t r, arb_t M)
  * M >= |g| on the disk of radius r > w = max |h| (proofs/README.md,
  * "Touching inequalities").  This decides what no enclosure can: boxes
  * that touch the equality at c (sinc(t)^2 >= 1 - t^2/3 at t = 0). */
-static int taylor_try(step *S, const arf_struct *b);
+static int taylor_try(step *S, const arf_struct *b, arf_t badc, int *baddir);
+
+static int enclose_sides(claimfile *cf, step *S, arb_ptr balls, int *cls, double *worst,
+                         double *excess);
+
+/* The exact expansion at c showed a leading term q_m h^m < 0 for h on the
+ * side dir of c inside box b: g < 0 at c + dir h for every small enough
+ * h > 0 (g(c + h) = q_m h^m (1 + O(h))), so a counterexample exists in
+ * the box.  It is looked for at h = w 2^-j (w: the box's extent on that
+ * side) and certified by the point enclosure, as any counterexample: 1
+ * with the point in pt, else 0.  (1 + 1.0000000001 t <= exp(t) fails
+ * only for t < 2e-10: no midpoint of a bisection reaches it.) */
+static int
+taylor_counterexample(claimfile *cf, step *S, const arf_struct *b, const arf_t c, int dir,
+                      arf_struct *pt)
+{
+    arb_t ball;
+    arf_t w;
+    double bw, ex;
+    int cls = 0, j;
+    arb_init(ball);
+    arf_init(w);
+    if (dir > 0)
+        arf_sub(w, b + 1, c, ARF_PREC_EXACT, ARF_RND_DOWN);
+    else
+        arf_sub(w, c, b, ARF_PREC_EXACT, ARF_RND_DOWN);
+    for (j = 1; j <= 4 * (int) S->prec && cls != -1 && arf_sgn(w) > 0; j++) {
+        arf_mul_2exp_si(w, w, -1);
+        if (dir > 0)
+            arf_add(pt, c, w, ARF_PREC_EXACT, ARF_RND_DOWN);
+        else
+            arf_sub(pt, c, w, ARF_PREC_EXACT, ARF_RND_DOWN);
+        arb_set_arf(ball, pt);
+        cls = 0;
+        if (enclose_sides(cf, S, ball, &cls, &bw, &ex))
+            cls = 0;
+    }
+    arb_clear(ball);
+    arf_clear(w);
+    return cls == -1;
+}
 
 /* taylor_try on box b: 1 with the slack 0 (the equality at the
- * expansion point) and the box counted in r->taylor. */
+ * expansion point) and the box counted in r->taylor; -1 with a certified
+ * counterexample in pt when the expansion shows the claim false near its
+ * point (at most 4 such searches per step: each box touching the point
+ * would repeat it). */
 static int
-taylor_box(step *S, const arf_struct *b, double *slack, aniso_certify_result *r)
+taylor_box(claimfile *cf, step *S, const arf_struct *b, double *slack, aniso_certify_result *r,
+           arf_struct *pt, int *searches)
 {
-    if (!taylor_try(S, b))
-        return 0;
-    *slack = 0;
-    r->taylor++;
-    return 1;
+    arf_t badc;
+    int dir = 0, res;
+    arf_init(badc);
+    res = taylor_try(S, b, badc, &dir);
+    if (res) {
+        *slack = 0;
+        r->taylor++;
+    } else if (dir && S->params[0].mode != R_INT   /* c + h must be a point of the claim */
+               && (*searches)++ < 4 && taylor_counterexample(cf, S, b, badc, dir, pt))
+        res = -1;
+    arf_clear(badc);
+    return res;
 }
 
 static int
-taylor_try(step *S, const arf_struct *b)
+taylor_try(step *S, const arf_struct *b, arf_t badc, int *baddir)
 {
     const arf_struct *lo = b, *hi = b + 1;
     fmpq_poly_t g;
@@ -552,7 +680,8 @@ taylor_try(step *S, const arf_struct *b)
     arb_t w, t, u, r, M, B;
     slong valid, m, k, K;
     int tryi, ok = 0, sgn;
-    if (S->kind != K_INEQUALITY || S->nparams != 1 || S->cmp == CMP_LT || S->cmp == CMP_GT)
+    int strict = S->cmp == CMP_LT || S->cmp == CMP_GT;
+    if (S->kind != K_INEQUALITY || S->nparams != 1)
         return 0;
     fmpq_poly_init(g);
     fmpq_init(c);
@@ -591,11 +720,23 @@ taylor_try(step *S, const arf_struct *b)
         }
         if (m >= valid - 1)
             continue;
+        /* q_m h^m < 0 on a side of c inside the box: the claim fails
+         * near c (the caller looks for the counterexample) */
+        if (!*baddir) {
+            int side;
+            for (side = 1; side >= -1; side -= 2)
+                if ((side > 0 ? arf_cmp(hi, cc) > 0 : arf_cmp(lo, cc) < 0)
+                    && fmpq_sgn(q) * (m % 2 == 1 ? side : 1) < 0) {
+                    *baddir = side;
+                    arf_set(badc, cc);
+                    break;
+                }
+        }
         /* q_m h^m >= 0 on the box */
         sgn = fmpq_sgn(q);
         if (m % 2 == 1)
             sgn *= arf_cmp(lo, cc) >= 0 ? 1 : arf_cmp(hi, cc) <= 0 ? -1 : 0;
-        if (sgn <= 0)
+        if (sgn <= 0 || strict)
             continue;
         /* w = max(|lo - c|, |hi - c|) */
         arb_set_arf(t, lo);
@@ -671,6 +812,56 @@ int_over_real(const step *S, const arf_struct *b)
     return NULL;
 }
 
+/* 1 when the enclosures over the whole box b already prove the step
+ * (then the bisection does, on one box, with a margin to show). */
+static int
+whole_box_holds(claimfile *cf, step *S, const arf_struct *b)
+{
+    arb_ptr balls = _arb_vec_init((slong) S->nparams + 1);
+    double worst = 0, excess = 0;
+    size_t k;
+    int cls = 0;
+    for (k = 0; k < S->nparams; k++)
+        box_ball(balls + k, b + 2 * k, b + 2 * k + 1, (slong) S->prec);
+    if (enclose_sides(cf, S, balls, &cls, &worst, &excess))
+        cls = 0;
+    _arb_vec_clear(balls, (slong) S->nparams + 1);
+    return cls == 1;
+}
+
+/* What is decided before any bisection, on the initial box b (set here,
+ * with the widths w0): 1 when r->outcome is final (no enclosure of the
+ * ranges or of int() over a real range: NOTSUP; a monomial identity or
+ * an exact polynomial inequality: PROVED), else 0. */
+static int
+decided_at_once(claimfile *cf, step *S, arf_struct *b, double *w0, aniso_certify_result *r,
+                double *worst)
+{
+    if (initial_box(cf, S, b, w0)) {
+        r->outcome = CERT_NOTSUP;
+        r->why = strdup(aniso_error_message());
+    } else if ((r->why = int_over_real(S, b)))
+        r->outcome = CERT_NOTSUP;
+    else if (try_monomial(cf, S, b, worst)) {
+        r->outcome = CERT_PROVED;
+        r->symbolic = 1;
+    } else if (!whole_box_holds(cf, S, b) && try_polycases(cf, S, b, &r->cases)) {
+        r->outcome = CERT_PROVED;
+        *worst = 0;   /* a lower bound of the slack: equality may be reached */
+    } else
+        return 0;
+    return 1;
+}
+
+/* A certified counterexample at pt: r says where and what MPFR finds. */
+static void
+set_failed(claimfile *cf, step *S, arf_srcptr pt, aniso_certify_result *r)
+{
+    r->outcome = CERT_FAILED;
+    r->point = point_text(S, pt);
+    r->why = confirm_mpfr(cf, S, pt);
+}
+
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
@@ -678,7 +869,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     arf_struct **q = NULL, *mid = NULL, *hull = NULL;
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0, excess = 0;
     arb_ptr balls = NULL;
-    int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0;
+    int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0, searches = 0;
 
     memset(r, 0, sizeof *r);
     r->outcome = CERT_UNDECIDED;
@@ -698,21 +889,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     }
     for (k = 0; k < np; k++)
         nreal += S->params[k].mode != R_INT;
-    if ((st = initial_box(cf, S, q[0], w0))) {
-        r->outcome = CERT_NOTSUP;
-        r->why = strdup(aniso_error_message());
-        st = ANISO_SUCCESS;
+    if (decided_at_once(cf, S, q[0], w0, r, &worst))
         goto done;
-    }
-    if ((r->why = int_over_real(S, q[0]))) {
-        r->outcome = CERT_NOTSUP;
-        goto done;
-    }
-    if (try_monomial(cf, S, q[0], &worst)) {
-        r->outcome = CERT_PROVED;
-        r->symbolic = 1;
-        goto done;
-    }
     while (head < tail) {
         arf_struct *b = q[head];
         int cls = 0;
@@ -753,8 +931,11 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             goto done;
         }
         st = ANISO_SUCCESS;
-        if (cls == 0)
-            cls = taylor_box(S, b, &bw, r);
+        if (cls == 0 && (cls = taylor_box(cf, S, b, &bw, r, mid, &searches)) == -1) {
+            set_failed(cf, S, mid, r);
+            box_free(b, np);
+            goto done;
+        }
         if (cls == 1) {
             if (S->kind == K_INEQUALITY ? bw < worst : bw > worst)
                 worst = bw;
@@ -780,9 +961,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         }
         st = ANISO_SUCCESS;
         if (cls == -1) {
-            r->outcome = CERT_FAILED;
-            r->point = point_text(S, mid);
-            r->why = confirm_mpfr(cf, S, mid);
+            set_failed(cf, S, mid, r);
             box_free(b, np);
             goto done;
         }
@@ -797,6 +976,9 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         if ((st = queue_split(S, &q, &head, &tail, &cap, b, mid, sd)))
             goto done;
     }
+    if (r->outcome == CERT_UNDECIDED && tail > head
+        && aniso_certify_search(cf, S, q + head, tail - head, deadline, mid))
+        set_failed(cf, S, mid, r);   /* the undecided boxes hold a sliver where it fails */
     if (r->outcome == CERT_UNDECIDED) {
         r->left += tail - head;
         if (r->left == 0)
