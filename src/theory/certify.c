@@ -671,6 +671,52 @@ int_over_real(const step *S, const arf_struct *b)
     return NULL;
 }
 
+/* ---- Taylor models in one real parameter (expr_tmodel.c) ------------- */
+
+#define TM_ORDER 32      /* the series' order K (K + 1 terms) */
+#define TM_MAX_BOXES 400 /* Taylor models tried per step before giving up */
+
+/* The one real parameter of an identity or integral step with a range
+ * wider than a point (the others integers or points), or -1. */
+static long
+tm_param(const step *S, const arf_struct *b)
+{
+    size_t k;
+    long v = -1;
+    if (S->kind == K_INEQUALITY)
+        return -1;
+    for (k = 0; k < S->nparams; k++)
+        if (S->params[k].mode != R_INT && !arf_equal(b + 2 * k, b + 2 * k + 1)) {
+            if (v >= 0)
+                return -1;
+            v = (long) k;
+        }
+    return v;
+}
+
+/* A Taylor model on box b (balls: its balls), once every parameter but
+ * v is a point: *cls = 1 when it certifies the step there. */
+static int
+tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, int *cls,
+       double *bw)
+{
+    lookup_ctx L = { cf, S, balls, 0 };
+    size_t k;
+    int ok = 0, st;
+    double err = 0;
+    for (k = 0; k < S->nparams; k++)
+        if ((long) k != v && !arf_equal(b + 2 * k, b + 2 * k + 1))
+            return ANISO_SUCCESS;   /* an integer range not yet split */
+    st = aniso_expr_tmodel_identity(S->lhs, S->rhs, S->params[v].var, b + 2 * v,
+                                    b + 2 * v + 1, TM_ORDER, (slong) S->prec, lookup, &L,
+                                    cf->arbcache, S->tol, S->rel, &ok, &err);
+    if (!st && ok) {
+        *cls = 1;
+        *bw = err;
+    }
+    return st;
+}
+
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
@@ -679,6 +725,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0, excess = 0;
     arb_ptr balls = NULL;
     int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0;
+    long tmv;
+    char *hopeless = NULL;    /* why bisection alone cannot certify (tm_box may) */
 
     memset(r, 0, sizeof *r);
     r->outcome = CERT_UNDECIDED;
@@ -704,8 +752,11 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         st = ANISO_SUCCESS;
         goto done;
     }
-    if ((r->why = int_over_real(S, q[0]))) {
+    tmv = tm_param(S, q[0]);
+    if ((hopeless = int_over_real(S, q[0])) && tmv < 0) {
         r->outcome = CERT_NOTSUP;
+        r->why = hopeless;
+        hopeless = NULL;
         goto done;
     }
     if (try_monomial(cf, S, q[0], &worst)) {
@@ -735,13 +786,40 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
              * whose enclosure on the whole box is E times the tolerance
              * needs boxes about 1/E as wide along each real range, beyond
              * the budget by far (1 + 2 sum q^k cos 2 pi k t on a box to
-             * 1e-40): say so rather than spend the budget */
-            r->outcome = CERT_NOTSUP;
-            r->why = prv_fmt("over the real range%s the enclosure is %.2g times the tolerance "
-                             "(the budget of %zu boxes cannot narrow it enough)",
-                             nreal > 1 ? "s" : "", excess, S->boxes);
-            box_free(b, np);
-            goto done;
+             * 1e-40): say so rather than spend the budget, unless a
+             * Taylor model may do it */
+            free(hopeless);
+            hopeless = prv_fmt("over the real range%s the enclosure is %.2g times the "
+                               "tolerance (the budget of %zu boxes cannot narrow it enough)",
+                               nreal > 1 ? "s" : "", excess, S->boxes);
+            if (tmv < 0) {
+                r->outcome = CERT_NOTSUP;
+                r->why = hopeless;
+                hopeless = NULL;
+                box_free(b, np);
+                goto done;
+            }
+        }
+        if (tmv >= 0 && cls == 0 && (st == ANISO_SUCCESS || st == ANISO_ENOCONV)) {
+            int ts = r->tmodel_terms++ < TM_MAX_BOXES
+                     ? tm_box(cf, S, b, balls, tmv, &cls, &bw) : ANISO_ENOTSUP;
+            if (ts == ANISO_ENOTSUP && r->tmodel_terms > TM_MAX_BOXES)
+                aniso_error(ANISO_ENOTSUP, "%d boxes tried", TM_MAX_BOXES);
+            if (ts == ANISO_ENOTSUP) {
+                tmv = -1;
+                if (hopeless) {
+                    r->outcome = CERT_NOTSUP;
+                    r->why = prv_fmt("%s; no Taylor model: %s", hopeless, aniso_error_message());
+                    st = ANISO_SUCCESS;
+                    box_free(b, np);
+                    goto done;
+                }
+            } else if (ts && ts != ANISO_ENOCONV) {
+                st = ts;
+                box_free(b, np);
+                goto done;
+            } else if (cls == 1)
+                r->tmodel++;
         }
         if (st && st != ANISO_ENOCONV) {
             if (st == ANISO_ENOTSUP) {
@@ -811,6 +889,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     }
 done:
     r->margin = worst;
+    r->tmodel_terms = r->tmodel ? TM_ORDER + 1 : 0;
+    free(hopeless);
     if (q) {
         while (head < tail)
             box_free(q[head++], np);

@@ -1108,8 +1108,11 @@ run_certified(claimfile *cf, step *S, verdict *v, int *done, char **why_not)
         } else {
             v->note = prv_fmt("certified: ball enclosures (Arb, %ld bits) on %zu box%s%s",
                               (long) S->prec, cr.boxes, cr.boxes == 1 ? "" : "es",
-                              cr.taylor ? ", touching boxes by an exact Taylor expansion" : "");
-            v->kind = cr.taylor ? prv_fmt("certified (Arb, %zu box%s, %zu by Taylor)", cr.boxes,
+                              cr.tmodel ? ", a Taylor model in the real parameter on each"
+                              : cr.taylor ? ", touching boxes by an exact Taylor expansion" : "");
+            v->kind = cr.tmodel ? prv_fmt("certified (Arb Taylor model, %d terms, %zu box%s)",
+                                          cr.tmodel_terms, cr.boxes, cr.boxes == 1 ? "" : "es")
+                    : cr.taylor ? prv_fmt("certified (Arb, %zu box%s, %zu by Taylor)", cr.boxes,
                                           cr.boxes == 1 ? "" : "es", cr.taylor)
                                 : prv_fmt("certified (Arb, %zu box%s)", cr.boxes,
                                           cr.boxes == 1 ? "" : "es");
