@@ -673,8 +673,9 @@ int_over_real(const step *S, const arf_struct *b)
 
 /* ---- Taylor models in one real parameter (expr_tmodel.c) ------------- */
 
-#define TM_ORDER 32      /* the series' order K (K + 1 terms) */
-#define TM_MAX_BOXES 400 /* Taylor models tried per step before giving up */
+#define TM_ORDER 48      /* the series' order K (K + 1 terms) */
+#define TM_MAX_BOXES 400 /* boxes a Taylor model may fail on per step (and at
+                          * most 32 more than twice those it certified) */
 
 /* The one real parameter of an identity or integral step with a range
  * wider than a point (the others integers or points), or -1. */
@@ -694,6 +695,18 @@ tm_param(const step *S, const arf_struct *b)
     return v;
 }
 
+/* 1 when every parameter of box b but v is a point (an integer range
+ * is split to points first: sums over it need one bound). */
+static int
+tm_ready(const step *S, const arf_struct *b, long v)
+{
+    size_t k;
+    for (k = 0; k < S->nparams; k++)
+        if ((long) k != v && !arf_equal(b + 2 * k, b + 2 * k + 1))
+            return 0;
+    return 1;
+}
+
 /* A Taylor model on box b (balls: its balls), once every parameter but
  * v is a point: *cls = 1 when it certifies the step there. */
 static int
@@ -701,12 +714,8 @@ tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, int *
        double *bw)
 {
     lookup_ctx L = { cf, S, balls, 0 };
-    size_t k;
     int ok = 0, st;
     double err = 0;
-    for (k = 0; k < S->nparams; k++)
-        if ((long) k != v && !arf_equal(b + 2 * k, b + 2 * k + 1))
-            return ANISO_SUCCESS;   /* an integer range not yet split */
     st = aniso_expr_tmodel_identity(S->lhs, S->rhs, S->params[v].var, b + 2 * v,
                                     b + 2 * v + 1, TM_ORDER, (slong) S->prec, lookup, &L,
                                     cf->arbcache, S->tol, S->rel, &ok, &err);
@@ -800,11 +809,16 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
                 goto done;
             }
         }
-        if (tmv >= 0 && cls == 0 && (st == ANISO_SUCCESS || st == ANISO_ENOCONV)) {
-            int ts = r->tmodel_terms++ < TM_MAX_BOXES
-                     ? tm_box(cf, S, b, balls, tmv, &cls, &bw) : ANISO_ENOTSUP;
-            if (ts == ANISO_ENOTSUP && r->tmodel_terms > TM_MAX_BOXES)
-                aniso_error(ANISO_ENOTSUP, "%d boxes tried", TM_MAX_BOXES);
+        if (tmv >= 0 && cls == 0 && (st == ANISO_SUCCESS || st == ANISO_ENOCONV)
+            && tm_ready(S, b, tmv)) {
+            /* r->tmodel_terms counts the boxes it failed on, until done */
+            int more = r->tmodel_terms < TM_MAX_BOXES
+                       && (size_t) r->tmodel_terms < 32 + 2 * r->tmodel;
+            int ts = more ? tm_box(cf, S, b, balls, tmv, &cls, &bw) : ANISO_ENOTSUP;
+            if (!more)
+                aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)",
+                            r->tmodel_terms, r->tmodel);
+            r->tmodel_terms += ts == ANISO_SUCCESS && cls != 1;
             if (ts == ANISO_ENOTSUP) {
                 tmv = -1;
                 if (hopeless) {

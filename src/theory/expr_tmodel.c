@@ -722,6 +722,42 @@ abs_sum(arb_t out, const acb_poly_t p, slong k0, slong n, const arb_t w, slong p
     arb_clear(u);
 }
 
+typedef struct {
+    const char *var;
+    arb_srcptr box;
+    aniso_expr_ball_var look;
+    void *data;
+} boxlook;
+
+/* The variables with the parameter as the whole box. */
+static int
+box_look(arb_t out, const char *name, slong prec, void *data)
+{
+    boxlook *B = data;
+    if (strcmp(name, B->var) == 0) {
+        arb_set(out, B->box);
+        return ANISO_SUCCESS;
+    }
+    return B->look(out, name, prec, B->data);
+}
+
+/* A lower bound of |e| on the box from its plain ball enclosure there
+ * (tight for a monotone side, exp(-a^2)/2), else -1. */
+static void
+abs_lower_ball(arb_t out, const aniso_expr *e, boxlook *B, slong prec, aniso_arb_cache *cache)
+{
+    arb_t v;
+    arb_init(v);
+    if (aniso_expr_enclose_cached(e, v, prec, box_look, B, cache) == ANISO_SUCCESS
+        && arb_is_finite(v)) {
+        arb_abs(v, v);
+        arb_get_lbound_arf(arb_midref(out), v, prec);
+        mag_zero(arb_radref(out));
+    } else
+        arb_set_si(out, -1);
+    arb_clear(v);
+}
+
 /* A lower bound of |f| on the box from its model: |f_0| - the rest. */
 static void
 abs_lower(arb_t out, const acb_poly_t f, const acb_poly_t fb, slong K, const arb_t w, slong prec)
@@ -799,8 +835,13 @@ aniso_expr_tmodel_identity(const aniso_expr *l, const aniso_expr *r, const char 
     arb_addmul(B, t, u, prec);
     arb_set_d(t, tol);
     if (rel) {
+        boxlook BL = { var, bx, look, data };
         abs_lower(S, L, Lb, K, w, prec);
         abs_lower(u, R, Rb, K, w, prec);
+        arb_max(S, S, u, prec);
+        abs_lower_ball(u, l, &BL, prec, cache);
+        arb_max(S, S, u, prec);
+        abs_lower_ball(u, r, &BL, prec, cache);
         arb_max(S, S, u, prec);
         arb_mul(t, t, S, prec);
     }
