@@ -675,7 +675,7 @@ int_over_real(const step *S, const arf_struct *b)
 
 #define TM_ORDER 48      /* the series' order K (K + 1 terms) */
 #define TM_MAX_BOXES 400 /* boxes a Taylor model may fail on per step (and at
-                          * most 32 more than twice those it certified) */
+                          * most 64 more than twice those it certified) */
 
 /* The one real parameter of an identity or integral step with a range
  * wider than a point (the others integers or points), or -1. */
@@ -813,7 +813,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
             && tm_ready(S, b, tmv)) {
             /* r->tmodel_terms counts the boxes it failed on, until done */
             int more = r->tmodel_terms < TM_MAX_BOXES
-                       && (size_t) r->tmodel_terms < 32 + 2 * r->tmodel;
+                       && (size_t) r->tmodel_terms < 64 + 2 * r->tmodel;
             int ts = more ? tm_box(cf, S, b, balls, tmv, &cls, &bw) : ANISO_ENOTSUP;
             if (!more)
                 aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)",
