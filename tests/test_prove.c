@@ -282,9 +282,11 @@ START_TEST(test_certified)
     expect_row("identity knee: (pi^2/(3*m^2))*w^2*m^2 = (w*pi/sqrt(3))^2\n"
                "    for w in [0.01, 100] log, m in [2, 1024] int\n",
                ANISO_PROVE_PROVED, "identity, certified", "certified symbolically");
+    /* off by 1e-30 relative everywhere: the bisection the Taylor model
+     * keeps going refutes it at the first midpoint (w = 1) */
     expect_row("identity near-monomial: (pi^2/3)*w^2 = (w*pi/sqrt(3))^2*(1 + 1e-30)\n"
                "    for w in [0.01, 100] log; tol 1e-40\n",
-               ANISO_PROVE_FAILED, "identity", "");
+               ANISO_PROVE_FAILED, "identity, certified", "certified counterexample");
     expect_row("identity geometric: 1 + sum(q^k, k, 1, 40) = (1 - q^41)/(1 - q)\n"
                "    for q in [0.01, 0.5]; points 4\n",
                ANISO_PROVE_CHECKED, "identity", "times the tolerance");

@@ -726,6 +726,76 @@ tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, int *
     return st;
 }
 
+/* The loop is over with n boxes left in q: PROVED when none, else the
+ * hull of the undecided ones (with those already in hull) in r->point. */
+static void
+finish(const step *S, aniso_certify_result *r, arf_struct **q, size_t n, arf_struct *hull,
+       int have_hull)
+{
+    size_t k;
+    r->left += n;
+    if (r->left == 0) {
+        r->outcome = CERT_PROVED;
+        return;
+    }
+    for (k = 0; k < n; k++)
+        hull_add(S, hull, q[k], &have_hull);
+    if (have_hull && S->nparams)
+        r->point = hull_text(S, hull);
+}
+
+/* 1 (and *why) when an identity's enclosure on the first box is too
+ * wide for bisection: a ball over a box of width w is about w wide, so an
+ * enclosure E times the tolerance needs boxes about 1/E as wide along
+ * each real range, beyond the budget by far (1 + 2 sum q^k cos 2 pi k t
+ * on a box to 1e-40): say so rather than spend the budget, unless a
+ * Taylor model may do it. */
+static int
+too_wide(const step *S, size_t nreal, double excess, char **why)
+{
+    if (S->kind == K_INEQUALITY || nreal == 0 || !(excess > 1e6 * (double) S->boxes))
+        return 0;
+    free(*why);
+    *why = prv_fmt("over the real range%s the enclosure is %.2g times the tolerance (the "
+                   "budget of %zu boxes cannot narrow it enough)", nreal > 1 ? "s" : "", excess,
+                   S->boxes);
+    return 1;
+}
+
+/* The Taylor model on box b in the loop of aniso_certify_step: *cls = 1
+ * when it certifies the box.  It is given up (*tmv = -1) when an
+ * operation has no series or it failed on too many boxes; then a step
+ * that bisection alone cannot certify (hopeless: why) is NOTSUP, and 1
+ * is returned (also on an error, in *st). */
+static int
+tm_try(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *tmv,
+       const char *hopeless, aniso_certify_result *r, int *cls, double *bw, int *st)
+{
+    /* r->tmodel_terms counts the boxes it failed on, until done */
+    int more = r->tmodel_terms < TM_MAX_BOXES && (size_t) r->tmodel_terms < 64 + 2 * r->tmodel;
+    int ts = more ? tm_box(cf, S, b, balls, *tmv, cls, bw) : ANISO_ENOTSUP;
+    if (!more)
+        aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)", r->tmodel_terms,
+                    r->tmodel);
+    r->tmodel_terms += ts == ANISO_SUCCESS && *cls != 1;
+    if (ts == ANISO_ENOTSUP) {
+        *tmv = -1;
+        if (!hopeless)
+            return 0;
+        r->outcome = CERT_NOTSUP;
+        r->why = prv_fmt("%s; no Taylor model: %s", hopeless, aniso_error_message());
+        *st = ANISO_SUCCESS;
+        return 1;
+    }
+    if (ts && ts != ANISO_ENOCONV) {
+        *st = ts;
+        return 1;
+    }
+    if (*cls == 1)
+        r->tmodel++;
+    return 0;
+}
+
 int
 aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result *r)
 {
@@ -790,50 +860,16 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         /* judged on the first box with a finite, undecided enclosure (a
          * box over several integers of a sum bound is split first) */
         if (st == ANISO_SUCCESS && cls == 0 && excess > 0 && !judged++
-            && S->kind != K_INEQUALITY && nreal > 0 && excess > 1e6 * (double) S->boxes) {
-            /* a ball over a box of width w is about w wide: an identity
-             * whose enclosure on the whole box is E times the tolerance
-             * needs boxes about 1/E as wide along each real range, beyond
-             * the budget by far (1 + 2 sum q^k cos 2 pi k t on a box to
-             * 1e-40): say so rather than spend the budget, unless a
-             * Taylor model may do it */
-            free(hopeless);
-            hopeless = prv_fmt("over the real range%s the enclosure is %.2g times the "
-                               "tolerance (the budget of %zu boxes cannot narrow it enough)",
-                               nreal > 1 ? "s" : "", excess, S->boxes);
-            if (tmv < 0) {
-                r->outcome = CERT_NOTSUP;
-                r->why = hopeless;
-                hopeless = NULL;
-                box_free(b, np);
-                goto done;
-            }
+            && too_wide(S, nreal, excess, &hopeless) && tmv < 0) {
+            r->outcome = CERT_NOTSUP;
+            r->why = hopeless, hopeless = NULL;
+            box_free(b, np);
+            goto done;
         }
         if (tmv >= 0 && cls == 0 && (st == ANISO_SUCCESS || st == ANISO_ENOCONV)
-            && tm_ready(S, b, tmv)) {
-            /* r->tmodel_terms counts the boxes it failed on, until done */
-            int more = r->tmodel_terms < TM_MAX_BOXES
-                       && (size_t) r->tmodel_terms < 64 + 2 * r->tmodel;
-            int ts = more ? tm_box(cf, S, b, balls, tmv, &cls, &bw) : ANISO_ENOTSUP;
-            if (!more)
-                aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)",
-                            r->tmodel_terms, r->tmodel);
-            r->tmodel_terms += ts == ANISO_SUCCESS && cls != 1;
-            if (ts == ANISO_ENOTSUP) {
-                tmv = -1;
-                if (hopeless) {
-                    r->outcome = CERT_NOTSUP;
-                    r->why = prv_fmt("%s; no Taylor model: %s", hopeless, aniso_error_message());
-                    st = ANISO_SUCCESS;
-                    box_free(b, np);
-                    goto done;
-                }
-            } else if (ts && ts != ANISO_ENOCONV) {
-                st = ts;
-                box_free(b, np);
-                goto done;
-            } else if (cls == 1)
-                r->tmodel++;
+            && tm_ready(S, b, tmv) && tm_try(cf, S, b, balls, &tmv, hopeless, r, &cls, &bw, &st)) {
+            box_free(b, np);
+            goto done;
         }
         if (st && st != ANISO_ENOCONV) {
             if (st == ANISO_ENOTSUP) {
@@ -889,18 +925,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         if ((st = queue_split(S, &q, &head, &tail, &cap, b, mid, sd)))
             goto done;
     }
-    if (r->outcome == CERT_UNDECIDED) {
-        r->left += tail - head;
-        if (r->left == 0)
-            r->outcome = CERT_PROVED;
-        else {
-            /* say where the undecided boxes lie (r->point: their hull) */
-            for (k = head; k < tail; k++)
-                hull_add(S, hull, q[k], &have_hull);
-            if (have_hull && np)
-                r->point = hull_text(S, hull);
-        }
-    }
+    if (r->outcome == CERT_UNDECIDED)
+        finish(S, r, q + head, tail - head, hull, have_hull);
 done:
     r->margin = worst;
     r->tmodel_terms = r->tmodel ? TM_ORDER + 1 : 0;
