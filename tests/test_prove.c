@@ -287,8 +287,14 @@ START_TEST(test_certified)
     expect_row("identity near-monomial: (pi^2/3)*w^2 = (w*pi/sqrt(3))^2*(1 + 1e-30)\n"
                "    for w in [0.01, 100] log; tol 1e-40\n",
                ANISO_PROVE_FAILED, "identity, certified", "certified counterexample");
+    /* the geometric sum, true: in one real parameter a Taylor model
+     * certifies it (expr_tmodel.c); in two it has none, and the
+     * enclosure on the box, far wider than 1e-40, says so at once */
     expect_row("identity geometric: 1 + sum(q^k, k, 1, 40) = (1 - q^41)/(1 - q)\n"
                "    for q in [0.01, 0.5]; points 4\n",
+               ANISO_PROVE_PROVED, "identity, certified", "a Taylor model");
+    expect_row("identity geometric-2: 1 + sum((q*u)^k, k, 1, 40) = (1 - (q*u)^41)/(1 - q*u)\n"
+               "    for q in [0.01, 0.5], u in [0.5, 1]; points 4\n",
                ANISO_PROVE_CHECKED, "identity", "times the tolerance");
     /* bigO-sum.claim's bound with the constant 3/2 for 2: false only near
      * C1 = C2, p = q (32 random points of the 4-D log box miss it about
