@@ -674,8 +674,9 @@ int_over_real(const step *S, const arf_struct *b)
 /* ---- Taylor models in one real parameter (expr_tmodel.c) ------------- */
 
 #define TM_ORDER 48      /* the series' order K (K + 1 terms) */
-#define TM_MAX_BOXES 400 /* boxes a Taylor model may fail on per step (and at
-                          * most 64 more than twice those it certified) */
+#define TM_MAX_BOXES 400 /* boxes a Taylor model may fail on per step */
+#define TM_WORK0 30000   /* nodes it may evaluate on failed boxes, beyond twice
+                          * those on the boxes it certified */
 
 /* The one real parameter of an identity or integral step with a range
  * wider than a point (the others integers or points), or -1. */
@@ -711,14 +712,14 @@ tm_ready(const step *S, const arf_struct *b, long v)
  * v is a point: *cls = 1 when it certifies the step there. */
 static int
 tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, int *cls,
-       double *bw)
+       double *bw, size_t *work)
 {
     lookup_ctx L = { cf, S, balls, 0 };
     int ok = 0, st;
     double err = 0;
     st = aniso_expr_tmodel_identity(S->lhs, S->rhs, S->params[v].var, b + 2 * v,
                                     b + 2 * v + 1, TM_ORDER, (slong) S->prec, lookup, &L,
-                                    cf->arbcache, S->tol, S->rel, &ok, &err);
+                                    cf->arbcache, S->tol, S->rel, &ok, &err, work);
     if (!st && ok) {
         *cls = 1;
         *bw = err;
@@ -771,13 +772,18 @@ static int
 tm_try(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *tmv,
        const char *hopeless, aniso_certify_result *r, int *cls, double *bw, int *st)
 {
-    /* r->tmodel_terms counts the boxes it failed on, until done */
-    int more = r->tmodel_terms < TM_MAX_BOXES && (size_t) r->tmodel_terms < 64 + 2 * r->tmodel;
-    int ts = more ? tm_box(cf, S, b, balls, *tmv, cls, bw) : ANISO_ENOTSUP;
+    /* r->tmodel_terms counts the boxes it failed on, until done; the
+     * work on them is bounded by what it certified (nodes evaluated, a
+     * measure of work that does not depend on the machine) */
+    size_t w = 0;
+    int more = r->tmodel_terms < TM_MAX_BOXES
+               && r->tm_work[0] < TM_WORK0 + 2 * r->tm_work[1];
+    int ts = more ? tm_box(cf, S, b, balls, *tmv, cls, bw, &w) : ANISO_ENOTSUP;
     if (!more)
         aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)", r->tmodel_terms,
                     r->tmodel);
     r->tmodel_terms += ts == ANISO_SUCCESS && *cls != 1;
+    r->tm_work[ts == ANISO_SUCCESS && *cls == 1] += w;
     if (ts == ANISO_ENOTSUP) {
         *tmv = -1;
         if (!hopeless)

@@ -92,7 +92,8 @@ int aniso_expr_taylor_complex(const aniso_expr *e, const char *var, const acb_t 
  * enclosed with the centre replaced by the whole box).  *ok = 1 when
  * |l - r| <= tol (times max(|l|, |r|) when rel) is shown for every value
  * of var in [lo, hi], *err then an upper bound of the error (relative
- * when rel).  The other variables are read through look (points, for a
+ * when rel).  *work grows by the expression nodes evaluated (integrals
+ * evaluated inside count their integrand's nodes).  The other variables are read through look (points, for a
  * certificate that means something).  ANISO_ENOTSUP (message naming the
  * column) when an operation has no series here: min, max, abs, floor,
  * Bessel functions, sums with bounds that depend on var, int() to inf of
@@ -100,7 +101,7 @@ int aniso_expr_taylor_complex(const aniso_expr *e, const char *var, const acb_t 
 int aniso_expr_tmodel_identity(const aniso_expr *l, const aniso_expr *r, const char *var,
                                const arf_t lo, const arf_t hi, slong K, slong prec,
                                aniso_expr_ball_var look, void *data, aniso_arb_cache *cache,
-                               double tol, int rel, int *ok, double *err);
+                               double tol, int rel, int *ok, double *err, size_t *work);
 
 enum { CERT_PROVED, CERT_FAILED, CERT_UNDECIDED, CERT_NOTSUP };
 
@@ -112,6 +113,7 @@ typedef struct {
     size_t taylor;      /* boxes certified by an exact Taylor expansion */
     size_t tmodel;      /* boxes certified by a Taylor model (expr_tmodel.c) */
     int tmodel_terms;   /* its number of terms (order + 1) */
+    size_t tm_work[2];  /* nodes a Taylor model evaluated on boxes it failed, certified */
     double margin;      /* inequality: a lower bound of min slack; identity: digits */
     char *point;        /* FAILED: the counterexample point; UNDECIDED: the hull
                          * of the boxes left ("x in [a, b], ...") */

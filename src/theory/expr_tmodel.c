@@ -65,6 +65,7 @@ typedef struct {
     slong len, prec;
     int depth, in_int;
     unsigned tick;
+    size_t nodes;           /* nodes evaluated: the work done, for the caller's budget */
 } tctx;
 
 static int tev(tctx *X, const node *n, tser *out, const tbind *b);
@@ -357,6 +358,7 @@ tint_at_centre(tctx *X, const node *n, const tbind *b, arb_t out)
     C.prec = X->prec;
     C.cache = X->cache;
     st = aniso_arb_eval_node(&C, n, out, nb ? ab : NULL);
+    X->nodes += 1000;   /* an integral by expr_arb.c: its work, roughly, in nodes */
 done:
     free(ab);
     _arb_vec_clear(vals, (slong) (nb ? nb : 1));
@@ -610,6 +612,7 @@ tev(tctx *X, const node *n, tser *out, const tbind *b)
 {
     tser a, c;
     int st = ANISO_SUCCESS;
+    X->nodes++;
     if (X->e->deadline > 0 && ++X->tick >= 1024) {
         X->tick = 0;
         if ((double) clock() / CLOCKS_PER_SEC > X->e->deadline)
@@ -675,7 +678,8 @@ tev(tctx *X, const node *n, tser *out, const tbind *b)
  * coefficients. */
 static int
 tseries(const aniso_expr *e, const char *var, const arb_t c, int box, slong len, slong prec,
-        aniso_expr_ball_var look, void *data, aniso_arb_cache *cache, acb_poly_t out)
+        aniso_expr_ball_var look, void *data, aniso_arb_cache *cache, acb_poly_t out,
+        size_t *work)
 {
     tctx X;
     tser s;
@@ -695,6 +699,7 @@ tseries(const aniso_expr *e, const char *var, const arb_t c, int box, slong len,
     st = tev(&X, e->root, &s, NULL);
     if (!st)
         acb_poly_set(out, s.p);
+    *work += X.nodes;
     tclear(&s);
     arb_clear(X.centre);
     return st;
@@ -784,7 +789,7 @@ int
 aniso_expr_tmodel_identity(const aniso_expr *l, const aniso_expr *r, const char *var,
                            const arf_t lo, const arf_t hi, slong K, slong prec,
                            aniso_expr_ball_var look, void *data, aniso_arb_cache *cache,
-                           double tol, int rel, int *ok, double *err)
+                           double tol, int rel, int *ok, double *err, size_t *work)
 {
     acb_poly_t L, R, Lb, Rb, D;
     arb_t c, bx, w, B, t, S, u;
@@ -812,10 +817,10 @@ aniso_expr_tmodel_identity(const aniso_expr *l, const aniso_expr *r, const char 
     arf_mul_2exp_si(arb_midref(w), arb_midref(w), -1);
     arb_set(bx, c);
     arf_get_mag(arb_radref(bx), arb_midref(w));
-    if ((st = tseries(l, var, c, 0, K + 1, prec, look, data, cache, L))
-        || (st = tseries(r, var, c, 0, K + 1, prec, look, data, cache, R))
-        || (st = tseries(l, var, bx, 1, K + 2, prec, look, data, cache, Lb))
-        || (st = tseries(r, var, bx, 1, K + 2, prec, look, data, cache, Rb)))
+    if ((st = tseries(l, var, c, 0, K + 1, prec, look, data, cache, L, work))
+        || (st = tseries(r, var, c, 0, K + 1, prec, look, data, cache, R, work))
+        || (st = tseries(l, var, bx, 1, K + 2, prec, look, data, cache, Lb, work))
+        || (st = tseries(r, var, bx, 1, K + 2, prec, look, data, cache, Rb, work)))
         goto done;
     for (k = 0; k <= K + 1; k++) {
         acb_poly_get_coeff_acb(top, k <= K ? L : Lb, k);
