@@ -711,14 +711,14 @@ tm_ready(const step *S, const arf_struct *b, long v)
 /* A Taylor model on box b (balls: its balls), once every parameter but
  * v is a point: *cls = 1 when it certifies the step there. */
 static int
-tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, int *cls,
+tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, slong K, int *cls,
        double *bw, size_t *work)
 {
     lookup_ctx L = { cf, S, balls, 0 };
     int ok = 0, st;
     double err = 0;
     st = aniso_expr_tmodel_identity(S->lhs, S->rhs, S->params[v].var, b + 2 * v,
-                                    b + 2 * v + 1, TM_ORDER, (slong) S->prec, lookup, &L,
+                                    b + 2 * v + 1, K, (slong) S->prec, lookup, &L,
                                     cf->arbcache, S->tol, S->rel, &ok, &err, work);
     if (!st && ok) {
         *cls = 1;
@@ -763,6 +763,34 @@ too_wide(const step *S, size_t nreal, double excess, char **why)
     return 1;
 }
 
+/* Whether the step has a Taylor model at all, tried at order 1 on box b
+ * with the integer ranges at their lower ends: a step bisection cannot
+ * certify (why: *hopeless) need not be bisected to find out.  When an
+ * operation has no series, *v = -1 and *hopeless says so too. */
+static void
+tm_probe(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *v, char **hopeless)
+{
+    size_t np = S->nparams, k, w = 0;
+    arf_struct *pb = box_new(np);
+    int cls = 0, st;
+    double bw = 0;
+    if (!pb)
+        return;   /* out of memory: the loop finds out */
+    for (k = 0; k < np; k++) {
+        arf_set(pb + 2 * k, b + 2 * k);
+        arf_set(pb + 2 * k + 1, (long) k == *v ? b + 2 * k + 1 : b + 2 * k);
+        box_ball(balls + k, pb + 2 * k, pb + 2 * k + 1, (slong) S->prec);
+    }
+    st = tm_box(cf, S, pb, balls, *v, 1, &cls, &bw, &w);
+    box_free(pb, np);
+    if (st == ANISO_ENOTSUP) {
+        char *why = prv_fmt("%s; no Taylor model: %s", *hopeless, aniso_error_message());
+        free(*hopeless);
+        *hopeless = why;
+        *v = -1;
+    }
+}
+
 /* The Taylor model on box b in the loop of aniso_certify_step: *cls = 1
  * when it certifies the box.  It is given up (*tmv = -1) when an
  * operation has no series or it failed on too many boxes; then a step
@@ -778,7 +806,7 @@ tm_try(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *tmv,
     size_t w = 0;
     int more = r->tmodel_terms < TM_MAX_BOXES
                && r->tm_work[0] < TM_WORK0 + 2 * r->tm_work[1];
-    int ts = more ? tm_box(cf, S, b, balls, *tmv, cls, bw, &w) : ANISO_ENOTSUP;
+    int ts = more ? tm_box(cf, S, b, balls, *tmv, TM_ORDER, cls, bw, &w) : ANISO_ENOTSUP;
     if (!more)
         aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)", r->tmodel_terms,
                     r->tmodel);
@@ -838,7 +866,9 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         goto done;
     }
     tmv = tm_param(S, q[0]);
-    if ((hopeless = int_over_real(S, q[0])) && tmv < 0) {
+    if ((hopeless = int_over_real(S, q[0])) && tmv >= 0)
+        tm_probe(cf, S, q[0], balls, &tmv, &hopeless);
+    if (hopeless && tmv < 0) {
         r->outcome = CERT_NOTSUP;
         r->why = hopeless;
         hopeless = NULL;
