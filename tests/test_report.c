@@ -817,7 +817,10 @@ START_TEST(test_report_prove_status)
     mkdir(proofs, 0777);
     snprintf(path, sizeof path, "%s/square.claim", proofs);
     fp = fopen(path, "w");
-    fputs("# (x + 1)^2 expanded\nidentity square: (x + 1)^2 = x^2 + 2*x + 1\n"
+    /* min(x, 2) = x on [0, 1]: min has no Taylor model (expr_tmodel.c
+     * would certify the plain polynomial identity), so the step is
+     * sampled */
+    fputs("# (x + 1)^2 expanded\nidentity square: (x + 1)^2 = x^2 + 2*min(x, 2) + 1\n"
           "    for x in [0, 1]\n", fp);
     fclose(fp);
     tiny_options(&o);
