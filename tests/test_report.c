@@ -835,7 +835,7 @@ START_TEST(test_report_prove_status)
     ck_assert_str_eq(json_string_value(json_object_get(pr, "status")), "pass");
     ck_assert_int_eq(json_integer_value(json_object_get(pr, "steps")), 1);
     /* the row carries its verdict word and kind: an identity over a real
-     * range to 1e-40 is sampled, CHECKED, never shown as PROVED */
+     * range with min in it (no Taylor model) is sampled, CHECKED, never shown as PROVED */
     {
         const json_t *row = json_array_get(json_object_get(pr, "results"), 0);
         ck_assert_str_eq(json_string_value(json_object_get(row, "verdict")), "CHECKED");
