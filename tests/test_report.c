@@ -817,7 +817,10 @@ START_TEST(test_report_prove_status)
     mkdir(proofs, 0777);
     snprintf(path, sizeof path, "%s/square.claim", proofs);
     fp = fopen(path, "w");
-    fputs("# (x + 1)^2 expanded\nidentity square: (x + 1)^2 = x^2 + 2*x + 1\n"
+    /* min(x, 2) = x on [0, 1]: min has no Taylor model (expr_tmodel.c
+     * would certify the plain polynomial identity), so the step is
+     * sampled */
+    fputs("# (x + 1)^2 expanded\nidentity square: (x + 1)^2 = x^2 + 2*min(x, 2) + 1\n"
           "    for x in [0, 1]\n", fp);
     fclose(fp);
     tiny_options(&o);
@@ -832,7 +835,7 @@ START_TEST(test_report_prove_status)
     ck_assert_str_eq(json_string_value(json_object_get(pr, "status")), "pass");
     ck_assert_int_eq(json_integer_value(json_object_get(pr, "steps")), 1);
     /* the row carries its verdict word and kind: an identity over a real
-     * range to 1e-40 is sampled, CHECKED, never shown as PROVED */
+     * range with min in it (no Taylor model) is sampled, CHECKED, never shown as PROVED */
     {
         const json_t *row = json_array_get(json_object_get(pr, "results"), 0);
         ck_assert_str_eq(json_string_value(json_object_get(row, "verdict")), "CHECKED");

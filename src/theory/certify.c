@@ -812,6 +812,165 @@ int_over_real(const step *S, const arf_struct *b)
     return NULL;
 }
 
+/* ---- Taylor models in one real parameter (expr_tmodel.c) ------------- */
+
+#define TM_ORDER 48      /* the series' order K (K + 1 terms) */
+#define TM_MAX_BOXES 400 /* boxes a Taylor model may fail on per step */
+#define TM_WORK0 30000   /* nodes it may evaluate on failed boxes, beyond twice
+                          * those on the boxes it certified */
+
+/* The one real parameter of an identity or integral step with a range
+ * wider than a point (the others integers or points), or -1. */
+static long
+tm_param(const step *S, const arf_struct *b)
+{
+    size_t k;
+    long v = -1;
+    if (S->kind == K_INEQUALITY)
+        return -1;
+    for (k = 0; k < S->nparams; k++)
+        if (S->params[k].mode != R_INT && !arf_equal(b + 2 * k, b + 2 * k + 1)) {
+            if (v >= 0)
+                return -1;
+            v = (long) k;
+        }
+    return v;
+}
+
+/* 1 when every parameter of box b but v is a point (an integer range
+ * is split to points first: sums over it need one bound). */
+static int
+tm_ready(const step *S, const arf_struct *b, long v)
+{
+    size_t k;
+    for (k = 0; k < S->nparams; k++)
+        if ((long) k != v && !arf_equal(b + 2 * k, b + 2 * k + 1))
+            return 0;
+    return 1;
+}
+
+/* A Taylor model on box b (balls: its balls), once every parameter but
+ * v is a point: *cls = 1 when it certifies the step there. */
+static int
+tm_box(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long v, slong K, int *cls,
+       double *bw, size_t *work)
+{
+    lookup_ctx L = { cf, S, balls, 0 };
+    int ok = 0, st;
+    double err = 0;
+    st = aniso_expr_tmodel_identity(S->lhs, S->rhs, S->params[v].var, b + 2 * v,
+                                    b + 2 * v + 1, K, (slong) S->prec, lookup, &L,
+                                    cf->arbcache, S->tol, S->rel, &ok, &err, work);
+    if (!st && ok) {
+        *cls = 1;
+        *bw = err;
+    }
+    return st;
+}
+
+/* The loop is over with n boxes left in q: PROVED when none, else the
+ * hull of the undecided ones (with those already in hull) in r->point. */
+static void
+finish(const step *S, aniso_certify_result *r, arf_struct **q, size_t n, arf_struct *hull,
+       int have_hull)
+{
+    size_t k;
+    r->left += n;
+    if (r->left == 0) {
+        r->outcome = CERT_PROVED;
+        return;
+    }
+    for (k = 0; k < n; k++)
+        hull_add(S, hull, q[k], &have_hull);
+    if (have_hull && S->nparams)
+        r->point = hull_text(S, hull);
+}
+
+/* 1 (and *why) when an identity's enclosure on the first box is too
+ * wide for bisection: a ball over a box of width w is about w wide, so an
+ * enclosure E times the tolerance needs boxes about 1/E as wide along
+ * each real range, beyond the budget by far (1 + 2 sum q^k cos 2 pi k t
+ * on a box to 1e-40): say so rather than spend the budget, unless a
+ * Taylor model may do it. */
+static int
+too_wide(const step *S, size_t nreal, double excess, char **why)
+{
+    if (S->kind == K_INEQUALITY || nreal == 0 || !(excess > 1e6 * (double) S->boxes))
+        return 0;
+    free(*why);
+    *why = prv_fmt("over the real range%s the enclosure is %.2g times the tolerance (the "
+                   "budget of %zu boxes cannot narrow it enough)", nreal > 1 ? "s" : "", excess,
+                   S->boxes);
+    return 1;
+}
+
+/* Whether the step has a Taylor model at all, tried at order 1 on box b
+ * with the integer ranges at their lower ends: a step bisection cannot
+ * certify (why: *hopeless) need not be bisected to find out.  When an
+ * operation has no series, *v = -1 and *hopeless says so too. */
+static void
+tm_probe(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *v, char **hopeless)
+{
+    size_t np = S->nparams, k, w = 0;
+    arf_struct *pb = box_new(np);
+    int cls = 0, st;
+    double bw = 0;
+    if (!pb)
+        return;   /* out of memory: the loop finds out */
+    for (k = 0; k < np; k++) {
+        arf_set(pb + 2 * k, b + 2 * k);
+        arf_set(pb + 2 * k + 1, (long) k == *v ? b + 2 * k + 1 : b + 2 * k);
+        box_ball(balls + k, pb + 2 * k, pb + 2 * k + 1, (slong) S->prec);
+    }
+    st = tm_box(cf, S, pb, balls, *v, 1, &cls, &bw, &w);
+    box_free(pb, np);
+    if (st == ANISO_ENOTSUP) {
+        char *why = prv_fmt("%s; no Taylor model: %s", *hopeless, aniso_error_message());
+        free(*hopeless);
+        *hopeless = why;
+        *v = -1;
+    }
+}
+
+/* The Taylor model on box b in the loop of aniso_certify_step: *cls = 1
+ * when it certifies the box.  It is given up (*tmv = -1) when an
+ * operation has no series or it failed on too many boxes; then a step
+ * that bisection alone cannot certify (hopeless: why) is NOTSUP, and 1
+ * is returned (also on an error, in *st). */
+static int
+tm_try(claimfile *cf, step *S, const arf_struct *b, arb_ptr balls, long *tmv,
+       const char *hopeless, aniso_certify_result *r, int *cls, double *bw, int *st)
+{
+    /* r->tmodel_terms counts the boxes it failed on, until done; the
+     * work on them is bounded by what it certified (nodes evaluated, a
+     * measure of work that does not depend on the machine) */
+    size_t w = 0;
+    int more = r->tmodel_terms < TM_MAX_BOXES
+               && r->tm_work[0] < TM_WORK0 + 2 * r->tm_work[1];
+    int ts = more ? tm_box(cf, S, b, balls, *tmv, TM_ORDER, cls, bw, &w) : ANISO_ENOTSUP;
+    if (!more)
+        aniso_error(ANISO_ENOTSUP, "it failed on %d boxes (certified %zu)", r->tmodel_terms,
+                    r->tmodel);
+    r->tmodel_terms += ts == ANISO_SUCCESS && *cls != 1;
+    r->tm_work[ts == ANISO_SUCCESS && *cls == 1] += w;
+    if (ts == ANISO_ENOTSUP) {
+        *tmv = -1;
+        if (!hopeless)
+            return 0;
+        r->outcome = CERT_NOTSUP;
+        r->why = prv_fmt("%s; no Taylor model: %s", hopeless, aniso_error_message());
+        *st = ANISO_SUCCESS;
+        return 1;
+    }
+    if (ts && ts != ANISO_ENOCONV) {
+        *st = ts;
+        return 1;
+    }
+    if (*cls == 1)
+        r->tmodel++;
+    return 0;
+}
+
 /* 1 when the enclosures over the whole box b already prove the step
  * (then the bisection does, on one box, with a margin to show). */
 static int
@@ -831,21 +990,32 @@ whole_box_holds(claimfile *cf, step *S, const arf_struct *b)
 
 /* What is decided before any bisection, on the initial box b (set here,
  * with the widths w0): 1 when r->outcome is final (no enclosure of the
- * ranges or of int() over a real range: NOTSUP; a monomial identity or
- * an exact polynomial inequality: PROVED), else 0. */
+ * ranges; int() over a real range with no Taylor model: NOTSUP; a
+ * monomial identity or an exact polynomial inequality: PROVED), else 0,
+ * with *tmv the Taylor model's parameter (or -1) and *hopeless why
+ * bisection alone cannot certify (NULL when it may). */
 static int
-decided_at_once(claimfile *cf, step *S, arf_struct *b, double *w0, aniso_certify_result *r,
-                double *worst)
+decided_at_once(claimfile *cf, step *S, arf_struct *b, double *w0, arb_ptr balls, long *tmv,
+                char **hopeless, aniso_certify_result *r, double *worst)
 {
+    *tmv = -1;
     if (initial_box(cf, S, b, w0)) {
         r->outcome = CERT_NOTSUP;
         r->why = strdup(aniso_error_message());
-    } else if ((r->why = int_over_real(S, b)))
+        return 1;
+    }
+    *tmv = tm_param(S, b);
+    if ((*hopeless = int_over_real(S, b)) && *tmv >= 0)
+        tm_probe(cf, S, b, balls, tmv, hopeless);
+    if (*hopeless && *tmv < 0) {
         r->outcome = CERT_NOTSUP;
-    else if (try_monomial(cf, S, b, worst)) {
+        r->why = *hopeless;
+        *hopeless = NULL;
+    } else if (try_monomial(cf, S, b, worst)) {
         r->outcome = CERT_PROVED;
         r->symbolic = 1;
-    } else if (!whole_box_holds(cf, S, b) && try_polycases(cf, S, b, &r->cases)) {
+    } else if (!*hopeless && !whole_box_holds(cf, S, b)
+               && try_polycases(cf, S, b, &r->cases)) {
         r->outcome = CERT_PROVED;
         *worst = 0;   /* a lower bound of the slack: equality may be reached */
     } else
@@ -870,6 +1040,8 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     double *w0 = NULL, worst = S->kind == K_INEQUALITY ? INFINITY : 0, excess = 0;
     arb_ptr balls = NULL;
     int st = ANISO_SUCCESS, have_hull = 0, ispoint, judged = 0, searches = 0;
+    long tmv = -1;
+    char *hopeless = NULL;    /* why bisection alone cannot certify (tm_box may) */
 
     memset(r, 0, sizeof *r);
     r->outcome = CERT_UNDECIDED;
@@ -889,7 +1061,7 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     }
     for (k = 0; k < np; k++)
         nreal += S->params[k].mode != R_INT;
-    if (decided_at_once(cf, S, q[0], w0, r, &worst))
+    if (decided_at_once(cf, S, q[0], w0, balls, &tmv, &hopeless, r, &worst))
         goto done;
     while (head < tail) {
         arf_struct *b = q[head];
@@ -908,16 +1080,14 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
         /* judged on the first box with a finite, undecided enclosure (a
          * box over several integers of a sum bound is split first) */
         if (st == ANISO_SUCCESS && cls == 0 && excess > 0 && !judged++
-            && S->kind != K_INEQUALITY && nreal > 0 && excess > 1e6 * (double) S->boxes) {
-            /* a ball over a box of width w is about w wide: an identity
-             * whose enclosure on the whole box is E times the tolerance
-             * needs boxes about 1/E as wide along each real range, beyond
-             * the budget by far (1 + 2 sum q^k cos 2 pi k t on a box to
-             * 1e-40): say so rather than spend the budget */
+            && too_wide(S, nreal, excess, &hopeless) && tmv < 0) {
             r->outcome = CERT_NOTSUP;
-            r->why = prv_fmt("over the real range%s the enclosure is %.2g times the tolerance "
-                             "(the budget of %zu boxes cannot narrow it enough)",
-                             nreal > 1 ? "s" : "", excess, S->boxes);
+            r->why = hopeless, hopeless = NULL;
+            box_free(b, np);
+            goto done;
+        }
+        if (tmv >= 0 && cls == 0 && (st == ANISO_SUCCESS || st == ANISO_ENOCONV)
+            && tm_ready(S, b, tmv) && tm_try(cf, S, b, balls, &tmv, hopeless, r, &cls, &bw, &st)) {
             box_free(b, np);
             goto done;
         }
@@ -979,20 +1149,12 @@ aniso_certify_step(claimfile *cf, step *S, double deadline, aniso_certify_result
     if (r->outcome == CERT_UNDECIDED && tail > head
         && aniso_certify_search(cf, S, q + head, tail - head, deadline, mid))
         set_failed(cf, S, mid, r);   /* the undecided boxes hold a sliver where it fails */
-    if (r->outcome == CERT_UNDECIDED) {
-        r->left += tail - head;
-        if (r->left == 0)
-            r->outcome = CERT_PROVED;
-        else {
-            /* say where the undecided boxes lie (r->point: their hull) */
-            for (k = head; k < tail; k++)
-                hull_add(S, hull, q[k], &have_hull);
-            if (have_hull && np)
-                r->point = hull_text(S, hull);
-        }
-    }
+    if (r->outcome == CERT_UNDECIDED)
+        finish(S, r, q + head, tail - head, hull, have_hull);
 done:
     r->margin = worst;
+    r->tmodel_terms = r->tmodel ? TM_ORDER + 1 : 0;
+    free(hopeless);
     if (q) {
         while (head < tail)
             box_free(q[head++], np);
