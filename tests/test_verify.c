@@ -216,6 +216,9 @@ START_TEST(test_claim_parse)
     ck_assert_int_eq((int) c.rate.p_den, 2);
     ck_assert_int_eq(aniso_verify_claim_parse(" gaussian :N^-2", &c), 0);
     ck_assert_str_eq(c.key, "gaussian");
+    /* every trailing space trimmed (two used to leave one) */
+    ck_assert_int_eq(aniso_verify_claim_parse("  step    : N^-2", &c), 0);
+    ck_assert_str_eq(c.key, "step");
     ck_assert_int_eq(c.upper_bound, 0);
     ck_assert(c.rate.p == 2.0);
     ck_assert_int_eq(aniso_verify_claim_parse("ball: Theta(N^-4/3)", &c), 0);

@@ -652,11 +652,11 @@ aniso_verify_claim_parse_checked(const char *text, aniso_verify_user_claim *c, u
     /* The key, trimmed. */
     for (p = buf; *p == ' '; p++)
         ;
-    for (e = p + strlen(p); e > p && e[-1] == ' '; e--)
+    for (e = p + strlen(p); e > p && e[-1] == ' ';)
         *--e = '\0';
     if (!*p || strlen(p) >= sizeof c->key)
         return aniso_error(ANISO_EINVAL, "claim '%s': no integrand before ':'", text);
-    snprintf(c->key, sizeof c->key, "%s", p);
+    memcpy(c->key, p, strlen(p) + 1);   /* it fits: checked above */
     for (p = colon + 1; *p == ' '; p++)
         ;
     if (!strncmp(p, "O(", 2)) {
